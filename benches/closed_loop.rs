@@ -1,0 +1,2 @@
+//! Criterion benchmarks of the closed loop (placeholder replaced below).
+fn main() {}

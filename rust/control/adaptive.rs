@@ -1,0 +1,226 @@
+//! Non-certainty-equivalence (immersion and invariance) adaptive controller, spec section 6.
+//!
+//! * Filters: `zf1dot = -k_z zf1 + z1`, `zf2dot = -k_z zf2 + z2`, `Yfdot = -k_z Yf + Y`.
+//! * Regressor `Y` (6x8), defined by `Y theta = H (k_d z2 + k_p z1) + Hdot b - C1 z2 - C2` with
+//!   `b = (k_d - k_z) zf2 + k_p zf1 + z2`. The spec's eight-term sum is evaluated in the
+//!   equivalent factored form
+//!   `Y = P^T [ L(a) - (P Rdot)^T L(P b) + T ]`,
+//!   `a = P (k_d z2 + k_p z1) + w - P Rdot P b` (w from [`TrackingContext`]), which needs two
+//!   `L(.)` evaluations instead of seven (proof in `docs/derivations.md`; the identity test
+//!   checks it against H, Hdot, C1, C2 built directly).
+//! * Adaptive law: `thetahat_dot = delta (k_z Yf - Y)^T zf2 + delta Yf^T (k_d zf2 + k_p zf1)`,
+//!   `kappa = delta Yf^T zf2`, estimate `thetahat + kappa`.
+//! * Control: `tau = -Y (thetahat + kappa) - delta Yf Yf^T b` (generalized force in the error
+//!   coordinates, N m and N); the body wrench is `R^T tau = N3 + B u`.
+
+use crate::control::tracking::TrackingContext;
+use crate::dynamics::l_mat;
+use crate::error::{check_positive, SimError};
+use crate::{Mat68, Vec6, Vec8};
+
+/// Gains of the adaptive controller.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AdaptiveGains {
+    pub k_p: f64,
+    pub k_d: f64,
+    pub k_z: f64,
+    pub delta: f64,
+}
+
+impl AdaptiveGains {
+    /// Gain set A of the paper (Figs. 2-7).
+    pub const PAPER_A: AdaptiveGains = AdaptiveGains { k_p: 3.0, k_d: 3.0, k_z: 10.0, delta: 100.0 };
+    /// Gain set B of the paper (Figs. 8-9).
+    pub const PAPER_B: AdaptiveGains = AdaptiveGains { k_p: 1.0, k_d: 1.0, k_z: 3.0, delta: 10.0 };
+
+    /// `D = k_z (k_z - k_d) + k_p`, the denominator of the initial conditions (16).
+    pub fn d(&self) -> f64 {
+        self.k_z * (self.k_z - self.k_d) + self.k_p
+    }
+
+    /// The spec's conditions: `k_p, k_d, k_z > 0`, `delta >= 1/k_d`, `D != 0`.
+    pub fn validate(&self) -> Result<(), SimError> {
+        check_positive("gains.k_p", self.k_p)?;
+        check_positive("gains.k_d", self.k_d)?;
+        check_positive("gains.k_z", self.k_z)?;
+        check_positive("gains.delta", self.delta)?;
+        if self.delta < 1.0 / self.k_d {
+            return Err(SimError::config(
+                "gains.delta",
+                self.delta,
+                format!("must satisfy delta >= 1/k_d = {} (Lyapunov condition of Theorem 1)", 1.0 / self.k_d),
+            ));
+        }
+        let d = self.d();
+        let scale = (self.k_z * self.k_z).max(self.k_z * self.k_d).max(self.k_p);
+        if d.abs() <= 1e-9 * scale {
+            return Err(SimError::config(
+                "gains.k_z",
+                self.k_z,
+                format!("k_z^2 - k_z k_d + k_p = {d:e} must be non-zero (initial conditions (16) divide by it)"),
+            ));
+        }
+        Ok(())
+    }
+
+    /// Initial filter states of (16): `zf1(0) = ((k_z - k_d) z1 - z2)/D`, `zf2(0) = (k_p z1 + k_z z2)/D`.
+    pub fn initial_filters(&self, z1: &Vec6, z2: &Vec6) -> (Vec6, Vec6) {
+        let d = self.d();
+        (((self.k_z - self.k_d) * z1 - z2) / d, (self.k_p * z1 + self.k_z * z2) / d)
+    }
+}
+
+/// The controller's own states.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AdaptiveState {
+    pub zf1: Vec6,
+    pub zf2: Vec6,
+    pub yf: Mat68,
+    pub theta_hat: Vec8,
+}
+
+/// What one evaluation of the controller produces.
+#[derive(Debug, Clone, Copy)]
+pub struct AdaptiveOutput {
+    pub tau: Vec6,
+    /// `thetahat + kappa`.
+    pub theta_est: Vec8,
+    pub dzf1: Vec6,
+    pub dzf2: Vec6,
+    pub dyf: Mat68,
+    pub dtheta_hat: Vec8,
+}
+
+/// The regressor `Y` at the given context and `b`.
+#[inline]
+pub fn regressor(ctx: &TrackingContext, g: &AdaptiveGains, b: &Vec6) -> Mat68 {
+    let p = &ctx.kin.p;
+    let pb = p.mul_vec(b);
+    let a = p.mul_vec(&(g.k_d * ctx.z2 + g.k_p * ctx.z1)) + ctx.w - ctx.p_rdot.mul_vec(&pb);
+    let inner = l_mat(&a) + ctx.t_mat - ctx.p_rdot.tr_mul_mat68(&l_mat(&pb));
+    p.tr_mul_mat68(&inner)
+}
+
+/// `b = (k_d - k_z) zf2 + k_p zf1 + z2`.
+#[inline]
+pub fn b_vec(ctx: &TrackingContext, g: &AdaptiveGains, st: &AdaptiveState) -> Vec6 {
+    (g.k_d - g.k_z) * st.zf2 + g.k_p * st.zf1 + ctx.z2
+}
+
+/// Evaluate the controller: control force, estimate and the derivatives of its states.
+#[inline]
+pub fn evaluate(ctx: &TrackingContext, g: &AdaptiveGains, st: &AdaptiveState) -> AdaptiveOutput {
+    let b = b_vec(ctx, g, st);
+    let y = regressor(ctx, g, &b);
+    let yf = &st.yf;
+    let kappa = g.delta * yf.tr_mul(&st.zf2);
+    let theta_est = st.theta_hat + kappa;
+    let tau = -(y * theta_est) - g.delta * (yf * yf.tr_mul(&b));
+    let dtheta_hat = g.delta * ((g.k_z * yf - y).tr_mul(&st.zf2) + yf.tr_mul(&(g.k_d * st.zf2 + g.k_p * st.zf1)));
+    AdaptiveOutput {
+        tau,
+        theta_est,
+        dzf1: ctx.z1 - g.k_z * st.zf1,
+        dzf2: ctx.z2 - g.k_z * st.zf2,
+        dyf: y - g.k_z * yf,
+        dtheta_hat,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::control::tracking::dense;
+    use crate::dynamics::{coriolis_gravity, mass_matrix};
+    use crate::kinematics::{Kinematics, Trig};
+    use crate::params::AirshipParams;
+    use crate::reference::Desired;
+    use crate::Vec3;
+
+    fn lcg(seed: &mut u64) -> f64 {
+        *seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        ((*seed >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+    }
+
+    /// A random but self-consistent desired state (rates consistent with the attitude).
+    fn random_desired(s: &mut u64) -> Desired {
+        let gamma_c = Vec3::new(lcg(s) * 0.5, lcg(s) * 0.6, lcg(s) * 3.0);
+        let omega_c = Vec3::new(lcg(s) * 0.05, lcg(s) * 0.05, lcg(s) * 0.05);
+        let kc = Kinematics::new(&gamma_c, &omega_c);
+        let zeta = Vec3::new(lcg(s) * 500.0, lcg(s) * 500.0, -20000.0 + lcg(s) * 100.0);
+        let x_c = Vec6::new(gamma_c.x, gamma_c.y, gamma_c.z, zeta.x, zeta.y, zeta.z);
+        let y_c = Vec6::new(omega_c.x, omega_c.y, omega_c.z, 5.0 + lcg(s), lcg(s), lcg(s));
+        let ydot_c = Vec6::from_fn(|_, _| lcg(s) * 0.1);
+        Desired {
+            x_c,
+            y_c,
+            ydot_c,
+            r_c: kc.r,
+            rdot_c: kc.rdot,
+            gammadot_c: kc.r.a * omega_c,
+            gammaddot_c: Vec3::zeros(),
+        }
+    }
+
+    #[test]
+    fn regressor_identity_at_random_states() {
+        let prm = AirshipParams::default();
+        let th = prm.theta();
+        let m = mass_matrix(&th);
+        let mut s = 3u64;
+        let mut worst: f64 = 0.0;
+        for munk in [false, true] {
+            for g in [AdaptiveGains::PAPER_A, AdaptiveGains::PAPER_B, AdaptiveGains { k_p: 2.0, k_d: 5.0, k_z: 1.5, delta: 7.0 }] {
+                for _ in 0..200 {
+                    let d = random_desired(&mut s);
+                    let x = Vec6::new(lcg(&mut s) * 0.8, lcg(&mut s) * 1.2, lcg(&mut s) * 3.0, lcg(&mut s) * 300.0, lcg(&mut s) * 300.0, -20000.0 + lcg(&mut s) * 300.0);
+                    let y = Vec6::from_fn(|i, _| lcg(&mut s) * if i < 3 { 0.3 } else { 10.0 });
+                    let st = AdaptiveState {
+                        zf1: Vec6::from_fn(|_, _| lcg(&mut s) * 30.0),
+                        zf2: Vec6::from_fn(|_, _| lcg(&mut s) * 10.0),
+                        yf: Mat68::zeros(),
+                        theta_hat: th,
+                    };
+                    let ctx = TrackingContext::new(&x, &y, &d, prm.g_m_s2, munk);
+                    let b = b_vec(&ctx, &g, &st);
+                    let lhs = regressor(&ctx, &g, &b) * th;
+                    let n12 = coriolis_gravity(&Trig::new(&Vec3::new(x[0], x[1], x[2])), &y, prm.g_m_s2, munk) * th;
+                    let dn = dense::build(&x, &y, &d, &m, &n12);
+                    let rhs = dn.h * (g.k_d * ctx.z2 + g.k_p * ctx.z1) + dn.hdot * b - dn.c1 * ctx.z2 - dn.c2;
+                    // Scale: the largest single term, so cancellation does not hide errors.
+                    let scale = (dn.h * (g.k_d * ctx.z2 + g.k_p * ctx.z1)).norm().max((dn.hdot * b).norm()).max(dn.c2.norm());
+                    let err = (lhs - rhs).norm() / scale;
+                    worst = worst.max(err);
+                    assert!(err < 1e-12, "relative error {err:e}");
+                }
+            }
+        }
+        eprintln!("regressor identity: worst relative error {worst:e}");
+    }
+
+    #[test]
+    fn gain_conditions() {
+        assert!(AdaptiveGains::PAPER_A.validate().is_ok());
+        assert!(AdaptiveGains::PAPER_B.validate().is_ok());
+        let e = AdaptiveGains { delta: 0.2, ..AdaptiveGains::PAPER_A }.validate().unwrap_err().to_string();
+        assert!(e.contains("gains.delta") && e.contains("1/k_d"), "{e}");
+        // k_z^2 - k_z k_d + k_p = 0: k_z = 2, k_d = 3, k_p = 2.
+        let e = AdaptiveGains { k_p: 2.0, k_d: 3.0, k_z: 2.0, delta: 1.0 }.validate().unwrap_err().to_string();
+        assert!(e.contains("k_z^2 - k_z k_d + k_p"), "{e}");
+        assert!(AdaptiveGains { k_p: -1.0, ..AdaptiveGains::PAPER_A }.validate().is_err());
+        assert!(AdaptiveGains { k_d: f64::NAN, ..AdaptiveGains::PAPER_A }.validate().is_err());
+    }
+
+    #[test]
+    fn paper_initial_filters() {
+        let z1 = Vec6::new(0.0, -0.3805064, 0.0, -300.0, -500.0, 200.0);
+        let z2 = Vec6::new(0.0, 0.0, 0.01, 0.0, 0.0, 2.0);
+        let g = AdaptiveGains::PAPER_A;
+        assert_eq!(g.d(), 73.0);
+        let (zf1, _) = g.initial_filters(&z1, &z2);
+        let want = Vec6::new(0.0, -0.0364869, -1.36986e-4, -28.76712, -47.94521, 19.15068);
+        for i in 0..6 {
+            assert!((zf1[i] - want[i]).abs() <= 5e-6 * want[i].abs().max(1e-4), "zf1[{i}] = {}", zf1[i]);
+        }
+    }
+}

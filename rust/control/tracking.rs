@@ -1,0 +1,83 @@
+//! Tracking errors and the error dynamics of spec section 5,
+//! `H(z1) z2dot + C1 z2 + C2 = tau`, `tau = P^T (N3 + B u)`, with `z1 = x - x_c`,
+//! `z2 = R y - R_c y_c`, `H = P^T M P`, `C1 = -P^T M P Rdot P`,
+//! `C2 = P^T M P Rdot P (R - R_c) y_c - P^T M P [(Rdot - Rdot_c) y_c + (R - R_c) ydot_c]
+//!       - P^T (N1 + N2 - M ydot_c)` (corrected sign of the `ydot_c` term).
+//!
+//! Everything the regressor and the computed-torque law need is written through the single
+//! 6-vector `w = P [(Rdot - Rdot_c) y_c + (R - R_c) ydot_c] + P Rdot P (z2 - (R - R_c) y_c) - ydot_c`,
+//! for which `-C1 z2 - C2 = P^T M w + P^T T theta` (derivation in `docs/derivations.md`).
+
+use crate::dynamics::coriolis_gravity;
+use crate::kinematics::{Blk, Kinematics};
+use crate::reference::Desired;
+use crate::{Mat68, Vec3, Vec6};
+
+/// Per-evaluation context shared by the controller and the plant: kinematics at the current
+/// state, `T(gamma, y)`, the tracking errors and the vector `w`.
+#[derive(Debug, Clone, Copy)]
+pub struct TrackingContext {
+    pub kin: Kinematics,
+    /// `P Rdot` (block diagonal).
+    pub p_rdot: Blk,
+    /// `T(gamma, y)` with `N1 + N2 = T theta`.
+    pub t_mat: Mat68,
+    pub z1: Vec6,
+    pub z2: Vec6,
+    /// See the module documentation.
+    pub w: Vec6,
+}
+
+impl TrackingContext {
+    #[inline]
+    pub fn new(x: &Vec6, y: &Vec6, d: &Desired, g_m_s2: f64, munk: bool) -> Self {
+        let gamma = Vec3::new(x[0], x[1], x[2]);
+        let omega = Vec3::new(y[0], y[1], y[2]);
+        let kin = Kinematics::new(&gamma, &omega);
+        let t_mat = coriolis_gravity(&kin.trig, y, g_m_s2, munk);
+        let z1 = x - d.x_c;
+        let ry = kin.r.mul_vec(y);
+        let z2 = ry - d.r_c.mul_vec(&d.y_c);
+        // (R - R_c) y_c and (Rdot - Rdot_c) y_c + (R - R_c) ydot_c.
+        let dr = kin.r.sub(&d.r_c);
+        let dr_yc = dr.mul_vec(&d.y_c);
+        let s = kin.rdot.sub(&d.rdot_c).mul_vec(&d.y_c) + dr.mul_vec(&d.ydot_c);
+        let p_rdot = kin.p.mul(&kin.rdot);
+        let w = kin.p.mul_vec(&s) + p_rdot.mul_vec(&kin.p.mul_vec(&(z2 - dr_yc))) - d.ydot_c;
+        TrackingContext { kin, p_rdot, t_mat, z1, z2, w }
+    }
+
+    /// `P Rdot P a`.
+    #[inline]
+    pub fn p_rdot_p(&self, a: &Vec6) -> Vec6 {
+        self.p_rdot.mul_vec(&self.kin.p.mul_vec(a))
+    }
+}
+
+#[cfg(test)]
+pub(crate) mod dense {
+    //! Direct (dense, unoptimized) H, Hdot, C1, C2 of spec section 5 for the identity tests.
+    use super::*;
+    use crate::Mat6;
+
+    pub struct Dense {
+        pub h: Mat6,
+        pub hdot: Mat6,
+        pub c1: Mat6,
+        pub c2: Vec6,
+    }
+
+    pub fn build(x: &Vec6, y: &Vec6, d: &Desired, m: &Mat6, n12: &Vec6) -> Dense {
+        let kin = Kinematics::new(&Vec3::new(x[0], x[1], x[2]), &Vec3::new(y[0], y[1], y[2]));
+        let (r, p, rdot) = (kin.r.to_mat6(), kin.p.to_mat6(), kin.rdot.to_mat6());
+        let (rc, rdotc) = (d.r_c.to_mat6(), d.rdot_c.to_mat6());
+        let pdot = -p * rdot * p;
+        let h = p.transpose() * m * p;
+        let hdot = pdot.transpose() * m * p + p.transpose() * m * pdot;
+        let c1 = -p.transpose() * m * p * rdot * p;
+        let c2 = p.transpose() * m * p * rdot * p * (r - rc) * d.y_c
+            - p.transpose() * m * p * ((rdot - rdotc) * d.y_c + (r - rc) * d.ydot_c)
+            - p.transpose() * (n12 - m * d.ydot_c);
+        Dense { h, hdot, c1, c2 }
+    }
+}

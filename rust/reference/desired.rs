@@ -1,0 +1,253 @@
+//! Desired states from a position reference (spec section 4).
+//!
+//! Frames: `zeta_c` in the NED Earth frame (x north, y east, z down), m. The desired body frame
+//! (x forward, y right, z down) has the Earth-frame axes `R_g^c = [e_t, sigma e_n, sigma e_b]`
+//! (columns) in [`AttitudeMode::Frenet`], with the Frenet frame `e_t = zd/|zd|`,
+//! `e_b = (zd x zdd)/|zd x zdd|`, `e_n = e_b x e_t`, and `sigma = sgn(e_b3(0))` fixed at
+//! construction (`sigma = -1` for a left turn seen from above, whose binormal points up). In
+//! [`AttitudeMode::Level`] the body x axis is `e_t` and the roll is zero.
+//!
+//! Sign conventions: `gamma_c = [phi_c, theta_c, psi_c]` are Z-Y-X Euler angles (rad), positive
+//! pitch = nose up, positive yaw = from north towards east; `phi_c = atan2(r32, r33)`,
+//! `theta_c = atan2(-r31, hypot(r11, r21))`, `psi_c = atan2(r21, r11)` with `psi_c` taken on the
+//! 2 pi branch nearest a caller-supplied hint (the previous `psi_c`), so it is continuous.
+//!
+//! Outputs (units rad, rad/s, rad/s^2, m, m/s, m/s^2): `x_c = [gamma_c; zeta_c]`,
+//! `y_c = [omega_c; v_c]`, `ydot_c = [omegadot_c; vdot_c]`, `R_c = R(gamma_c)`,
+//! `Rdot_c = d/dt R(gamma_c(t))`. `gamma_c(t)` is evaluated on second-order jets
+//! ([`super::jet`]) seeded with `zd, zdd` and their derivatives, so `gammadot_c`, `gammaddot_c`
+//! and everything derived from them are exact (no finite differences):
+//!
+//! ```text
+//! omega_c    = R_gamma^-1 gammadot_c
+//! omegadot_c = R_gamma^-1 [gammaddot_c - Rdot_gamma(gamma_c; phidot_c, thetadot_c) omega_c]
+//! v_c        = R_g^T zd,    vdot_c = R_g^T zdd - omega_c x v_c
+//! ```
+
+use super::jet::{Jet2, Jet3v};
+use super::trajectory::{Derivs, Trajectory};
+use crate::kinematics::{skew, Blk, Trig};
+use crate::{SimError, Vec3, Vec6};
+use std::f64::consts::TAU;
+use std::sync::Arc;
+
+/// Below this speed |zeta_c'| (m/s) the desired attitude is undefined.
+pub const MIN_SPEED_M_S: f64 = 1e-9;
+/// Below this horizontal speed (m/s) the desired pitch reaches +-pi/2 (Euler singularity).
+pub const MIN_HORIZONTAL_SPEED_M_S: f64 = 1e-9;
+/// Below this curvature (1/m) the Frenet frame is undefined.
+pub const MIN_CURVATURE_1_M: f64 = 1e-12;
+/// Below this |e_b3| the Frenet-based desired frame is about to flip.
+pub const MIN_ABS_EB3: f64 = 1e-6;
+
+/// How the desired attitude is derived from the path.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum AttitudeMode {
+    /// Body axes along the Frenet frame: `[e_t, sigma e_n, sigma e_b]` (needs curvature).
+    Frenet,
+    /// Body x along the path, zero roll: `phi_c = 0`, `theta_c = -asin(e_t3)`,
+    /// `psi_c = atan2(e_t2, e_t1)` (works for straight lines).
+    Level,
+}
+
+/// The desired states at one time.
+#[derive(Debug, Clone, Copy)]
+pub struct Desired {
+    /// `[phi_c, theta_c, psi_c (unwrapped), zeta_c]` (rad, m).
+    pub x_c: Vec6,
+    /// `[omega_c; v_c]` (rad/s, m/s), body frame.
+    pub y_c: Vec6,
+    /// `[omegadot_c; vdot_c]` (rad/s^2, m/s^2).
+    pub ydot_c: Vec6,
+    /// `R(gamma_c) = blockdiag(R_gamma, R_g)`.
+    pub r_c: Blk,
+    /// Exact `d/dt R(gamma_c(t))`.
+    pub rdot_c: Blk,
+    /// `d/dt gamma_c` (rad/s).
+    pub gammadot_c: Vec3,
+    /// `d^2/dt^2 gamma_c` (rad/s^2).
+    pub gammaddot_c: Vec3,
+}
+
+/// Turns a [`Trajectory`] into desired states; cheap to clone (the trajectory is shared).
+#[derive(Debug, Clone)]
+pub struct ReferenceGenerator {
+    traj: Arc<dyn Trajectory>,
+    mode: AttitudeMode,
+    sigma: f64,
+}
+
+impl ReferenceGenerator {
+    /// Check the reference at `t = 0` (finite, nonzero speed, and in Frenet mode an existing
+    /// frame with `|e_b3| >= MIN_ABS_EB3`) and fix `sigma = sgn(e_b3(0))` (`+1` in level mode,
+    /// where it is unused).
+    pub fn new(traj: Arc<dyn Trajectory>, mode: AttitudeMode) -> Result<Self, SimError> {
+        let d = traj.eval(0.0);
+        check_derivs(0.0, &d)?;
+        let mut sigma = 1.0;
+        if mode == AttitudeMode::Frenet {
+            let (zd, zdd) = (d.d[1], d.d[2]);
+            let speed = check_speed(0.0, &zd)?;
+            let c = zd.cross(&zdd);
+            let eb3 = frenet_eb3(0.0, &c, speed)?;
+            sigma = eb3.signum();
+        }
+        let gen = ReferenceGenerator { traj, mode, sigma };
+        gen.eval(0.0, 0.0)?;
+        Ok(gen)
+    }
+
+    /// `sgn(e_b3(0))` in Frenet mode, `+1` in level mode.
+    #[inline]
+    pub fn sigma(&self) -> f64 {
+        self.sigma
+    }
+
+    #[inline]
+    pub fn mode(&self) -> AttitudeMode {
+        self.mode
+    }
+
+    #[inline]
+    pub fn trajectory(&self) -> &dyn Trajectory {
+        &*self.traj
+    }
+
+    /// Desired states at `t_s` (s). `psi_c` is put on the 2 pi branch nearest `psi_hint_rad`
+    /// (pass the previous `psi_c`; consecutive calls must be less than pi apart in yaw).
+    ///
+    /// Errors: `NonFinite` for a non-finite trajectory value or hint; `FrenetDegenerate` for
+    /// speed < [`MIN_SPEED_M_S`], horizontal speed < [`MIN_HORIZONTAL_SPEED_M_S`] (pitch
+    /// +-pi/2) and, in Frenet mode, curvature < [`MIN_CURVATURE_1_M`] or
+    /// `|e_b3| <` [`MIN_ABS_EB3`]; `FrenetFlip` when `sgn(e_b3) != sigma`.
+    pub fn eval(&self, t_s: f64, psi_hint_rad: f64) -> Result<Desired, SimError> {
+        if !psi_hint_rad.is_finite() {
+            return Err(SimError::NonFinite {
+                t_s,
+                state: "psi hint for the reference yaw (rad)".into(),
+                value: psi_hint_rad,
+            });
+        }
+        let derivs = self.traj.eval(t_s);
+        check_derivs(t_s, &derivs)?;
+        let d = &derivs.d;
+        let speed = check_speed(t_s, &d[1])?;
+        let hspeed = d[1].x.hypot(d[1].y);
+        if hspeed < MIN_HORIZONTAL_SPEED_M_S {
+            return Err(SimError::FrenetDegenerate {
+                t_s,
+                what: "horizontal speed (m/s) (vertical path: desired pitch would be +-pi/2)"
+                    .into(),
+                value: hspeed,
+            });
+        }
+        // Jets of zd and zdd as functions of time.
+        let zd = Jet3v::new(&d[1], &d[2], &d[3]);
+        let zdd = Jet3v::new(&d[2], &d[3], &d[4]);
+
+        // psi = atan2(e_t2, e_t1), theta = atan2(-e_t3, hypot(e_t1, e_t2)); the positive factor
+        // 1/|zd| cancels inside atan2.
+        let mut psi = Jet2::atan2(zd.y, zd.x);
+        let theta = Jet2::atan2(-zd.z, Jet2::hypot(zd.x, zd.y));
+        let phi = match self.mode {
+            AttitudeMode::Level => Jet2::constant(0.0),
+            AttitudeMode::Frenet => {
+                let c = zd.cross(&zdd);
+                let eb3 = frenet_eb3(t_s, &c.value(), speed)?;
+                if eb3.signum() != self.sigma {
+                    return Err(SimError::FrenetFlip {
+                        t_s,
+                        e_b3: eb3,
+                        sigma: self.sigma,
+                    });
+                }
+                // r32 = sigma e_n3 = sigma (c x zd)_3 / (|c| |zd|), r33 = sigma e_b3
+                // = sigma c_3 / |c|; multiply both by |c| |zd| > 0.
+                let n = c.cross(&zd);
+                Jet2::atan2(n.z * self.sigma, zd.norm() * c.z * self.sigma)
+            }
+        };
+        psi.v += TAU * ((psi_hint_rad - psi.v) / TAU).round();
+
+        let gamma = Vec3::new(phi.v, theta.v, psi.v);
+        let gammadot = Vec3::new(phi.d1, theta.d1, psi.d1);
+        let gammaddot = Vec3::new(phi.d2, theta.d2, psi.d2);
+
+        let trig = Trig::new(&gamma);
+        let r_gamma_inv = trig.r_gamma_inv();
+        let r_g = trig.r_g();
+        let r_gamma_dot = trig.r_gamma_dot(gammadot.x, gammadot.y);
+        let omega = r_gamma_inv * gammadot;
+        let omegadot = r_gamma_inv * (gammaddot - r_gamma_dot * omega);
+        let v = r_g.tr_mul(&d[1]);
+        let vdot = r_g.tr_mul(&d[2]) - omega.cross(&v);
+
+        let z = &d[0];
+        Ok(Desired {
+            x_c: Vec6::new(gamma.x, gamma.y, gamma.z, z.x, z.y, z.z),
+            y_c: Vec6::new(omega.x, omega.y, omega.z, v.x, v.y, v.z),
+            ydot_c: Vec6::new(omegadot.x, omegadot.y, omegadot.z, vdot.x, vdot.y, vdot.z),
+            r_c: Blk::new(trig.r_gamma(), r_g),
+            rdot_c: Blk::new(r_gamma_dot, r_g * skew(&omega)),
+            gammadot_c: gammadot,
+            gammaddot_c: gammaddot,
+        })
+    }
+}
+
+/// All 15 trajectory numbers must be finite.
+#[inline]
+fn check_derivs(t_s: f64, d: &Derivs) -> Result<(), SimError> {
+    for (k, v) in d.d.iter().enumerate() {
+        for i in 0..3 {
+            if !v[i].is_finite() {
+                return Err(SimError::NonFinite {
+                    t_s,
+                    state: format!("reference trajectory d^{k} zeta_c/dt^{k} [{i}]"),
+                    value: v[i],
+                });
+            }
+        }
+    }
+    Ok(())
+}
+
+#[inline]
+fn check_speed(t_s: f64, zd: &Vec3) -> Result<f64, SimError> {
+    let speed = zd.norm();
+    if speed < MIN_SPEED_M_S {
+        return Err(SimError::FrenetDegenerate {
+            t_s,
+            what: "speed |zeta_c'| (m/s)".into(),
+            value: speed,
+        });
+    }
+    Ok(speed)
+}
+
+/// `e_b3 = c_3 / |c|` for `c = zd x zdd`, after the curvature and `|e_b3|` checks.
+#[inline]
+fn frenet_eb3(t_s: f64, c: &Vec3, speed: f64) -> Result<f64, SimError> {
+    let cn = c.norm();
+    let kappa = cn / (speed * speed * speed);
+    if kappa < MIN_CURVATURE_1_M {
+        return Err(SimError::FrenetDegenerate {
+            t_s,
+            what: "curvature (1/m)".into(),
+            value: kappa,
+        });
+    }
+    let eb3 = c.z / cn;
+    if eb3.abs() < MIN_ABS_EB3 {
+        return Err(SimError::FrenetDegenerate {
+            t_s,
+            what: "e_b3".into(),
+            value: eb3,
+        });
+    }
+    Ok(eb3)
+}
+
+#[cfg(test)]
+#[path = "desired_tests.rs"]
+mod tests;

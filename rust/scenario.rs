@@ -1,0 +1,164 @@
+//! A complete simulation scenario: plant, controller model, reference, controller, initial
+//! state and run-time safety limits. `Scenario::paper` is the paper's helix (spec section 8).
+
+use std::sync::Arc;
+
+use crate::control::{AdaptiveGains, PidGains};
+use crate::error::{check_finite, check_positive, SimError};
+use crate::params::AirshipParams;
+use crate::reference::{AttitudeMode, Helix, Trajectory};
+use crate::{Vec3, Vec6, Vec8};
+
+/// Which controller closes the loop.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ControllerConfig {
+    Adaptive(AdaptiveGains),
+    Pid(PidGains),
+}
+
+/// Initial plant state (spec order: attitude, position, body rates, body velocity).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct InitialState {
+    pub gamma_rad: Vec3,
+    pub zeta_m: Vec3,
+    pub omega_rad_s: Vec3,
+    pub upsilon_m_s: Vec3,
+}
+
+impl InitialState {
+    /// The paper's: zeta(0) = [-300, 0, -19800] m, upsilon(0) = [5, 0, 0] m/s, the rest zero.
+    pub fn paper() -> Self {
+        InitialState {
+            gamma_rad: Vec3::zeros(),
+            zeta_m: Vec3::new(-300.0, 0.0, -19800.0),
+            omega_rad_s: Vec3::zeros(),
+            upsilon_m_s: Vec3::new(5.0, 0.0, 0.0),
+        }
+    }
+
+    pub fn x(&self) -> Vec6 {
+        crate::kinematics::join(&self.gamma_rad, &self.zeta_m)
+    }
+
+    pub fn y(&self) -> Vec6 {
+        crate::kinematics::join(&self.omega_rad_s, &self.upsilon_m_s)
+    }
+}
+
+/// Run-time checks: the run stops with an error when one is violated.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Limits {
+    /// |theta| must stay below this (rad); the Euler singularity is at pi/2.
+    pub max_pitch_rad: f64,
+    /// The airspeed must stay above this (m/s): B is singular at zero airspeed.
+    pub min_airspeed_m_s: f64,
+    /// Divergence bounds.
+    pub max_rate_rad_s: f64,
+    pub max_speed_m_s: f64,
+    pub max_position_error_m: f64,
+}
+
+impl Default for Limits {
+    fn default() -> Self {
+        Limits {
+            max_pitch_rad: 1.5,
+            min_airspeed_m_s: 0.1,
+            max_rate_rad_s: 10.0,
+            max_speed_m_s: 1000.0,
+            max_position_error_m: 1.0e6,
+        }
+    }
+}
+
+impl Limits {
+    pub fn validate(&self) -> Result<(), SimError> {
+        check_positive("limits.max_pitch_rad", self.max_pitch_rad)?;
+        if self.max_pitch_rad >= std::f64::consts::FRAC_PI_2 {
+            return Err(SimError::config("limits.max_pitch_rad", self.max_pitch_rad, "must be < pi/2 (Euler singularity)"));
+        }
+        check_positive("limits.min_airspeed_m_s", self.min_airspeed_m_s)?;
+        check_positive("limits.max_rate_rad_s", self.max_rate_rad_s)?;
+        check_positive("limits.max_speed_m_s", self.max_speed_m_s)?;
+        check_positive("limits.max_position_error_m", self.max_position_error_m)?;
+        Ok(())
+    }
+}
+
+/// Everything a run needs.
+#[derive(Debug, Clone)]
+pub struct Scenario {
+    /// The true airship.
+    pub plant: AirshipParams,
+    /// The controller's model for N3 and B (rho, aerodynamic coefficients, propellers).
+    pub model: AirshipParams,
+    pub trajectory: Arc<dyn Trajectory>,
+    pub attitude_mode: AttitudeMode,
+    pub controller: ControllerConfig,
+    pub initial: InitialState,
+    /// Initial estimate thetahat(0) (also the nominal parameters of the PID acceleration mode).
+    pub theta_hat0: Vec8,
+    /// Add the Munk moment to T (plant and regressor alike).
+    pub munk: bool,
+    pub limits: Limits,
+}
+
+/// The paper's initial estimate thetahat(0).
+pub const PAPER_THETA_HAT0: [f64; 8] = [5e7, 3e8, 3e8, -6e4, 6.5e4, 1.1e5, 3e5, 9e5];
+
+impl Scenario {
+    /// The paper's helix scenario with the given controller.
+    pub fn paper(controller: ControllerConfig) -> Self {
+        Scenario {
+            plant: AirshipParams::default(),
+            model: AirshipParams::default(),
+            trajectory: Arc::new(Helix::paper()),
+            attitude_mode: AttitudeMode::Frenet,
+            controller,
+            initial: InitialState::paper(),
+            theta_hat0: Vec8::from(PAPER_THETA_HAT0),
+            munk: false,
+            limits: Limits::default(),
+        }
+    }
+
+    /// Validate every number that does not need a run (the reference at t = 0 is checked when
+    /// the simulator is built).
+    pub fn validate(&self) -> Result<(), SimError> {
+        self.plant.validate("plant")?;
+        self.model.validate("model")?;
+        if self.model.g_m_s2 != self.plant.g_m_s2 {
+            return Err(SimError::config("model.g_m_s2", self.model.g_m_s2, format!("must equal plant.g_m_s2 = {}", self.plant.g_m_s2)));
+        }
+        match &self.controller {
+            ControllerConfig::Adaptive(g) => g.validate()?,
+            ControllerConfig::Pid(g) => g.validate()?,
+        }
+        let names = ["phi", "theta", "psi", "x_n", "y_e", "z_d"];
+        let rates = ["p", "q", "r", "u", "v", "w"];
+        let (x0, y0) = (self.initial.x(), self.initial.y());
+        for i in 0..6 {
+            check_finite(&format!("initial.{}", names[i]), x0[i])?;
+            check_finite(&format!("initial.{}", rates[i]), y0[i])?;
+        }
+        if x0[1].abs() >= self.limits.max_pitch_rad {
+            return Err(SimError::config("initial.theta", x0[1], format!("|theta| must be < limits.max_pitch_rad = {}", self.limits.max_pitch_rad)));
+        }
+        let speed = y0.fixed_rows::<3>(3).norm();
+        if speed < self.limits.min_airspeed_m_s {
+            return Err(SimError::config(
+                "initial.upsilon",
+                speed,
+                format!("airspeed must be >= limits.min_airspeed_m_s = {} m/s (B is singular at zero airspeed)", self.limits.min_airspeed_m_s),
+            ));
+        }
+        for i in 0..8 {
+            check_finite(&format!("theta_hat0[{i}]"), self.theta_hat0[i])?;
+        }
+        if let ControllerConfig::Pid(_) = self.controller {
+            if crate::dynamics::mass_matrix(&self.theta_hat0).cholesky().is_none() {
+                return Err(SimError::config("theta_hat0", "nominal", "the nominal mass matrix M(theta_hat0) must be positive definite for the PID acceleration mode"));
+            }
+        }
+        self.limits.validate()
+    }
+}

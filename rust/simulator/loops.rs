@@ -1,0 +1,201 @@
+//! The two closed loops: plant + adaptive controller (80 states) and plant + PID (18 states).
+//!
+//! State layouts (all SI):
+//! * adaptive: `x` 0..6, `y` 6..12, `zf1` 12..18, `zf2` 18..24, `Yf` 24..72 (column-major 6x8:
+//!   entry (i, j) at 24 + 6 j + i), `thetahat` 72..80;
+//! * PID: `x` 0..6, `y` 6..12, `int z1 dt` 12..18.
+//!
+//! Per right-hand-side evaluation the kinematics, `T(gamma, y)`, the tracking errors and `w`
+//! are computed once ([`TrackingContext`]) and shared by controller and plant.
+
+use nalgebra::SVector;
+
+use crate::control::adaptive::{self, AdaptiveGains, AdaptiveState};
+use crate::control::pid::{computed_torque, PidGains, PidMode};
+use crate::control::TrackingContext;
+use crate::error::SimError;
+use crate::reference::Desired;
+use crate::simulator::plant::{Command, Plant};
+use crate::{Mat6, Mat68, Vec6, Vec8};
+
+pub const ADAPTIVE_N: usize = 80;
+pub const PID_N: usize = 18;
+const X_LABELS: [&str; 6] = ["phi", "theta", "psi", "x_n", "y_e", "z_d"];
+const Y_LABELS: [&str; 6] = ["p", "q", "r", "u", "v", "w"];
+
+/// Signals recorded alongside the state.
+#[derive(Debug, Clone, Copy)]
+pub struct Outputs {
+    pub z1: Vec6,
+    pub z2: Vec6,
+    /// Actuator vector u.
+    pub u: Vec6,
+    /// Raw controller output: tau (generalized force in error coordinates) for the adaptive
+    /// controller, u_pid for the PID baseline (whatever its mode).
+    pub raw: Vec6,
+    pub theta_est: Vec8,
+}
+
+/// A closed loop of `N` states.
+pub trait ClosedLoop<const N: usize>: Sync {
+    fn plant(&self) -> &Plant;
+    fn initial_state(&self, x0: &Vec6, y0: &Vec6, d0: &Desired) -> SVector<f64, N>;
+    fn rhs(&self, t_s: f64, s: &SVector<f64, N>, d: &Desired) -> Result<SVector<f64, N>, SimError>;
+    fn outputs(&self, t_s: f64, s: &SVector<f64, N>, d: &Desired) -> Result<Outputs, SimError>;
+    fn state_label(&self, i: usize) -> String;
+}
+
+#[inline]
+fn plant_states<const N: usize>(s: &SVector<f64, N>) -> (Vec6, Vec6) {
+    (s.fixed_rows::<6>(0).into_owned(), s.fixed_rows::<6>(6).into_owned())
+}
+
+fn plant_label(i: usize) -> Option<String> {
+    match i {
+        0..=5 => Some(format!("x[{i}] ({})", X_LABELS[i])),
+        6..=11 => Some(format!("y[{}] ({})", i - 6, Y_LABELS[i - 6])),
+        _ => None,
+    }
+}
+
+/// Plant + non-certainty-equivalence adaptive controller.
+#[derive(Debug, Clone)]
+pub struct AdaptiveLoop {
+    pub plant: Plant,
+    pub gains: AdaptiveGains,
+    pub theta_hat0: Vec8,
+}
+
+impl AdaptiveLoop {
+    #[inline]
+    fn split(s: &SVector<f64, ADAPTIVE_N>) -> AdaptiveState {
+        AdaptiveState {
+            zf1: s.fixed_rows::<6>(12).into_owned(),
+            zf2: s.fixed_rows::<6>(18).into_owned(),
+            yf: Mat68::from_column_slice(&s.as_slice()[24..72]),
+            theta_hat: s.fixed_rows::<8>(72).into_owned(),
+        }
+    }
+
+    #[inline]
+    fn context(&self, x: &Vec6, y: &Vec6, d: &Desired) -> TrackingContext {
+        TrackingContext::new(x, y, d, self.plant.prm.g_m_s2, self.plant.munk)
+    }
+}
+
+impl ClosedLoop<ADAPTIVE_N> for AdaptiveLoop {
+    fn plant(&self) -> &Plant {
+        &self.plant
+    }
+
+    fn initial_state(&self, x0: &Vec6, y0: &Vec6, d0: &Desired) -> SVector<f64, ADAPTIVE_N> {
+        let ctx = self.context(x0, y0, d0);
+        let (zf1, zf2) = self.gains.initial_filters(&ctx.z1, &ctx.z2);
+        let mut s = SVector::<f64, ADAPTIVE_N>::zeros();
+        s.fixed_rows_mut::<6>(0).copy_from(x0);
+        s.fixed_rows_mut::<6>(6).copy_from(y0);
+        s.fixed_rows_mut::<6>(12).copy_from(&zf1);
+        s.fixed_rows_mut::<6>(18).copy_from(&zf2);
+        s.fixed_rows_mut::<8>(72).copy_from(&self.theta_hat0);
+        s
+    }
+
+    #[inline]
+    fn rhs(&self, t_s: f64, s: &SVector<f64, ADAPTIVE_N>, d: &Desired) -> Result<SVector<f64, ADAPTIVE_N>, SimError> {
+        let (x, y) = plant_states(s);
+        let st = Self::split(s);
+        let ctx = self.context(&x, &y, d);
+        let out = adaptive::evaluate(&ctx, &self.gains, &st);
+        let wrench = self.plant.applied_wrench(&y, &Command::Wrench(ctx.kin.r.tr_mul_vec(&out.tau)), t_s)?;
+        let mut ds = SVector::<f64, ADAPTIVE_N>::zeros();
+        ds.fixed_rows_mut::<6>(0).copy_from(&ctx.kin.r.mul_vec(&y));
+        ds.fixed_rows_mut::<6>(6).copy_from(&self.plant.ydot(&ctx.t_mat, &wrench));
+        ds.fixed_rows_mut::<6>(12).copy_from(&out.dzf1);
+        ds.fixed_rows_mut::<6>(18).copy_from(&out.dzf2);
+        ds.as_mut_slice()[24..72].copy_from_slice(out.dyf.as_slice());
+        ds.fixed_rows_mut::<8>(72).copy_from(&out.dtheta_hat);
+        Ok(ds)
+    }
+
+    fn outputs(&self, t_s: f64, s: &SVector<f64, ADAPTIVE_N>, d: &Desired) -> Result<Outputs, SimError> {
+        let (x, y) = plant_states(s);
+        let ctx = self.context(&x, &y, d);
+        let out = adaptive::evaluate(&ctx, &self.gains, &Self::split(s));
+        let u = self.plant.actuator_vector(&y, &Command::Wrench(ctx.kin.r.tr_mul_vec(&out.tau)), t_s)?;
+        Ok(Outputs { z1: ctx.z1, z2: ctx.z2, u, raw: out.tau, theta_est: out.theta_est })
+    }
+
+    fn state_label(&self, i: usize) -> String {
+        plant_label(i).unwrap_or_else(|| match i {
+            12..=17 => format!("zf1[{}]", i - 12),
+            18..=23 => format!("zf2[{}]", i - 18),
+            24..=71 => format!("Yf[{}, {}]", (i - 24) % 6, (i - 24) / 6),
+            _ => format!("thetahat[{}]", i - 72),
+        })
+    }
+}
+
+/// Plant + PID baseline.
+#[derive(Debug, Clone)]
+pub struct PidLoop {
+    pub plant: Plant,
+    pub gains: PidGains,
+    /// Nominal parameters (thetahat(0)) for the acceleration mode.
+    pub theta_nom: Vec8,
+    pub m_nom: Mat6,
+}
+
+impl PidLoop {
+    #[inline]
+    fn command(&self, s: &SVector<f64, PID_N>, d: &Desired) -> (TrackingContext, Vec6, Command) {
+        let (x, y) = plant_states(s);
+        let ctx = TrackingContext::new(&x, &y, d, self.plant.prm.g_m_s2, self.plant.munk);
+        let z1_int: Vec6 = s.fixed_rows::<6>(12).into_owned();
+        let u_pid = self.gains.output(&ctx.z1, &z1_int, &ctx.z2);
+        let cmd = match self.gains.mode {
+            PidMode::Actuator => Command::Actuator(u_pid),
+            PidMode::Force => Command::Wrench(ctx.kin.r.tr_mul_vec(&u_pid)),
+            PidMode::Acceleration => {
+                let tau = computed_torque(&ctx, &self.m_nom, &self.theta_nom, &u_pid);
+                Command::Wrench(ctx.kin.r.tr_mul_vec(&tau))
+            }
+        };
+        (ctx, u_pid, cmd)
+    }
+}
+
+impl ClosedLoop<PID_N> for PidLoop {
+    fn plant(&self) -> &Plant {
+        &self.plant
+    }
+
+    fn initial_state(&self, x0: &Vec6, y0: &Vec6, _d0: &Desired) -> SVector<f64, PID_N> {
+        let mut s = SVector::<f64, PID_N>::zeros();
+        s.fixed_rows_mut::<6>(0).copy_from(x0);
+        s.fixed_rows_mut::<6>(6).copy_from(y0);
+        s
+    }
+
+    #[inline]
+    fn rhs(&self, t_s: f64, s: &SVector<f64, PID_N>, d: &Desired) -> Result<SVector<f64, PID_N>, SimError> {
+        let (_, y) = plant_states(s);
+        let (ctx, _, cmd) = self.command(s, d);
+        let wrench = self.plant.applied_wrench(&y, &cmd, t_s)?;
+        let mut ds = SVector::<f64, PID_N>::zeros();
+        ds.fixed_rows_mut::<6>(0).copy_from(&ctx.kin.r.mul_vec(&y));
+        ds.fixed_rows_mut::<6>(6).copy_from(&self.plant.ydot(&ctx.t_mat, &wrench));
+        ds.fixed_rows_mut::<6>(12).copy_from(&ctx.z1);
+        Ok(ds)
+    }
+
+    fn outputs(&self, t_s: f64, s: &SVector<f64, PID_N>, d: &Desired) -> Result<Outputs, SimError> {
+        let (_, y) = plant_states(s);
+        let (ctx, u_pid, cmd) = self.command(s, d);
+        let u = self.plant.actuator_vector(&y, &cmd, t_s)?;
+        Ok(Outputs { z1: ctx.z1, z2: ctx.z2, u, raw: u_pid, theta_est: self.theta_nom })
+    }
+
+    fn state_label(&self, i: usize) -> String {
+        plant_label(i).unwrap_or_else(|| format!("int_z1[{}]", i - 12))
+    }
+}

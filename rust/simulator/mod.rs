@@ -1,0 +1,267 @@
+//! The closed-loop simulator: fixed-step RK4 over the plant + controller states, recording
+//! every `record_every` steps, with run-time checks after every step.
+//!
+//! Time runs from 0 to `t_final_s` in `n_steps = t_final_s / dt_s` steps (`t_k = k dt_s`,
+//! no accumulated drift). Per step the reference is evaluated at `t + dt/2` and `t + dt` only
+//! (the `t` evaluation is the previous step's `t + dt`); psi_c is kept continuous by choosing
+//! the 2 pi branch nearest the previous psi_c (at t = 0: nearest the plant's initial psi).
+//!
+//! A failing run keeps what it recorded so far ([`RunResult::error`] says why it stopped).
+
+pub mod loops;
+pub mod plant;
+mod record;
+
+use std::sync::Arc;
+
+use nalgebra::SVector;
+
+pub use loops::{AdaptiveLoop, ClosedLoop, Outputs, PidLoop, ADAPTIVE_N, PID_N};
+pub use plant::Plant;
+pub use record::Record;
+
+use crate::error::SimError;
+use crate::integrator::rk4_step;
+use crate::reference::{Desired, ReferenceGenerator};
+use crate::scenario::{ControllerConfig, Limits, Scenario};
+use crate::Vec6;
+
+/// Most samples one run may record (each sample holds 80 numbers): about 6.4 GB.
+pub const MAX_RECORDS: usize = 10_000_000;
+/// Most steps one run may take.
+pub const MAX_STEPS: u64 = 100_000_000_000;
+
+/// Step size, horizon and recording cadence of one run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RunConfig {
+    pub t_final_s: f64,
+    pub dt_s: f64,
+    pub record_every: usize,
+}
+
+impl RunConfig {
+    /// Validate and return the number of steps.
+    pub fn n_steps(&self) -> Result<usize, SimError> {
+        let (t, dt) = (self.t_final_s, self.dt_s);
+        if !dt.is_finite() || dt <= 0.0 {
+            return Err(SimError::config("dt_s", dt, "must be finite and > 0"));
+        }
+        if !t.is_finite() || t < 0.0 {
+            return Err(SimError::config("t_final_s", t, "must be finite and >= 0"));
+        }
+        if self.record_every < 1 {
+            return Err(SimError::config("record_every", self.record_every, "must be >= 1"));
+        }
+        let n = (t / dt).round();
+        if n as u64 > MAX_STEPS {
+            return Err(SimError::config("dt_s", dt, format!("t_final_s / dt_s = {n:e} steps exceeds the limit {MAX_STEPS:e}")));
+        }
+        if (n * dt - t).abs() > 1e-9 * t.max(dt) {
+            return Err(SimError::config(
+                "t_final_s",
+                t,
+                format!("must be a whole number of steps dt_s = {dt} (nearest: {} s)", n * dt),
+            ));
+        }
+        let n = n as usize;
+        if n / self.record_every + 1 > MAX_RECORDS {
+            return Err(SimError::config(
+                "record_every",
+                self.record_every,
+                format!("would record {} samples (limit {MAX_RECORDS}); record less often", n / self.record_every + 1),
+            ));
+        }
+        Ok(n)
+    }
+}
+
+/// The recorded part of a run and, if it stopped early, why.
+#[derive(Debug, Clone)]
+pub struct RunResult {
+    pub record: Record,
+    pub error: Option<SimError>,
+}
+
+/// Called every `chunk` steps with (steps done, total); returning an error stops the run
+/// (used for Ctrl-C and progress bars).
+pub type Hook<'a> = &'a mut dyn FnMut(usize, usize) -> Result<(), SimError>;
+
+#[derive(Debug, Clone)]
+enum LoopKind {
+    Adaptive(AdaptiveLoop),
+    Pid(PidLoop),
+}
+
+/// A validated scenario, ready to run any number of times (runs do not mutate it).
+#[derive(Debug, Clone)]
+pub struct Simulator {
+    scenario: Scenario,
+    refgen: ReferenceGenerator,
+    kind: LoopKind,
+}
+
+impl Simulator {
+    pub fn new(scenario: Scenario) -> Result<Self, SimError> {
+        scenario.validate()?;
+        let refgen = ReferenceGenerator::new(Arc::clone(&scenario.trajectory), scenario.attitude_mode)?;
+        let plant = Plant::new(scenario.plant, scenario.model, scenario.munk)?;
+        let kind = match scenario.controller {
+            ControllerConfig::Adaptive(gains) => LoopKind::Adaptive(AdaptiveLoop { plant, gains, theta_hat0: scenario.theta_hat0 }),
+            ControllerConfig::Pid(gains) => LoopKind::Pid(PidLoop {
+                plant,
+                gains,
+                theta_nom: scenario.theta_hat0,
+                m_nom: crate::dynamics::mass_matrix(&scenario.theta_hat0),
+            }),
+        };
+        Ok(Simulator { scenario, refgen, kind })
+    }
+
+    pub fn scenario(&self) -> &Scenario {
+        &self.scenario
+    }
+
+    pub fn reference(&self) -> &ReferenceGenerator {
+        &self.refgen
+    }
+
+    /// Number of closed-loop states (80 adaptive, 18 PID).
+    pub fn n_states(&self) -> usize {
+        match self.kind {
+            LoopKind::Adaptive(_) => ADAPTIVE_N,
+            LoopKind::Pid(_) => PID_N,
+        }
+    }
+
+    /// Run with a hook called every `chunk` steps.
+    pub fn run_with(&self, cfg: &RunConfig, chunk: usize, hook: Hook) -> RunResult {
+        let n_steps = match cfg.n_steps() {
+            Ok(n) => n,
+            Err(e) => return RunResult { record: Record::with_capacity(0), error: Some(e) },
+        };
+        match &self.kind {
+            LoopKind::Adaptive(l) => run_loop(l, &self.refgen, &self.scenario, cfg, n_steps, chunk, hook),
+            LoopKind::Pid(l) => run_loop(l, &self.refgen, &self.scenario, cfg, n_steps, chunk, hook),
+        }
+    }
+
+    /// Run to the end (no hook).
+    pub fn run(&self, cfg: &RunConfig) -> RunResult {
+        self.run_with(cfg, usize::MAX, &mut |_, _| Ok(()))
+    }
+
+    /// The full closed-loop state after each step, for tests and diagnostics: returns the states
+    /// at t = 0, dt, ..., n dt (n + 1 vectors of `n_states()` numbers).
+    pub fn trajectory_states(&self, cfg: &RunConfig) -> Result<Vec<Vec<f64>>, SimError> {
+        let n = cfg.n_steps()?;
+        let mut out = Vec::with_capacity(n + 1);
+        let mut push = |s: &[f64]| out.push(s.to_vec());
+        match &self.kind {
+            LoopKind::Adaptive(l) => states_loop(l, &self.refgen, &self.scenario, cfg.dt_s, n, &mut push)?,
+            LoopKind::Pid(l) => states_loop(l, &self.refgen, &self.scenario, cfg.dt_s, n, &mut push)?,
+        }
+        Ok(out)
+    }
+}
+
+/// Checks after every step: finite states, Euler singularity, airspeed, divergence bounds.
+fn check_state<const N: usize, L: ClosedLoop<N>>(l: &L, t_s: f64, s: &SVector<f64, N>, d: &Desired, lim: &Limits) -> Result<(), SimError> {
+    if let Some(i) = s.iter().position(|v| !v.is_finite()) {
+        return Err(SimError::NonFinite { t_s, state: l.state_label(i), value: s[i] });
+    }
+    if s[1].abs() >= lim.max_pitch_rad {
+        return Err(SimError::EulerSingularity { t_s, theta_rad: s[1], limit_rad: lim.max_pitch_rad });
+    }
+    let speed = (s[9] * s[9] + s[10] * s[10] + s[11] * s[11]).sqrt();
+    if speed < lim.min_airspeed_m_s {
+        return Err(SimError::AirspeedTooLow { t_s, speed_m_s: speed, min_m_s: lim.min_airspeed_m_s });
+    }
+    if speed > lim.max_speed_m_s {
+        return Err(SimError::Diverged { t_s, state: "airspeed |[u, v, w]| (m/s)".into(), value: speed, limit: lim.max_speed_m_s });
+    }
+    for i in 6..9 {
+        if s[i].abs() > lim.max_rate_rad_s {
+            return Err(SimError::Diverged { t_s, state: l.state_label(i), value: s[i], limit: lim.max_rate_rad_s });
+        }
+    }
+    for i in 3..6 {
+        let e = s[i] - d.x_c[i];
+        if e.abs() > lim.max_position_error_m {
+            return Err(SimError::Diverged { t_s, state: format!("position error z1[{i}] ({})", l.state_label(i)), value: e, limit: lim.max_position_error_m });
+        }
+    }
+    Ok(())
+}
+
+/// Integrate from t = 0 for `n` steps, calling `on_step(k, t, s, d)` after each accepted step
+/// (k = 1..=n) and once for the initial state (k = 0). Stops at the first error.
+fn integrate<const N: usize, L: ClosedLoop<N>>(
+    l: &L,
+    refgen: &ReferenceGenerator,
+    scn: &Scenario,
+    dt: f64,
+    n: usize,
+    on_step: &mut dyn FnMut(usize, f64, &SVector<f64, N>, &Desired) -> Result<(), SimError>,
+) -> Result<(), SimError> {
+    let (x0, y0): (Vec6, Vec6) = (scn.initial.x(), scn.initial.y());
+    let mut d = refgen.eval(0.0, x0[2])?;
+    let mut s = l.initial_state(&x0, &y0, &d);
+    check_state(l, 0.0, &s, &d, &scn.limits)?;
+    on_step(0, 0.0, &s, &d)?;
+    let f = |c: &(f64, Desired), x: &SVector<f64, N>| l.rhs(c.0, x, &c.1);
+    for k in 0..n {
+        let t = k as f64 * dt;
+        let t_next = (k + 1) as f64 * dt;
+        let psi = d.x_c[2];
+        let c0 = (t, d);
+        let c_half = (t + 0.5 * dt, refgen.eval(t + 0.5 * dt, psi)?);
+        let c1 = (t_next, refgen.eval(t_next, psi)?);
+        s = rk4_step(&f, &s, dt, &c0, &c_half, &c1)?;
+        d = c1.1;
+        check_state(l, t_next, &s, &d, &scn.limits)?;
+        on_step(k + 1, t_next, &s, &d)?;
+    }
+    Ok(())
+}
+
+fn run_loop<const N: usize, L: ClosedLoop<N>>(
+    l: &L,
+    refgen: &ReferenceGenerator,
+    scn: &Scenario,
+    cfg: &RunConfig,
+    n: usize,
+    chunk: usize,
+    hook: Hook,
+) -> RunResult {
+    let every = cfg.record_every;
+    let mut rec = Record::with_capacity(n / every + 1);
+    let chunk = chunk.max(1);
+    let res = integrate(l, refgen, scn, cfg.dt_s, n, &mut |k, t, s, d| {
+        if k % every == 0 {
+            let out = l.outputs(t, s, d)?;
+            if let Some(i) = out.u.iter().position(|v| !v.is_finite()) {
+                return Err(SimError::NonFinite { t_s: t, state: format!("u[{i}]"), value: out.u[i] });
+            }
+            rec.push(t, s.as_slice(), d, &out);
+        }
+        if k > 0 && k % chunk == 0 {
+            hook(k, n)?;
+        }
+        Ok(())
+    });
+    RunResult { record: rec, error: res.err() }
+}
+
+fn states_loop<const N: usize, L: ClosedLoop<N>>(
+    l: &L,
+    refgen: &ReferenceGenerator,
+    scn: &Scenario,
+    dt: f64,
+    n: usize,
+    push: &mut dyn FnMut(&[f64]),
+) -> Result<(), SimError> {
+    integrate(l, refgen, scn, dt, n, &mut |_, _, s, _| {
+        push(s.as_slice());
+        Ok(())
+    })
+}

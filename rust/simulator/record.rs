@@ -1,0 +1,62 @@
+//! Time-major recorded signals of one run, stored flat (row k of a signal of width w is
+//! `[k * w .. (k + 1) * w]`). Memory grows with the number of recorded samples only.
+
+use crate::reference::Desired;
+use crate::simulator::loops::Outputs;
+
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Record {
+    /// Samples recorded.
+    pub n: usize,
+    pub t: Vec<f64>,
+    /// Plant attitude/position x (width 6) and body rates/velocities y (width 6).
+    pub x: Vec<f64>,
+    pub y: Vec<f64>,
+    /// Reference x_c and y_c (width 6 each).
+    pub x_ref: Vec<f64>,
+    pub y_ref: Vec<f64>,
+    pub z1: Vec<f64>,
+    pub z2: Vec<f64>,
+    /// thetahat + kappa (width 8).
+    pub theta_est: Vec<f64>,
+    /// Actuator vector u and raw controller output (width 6 each).
+    pub u: Vec<f64>,
+    pub raw: Vec<f64>,
+}
+
+impl Record {
+    pub fn with_capacity(n: usize) -> Self {
+        Record {
+            n: 0,
+            t: Vec::with_capacity(n),
+            x: Vec::with_capacity(6 * n),
+            y: Vec::with_capacity(6 * n),
+            x_ref: Vec::with_capacity(6 * n),
+            y_ref: Vec::with_capacity(6 * n),
+            z1: Vec::with_capacity(6 * n),
+            z2: Vec::with_capacity(6 * n),
+            theta_est: Vec::with_capacity(8 * n),
+            u: Vec::with_capacity(6 * n),
+            raw: Vec::with_capacity(6 * n),
+        }
+    }
+
+    pub(crate) fn push(&mut self, t: f64, s: &[f64], d: &Desired, o: &Outputs) {
+        self.n += 1;
+        self.t.push(t);
+        self.x.extend_from_slice(&s[0..6]);
+        self.y.extend_from_slice(&s[6..12]);
+        self.x_ref.extend_from_slice(d.x_c.as_slice());
+        self.y_ref.extend_from_slice(d.y_c.as_slice());
+        self.z1.extend_from_slice(o.z1.as_slice());
+        self.z2.extend_from_slice(o.z2.as_slice());
+        self.theta_est.extend_from_slice(o.theta_est.as_slice());
+        self.u.extend_from_slice(o.u.as_slice());
+        self.raw.extend_from_slice(o.raw.as_slice());
+    }
+
+    /// Row `k` of a flat signal of width `w`.
+    pub fn row<'a>(sig: &'a [f64], w: usize, k: usize) -> &'a [f64] {
+        &sig[k * w..(k + 1) * w]
+    }
+}
