@@ -1,0 +1,353 @@
+"""Scenario configuration: frozen, documented dataclasses.
+
+Units are SI and in the field names (``mass_kg``, ``rho_kg_m3``, ``dt_s``); angles in rad.
+Frames (spec section 1): Earth frame NED (x north, y east, z down), body frame at the centre of
+volume (x forward, y right, z down). Vectors of the plant state use the spec order
+``x = [phi, theta, psi, x_n, y_e, z_d]``, ``y = [p, q, r, u, v, w]``.
+
+Make variants with :func:`dataclasses.replace`::
+
+    import dataclasses, stratotrack as st
+    scn = st.paper_scenario("A")
+    heavy = dataclasses.replace(scn, plant=dataclasses.replace(scn.plant, mass_kg=6.0e4))
+
+Every dataclass checks types, shapes and finiteness when built; a :class:`Scenario` is also
+validated as a whole by the Rust core (ranges, gain conditions, the reference at t = 0), so a
+bad configuration raises :class:`~stratotrack.errors.ConfigurationError` immediately.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass, field
+from typing import Optional, Tuple, Union
+
+from .errors import ConfigurationError
+
+__all__ = [
+    "AirshipParams",
+    "Helix",
+    "Line",
+    "circle",
+    "AdaptiveGains",
+    "PidGains",
+    "PID_MODES",
+    "InitialState",
+    "Limits",
+    "Scenario",
+    "paper_scenario",
+    "PAPER_THETA_HAT0",
+    "THETA_LABELS",
+]
+
+PAPER_THETA_HAT0: Tuple[float, ...] = (5e7, 3e8, 3e8, -6e4, 6.5e4, 1.1e5, 3e5, 9e5)
+THETA_LABELS: Tuple[str, ...] = (
+    "I_x",
+    "I_y + rho Vol k3",
+    "I_z + rho Vol k3",
+    "I_xz",
+    "m + rho Vol k1",
+    "m + rho Vol k2",
+    "m x_g",
+    "m z_g",
+)
+PID_MODES: Tuple[str, ...] = ("actuator", "force", "acceleration")
+
+
+def _err(param: str, value, reason: str) -> ConfigurationError:
+    e = ConfigurationError(f"invalid {param} = {value!r}: {reason}")
+    e.param, e.value, e.reason = param, repr(value), reason
+    return e
+
+
+def _real(param: str, v) -> float:
+    if isinstance(v, (str, bytes)) or isinstance(v, bool):
+        raise _err(param, v, "must be a real number")
+    try:
+        f = float(v)
+    except (TypeError, ValueError):
+        raise _err(param, v, "must be a real number") from None
+    if not math.isfinite(f):
+        raise _err(param, v, "must be finite")
+    return f
+
+
+def _vec(param: str, v, n: int) -> Tuple[float, ...]:
+    if isinstance(v, (str, bytes)):
+        raise _err(param, v, f"must be a sequence of {n} numbers")
+    try:
+        items = list(v)
+    except TypeError:
+        raise _err(param, v, f"must be a sequence of {n} numbers") from None
+    if len(items) != n:
+        raise _err(param, v, f"must have exactly {n} entries, got {len(items)}")
+    return tuple(_real(f"{param}[{i}]", x) for i, x in enumerate(items))
+
+
+def _coerce(obj, prefix: str, scalars=(), vectors=()) -> None:
+    """Convert fields in place (frozen dataclass) to floats / tuples of floats."""
+    for name in scalars:
+        object.__setattr__(obj, name, _real(f"{prefix}.{name}", getattr(obj, name)))
+    for name, n in vectors:
+        object.__setattr__(obj, name, _vec(f"{prefix}.{name}", getattr(obj, name), n))
+
+
+@dataclass(frozen=True)
+class AirshipParams:
+    """Physical parameters (Table 1 of the paper, spec section 3.1; y_p = 10 m by choice,
+    because B is singular for the printed y_p = 0). Aerodynamic coefficients are dimensional."""
+
+    mass_kg: float = 5.6e4
+    volume_m3: float = 7.4e5
+    rho_kg_m3: float = 0.089
+    x_g_m: float = 5.0
+    z_g_m: float = 15.0
+    x_p_m: float = 4.0
+    y_p_m: float = 10.0
+    z_p_m: float = 40.0
+    i_x_kg_m2: float = 5e7
+    i_y_kg_m2: float = 2.9e8
+    i_z_kg_m2: float = 2.9e8
+    i_xz_kg_m2: float = -6e4
+    xi_rad: float = math.pi / 6
+    k: Tuple[float, float, float] = (0.17, 0.83, 0.52)
+    c_l1: float = 2.4e4
+    c_m: Tuple[float, float, float, float] = (7.7e4,) * 4
+    c_n: Tuple[float, float, float, float] = (7.7e4,) * 4
+    c_x: Tuple[float, float] = (657.0, 657.0)
+    c_y: Tuple[float, float, float, float] = (657.0,) * 4
+    c_z: Tuple[float, float, float, float] = (657.0,) * 4
+    g_m_s2: float = 9.81
+
+    _SCALARS = (
+        "mass_kg", "volume_m3", "rho_kg_m3", "x_g_m", "z_g_m", "x_p_m", "y_p_m", "z_p_m",
+        "i_x_kg_m2", "i_y_kg_m2", "i_z_kg_m2", "i_xz_kg_m2", "xi_rad", "c_l1", "g_m_s2",
+    )
+    _VECTORS = (("k", 3), ("c_m", 4), ("c_n", 4), ("c_x", 2), ("c_y", 4), ("c_z", 4))
+
+    def __post_init__(self):
+        _coerce(self, "airship", self._SCALARS, self._VECTORS)
+
+    def theta(self) -> Tuple[float, ...]:
+        """The parameter vector theta of spec 3.2 (the 'true values' of the estimates)."""
+        rv = self.rho_kg_m3 * self.volume_m3
+        m = self.mass_kg
+        return (
+            self.i_x_kg_m2,
+            self.i_y_kg_m2 + rv * self.k[2],
+            self.i_z_kg_m2 + rv * self.k[2],
+            self.i_xz_kg_m2,
+            m + rv * self.k[0],
+            m + rv * self.k[1],
+            m * self.x_g_m,
+            m * self.z_g_m,
+        )
+
+    def to_config(self) -> dict:
+        return {f.name: getattr(self, f.name) for f in dataclasses.fields(self)}
+
+
+@dataclass(frozen=True)
+class Helix:
+    """``zeta_c = [cx + R sin(w t + ph), cy + R cos(w t + ph), cz - climb t]`` (m, NED).
+
+    The default is the paper's helix ``[500 sin(0.01t), 500 cos(0.01t), -2t - 20000]``: it climbs
+    at 2 m/s (z down) while turning counter-clockwise seen from above (sigma = -1)."""
+
+    radius_m: float = 500.0
+    rate_rad_s: float = 0.01
+    climb_m_s: float = 2.0
+    center_m: Tuple[float, float, float] = (0.0, 0.0, -20000.0)
+    phase_rad: float = 0.0
+
+    def __post_init__(self):
+        _coerce(self, "trajectory", ("radius_m", "rate_rad_s", "climb_m_s", "phase_rad"), (("center_m", 3),))
+
+    def to_config(self) -> dict:
+        return {"kind": "helix", **{f.name: getattr(self, f.name) for f in dataclasses.fields(self)}}
+
+
+def circle(radius_m: float = 500.0, rate_rad_s: float = 0.01, center_m=(0.0, 0.0, -20000.0)) -> Helix:
+    """A level circle (a helix that does not climb)."""
+    return Helix(radius_m=radius_m, rate_rad_s=rate_rad_s, climb_m_s=0.0, center_m=center_m)
+
+
+@dataclass(frozen=True)
+class Line:
+    """A straight line at constant velocity (use ``attitude_mode="level"``: a line has no
+    Frenet frame)."""
+
+    start_m: Tuple[float, float, float] = (0.0, 0.0, -20000.0)
+    velocity_m_s: Tuple[float, float, float] = (5.0, 0.0, 0.0)
+
+    def __post_init__(self):
+        _coerce(self, "trajectory", (), (("start_m", 3), ("velocity_m_s", 3)))
+
+    def to_config(self) -> dict:
+        return {"kind": "line", "start_m": self.start_m, "velocity_m_s": self.velocity_m_s}
+
+
+@dataclass(frozen=True)
+class AdaptiveGains:
+    """Gains of the adaptive controller (spec section 6): ``k_p, k_d, k_z > 0``,
+    ``delta >= 1/k_d`` and ``k_z^2 - k_z k_d + k_p != 0``. Defaults: the paper's set A."""
+
+    k_p: float = 3.0
+    k_d: float = 3.0
+    k_z: float = 10.0
+    delta: float = 100.0
+
+    def __post_init__(self):
+        _coerce(self, "controller", ("k_p", "k_d", "k_z", "delta"))
+
+    def to_config(self) -> dict:
+        return {"kind": "adaptive", "k_p": self.k_p, "k_d": self.k_d, "k_z": self.k_z, "delta": self.delta}
+
+
+@dataclass(frozen=True)
+class PidGains:
+    """PID baseline (spec section 7), diagonal gains (attitude block first), the paper's values.
+
+    ``mode`` says how u_pid drives the airship: ``"actuator"`` (u = u_pid, the paper read
+    literally), ``"force"`` (body wrench ``R^T u_pid``) or ``"acceleration"`` (computed torque
+    with the nominal parameters thetahat(0); the default, and the mode that converges)."""
+
+    k_p: Tuple[float, ...] = (15.0, 15.0, 15.0, 2.4, 2.4, 2.4)
+    k_i: Tuple[float, ...] = (7.2, 7.2, 7.2, 5.6, 5.6, 5.6)
+    k_d: Tuple[float, ...] = (212.0, 212.0, 212.0, 16.0, 16.0, 16.0)
+    mode: str = "acceleration"
+
+    def __post_init__(self):
+        _coerce(self, "controller", (), (("k_p", 6), ("k_i", 6), ("k_d", 6)))
+        if self.mode not in PID_MODES:
+            raise _err("controller.mode", self.mode, f"must be one of {PID_MODES}")
+
+    def to_config(self) -> dict:
+        return {"kind": "pid", "k_p": self.k_p, "k_i": self.k_i, "k_d": self.k_d, "mode": self.mode}
+
+
+@dataclass(frozen=True)
+class InitialState:
+    """Initial plant state: attitude (rad), position (m, NED), body rates (rad/s), body
+    velocity (m/s). Defaults: the paper's (spec section 8)."""
+
+    gamma_rad: Tuple[float, float, float] = (0.0, 0.0, 0.0)
+    zeta_m: Tuple[float, float, float] = (-300.0, 0.0, -19800.0)
+    omega_rad_s: Tuple[float, float, float] = (0.0, 0.0, 0.0)
+    upsilon_m_s: Tuple[float, float, float] = (5.0, 0.0, 0.0)
+
+    def __post_init__(self):
+        _coerce(self, "initial", (), (("gamma_rad", 3), ("zeta_m", 3), ("omega_rad_s", 3), ("upsilon_m_s", 3)))
+
+    def to_config(self) -> dict:
+        return {f.name: getattr(self, f.name) for f in dataclasses.fields(self)}
+
+
+@dataclass(frozen=True)
+class Limits:
+    """Run-time checks; a run stops with a :class:`~stratotrack.errors.SimulationError` when
+    one is violated."""
+
+    max_pitch_rad: float = 1.5
+    min_airspeed_m_s: float = 0.1
+    max_rate_rad_s: float = 10.0
+    max_speed_m_s: float = 1000.0
+    max_position_error_m: float = 1.0e6
+
+    def __post_init__(self):
+        _coerce(self, "limits", [f.name for f in dataclasses.fields(self)])
+
+    def to_config(self) -> dict:
+        return {f.name: getattr(self, f.name) for f in dataclasses.fields(self)}
+
+
+Controller = Union[AdaptiveGains, PidGains]
+Trajectory = Union[Helix, Line]
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """A complete simulation set-up.
+
+    ``plant`` is the true airship; ``model`` is what the controller assumes for aerodynamics
+    and the input matrix (``None``: same as the plant). ``theta_hat0`` is the initial
+    parameter estimate (and the nominal parameters of the PID acceleration mode); the true
+    values are ``plant.theta()``.
+    """
+
+    plant: AirshipParams = field(default_factory=AirshipParams)
+    model: Optional[AirshipParams] = None
+    trajectory: Trajectory = field(default_factory=Helix)
+    attitude_mode: str = "frenet"
+    controller: Controller = field(default_factory=AdaptiveGains)
+    initial: InitialState = field(default_factory=InitialState)
+    theta_hat0: Tuple[float, ...] = PAPER_THETA_HAT0
+    munk: bool = False
+    limits: Limits = field(default_factory=Limits)
+    name: str = "custom"
+
+    def __post_init__(self):
+        for fname, types in (
+            ("plant", AirshipParams),
+            ("trajectory", (Helix, Line)),
+            ("controller", (AdaptiveGains, PidGains)),
+            ("initial", InitialState),
+            ("limits", Limits),
+        ):
+            if not isinstance(getattr(self, fname), types):
+                raise _err(fname, getattr(self, fname), f"must be a {types}")
+        if self.model is not None and not isinstance(self.model, AirshipParams):
+            raise _err("model", self.model, "must be an AirshipParams or None")
+        if self.attitude_mode not in ("frenet", "level"):
+            raise _err("attitude_mode", self.attitude_mode, 'must be "frenet" or "level"')
+        if not isinstance(self.munk, bool):
+            raise _err("munk", self.munk, "must be True or False")
+        object.__setattr__(self, "theta_hat0", _vec("theta_hat0", self.theta_hat0, 8))
+        # Whole-scenario validation by the core (ranges, gains, reference at t = 0).
+        from . import _core
+
+        _core.Simulator(self.to_config())
+
+    @property
+    def controller_kind(self) -> str:
+        return "adaptive" if isinstance(self.controller, AdaptiveGains) else "pid"
+
+    def theta_true(self) -> Tuple[float, ...]:
+        return self.plant.theta()
+
+    def to_config(self) -> dict:
+        """The plain dict the Rust core reads."""
+        return {
+            "plant": self.plant.to_config(),
+            "model": (self.model or self.plant).to_config(),
+            "trajectory": self.trajectory.to_config(),
+            "attitude_mode": self.attitude_mode,
+            "controller": self.controller.to_config(),
+            "initial": self.initial.to_config(),
+            "theta_hat0": self.theta_hat0,
+            "munk": self.munk,
+            "limits": self.limits.to_config(),
+        }
+
+
+def paper_scenario(controller: str = "A", pid_mode: str = "acceleration") -> Scenario:
+    """The paper's helix scenario (spec section 8).
+
+    ``controller``: ``"A"`` (k_p = 3, k_d = 3, k_z = 10, delta = 100; Figs. 2-7), ``"B"``
+    (k_p = 1, k_d = 1, k_z = 3, delta = 10; Figs. 8-9) or ``"pid"`` (Figs. 10-11) with
+    ``pid_mode`` one of ``"actuator"``, ``"force"``, ``"acceleration"`` (default).
+    """
+    key = str(controller).upper()
+    if key == "A":
+        ctrl: Controller = AdaptiveGains(3.0, 3.0, 10.0, 100.0)
+        name = "adaptive-A"
+    elif key == "B":
+        ctrl = AdaptiveGains(1.0, 1.0, 3.0, 10.0)
+        name = "adaptive-B"
+    elif key == "PID":
+        ctrl = PidGains(mode=pid_mode)
+        name = f"pid-{pid_mode}"
+    else:
+        raise _err("controller", controller, 'must be "A", "B" or "pid"')
+    return Scenario(controller=ctrl, name=name)

@@ -1,0 +1,98 @@
+"""The :class:`Simulator`: runs a :class:`~stratotrack.Scenario` in the Rust core.
+
+The run executes in Rust with the GIL released (other Python threads keep running), checks for
+Ctrl-C every ~2000 steps, and returns a :class:`~stratotrack.SimulationResult`. A run that
+fails (divergence, singularity, degenerate reference) raises a
+:class:`~stratotrack.errors.SimulationError` whose ``partial`` attribute holds the samples
+recorded up to the failure.
+"""
+
+from __future__ import annotations
+
+import time
+from typing import Callable, Optional, Union
+
+import numpy as np
+
+from . import _core
+from ._progress import ProgressBar
+from .result import SimulationResult
+from .scenario import Scenario, paper_scenario
+
+__all__ = ["Simulator", "DEFAULT_DT_S"]
+
+#: Documented default step (s): see docs/step-size.md.
+DEFAULT_DT_S = 1e-3
+
+Progress = Union[bool, Callable[[int, int], None], None]
+
+
+class Simulator:
+    """Closed-loop simulator of one scenario (the paper's helix with gain set A by default).
+
+    >>> import stratotrack as st
+    >>> res = st.Simulator(st.paper_scenario("A")).run(t_final_s=10.0)
+    """
+
+    def __init__(self, scenario: Optional[Scenario] = None):
+        if scenario is None:
+            scenario = paper_scenario("A")
+        if not isinstance(scenario, Scenario):
+            from .errors import ConfigurationError
+
+            raise ConfigurationError(f"invalid scenario = {scenario!r}: must be a stratotrack.Scenario")
+        self.scenario = scenario
+        self._core = _core.Simulator(scenario.to_config())
+
+    @property
+    def n_states(self) -> int:
+        """Closed-loop states integrated by RK4 (80 adaptive, 18 PID)."""
+        return self._core.n_states
+
+    def run(self, t_final_s: float = 100.0, dt_s: float = DEFAULT_DT_S, record_every: int = 100,
+            progress: Progress = False) -> SimulationResult:
+        """Simulate from t = 0 to ``t_final_s`` with fixed-step RK4 of ``dt_s`` seconds,
+        recording every ``record_every`` steps (and t = 0).
+
+        ``progress``: ``True`` for a text progress bar on stderr, or a callable
+        ``f(steps_done, steps_total)`` called about 100 times per run.
+        """
+        t_final_s, dt_s, record_every = _check_run_args(t_final_s, dt_s, record_every)
+        cb = ProgressBar(self.scenario.name) if progress is True else (progress or None)
+        if cb is not None and not callable(cb):
+            from .errors import ConfigurationError
+
+            raise ConfigurationError(f"invalid progress = {progress!r}: must be a bool or a callable")
+        start = time.perf_counter()
+        arrays, err = self._core.run(t_final_s, dt_s, record_every, cb)
+        wall = time.perf_counter() - start
+        res = SimulationResult(arrays, self.scenario, dt_s, record_every, wall,
+                               "ok" if err is None else str(err))
+        if err is not None:
+            err.partial = res
+            raise err
+        return res
+
+    def states(self, t_final_s: float, dt_s: float = DEFAULT_DT_S) -> np.ndarray:
+        """Every closed-loop state at every step, (n_steps + 1, n_states) (diagnostics)."""
+        t_final_s, dt_s, _ = _check_run_args(t_final_s, dt_s, 1)
+        return self._core.states(t_final_s, dt_s)
+
+    def __repr__(self) -> str:
+        return f"<stratotrack.Simulator {self.scenario.name!r}, {self.n_states} states>"
+
+
+def _check_run_args(t_final_s, dt_s, record_every):
+    from .errors import ConfigurationError
+
+    def real(name, v):
+        if isinstance(v, (bool, str, bytes)):
+            raise ConfigurationError(f"invalid {name} = {v!r}: must be a real number")
+        try:
+            return float(v)
+        except (TypeError, ValueError):
+            raise ConfigurationError(f"invalid {name} = {v!r}: must be a real number") from None
+
+    if isinstance(record_every, bool) or not isinstance(record_every, (int, np.integer)):
+        raise ConfigurationError(f"invalid record_every = {record_every!r}: must be an integer >= 1")
+    return real("t_final_s", t_final_s), real("dt_s", dt_s), int(record_every)
