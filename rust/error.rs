@@ -74,7 +74,11 @@ pub enum SimError {
 
 impl SimError {
     /// Shorthand for a configuration error.
-    pub fn config(param: impl Into<String>, value: impl std::fmt::Display, reason: impl Into<String>) -> Self {
+    pub fn config(
+        param: impl Into<String>,
+        value: impl std::fmt::Display,
+        reason: impl Into<String>,
+    ) -> Self {
         SimError::Config {
             param: param.into(),
             value: value.to_string(),

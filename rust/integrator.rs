@@ -37,7 +37,9 @@ mod tests {
     /// x1' = x2, x2' = -x1 + cos(t)  (resonant forcing), x(0) = (1, 0):
     /// x1 = cos t + t sin t / 2.
     fn integrate(h: f64, t_end: f64) -> f64 {
-        let f = |t: &f64, x: &Vector2<f64>| -> Result<Vector2<f64>, ()> { Ok(Vector2::new(x[1], -x[0] + t.cos())) };
+        let f = |t: &f64, x: &Vector2<f64>| -> Result<Vector2<f64>, ()> {
+            Ok(Vector2::new(x[1], -x[0] + t.cos()))
+        };
         let n = (t_end / h).round() as usize;
         let mut x = Vector2::new(1.0, 0.0);
         for k in 0..n {
@@ -51,10 +53,16 @@ mod tests {
     fn fourth_order_convergence() {
         let t_end: f64 = 5.0;
         let exact = t_end.cos() + t_end * t_end.sin() / 2.0;
-        let errs: Vec<f64> = [0.02, 0.01, 0.005, 0.0025].iter().map(|&h| (integrate(h, t_end) - exact).abs()).collect();
+        let errs: Vec<f64> = [0.02, 0.01, 0.005, 0.0025]
+            .iter()
+            .map(|&h| (integrate(h, t_end) - exact).abs())
+            .collect();
         for w in errs.windows(2) {
             let order = (w[0] / w[1]).log2();
-            assert!((order - 4.0).abs() < 0.15, "observed order {order} (errors {errs:?})");
+            assert!(
+                (order - 4.0).abs() < 0.15,
+                "observed order {order} (errors {errs:?})"
+            );
         }
     }
 }

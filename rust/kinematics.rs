@@ -36,7 +36,14 @@ impl Trig {
         let (sphi, cphi) = gamma.x.sin_cos();
         let (sth, cth) = gamma.y.sin_cos();
         let (spsi, cpsi) = gamma.z.sin_cos();
-        Trig { sphi, cphi, sth, cth, spsi, cpsi }
+        Trig {
+            sphi,
+            cphi,
+            sth,
+            cth,
+            spsi,
+            cpsi,
+        }
     }
 
     /// `R_gamma`: body rates -> Euler-angle rates.
@@ -44,9 +51,15 @@ impl Trig {
     pub fn r_gamma(&self) -> Mat3 {
         let t = self.sth / self.cth;
         Mat3::new(
-            1.0, self.sphi * t, self.cphi * t,
-            0.0, self.cphi, -self.sphi,
-            0.0, self.sphi / self.cth, self.cphi / self.cth,
+            1.0,
+            self.sphi * t,
+            self.cphi * t,
+            0.0,
+            self.cphi,
+            -self.sphi,
+            0.0,
+            self.sphi / self.cth,
+            self.cphi / self.cth,
         )
     }
 
@@ -54,9 +67,15 @@ impl Trig {
     #[inline]
     pub fn r_gamma_inv(&self) -> Mat3 {
         Mat3::new(
-            1.0, 0.0, -self.sth,
-            0.0, self.cphi, self.sphi * self.cth,
-            0.0, -self.sphi, self.cphi * self.cth,
+            1.0,
+            0.0,
+            -self.sth,
+            0.0,
+            self.cphi,
+            self.sphi * self.cth,
+            0.0,
+            -self.sphi,
+            self.cphi * self.cth,
         )
     }
 
@@ -83,11 +102,24 @@ impl Trig {
     /// `R_g`: body -> Earth (NED) rotation.
     #[inline]
     pub fn r_g(&self) -> Mat3 {
-        let Trig { sphi, cphi, sth, cth, spsi, cpsi } = *self;
+        let Trig {
+            sphi,
+            cphi,
+            sth,
+            cth,
+            spsi,
+            cpsi,
+        } = *self;
         Mat3::new(
-            cth * cpsi, sth * cpsi * sphi - spsi * cphi, sth * cpsi * cphi + spsi * sphi,
-            cth * spsi, sth * spsi * sphi + cpsi * cphi, sth * spsi * cphi - cpsi * sphi,
-            -sth, cth * sphi, cth * cphi,
+            cth * cpsi,
+            sth * cpsi * sphi - spsi * cphi,
+            sth * cpsi * cphi + spsi * sphi,
+            cth * spsi,
+            sth * spsi * sphi + cpsi * cphi,
+            sth * spsi * cphi - cpsi * sphi,
+            -sth,
+            cth * sphi,
+            cth * cphi,
         )
     }
 }
@@ -107,7 +139,10 @@ impl Blk {
 
     #[inline]
     pub fn zeros() -> Self {
-        Blk { a: Mat3::zeros(), g: Mat3::zeros() }
+        Blk {
+            a: Mat3::zeros(),
+            g: Mat3::zeros(),
+        }
     }
 
     #[inline]
@@ -127,25 +162,36 @@ impl Blk {
 
     #[inline]
     pub fn mul(&self, o: &Blk) -> Blk {
-        Blk { a: self.a * o.a, g: self.g * o.g }
+        Blk {
+            a: self.a * o.a,
+            g: self.g * o.g,
+        }
     }
 
     #[inline]
     pub fn transpose(&self) -> Blk {
-        Blk { a: self.a.transpose(), g: self.g.transpose() }
+        Blk {
+            a: self.a.transpose(),
+            g: self.g.transpose(),
+        }
     }
 
     #[inline]
     pub fn sub(&self, o: &Blk) -> Blk {
-        Blk { a: self.a - o.a, g: self.g - o.g }
+        Blk {
+            a: self.a - o.a,
+            g: self.g - o.g,
+        }
     }
 
     /// `self^T m` for a 6x8 matrix.
     #[inline]
     pub fn tr_mul_mat68(&self, m: &Mat68) -> Mat68 {
         let mut out = Mat68::zeros();
-        out.fixed_rows_mut::<3>(0).copy_from(&self.a.tr_mul(&m.fixed_rows::<3>(0)));
-        out.fixed_rows_mut::<3>(3).copy_from(&self.g.tr_mul(&m.fixed_rows::<3>(3)));
+        out.fixed_rows_mut::<3>(0)
+            .copy_from(&self.a.tr_mul(&m.fixed_rows::<3>(0)));
+        out.fixed_rows_mut::<3>(3)
+            .copy_from(&self.g.tr_mul(&m.fixed_rows::<3>(3)));
         out
     }
 

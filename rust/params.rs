@@ -119,11 +119,21 @@ impl AirshipParams {
         for (i, &k) in self.k.iter().enumerate() {
             check_finite(&format!("{prefix}.k[{i}]"), k)?;
             if !(0.0..=1.0).contains(&k) {
-                return Err(SimError::config(format!("{prefix}.k[{i}]"), k, "added-mass factor must lie in [0, 1]"));
+                return Err(SimError::config(
+                    format!("{prefix}.k[{i}]"),
+                    k,
+                    "added-mass factor must lie in [0, 1]",
+                ));
             }
         }
         check_finite(&name("c_l1"), self.c_l1)?;
-        for (field, vals) in [("c_m", &self.c_m[..]), ("c_n", &self.c_n[..]), ("c_x", &self.c_x[..]), ("c_y", &self.c_y[..]), ("c_z", &self.c_z[..])] {
+        for (field, vals) in [
+            ("c_m", &self.c_m[..]),
+            ("c_n", &self.c_n[..]),
+            ("c_x", &self.c_x[..]),
+            ("c_y", &self.c_y[..]),
+            ("c_z", &self.c_z[..]),
+        ] {
             for (i, &c) in vals.iter().enumerate() {
                 check_finite(&format!("{prefix}.{field}[{i}]"), c)?;
             }
@@ -141,7 +151,13 @@ impl AirshipParams {
         crate::dynamics::mass::mass_matrix(&th)
             .cholesky()
             .map(|_| ())
-            .ok_or_else(|| SimError::config(prefix, "theta", "mass matrix is not positive definite (check m, x_g, z_g, inertias)"))
+            .ok_or_else(|| {
+                SimError::config(
+                    prefix,
+                    "theta",
+                    "mass matrix is not positive definite (check m, x_g, z_g, inertias)",
+                )
+            })
     }
 }
 
@@ -152,9 +168,22 @@ mod tests {
     #[test]
     fn theta_true_of_spec() {
         let th = AirshipParams::default().theta();
-        let want = [5.0e7, 290034247.2, 290034247.2, -6.0e4, 67196.2, 110663.8, 2.8e5, 8.4e5];
+        let want = [
+            5.0e7,
+            290034247.2,
+            290034247.2,
+            -6.0e4,
+            67196.2,
+            110663.8,
+            2.8e5,
+            8.4e5,
+        ];
         for i in 0..8 {
-            assert!((th[i] - want[i]).abs() <= 1e-9 * want[i].abs(), "theta[{i}] = {}", th[i]);
+            assert!(
+                (th[i] - want[i]).abs() <= 1e-9 * want[i].abs(),
+                "theta[{i}] = {}",
+                th[i]
+            );
         }
     }
 
@@ -166,7 +195,11 @@ mod tests {
         assert!(e.contains("plant.y_p_m") && e.contains("singular"), "{e}");
         let mut p = AirshipParams::default();
         p.rho_kg_m3 = f64::NAN;
-        assert!(p.validate("model").unwrap_err().to_string().contains("model.rho_kg_m3"));
+        assert!(p
+            .validate("model")
+            .unwrap_err()
+            .to_string()
+            .contains("model.rho_kg_m3"));
         assert!(AirshipParams::default().validate("plant").is_ok());
     }
 }

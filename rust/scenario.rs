@@ -74,7 +74,11 @@ impl Limits {
     pub fn validate(&self) -> Result<(), SimError> {
         check_positive("limits.max_pitch_rad", self.max_pitch_rad)?;
         if self.max_pitch_rad >= std::f64::consts::FRAC_PI_2 {
-            return Err(SimError::config("limits.max_pitch_rad", self.max_pitch_rad, "must be < pi/2 (Euler singularity)"));
+            return Err(SimError::config(
+                "limits.max_pitch_rad",
+                self.max_pitch_rad,
+                "must be < pi/2 (Euler singularity)",
+            ));
         }
         check_positive("limits.min_airspeed_m_s", self.min_airspeed_m_s)?;
         check_positive("limits.max_rate_rad_s", self.max_rate_rad_s)?;
@@ -127,7 +131,11 @@ impl Scenario {
         self.plant.validate("plant")?;
         self.model.validate("model")?;
         if self.model.g_m_s2 != self.plant.g_m_s2 {
-            return Err(SimError::config("model.g_m_s2", self.model.g_m_s2, format!("must equal plant.g_m_s2 = {}", self.plant.g_m_s2)));
+            return Err(SimError::config(
+                "model.g_m_s2",
+                self.model.g_m_s2,
+                format!("must equal plant.g_m_s2 = {}", self.plant.g_m_s2),
+            ));
         }
         match &self.controller {
             ControllerConfig::Adaptive(g) => g.validate()?,
@@ -141,7 +149,14 @@ impl Scenario {
             check_finite(&format!("initial.{}", rates[i]), y0[i])?;
         }
         if x0[1].abs() >= self.limits.max_pitch_rad {
-            return Err(SimError::config("initial.theta", x0[1], format!("|theta| must be < limits.max_pitch_rad = {}", self.limits.max_pitch_rad)));
+            return Err(SimError::config(
+                "initial.theta",
+                x0[1],
+                format!(
+                    "|theta| must be < limits.max_pitch_rad = {}",
+                    self.limits.max_pitch_rad
+                ),
+            ));
         }
         let speed = y0.fixed_rows::<3>(3).norm();
         if speed < self.limits.min_airspeed_m_s {
@@ -155,7 +170,10 @@ impl Scenario {
             check_finite(&format!("theta_hat0[{i}]"), self.theta_hat0[i])?;
         }
         if let ControllerConfig::Pid(_) = self.controller {
-            if crate::dynamics::mass_matrix(&self.theta_hat0).cholesky().is_none() {
+            if crate::dynamics::mass_matrix(&self.theta_hat0)
+                .cholesky()
+                .is_none()
+            {
                 return Err(SimError::config("theta_hat0", "nominal", "the nominal mass matrix M(theta_hat0) must be positive definite for the PID acceleration mode"));
             }
         }

@@ -33,7 +33,11 @@ fn pid(mode: PidMode) -> Scenario {
 }
 
 fn cfg(t_final_s: f64, dt_s: f64, record_every: usize) -> RunConfig {
-    RunConfig { t_final_s, dt_s, record_every }
+    RunConfig {
+        t_final_s,
+        dt_s,
+        record_every,
+    }
 }
 
 fn run(scn: Scenario, c: &RunConfig) -> RunResult {
@@ -41,12 +45,24 @@ fn run(scn: Scenario, c: &RunConfig) -> RunResult {
 }
 
 fn states(scn: Scenario, c: &RunConfig) -> Vec<Vec<f64>> {
-    Simulator::new(scn).expect("valid scenario").trajectory_states(c).expect("run completes")
+    Simulator::new(scn)
+        .expect("valid scenario")
+        .trajectory_states(c)
+        .expect("run completes")
 }
 
 /// Blocks of the 80-number adaptive state: attitude, position, body rates, body velocity,
 /// zf1, zf2, Yf, thetahat.
-const BLOCKS: [(usize, usize); 8] = [(0, 3), (3, 6), (6, 9), (9, 12), (12, 18), (18, 24), (24, 72), (72, 80)];
+const BLOCKS: [(usize, usize); 8] = [
+    (0, 3),
+    (3, 6),
+    (6, 9),
+    (9, 12),
+    (12, 18),
+    (18, 24),
+    (24, 72),
+    (72, 80),
+];
 
 /// Largest difference of two state histories, block by block relative to the block's largest
 /// magnitude in `a` (so positions of ~2e4 m and Yf entries of ~1 are judged on their own scale).
@@ -54,8 +70,15 @@ fn max_block_rel_diff(a: &[Vec<f64>], b: &[Vec<f64>]) -> f64 {
     assert_eq!(a.len(), b.len());
     let mut worst: f64 = 0.0;
     for &(s, e) in &BLOCKS {
-        let scale = a.iter().flat_map(|v| v[s..e].iter()).fold(0.0f64, |m, x| m.max(x.abs()));
-        let d = a.iter().zip(b).flat_map(|(x, y)| (s..e).map(move |i| (x[i] - y[i]).abs())).fold(0.0f64, f64::max);
+        let scale = a
+            .iter()
+            .flat_map(|v| v[s..e].iter())
+            .fold(0.0f64, |m, x| m.max(x.abs()));
+        let d = a
+            .iter()
+            .zip(b)
+            .flat_map(|(x, y)| (s..e).map(move |i| (x[i] - y[i]).abs()))
+            .fold(0.0f64, f64::max);
         if scale > 0.0 {
             worst = worst.max(d / scale);
         }
@@ -80,9 +103,20 @@ fn theta_true() -> Vec8 {
 }
 
 fn all_finite(rec: &Record) -> bool {
-    [&rec.t, &rec.x, &rec.y, &rec.x_ref, &rec.y_ref, &rec.z1, &rec.z2, &rec.theta_est, &rec.u, &rec.raw]
-        .iter()
-        .all(|s| s.iter().all(|v| v.is_finite()))
+    [
+        &rec.t,
+        &rec.x,
+        &rec.y,
+        &rec.x_ref,
+        &rec.y_ref,
+        &rec.z1,
+        &rec.z2,
+        &rec.theta_est,
+        &rec.u,
+        &rec.raw,
+    ]
+    .iter()
+    .all(|s| s.iter().all(|v| v.is_finite()))
 }
 
 fn config_param(e: &SimError) -> &str {
@@ -103,8 +137,8 @@ fn config_param(e: &SimError) -> &str {
 ///     solution of that linear ODE (k_p = k_d = 3: roots -1.5 +- i sqrt(3)/2) from zf1(0), zf2(0).
 /// This proves that the implemented regressor, adaptive law, control law and plant are mutually
 /// consistent with the error dynamics of spec section 5 (any inconsistency makes z_y drift).
-/// Measured over 40 s at dt = 1e-3: estimate 1.4e-10 relative, filters 1.3e-10 of the initial
-/// magnitude (both at the start of the transient); the bound 1e-9 is the spec's figure.
+/// Measured over 40 s at dt = 1e-3 (every step): estimate 5.5e-10 relative, filters 1.3e-10 of
+/// the initial magnitude max|zf(0)| = 47.9 m; the bound 1e-9 is the spec's figure.
 #[test]
 fn known_parameters_estimate_constant_and_filters_follow_linear_ode() {
     let th = theta_true();
@@ -144,14 +178,19 @@ fn known_parameters_estimate_constant_and_filters_follow_linear_ode() {
         for i in 0..6 {
             let x = e * (x0[i] * cs + (v0[i] + a * x0[i]) / w * sn);
             let v = e * (v0[i] * cs - (a * v0[i] + kp * x0[i]) / w * sn);
-            worst_f = worst_f.max((s[12 + i] - x).abs() / mag).max((s[18 + i] - v).abs() / mag);
+            worst_f = worst_f
+                .max((s[12 + i] - x).abs() / mag)
+                .max((s[18 + i] - v).abs() / mag);
         }
     }
     eprintln!("9.4 known parameters: max |zf - closed form| / max|zf(0)| = {worst_f:.3e} (max|zf(0)| = {mag:.3})");
     assert!(worst_f < 1e-9, "filters leave the linear ODE: {worst_f:e}");
     // With z_y = 0 the tracking error is driven to zero exponentially (rate 1.5/s).
     let z1_end = row(&r.record.z1, 6, r.record.n - 1);
-    assert!(z1_end.iter().all(|v| v.abs() < 1e-8), "z1(40 s) = {z1_end:?}");
+    assert!(
+        z1_end.iter().all(|v| v.abs() < 1e-8),
+        "z1(40 s) = {z1_end:?}"
+    );
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -177,7 +216,7 @@ fn identity_95_worst(dt: f64, tf: f64) -> (f64, f64) {
         psi_hint = d.x_c[2];
         let x = Vec6::from_column_slice(&s[0..6]);
         let y = Vec6::from_column_slice(&s[6..12]);
-        let ctx = TrackingContext::new(&x, &y, &d, g_m_s2, false);
+        let ctx = TrackingContext::new(&x, &y, &d.xref(), g_m_s2, false);
         let zf1 = Vec6::from_column_slice(&s[12..18]);
         let zf2 = Vec6::from_column_slice(&s[18..24]);
         let yf = Mat68::from_column_slice(&s[24..72]);
@@ -187,7 +226,11 @@ fn identity_95_worst(dt: f64, tf: f64) -> (f64, f64) {
         let p = ctx.kin.p.to_mat6();
         let h = p.transpose() * m * p;
         let rhs = -(h.cholesky().expect("H is SPD").solve(&(yf * z_y)));
-        let scale = b.norm().max(((g.k_d - g.k_z) * zf2).norm()).max((g.k_p * zf1).norm()).max(ctx.z2.norm());
+        let scale = b
+            .norm()
+            .max(((g.k_d - g.k_z) * zf2).norm())
+            .max((g.k_p * zf1).norm())
+            .max(ctx.z2.norm());
         let e = (b - rhs).norm() / scale;
         if e > worst {
             worst = e;
@@ -197,8 +240,8 @@ fn identity_95_worst(dt: f64, tf: f64) -> (f64, f64) {
     (worst, t_worst)
 }
 
-/// Spec 9.5 along a closed-loop run with the paper's uncertain thetahat(0) (|z_y| / |theta| is
-/// 0.12 and stays so): `b = (k_d - k_z) zf2 + k_p zf1 + z2 == -H^-1 Yf z_y` with `H = P^T M P`
+/// Spec 9.5 along a closed-loop run with the paper's uncertain thetahat(0) (the componentwise
+/// relative estimation error |z_y ./ theta| is 0.117 at t = 0 and still 0.112 at 20 s): `b = (k_d - k_z) zf2 + k_p zf1 + z2 == -H^-1 Yf z_y` with `H = P^T M P`
 /// from the kinematics at the state and the *true* M. The identity holds exactly for the ODE
 /// (b = 0 = Yf z_y at t = 0 and both sides obey the same dynamics), so on the RK4 solution it
 /// holds up to the integration error: the tolerance is justified by checking that the residual
@@ -211,7 +254,10 @@ fn b_equals_minus_hinv_yf_zy_along_uncertain_run() {
     let (w2, t2) = identity_95_worst(2e-3, 20.0);
     eprintln!("9.5: worst residual {w2:.3e} (t = {t2:.3} s) at dt = 2e-3, {w1:.3e} (t = {t1:.3} s) at dt = 1e-3, ratio {:.2}", w2 / w1);
     assert!(w1 < 2e-9, "residual {w1:e} at dt = 1e-3");
-    assert!(w2 / w1 > 10.0, "residual does not converge at 4th order: {w2:e} -> {w1:e}");
+    assert!(
+        w2 / w1 > 10.0,
+        "residual does not converge at 4th order: {w2:e} -> {w1:e}"
+    );
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -239,7 +285,10 @@ fn states_do_not_depend_on_input_matrix_but_u_does() {
 
     let mut s3n = s3.clone();
     s3n.model.y_p_m = 3.0 * (1.0 + 1e-15);
-    assert!(!Plant::new(s3n.plant, s3n.model, false).unwrap().matched, "the model must take the non-matched path");
+    assert!(
+        !Plant::new(s3n.plant, s3n.model, false).unwrap().matched,
+        "the model must take the non-matched path"
+    );
     let st3n = states(s3n, &c);
     let d_solve = max_block_rel_diff(&s10, &st3n);
     eprintln!("9.6: y_p 10 -> 3 m: state difference {d_matched:.3e} (matched), {d_solve:.3e} (through B^-1 and B)");
@@ -249,9 +298,17 @@ fn states_do_not_depend_on_input_matrix_but_u_does() {
     // u changes (by far more than round-off).
     let (r10, r3) = (run(base, &c), run(s3.clone(), &c));
     let u_scale = r10.record.u.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-    let du = r10.record.u.iter().zip(&r3.record.u).fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+    let du = r10
+        .record
+        .u
+        .iter()
+        .zip(&r3.record.u)
+        .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
     eprintln!("9.6: max |u(y_p = 10) - u(y_p = 3)| = {du:.3e} (max |u| = {u_scale:.3e})");
-    assert!(du > 0.1 * u_scale, "u should depend on y_p: {du:e} vs {u_scale:e}");
+    assert!(
+        du > 0.1 * u_scale,
+        "u should depend on y_p: {du:e} vs {u_scale:e}"
+    );
 
     // Actuation round trip at a state of the run (t = 1 s), both geometries.
     let st = &s10[10];
@@ -293,7 +350,10 @@ fn model_mismatch_runs_and_changes_states() {
         assert!(all_finite(&r.record));
         let z1 = row(&r.record.z1, 6, 100);
         eprintln!("mismatch rho x {f}: states differ by {d:.3e}; z1(100 s) attitude {:.3e} rad, position {:.3e} m", max_abs3(&z1[0..3]), norm3(&z1[3..6]));
-        assert!(d > 0.05, "rho x {f}: the mismatch should change the closed loop ({d:e})");
+        assert!(
+            d > 0.05,
+            "rho x {f}: the mismatch should change the closed loop ({d:e})"
+        );
         assert!(max_abs3(&z1[0..3]) < 5e-3, "{z1:?}");
         assert!(norm3(&z1[3..6]) < 0.1, "{z1:?}");
     }
@@ -342,9 +402,15 @@ fn rk4_fourth_order_on_closed_loop() {
         errs.push(e);
     }
     let orders: Vec<f64> = errs.windows(2).map(|w| (w[0] / w[1]).log2()).collect();
-    eprintln!("9.8: errors {:?}, observed orders {orders:.3?}", errs.iter().map(|e| format!("{e:.3e}")).collect::<Vec<_>>());
+    eprintln!(
+        "9.8: errors {:?}, observed orders {orders:.3?}",
+        errs.iter().map(|e| format!("{e:.3e}")).collect::<Vec<_>>()
+    );
     for o in &orders {
-        assert!((o - 4.0).abs() < 0.3, "observed order {o} (errors {errs:?})");
+        assert!(
+            (o - 4.0).abs() < 0.3,
+            "observed order {o} (errors {errs:?})"
+        );
     }
 }
 
@@ -367,8 +433,16 @@ fn paper_derived_start_values() {
         let (z1, z2) = (row(&r.record.z1, 6, 0), row(&r.record.z2, 6, 0));
         for i in 0..6 {
             // Printed to 7 significant digits (the zeros to round-off).
-            assert!((z1[i] - z1_want[i]).abs() <= 5e-8 * z1_want[i].abs().max(1.0), "z1(0)[{i}] = {}", z1[i]);
-            assert!((z2[i] - z2_want[i]).abs() <= 1e-12, "z2(0)[{i}] = {}", z2[i]);
+            assert!(
+                (z1[i] - z1_want[i]).abs() <= 5e-8 * z1_want[i].abs().max(1.0),
+                "z1(0)[{i}] = {}",
+                z1[i]
+            );
+            assert!(
+                (z2[i] - z2_want[i]).abs() <= 1e-12,
+                "z2(0)[{i}] = {}",
+                z2[i]
+            );
         }
         let s0 = &states(adaptive(g), &cfg(0.0, 1e-3, 1))[0];
         let d = g.d();
@@ -385,7 +459,12 @@ fn paper_derived_start_values() {
             for i in 0..6 {
                 // Printed to 6-7 significant digits: relative 2e-6 (or 1e-9 absolute for 0).
                 let tol = (2e-6 * zf1_want[i].abs()).max(1e-9);
-                assert!((s0[12 + i] - zf1_want[i]).abs() <= tol, "zf1(0)[{i}] = {} vs {}", s0[12 + i], zf1_want[i]);
+                assert!(
+                    (s0[12 + i] - zf1_want[i]).abs() <= tol,
+                    "zf1(0)[{i}] = {} vs {}",
+                    s0[12 + i],
+                    zf1_want[i]
+                );
             }
         }
     }
@@ -414,12 +493,23 @@ fn convergence(g: AdaptiveGains, tf: f64, t_settle: f64) -> Convergence {
     assert_eq!(rec.n, (tf / 0.1).round() as usize + 1);
     assert!(all_finite(rec));
     let th = theta_true();
-    let mut c = Convergence { att_after: 0.0, pos_after: 0.0, att_end: 0.0, pos_end: 0.0, est_dev_max: 0.0, est_dev_end: 0.0, u_max: 0.0, u_after: 0.0 };
+    let mut c = Convergence {
+        att_after: 0.0,
+        pos_after: 0.0,
+        att_end: 0.0,
+        pos_end: 0.0,
+        est_dev_max: 0.0,
+        est_dev_end: 0.0,
+        u_max: 0.0,
+        u_after: 0.0,
+    };
     for k in 0..rec.n {
         let z1 = row(&rec.z1, 6, k);
         let est = row(&rec.theta_est, 8, k);
         let u = row(&rec.u, 6, k).iter().map(|v| v * v).sum::<f64>().sqrt();
-        let dev = (0..8).map(|j| ((est[j] - th[j]) / th[j]).abs()).fold(0.0, f64::max);
+        let dev = (0..8)
+            .map(|j| ((est[j] - th[j]) / th[j]).abs())
+            .fold(0.0, f64::max);
         c.est_dev_max = c.est_dev_max.max(dev);
         c.u_max = c.u_max.max(u);
         if rec.t[k] >= t_settle - 1e-9 {
@@ -438,12 +528,13 @@ fn convergence(g: AdaptiveGains, tf: f64, t_settle: f64) -> Convergence {
 
 /// Spec 8, gain set A over 100 s. From |z1(0)| = 616 m the errors collapse within ~10 s. They
 /// then settle on a small constant offset (in the body frame) rather than decaying to zero:
-/// the estimate keeps a 12 % error (the I&I law only guarantees `Yf z_y -> 0`, and with
-/// H ~ 3e8 kg m^2 the remaining mode `z_ydot = -delta Yf^T H^-1 Yf z_y` decays at ~1e-7 /s).
-/// Measured after t = 20 s: attitude error <= 4.64e-4 rad, position error <= 6.3e-3 m (5.3e-3 at
-/// 100 s); estimates within 11.5 % of theta (the initial error; no overshoot); |u| peaks at
-/// 5.2e8 at t = 0 and is 3.4e4 after the transient. Bounds: 1e-3 rad, 0.02 m, 15 %, |u| < 1e5
-/// after 20 s.
+/// the estimate keeps its error (the I&I law only guarantees `Yf z_y -> 0`, and with
+/// H ~ 3e8 kg m^2 the remaining mode `z_ydot = -delta Yf^T H^-1 Yf z_y` decays extremely slowly;
+/// the estimates move by < 1e-4 relative after t = 10 s).
+/// Measured after t = 20 s: attitude error <= 4.64e-4 rad (pitch), position error <= 6.37e-3 m
+/// (constant in the body frame); estimates within 7.14 % of theta (the initial error of
+/// m z_g; no overshoot); |u| peaks at 5.2e8 at t = 0 and is 3.4e4 after the transient.
+/// Bounds: 1e-3 rad, 0.02 m, 10 %, |u| < 1e5 after 20 s.
 #[test]
 fn paper_gain_set_a_converges() {
     let c = convergence(A, 100.0, 20.0);
@@ -454,16 +545,24 @@ fn paper_gain_set_a_converges() {
     assert!(c.att_after < 1e-3, "attitude error {:e} rad", c.att_after);
     assert!(c.pos_after < 0.02, "position error {:e} m", c.pos_after);
     assert!(c.pos_end < 0.02 && c.att_end < 1e-3);
-    assert!(c.est_dev_max < 0.15, "estimates unbounded/overshooting: {:e}", c.est_dev_max);
-    assert!(c.u_after < 1e5, "control after the transient {:e}", c.u_after);
+    assert!(
+        c.est_dev_max < 0.10,
+        "estimates unbounded/overshooting: {:e}",
+        c.est_dev_max
+    );
+    assert!(
+        c.u_after < 1e5,
+        "control after the transient {:e}",
+        c.u_after
+    );
     // The transient demands forces of order 1e8 N (spec 7: the paper's energy is not reproducible).
     assert!(c.u_max > 1e8, "{:e}", c.u_max);
 }
 
 /// Spec 8, gain set B (softer) over 100 s: same picture with larger offsets. Measured after
-/// 30 s: attitude error <= 1.40e-3 rad, position error <= 0.021 m (0.019 at 100 s), estimates
-/// within 11.5 % of theta. Bounds: 3e-3 rad, 0.05 m, 15 %. At 10 s the position error is still
-/// ~1.2 m (gain set A: 6e-3 m): set B is the slower one, as in the paper's Figs. 8-9.
+/// 30 s: attitude error <= 1.40e-3 rad, position error <= 0.0196 m (0.0195 at 100 s), estimates
+/// within 7.14 % of theta. Bounds: 3e-3 rad, 0.05 m, 10 %. At 10 s the position error is still
+/// 1.21 m (gain set A: 6.4e-3 m): set B is the slower one, as in the paper's Figs. 8-9.
 #[test]
 fn paper_gain_set_b_converges() {
     let c = convergence(B, 100.0, 30.0);
@@ -473,10 +572,13 @@ fn paper_gain_set_b_converges() {
     );
     assert!(c.att_after < 3e-3, "attitude error {:e} rad", c.att_after);
     assert!(c.pos_after < 0.05, "position error {:e} m", c.pos_after);
-    assert!(c.est_dev_max < 0.15, "{:e}", c.est_dev_max);
+    assert!(c.est_dev_max < 0.10, "{:e}", c.est_dev_max);
     let slow = convergence(B, 10.0, 10.0);
     let fast = convergence(A, 10.0, 10.0);
-    eprintln!("at 10 s: position error {:.3e} m (B) vs {:.3e} m (A)", slow.pos_end, fast.pos_end);
+    eprintln!(
+        "at 10 s: position error {:.3e} m (B) vs {:.3e} m (A)",
+        slow.pos_end, fast.pos_end
+    );
     assert!(slow.pos_end > 10.0 * fast.pos_end);
 }
 
@@ -495,7 +597,10 @@ fn pid_actuator_mode_diverges_immediately() {
     let t = e.time_s().expect("a run-time error carries its time");
     eprintln!("PID actuator: {e}");
     assert!(t > 0.1 && t < 1.0, "diverged at t = {t}");
-    assert!(matches!(&e, SimError::Diverged { state, .. } if state.contains("q")), "{e:?}");
+    assert!(
+        matches!(&e, SimError::Diverged { state, .. } if state.contains("q")),
+        "{e:?}"
+    );
     let k_fail = (t / dt).round() as usize;
     assert_eq!(r.record.n, k_fail, "samples 0 .. k_fail - 1 are kept");
     assert!((r.record.t[r.record.n - 1] - (t - dt)).abs() < 1e-12);
@@ -508,7 +613,10 @@ fn pid_actuator_mode_diverges_immediately() {
 #[test]
 fn pid_force_mode_diverges_slowly() {
     let r = run(pid(PidMode::Force), &cfg(300.0, 1e-3, 1000));
-    let e = r.error.clone().expect("the force mode must diverge within 300 s");
+    let e = r
+        .error
+        .clone()
+        .expect("the force mode must diverge within 300 s");
     let t = e.time_s().unwrap();
     eprintln!("PID force: {e}");
     assert!(t > 150.0 && t < 300.0, "diverged at t = {t}");
@@ -521,7 +629,7 @@ fn pid_force_mode_diverges_slowly() {
 }
 
 /// `acceleration` mode (computed torque with the nominal thetahat(0)): converges, slowly and
-/// with oscillation. Measured position error 0.82 m at 100 s and 6.5e-4 m at 200 s; attitude
+/// with oscillation. Measured position error 0.87 m at 100 s and 6.5e-4 m at 200 s; attitude
 /// error 9.6e-3 rad at 100 s and 8.1e-5 rad at 200 s. Bounds: < 2 m and < 0.03 rad at 100 s,
 /// < 5e-3 m and < 1e-3 rad at 200 s.
 #[test]
@@ -614,13 +722,17 @@ fn bad_initial_state_is_config_error() {
     }
     let mut scn = pid(PidMode::Acceleration);
     scn.initial.zeta_m.z = f64::INFINITY;
-    assert_eq!(config_param(&Simulator::new(scn).unwrap_err()), "initial.z_d");
+    assert_eq!(
+        config_param(&Simulator::new(scn).unwrap_err()),
+        "initial.z_d"
+    );
 }
 
-/// A diverging adaptive run (gain set A at dt = 0.2 s, beyond the RK4 stability limit found in
-/// docs/step-size.md) and absurd gains (k_p = 1e4, k_d = 200 at dt = 1e-2: k_d dt = 2 > RK4's
-/// real-axis limit 2.78 only together with the k_p mode) stop with a run-time error at t > 0 and
-/// keep the finite samples recorded up to then.
+/// A diverging adaptive run stops with a run-time error at t > 0 and keeps the finite samples
+/// recorded before the failing step: gain set A at dt = 0.2 s (beyond the RK4 stability limit of
+/// docs/step-size.md; measured: airspeed 9.0e3 m/s at t = 0.2 s, 1 sample) and an absurd
+/// adaptation gain delta = 1e6 at dt = 1e-3 (measured: airspeed 1.3e4 m/s at t = 0.016 s,
+/// 16 samples).
 #[test]
 fn diverging_adaptive_run_keeps_finite_record() {
     let r = run(adaptive(A), &cfg(10.0, 0.2, 1));
@@ -631,13 +743,17 @@ fn diverging_adaptive_run_keeps_finite_record() {
     assert_eq!(r.record.n, (t / 0.2).round() as usize);
     assert!(all_finite(&r.record));
 
-    let absurd = AdaptiveGains { k_p: 1e4, k_d: 200.0, k_z: 10.0, delta: 100.0 };
-    let r = run(adaptive(absurd), &cfg(20.0, 1e-2, 1));
+    let absurd = AdaptiveGains { delta: 1e6, ..A };
+    let r = run(adaptive(absurd), &cfg(20.0, 1e-3, 1));
     let e = r.error.expect("absurd gains must blow up");
     eprintln!("absurd gains: {e}");
     let t = e.time_s().unwrap();
-    assert!(t > 0.0 && r.record.n >= 1);
-    assert_eq!(r.record.n, (t / 1e-2).round() as usize);
+    assert!(
+        t > 0.005 && r.record.n > 5,
+        "t = {t}, {} samples",
+        r.record.n
+    );
+    assert_eq!(r.record.n, (t / 1e-3).round() as usize);
     assert!(all_finite(&r.record));
     assert!(r.record.t.windows(2).all(|w| w[1] > w[0]));
 }
@@ -650,8 +766,8 @@ fn diverging_adaptive_run_keeps_finite_record() {
 /// gain sets over the first 10 s (which contain the worst deviation of the 100 s sweep, at
 /// t = 0.6 s for A and 1.4 s for B). Criterion of docs/step-size.md: position and attitude
 /// errors agree to 1e-6 m / 1e-6 rad and the estimates to 1e-6 relative. Measured: A 2.3e-8 m,
-/// 4.2e-10 rad, 1.8e-10 rel; B 6.4e-11 m-level (round-off). Bound here 1e-7 (10x tighter than
-/// the criterion, ~4x above the measurement).
+/// 4.2e-10 rad, 3.9e-10 relative; B 2.3e-10 m, 4.4e-12 rad, 8.1e-13. Bound here 1e-7 (10x
+/// tighter than the criterion, ~4x above the measurement).
 #[test]
 fn recommended_step_is_accurate() {
     let dt = 1e-3;
@@ -669,13 +785,19 @@ fn recommended_step_is_accurate() {
                 datt = datt.max((a[i] - b[i]).abs());
                 dpos = dpos.max((a[i + 3] - b[i + 3]).abs());
             }
-            let (ea, eb) = (row(&r.record.theta_est, 8, k), row(&rf.record.theta_est, 8, k));
+            let (ea, eb) = (
+                row(&r.record.theta_est, 8, k),
+                row(&rf.record.theta_est, 8, k),
+            );
             for j in 0..8 {
                 dest = dest.max(((ea[j] - eb[j]) / eb[j]).abs());
             }
         }
         eprintln!("dt = {dt} vs {}: k_z = {}: position {dpos:.3e} m, attitude {datt:.3e} rad, estimates {dest:.3e}", dt / 4.0, g.k_z);
-        assert!(dpos < 1e-7 && datt < 1e-7 && dest < 1e-7, "{dpos:e} {datt:e} {dest:e}");
+        assert!(
+            dpos < 1e-7 && datt < 1e-7 && dest < 1e-7,
+            "{dpos:e} {datt:e} {dest:e}"
+        );
     }
 }
 

@@ -55,9 +55,19 @@ THETA_LABELS: Tuple[str, ...] = (
 PID_MODES: Tuple[str, ...] = ("actuator", "force", "acceleration")
 
 
+def _repr(value) -> str:
+    """``repr(value)``, never raising and at most ~100 characters."""
+    try:
+        r = repr(value)
+    except Exception:  # e.g. an int too large for str() on Python >= 3.11
+        r = f"<unprintable {type(value).__name__}>"
+    return r if len(r) <= 100 else r[:97] + "..."
+
+
 def _err(param: str, value, reason: str) -> ConfigurationError:
-    e = ConfigurationError(f"invalid {param} = {value!r}: {reason}")
-    e.param, e.value, e.reason = param, repr(value), reason
+    text = _repr(value)
+    e = ConfigurationError(f"invalid {param} = {text}: {reason}")
+    e.param, e.value, e.reason = param, text, reason
     return e
 
 
@@ -68,6 +78,8 @@ def _real(param: str, v) -> float:
         f = float(v)
     except (TypeError, ValueError):
         raise _err(param, v, "must be a real number") from None
+    except OverflowError:
+        raise _err(param, v, "must be finite (too large for a float)") from None
     if not math.isfinite(f):
         raise _err(param, v, "must be finite")
     return f
@@ -162,7 +174,7 @@ class Helix:
     phase_rad: float = 0.0
 
     def __post_init__(self):
-        _coerce(self, "trajectory", ("radius_m", "rate_rad_s", "climb_m_s", "phase_rad"), (("center_m", 3),))
+        _coerce(self, "helix", ("radius_m", "rate_rad_s", "climb_m_s", "phase_rad"), (("center_m", 3),))
 
     def to_config(self) -> dict:
         return {"kind": "helix", **{f.name: getattr(self, f.name) for f in dataclasses.fields(self)}}
@@ -182,7 +194,7 @@ class Line:
     velocity_m_s: Tuple[float, float, float] = (5.0, 0.0, 0.0)
 
     def __post_init__(self):
-        _coerce(self, "trajectory", (), (("start_m", 3), ("velocity_m_s", 3)))
+        _coerce(self, "line", (), (("start_m", 3), ("velocity_m_s", 3)))
 
     def to_config(self) -> dict:
         return {"kind": "line", "start_m": self.start_m, "velocity_m_s": self.velocity_m_s}
@@ -199,7 +211,7 @@ class AdaptiveGains:
     delta: float = 100.0
 
     def __post_init__(self):
-        _coerce(self, "controller", ("k_p", "k_d", "k_z", "delta"))
+        _coerce(self, "gains", ("k_p", "k_d", "k_z", "delta"))
 
     def to_config(self) -> dict:
         return {"kind": "adaptive", "k_p": self.k_p, "k_d": self.k_d, "k_z": self.k_z, "delta": self.delta}
@@ -219,7 +231,7 @@ class PidGains:
     mode: str = "acceleration"
 
     def __post_init__(self):
-        _coerce(self, "controller", (), (("k_p", 6), ("k_i", 6), ("k_d", 6)))
+        _coerce(self, "pid", (), (("k_p", 6), ("k_i", 6), ("k_d", 6)))
         if self.mode not in PID_MODES:
             raise _err("controller.mode", self.mode, f"must be one of {PID_MODES}")
 
@@ -303,6 +315,8 @@ class Scenario:
             raise _err("attitude_mode", self.attitude_mode, 'must be "frenet" or "level"')
         if not isinstance(self.munk, bool):
             raise _err("munk", self.munk, "must be True or False")
+        if not isinstance(self.name, str):
+            raise _err("name", self.name, "must be a string")
         object.__setattr__(self, "theta_hat0", _vec("theta_hat0", self.theta_hat0, 8))
         # Whole-scenario validation by the core (ranges, gains, reference at t = 0).
         from . import _core

@@ -9,6 +9,7 @@ recorded up to the failure.
 
 from __future__ import annotations
 
+import math
 import time
 from typing import Callable, Optional, Union
 
@@ -17,7 +18,7 @@ import numpy as np
 from . import _core
 from ._progress import ProgressBar
 from .result import SimulationResult
-from .scenario import Scenario, paper_scenario
+from .scenario import Scenario, _err, paper_scenario
 
 __all__ = ["Simulator", "DEFAULT_DT_S"]
 
@@ -38,9 +39,7 @@ class Simulator:
         if scenario is None:
             scenario = paper_scenario("A")
         if not isinstance(scenario, Scenario):
-            from .errors import ConfigurationError
-
-            raise ConfigurationError(f"invalid scenario = {scenario!r}: must be a stratotrack.Scenario")
+            raise _err("scenario", scenario, "must be a stratotrack.Scenario")
         self.scenario = scenario
         self._core = _core.Simulator(scenario.to_config())
 
@@ -60,9 +59,7 @@ class Simulator:
         t_final_s, dt_s, record_every = _check_run_args(t_final_s, dt_s, record_every)
         cb = ProgressBar(self.scenario.name) if progress is True else (progress or None)
         if cb is not None and not callable(cb):
-            from .errors import ConfigurationError
-
-            raise ConfigurationError(f"invalid progress = {progress!r}: must be a bool or a callable")
+            raise _err("progress", progress, "must be a bool or a callable")
         start = time.perf_counter()
         arrays, err = self._core.run(t_final_s, dt_s, record_every, cb)
         wall = time.perf_counter() - start
@@ -82,17 +79,37 @@ class Simulator:
         return f"<stratotrack.Simulator {self.scenario.name!r}, {self.n_states} states>"
 
 
+#: Largest accepted ``record_every`` (the core takes a signed 64-bit integer).
+_MAX_RECORD_EVERY = 2**63 - 1
+
+
 def _check_run_args(t_final_s, dt_s, record_every):
-    from .errors import ConfigurationError
+    """Types and basic ranges of the run arguments; the core checks the rest (whole number of
+    steps, step and sample limits)."""
 
     def real(name, v):
         if isinstance(v, (bool, str, bytes)):
-            raise ConfigurationError(f"invalid {name} = {v!r}: must be a real number")
+            raise _err(name, v, "must be a real number")
         try:
-            return float(v)
+            f = float(v)
         except (TypeError, ValueError):
-            raise ConfigurationError(f"invalid {name} = {v!r}: must be a real number") from None
+            raise _err(name, v, "must be a real number") from None
+        except OverflowError:
+            raise _err(name, v, "must be finite (too large for a float)") from None
+        if not math.isfinite(f):
+            raise _err(name, v, "must be finite")
+        return f
 
     if isinstance(record_every, bool) or not isinstance(record_every, (int, np.integer)):
-        raise ConfigurationError(f"invalid record_every = {record_every!r}: must be an integer >= 1")
-    return real("t_final_s", t_final_s), real("dt_s", dt_s), int(record_every)
+        raise _err("record_every", record_every, "must be an integer >= 1")
+    record_every = int(record_every)
+    if not 1 <= record_every <= _MAX_RECORD_EVERY:
+        raise _err("record_every", record_every, f"must be an integer in [1, {_MAX_RECORD_EVERY}]")
+    t_final_s, dt_s = real("t_final_s", t_final_s), real("dt_s", dt_s)
+    if not dt_s > 0.0:
+        raise _err("dt_s", dt_s, "must be > 0")
+    if not t_final_s >= 0.0:
+        raise _err("t_final_s", t_final_s, "must be >= 0")
+    if t_final_s > 0.0 and t_final_s / dt_s < 0.5:
+        raise _err("t_final_s", t_final_s, f"is shorter than half a step dt_s = {dt_s!r}: the run would take no step")
+    return t_final_s, dt_s, record_every

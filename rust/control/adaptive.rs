@@ -13,10 +13,10 @@
 //! * Control: `tau = -Y (thetahat + kappa) - delta Yf Yf^T b` (generalized force in the error
 //!   coordinates, N m and N); the body wrench is `R^T tau = N3 + B u`.
 
+use crate::control::regressor::Reg;
 use crate::control::tracking::TrackingContext;
-use crate::dynamics::l_mat;
 use crate::error::{check_positive, SimError};
-use crate::{Mat68, Vec6, Vec8};
+use crate::{Vec6, Vec8};
 
 /// Gains of the adaptive controller.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -29,9 +29,19 @@ pub struct AdaptiveGains {
 
 impl AdaptiveGains {
     /// Gain set A of the paper (Figs. 2-7).
-    pub const PAPER_A: AdaptiveGains = AdaptiveGains { k_p: 3.0, k_d: 3.0, k_z: 10.0, delta: 100.0 };
+    pub const PAPER_A: AdaptiveGains = AdaptiveGains {
+        k_p: 3.0,
+        k_d: 3.0,
+        k_z: 10.0,
+        delta: 100.0,
+    };
     /// Gain set B of the paper (Figs. 8-9).
-    pub const PAPER_B: AdaptiveGains = AdaptiveGains { k_p: 1.0, k_d: 1.0, k_z: 3.0, delta: 10.0 };
+    pub const PAPER_B: AdaptiveGains = AdaptiveGains {
+        k_p: 1.0,
+        k_d: 1.0,
+        k_z: 3.0,
+        delta: 10.0,
+    };
 
     /// `D = k_z (k_z - k_d) + k_p`, the denominator of the initial conditions (16).
     pub fn d(&self) -> f64 {
@@ -48,7 +58,10 @@ impl AdaptiveGains {
             return Err(SimError::config(
                 "gains.delta",
                 self.delta,
-                format!("must satisfy delta >= 1/k_d = {} (Lyapunov condition of Theorem 1)", 1.0 / self.k_d),
+                format!(
+                    "must satisfy delta >= 1/k_d = {} (Lyapunov condition of Theorem 1)",
+                    1.0 / self.k_d
+                ),
             ));
         }
         let d = self.d();
@@ -66,7 +79,10 @@ impl AdaptiveGains {
     /// Initial filter states of (16): `zf1(0) = ((k_z - k_d) z1 - z2)/D`, `zf2(0) = (k_p z1 + k_z z2)/D`.
     pub fn initial_filters(&self, z1: &Vec6, z2: &Vec6) -> (Vec6, Vec6) {
         let d = self.d();
-        (((self.k_z - self.k_d) * z1 - z2) / d, (self.k_p * z1 + self.k_z * z2) / d)
+        (
+            ((self.k_z - self.k_d) * z1 - z2) / d,
+            (self.k_p * z1 + self.k_z * z2) / d,
+        )
     }
 }
 
@@ -75,30 +91,51 @@ impl AdaptiveGains {
 pub struct AdaptiveState {
     pub zf1: Vec6,
     pub zf2: Vec6,
-    pub yf: Mat68,
+    pub yf: Reg,
     pub theta_hat: Vec8,
 }
 
-/// What one evaluation of the controller produces.
+/// What one evaluation of the controller produces (the control force in error coordinates is
+/// `tau = P^T wrench`, see [`AdaptiveOutput::tau`]).
 #[derive(Debug, Clone, Copy)]
 pub struct AdaptiveOutput {
-    pub tau: Vec6,
+    /// Body wrench `R^T tau = N3 + B u` the controller asks for.
+    pub wrench: Vec6,
     /// `thetahat + kappa`.
     pub theta_est: Vec8,
     pub dzf1: Vec6,
     pub dzf2: Vec6,
-    pub dyf: Mat68,
+    pub dyf: Reg,
     pub dtheta_hat: Vec8,
+}
+
+impl AdaptiveOutput {
+    /// `tau = -Y (thetahat + kappa) - delta Yf Yf^T b = P^T wrench` (because `wrench = R^T tau`).
+    #[inline]
+    pub fn tau(&self, ctx: &TrackingContext) -> Vec6 {
+        ctx.kin.p.tr_mul_vec(&self.wrench)
+    }
+}
+
+/// `R^T Y` (the bracket of the factored regressor) at the given context and `b`:
+/// `L(a) - (P Rdot)^T L(P b) + T` with `a = P (k_d z2 + k_p z1 + Rdot y - xddot_c - Rdot P b)`.
+#[inline]
+fn regressor_inner(ctx: &TrackingContext, g: &AdaptiveGains, b: &Vec6) -> Reg {
+    let p = &ctx.kin.p;
+    let pb = p.mul_vec(b);
+    let a = p.mul_vec(
+        &(g.k_d * ctx.z2 + g.k_p * ctx.z1 + ctx.rdy_minus_xddc - ctx.kin.rdot.mul_vec(&pb)),
+    );
+    let mut inner = ctx.t_reg;
+    inner.add_l(&a);
+    inner.sub_blk_tr_mul_l(&ctx.p_rdot, &pb);
+    inner
 }
 
 /// The regressor `Y` at the given context and `b`.
 #[inline]
-pub fn regressor(ctx: &TrackingContext, g: &AdaptiveGains, b: &Vec6) -> Mat68 {
-    let p = &ctx.kin.p;
-    let pb = p.mul_vec(b);
-    let a = p.mul_vec(&(g.k_d * ctx.z2 + g.k_p * ctx.z1)) + ctx.w - ctx.p_rdot.mul_vec(&pb);
-    let inner = l_mat(&a) + ctx.t_mat - ctx.p_rdot.tr_mul_mat68(&l_mat(&pb));
-    p.tr_mul_mat68(&inner)
+pub fn regressor(ctx: &TrackingContext, g: &AdaptiveGains, b: &Vec6) -> Reg {
+    Reg::blk_tr_mul(&ctx.kin.p, &regressor_inner(ctx, g, b))
 }
 
 /// `b = (k_d - k_z) zf2 + k_p zf1 + z2`.
@@ -108,22 +145,26 @@ pub fn b_vec(ctx: &TrackingContext, g: &AdaptiveGains, st: &AdaptiveState) -> Ve
 }
 
 /// Evaluate the controller: control force, estimate and the derivatives of its states.
+///
+/// Uses `(k_z Yf - Y)^T zf2 + Yf^T (k_d zf2 + k_p zf1) = Yf^T ((k_z + k_d) zf2 + k_p zf1) - Y^T zf2`
+/// and `R^T Y = inner` (because `R^T P^T = I`), and never stores Y itself.
 #[inline]
 pub fn evaluate(ctx: &TrackingContext, g: &AdaptiveGains, st: &AdaptiveState) -> AdaptiveOutput {
     let b = b_vec(ctx, g, st);
-    let y = regressor(ctx, g, &b);
+    let inner = regressor_inner(ctx, g, &b);
     let yf = &st.yf;
-    let kappa = g.delta * yf.tr_mul(&st.zf2);
-    let theta_est = st.theta_hat + kappa;
-    let tau = -(y * theta_est) - g.delta * (yf * yf.tr_mul(&b));
-    let dtheta_hat = g.delta * ((g.k_z * yf - y).tr_mul(&st.zf2) + yf.tr_mul(&(g.k_d * st.zf2 + g.k_p * st.zf1)));
+    let c = (g.k_z + g.k_d) * st.zf2 + g.k_p * st.zf1;
+    let (yf_zf2, yf_b, yf_c) = yf.tr_mul_vec3(&st.zf2, &b, &c);
+    let theta_est = st.theta_hat + g.delta * yf_zf2;
+    let (dyf, y_zf2) = inner.regressor_update(&ctx.kin.p, yf, g.k_z, &st.zf2);
+    let wrench = -(inner.mul_vec(&theta_est)) - g.delta * ctx.kin.r.tr_mul_vec(&yf.mul_vec(&yf_b));
     AdaptiveOutput {
-        tau,
+        wrench,
         theta_est,
         dzf1: ctx.z1 - g.k_z * st.zf1,
         dzf2: ctx.z2 - g.k_z * st.zf2,
-        dyf: y - g.k_z * yf,
-        dtheta_hat,
+        dyf,
+        dtheta_hat: g.delta * (yf_c - y_zf2),
     }
 }
 
@@ -138,7 +179,9 @@ mod tests {
     use crate::Vec3;
 
     fn lcg(seed: &mut u64) -> f64 {
-        *seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        *seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
         ((*seed >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
     }
 
@@ -149,7 +192,14 @@ mod tests {
         let kc = Kinematics::new(&gamma_c, &omega_c);
         let zeta = Vec3::new(lcg(s) * 500.0, lcg(s) * 500.0, -20000.0 + lcg(s) * 100.0);
         let x_c = Vec6::new(gamma_c.x, gamma_c.y, gamma_c.z, zeta.x, zeta.y, zeta.z);
-        let y_c = Vec6::new(omega_c.x, omega_c.y, omega_c.z, 5.0 + lcg(s), lcg(s), lcg(s));
+        let y_c = Vec6::new(
+            omega_c.x,
+            omega_c.y,
+            omega_c.z,
+            5.0 + lcg(s),
+            lcg(s),
+            lcg(s),
+        );
         let ydot_c = Vec6::from_fn(|_, _| lcg(s) * 0.1);
         Desired {
             x_c,
@@ -159,6 +209,8 @@ mod tests {
             rdot_c: kc.rdot,
             gammadot_c: kc.r.a * omega_c,
             gammaddot_c: Vec3::zeros(),
+            xdot_c: kc.r.mul_vec(&y_c),
+            xddot_c: kc.rdot.mul_vec(&y_c) + kc.r.mul_vec(&ydot_c),
         }
     }
 
@@ -170,25 +222,54 @@ mod tests {
         let mut s = 3u64;
         let mut worst: f64 = 0.0;
         for munk in [false, true] {
-            for g in [AdaptiveGains::PAPER_A, AdaptiveGains::PAPER_B, AdaptiveGains { k_p: 2.0, k_d: 5.0, k_z: 1.5, delta: 7.0 }] {
+            for g in [
+                AdaptiveGains::PAPER_A,
+                AdaptiveGains::PAPER_B,
+                AdaptiveGains {
+                    k_p: 2.0,
+                    k_d: 5.0,
+                    k_z: 1.5,
+                    delta: 7.0,
+                },
+            ] {
                 for _ in 0..200 {
                     let d = random_desired(&mut s);
-                    let x = Vec6::new(lcg(&mut s) * 0.8, lcg(&mut s) * 1.2, lcg(&mut s) * 3.0, lcg(&mut s) * 300.0, lcg(&mut s) * 300.0, -20000.0 + lcg(&mut s) * 300.0);
+                    let x = Vec6::new(
+                        lcg(&mut s) * 0.8,
+                        lcg(&mut s) * 1.2,
+                        lcg(&mut s) * 3.0,
+                        lcg(&mut s) * 300.0,
+                        lcg(&mut s) * 300.0,
+                        -20000.0 + lcg(&mut s) * 300.0,
+                    );
                     let y = Vec6::from_fn(|i, _| lcg(&mut s) * if i < 3 { 0.3 } else { 10.0 });
                     let st = AdaptiveState {
                         zf1: Vec6::from_fn(|_, _| lcg(&mut s) * 30.0),
                         zf2: Vec6::from_fn(|_, _| lcg(&mut s) * 10.0),
-                        yf: Mat68::zeros(),
+                        yf: Reg::ZERO,
                         theta_hat: th,
                     };
-                    let ctx = TrackingContext::new(&x, &y, &d, prm.g_m_s2, munk);
+                    let ctx = TrackingContext::new(&x, &y, &d.xref(), prm.g_m_s2, munk);
                     let b = b_vec(&ctx, &g, &st);
-                    let lhs = regressor(&ctx, &g, &b) * th;
-                    let n12 = coriolis_gravity(&Trig::new(&Vec3::new(x[0], x[1], x[2])), &y, prm.g_m_s2, munk) * th;
+                    let lhs = regressor(&ctx, &g, &b).mul_vec(&th);
+                    let n12 = coriolis_gravity(
+                        &Trig::new(&Vec3::new(x[0], x[1], x[2])),
+                        &y,
+                        prm.g_m_s2,
+                        munk,
+                    ) * th;
+                    // The compact regressor keeps the sparsity the Reg type assumes.
+                    let dense_y = regressor(&ctx, &g, &b).to_mat68();
+                    assert!(dense_y.fixed_view::<3, 4>(3, 0).iter().all(|v| *v == 0.0));
                     let dn = dense::build(&x, &y, &d, &m, &n12);
-                    let rhs = dn.h * (g.k_d * ctx.z2 + g.k_p * ctx.z1) + dn.hdot * b - dn.c1 * ctx.z2 - dn.c2;
+                    let rhs = dn.h * (g.k_d * ctx.z2 + g.k_p * ctx.z1) + dn.hdot * b
+                        - dn.c1 * ctx.z2
+                        - dn.c2;
                     // Scale: the largest single term, so cancellation does not hide errors.
-                    let scale = (dn.h * (g.k_d * ctx.z2 + g.k_p * ctx.z1)).norm().max((dn.hdot * b).norm()).max(dn.c2.norm());
+                    let scale = (dn.h * (g.k_d * ctx.z2 + g.k_p * ctx.z1))
+                        .norm()
+                        .max((dn.hdot * b).norm())
+                        .max(dn.c2.norm());
                     let err = (lhs - rhs).norm() / scale;
                     worst = worst.max(err);
                     assert!(err < 1e-12, "relative error {err:e}");
@@ -198,17 +279,98 @@ mod tests {
         eprintln!("regressor identity: worst relative error {worst:e}");
     }
 
+    /// The factored evaluation (wrench = inner theta_est + ..., tau = P^T wrench, the merged
+    /// adaptive law) equals the spec's formulas written out with dense matrices.
+    #[test]
+    fn evaluate_matches_spec_formulas() {
+        let prm = AirshipParams::default();
+        let th = prm.theta();
+        let mut s = 5u64;
+        let g = AdaptiveGains::PAPER_A;
+        for _ in 0..50 {
+            let d = random_desired(&mut s);
+            let x = Vec6::new(
+                lcg(&mut s) * 0.5,
+                lcg(&mut s) * 0.5,
+                lcg(&mut s) * 3.0,
+                lcg(&mut s) * 300.0,
+                lcg(&mut s) * 300.0,
+                -20000.0,
+            );
+            let y = Vec6::from_fn(|i, _| lcg(&mut s) * if i < 3 { 0.3 } else { 10.0 });
+            let mut yf = Reg::ZERO;
+            for i in 0..3 {
+                for j in 0..8 {
+                    yf.top[i][j] = lcg(&mut s) * 1e-3;
+                }
+                for j in 0..4 {
+                    yf.bot[i][j] = lcg(&mut s) * 1e-3;
+                }
+            }
+            let st = AdaptiveState {
+                zf1: Vec6::from_fn(|_, _| lcg(&mut s) * 30.0),
+                zf2: Vec6::from_fn(|_, _| lcg(&mut s) * 10.0),
+                yf,
+                theta_hat: th * 1.1,
+            };
+            let ctx = TrackingContext::new(&x, &y, &d.xref(), prm.g_m_s2, false);
+            let out = evaluate(&ctx, &g, &st);
+            let b = b_vec(&ctx, &g, &st);
+            let ym = regressor(&ctx, &g, &b).to_mat68();
+            let yfm = yf.to_mat68();
+            let kappa = g.delta * yfm.transpose() * st.zf2;
+            let est = st.theta_hat + kappa;
+            let tau = -(ym * est) - g.delta * yfm * (yfm.transpose() * b);
+            let dth = g.delta * (g.k_z * yfm - ym).transpose() * st.zf2
+                + g.delta * yfm.transpose() * (g.k_d * st.zf2 + g.k_p * st.zf1);
+            assert!((out.tau(&ctx) - tau).norm() <= 1e-12 * tau.norm());
+            assert!(
+                (ctx.kin.r.to_mat6().transpose() * tau - out.wrench).norm()
+                    <= 1e-12 * out.wrench.norm()
+            );
+            assert!((out.theta_est - est).norm() <= 1e-14 * est.norm());
+            assert!((out.dtheta_hat - dth).norm() <= 1e-12 * dth.norm().max(1e-30));
+            assert!(
+                (out.dyf.to_mat68() - (ym - g.k_z * yfm)).abs().max() <= 1e-12 * ym.abs().max()
+            );
+        }
+    }
+
     #[test]
     fn gain_conditions() {
         assert!(AdaptiveGains::PAPER_A.validate().is_ok());
         assert!(AdaptiveGains::PAPER_B.validate().is_ok());
-        let e = AdaptiveGains { delta: 0.2, ..AdaptiveGains::PAPER_A }.validate().unwrap_err().to_string();
+        let e = AdaptiveGains {
+            delta: 0.2,
+            ..AdaptiveGains::PAPER_A
+        }
+        .validate()
+        .unwrap_err()
+        .to_string();
         assert!(e.contains("gains.delta") && e.contains("1/k_d"), "{e}");
         // k_z^2 - k_z k_d + k_p = 0: k_z = 2, k_d = 3, k_p = 2.
-        let e = AdaptiveGains { k_p: 2.0, k_d: 3.0, k_z: 2.0, delta: 1.0 }.validate().unwrap_err().to_string();
+        let e = AdaptiveGains {
+            k_p: 2.0,
+            k_d: 3.0,
+            k_z: 2.0,
+            delta: 1.0,
+        }
+        .validate()
+        .unwrap_err()
+        .to_string();
         assert!(e.contains("k_z^2 - k_z k_d + k_p"), "{e}");
-        assert!(AdaptiveGains { k_p: -1.0, ..AdaptiveGains::PAPER_A }.validate().is_err());
-        assert!(AdaptiveGains { k_d: f64::NAN, ..AdaptiveGains::PAPER_A }.validate().is_err());
+        assert!(AdaptiveGains {
+            k_p: -1.0,
+            ..AdaptiveGains::PAPER_A
+        }
+        .validate()
+        .is_err());
+        assert!(AdaptiveGains {
+            k_d: f64::NAN,
+            ..AdaptiveGains::PAPER_A
+        }
+        .validate()
+        .is_err());
     }
 
     #[test]
@@ -220,7 +382,11 @@ mod tests {
         let (zf1, _) = g.initial_filters(&z1, &z2);
         let want = Vec6::new(0.0, -0.0364869, -1.36986e-4, -28.76712, -47.94521, 19.15068);
         for i in 0..6 {
-            assert!((zf1[i] - want[i]).abs() <= 5e-6 * want[i].abs().max(1e-4), "zf1[{i}] = {}", zf1[i]);
+            assert!(
+                (zf1[i] - want[i]).abs() <= 5e-6 * want[i].abs().max(1e-4),
+                "zf1[{i}] = {}",
+                zf1[i]
+            );
         }
     }
 }

@@ -3,8 +3,10 @@
 
 pub mod adaptive;
 pub mod pid;
+pub mod regressor;
 pub mod tracking;
 
 pub use adaptive::{AdaptiveGains, AdaptiveOutput, AdaptiveState};
 pub use pid::{PidGains, PidMode};
+pub use regressor::Reg;
 pub use tracking::TrackingContext;

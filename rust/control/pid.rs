@@ -65,7 +65,11 @@ impl PidGains {
 
     /// Gains must be finite and non-negative.
     pub fn validate(&self) -> Result<(), SimError> {
-        for (name, v) in [("pid.k_p", &self.k_p), ("pid.k_i", &self.k_i), ("pid.k_d", &self.k_d)] {
+        for (name, v) in [
+            ("pid.k_p", &self.k_p),
+            ("pid.k_i", &self.k_i),
+            ("pid.k_d", &self.k_d),
+        ] {
             for i in 0..6 {
                 let p = format!("{name}[{i}]");
                 check_finite(&p, v[i])?;
@@ -89,7 +93,7 @@ impl PidGains {
 #[inline]
 pub fn computed_torque(ctx: &TrackingContext, m: &Mat6, theta: &Vec8, accel: &Vec6) -> Vec6 {
     let p = &ctx.kin.p;
-    p.tr_mul_vec(&(m * (p.mul_vec(accel) - ctx.w) - ctx.t_mat * theta))
+    p.tr_mul_vec(&(m * (p.mul_vec(accel) - ctx.w) - ctx.t_reg.mul_vec(theta)))
 }
 
 #[cfg(test)]
@@ -118,11 +122,18 @@ mod tests {
             rdot_c: kc.rdot,
             gammadot_c: kc.r.a * wc,
             gammaddot_c: Vec3::zeros(),
+            xdot_c: Vec6::zeros(),
+            xddot_c: Vec6::zeros(),
+        };
+        let d = Desired {
+            xdot_c: d.r_c.mul_vec(&d.y_c),
+            xddot_c: d.rdot_c.mul_vec(&d.y_c) + d.r_c.mul_vec(&d.ydot_c),
+            ..d
         };
         let x = Vec6::new(0.05, 0.1, -0.2, -300.0, 0.0, -19800.0);
         let y = Vec6::new(0.01, -0.02, 0.03, 5.0, 0.3, -0.4);
-        let ctx = TrackingContext::new(&x, &y, &d, prm.g_m_s2, false);
-        let n12 = ctx.t_mat * th;
+        let ctx = TrackingContext::new(&x, &y, &d.xref(), prm.g_m_s2, false);
+        let n12 = ctx.t_reg.mul_vec(&th);
         let dn = dense::build(&x, &y, &d, &m, &n12);
         let a = Vec6::new(0.1, -0.2, 0.3, 1.0, -2.0, 3.0);
         let want = dn.h * a + dn.c1 * ctx.z2 + dn.c2;

@@ -5,13 +5,13 @@
 //!       - P^T (N1 + N2 - M ydot_c)` (corrected sign of the `ydot_c` term).
 //!
 //! Everything the regressor and the computed-torque law need is written through the single
-//! 6-vector `w = P [(Rdot - Rdot_c) y_c + (R - R_c) ydot_c] + P Rdot P (z2 - (R - R_c) y_c) - ydot_c`,
-//! for which `-C1 z2 - C2 = P^T M w + P^T T theta` (derivation in `docs/derivations.md`).
+//! 6-vector `w = P (Rdot y - xddot_c)`, `xddot_c = Rdot_c y_c + R_c ydot_c`, for which
+//! `-C1 z2 - C2 = P^T M w + P^T T theta` (derivation in `docs/derivations.md`).
 
-use crate::dynamics::coriolis_gravity;
+use crate::control::regressor::Reg;
 use crate::kinematics::{Blk, Kinematics};
-use crate::reference::Desired;
-use crate::{Mat68, Vec3, Vec6};
+use crate::reference::XRef;
+use crate::{Vec3, Vec6};
 
 /// Per-evaluation context shared by the controller and the plant: kinematics at the current
 /// state, `T(gamma, y)`, the tracking errors and the vector `w`.
@@ -21,36 +21,35 @@ pub struct TrackingContext {
     /// `P Rdot` (block diagonal).
     pub p_rdot: Blk,
     /// `T(gamma, y)` with `N1 + N2 = T theta`.
-    pub t_mat: Mat68,
+    pub t_reg: Reg,
     pub z1: Vec6,
     pub z2: Vec6,
+    /// `Rdot y - xddot_c` (so that `w = P` times this).
+    pub rdy_minus_xddc: Vec6,
     /// See the module documentation.
     pub w: Vec6,
 }
 
 impl TrackingContext {
     #[inline]
-    pub fn new(x: &Vec6, y: &Vec6, d: &Desired, g_m_s2: f64, munk: bool) -> Self {
+    pub fn new(x: &Vec6, y: &Vec6, d: &XRef, g_m_s2: f64, munk: bool) -> Self {
         let gamma = Vec3::new(x[0], x[1], x[2]);
         let omega = Vec3::new(y[0], y[1], y[2]);
         let kin = Kinematics::new(&gamma, &omega);
-        let t_mat = coriolis_gravity(&kin.trig, y, g_m_s2, munk);
+        let t_reg = Reg::coriolis(&kin.trig, y, g_m_s2, munk);
         let z1 = x - d.x_c;
-        let ry = kin.r.mul_vec(y);
-        let z2 = ry - d.r_c.mul_vec(&d.y_c);
-        // (R - R_c) y_c and (Rdot - Rdot_c) y_c + (R - R_c) ydot_c.
-        let dr = kin.r.sub(&d.r_c);
-        let dr_yc = dr.mul_vec(&d.y_c);
-        let s = kin.rdot.sub(&d.rdot_c).mul_vec(&d.y_c) + dr.mul_vec(&d.ydot_c);
-        let p_rdot = kin.p.mul(&kin.rdot);
-        let w = kin.p.mul_vec(&s) + p_rdot.mul_vec(&kin.p.mul_vec(&(z2 - dr_yc))) - d.ydot_c;
-        TrackingContext { kin, p_rdot, t_mat, z1, z2, w }
-    }
-
-    /// `P Rdot P a`.
-    #[inline]
-    pub fn p_rdot_p(&self, a: &Vec6) -> Vec6 {
-        self.p_rdot.mul_vec(&self.kin.p.mul_vec(a))
+        let z2 = kin.r.mul_vec(y) - d.xdot_c;
+        let rdy_minus_xddc = kin.rdot.mul_vec(y) - d.xddot_c;
+        let w = kin.p.mul_vec(&rdy_minus_xddc);
+        TrackingContext {
+            kin,
+            p_rdot: kin.p.mul(&kin.rdot),
+            t_reg,
+            z1,
+            z2,
+            rdy_minus_xddc,
+            w,
+        }
     }
 }
 
@@ -58,6 +57,7 @@ impl TrackingContext {
 pub(crate) mod dense {
     //! Direct (dense, unoptimized) H, Hdot, C1, C2 of spec section 5 for the identity tests.
     use super::*;
+    use crate::reference::Desired;
     use crate::Mat6;
 
     pub struct Dense {
@@ -79,5 +79,34 @@ pub(crate) mod dense {
             - p.transpose() * m * p * ((rdot - rdotc) * d.y_c + (r - rc) * d.ydot_c)
             - p.transpose() * (n12 - m * d.ydot_c);
         Dense { h, hdot, c1, c2 }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::reference::{AttitudeMode, Helix, ReferenceGenerator, Trajectory};
+    use std::sync::Arc;
+
+    /// The reference generator's xdot_c and xddot_c equal R_c y_c and Rdot_c y_c + R_c ydot_c
+    /// (the identities the factored w relies on), on the paper helix and a wavy helix.
+    #[test]
+    fn desired_xdot_xddot_are_consistent() {
+        let trajs: Vec<Arc<dyn Trajectory>> = vec![
+            Arc::new(Helix::paper()),
+            Arc::new(Helix::new(300.0, 0.02, -1.5, Vec3::new(10.0, -20.0, -19000.0), 0.7).unwrap()),
+        ];
+        for tr in trajs {
+            let g = ReferenceGenerator::new(tr, AttitudeMode::Frenet).unwrap();
+            let mut psi = 0.0;
+            for k in 0..50 {
+                let d = g.eval(k as f64 * 7.3, psi).unwrap();
+                psi = d.x_c[2];
+                let xd = d.r_c.mul_vec(&d.y_c);
+                let xdd = d.rdot_c.mul_vec(&d.y_c) + d.r_c.mul_vec(&d.ydot_c);
+                assert!((xd - d.xdot_c).norm() <= 1e-13 * xd.norm().max(1.0));
+                assert!((xdd - d.xddot_c).norm() <= 1e-13 * xdd.norm().max(1e-3));
+            }
+        }
     }
 }

@@ -23,7 +23,12 @@ impl AirData {
         let v2 = u * u + v * v + w * w;
         let alpha = w.atan2(u);
         let beta = (v * alpha.cos()).atan2(u);
-        AirData { speed_m_s: v2.sqrt(), q_pa: 0.5 * rho_kg_m3 * v2, alpha_rad: alpha, beta_rad: beta }
+        AirData {
+            speed_m_s: v2.sqrt(),
+            q_pa: 0.5 * rho_kg_m3 * v2,
+            alpha_rad: alpha,
+            beta_rad: beta,
+        }
     }
 }
 
@@ -80,12 +85,18 @@ mod tests {
         let b = (v * a.cos()).atan2(u);
         let q = 0.5 * 0.089 * (u * u + v * v + w * w);
         let n3 = aero_forces(&prm, &ad);
-        let want_m = -q * 7.7e4 * ((a / 2.0).cos() * (2.0 * a).sin() + (2.0 * a).sin() + a.sin() * a.sin().abs());
-        let want_x = -q * 657.0 * (a.cos().powi(2) * b.cos().powi(2) + (2.0 * a).sin() * (a / 2.0).sin());
+        let want_m = -q
+            * 7.7e4
+            * ((a / 2.0).cos() * (2.0 * a).sin() + (2.0 * a).sin() + a.sin() * a.sin().abs());
+        let want_x =
+            -q * 657.0 * (a.cos().powi(2) * b.cos().powi(2) + (2.0 * a).sin() * (a / 2.0).sin());
         let want_l = q * 2.4e4 * b.sin() * b.sin().abs();
         assert!((n3[1] - want_m).abs() < 1e-9 * want_m.abs());
         assert!((n3[3] - want_x).abs() < 1e-9 * want_x.abs());
         assert!((n3[0] - want_l).abs() < 1e-9 * want_l.abs());
-        assert!(n3[1] < 0.0 && n3[5] < 0.0, "restoring pitch moment and lift sign");
+        assert!(
+            n3[1] < 0.0 && n3[5] < 0.0,
+            "restoring pitch moment and lift sign"
+        );
     }
 }

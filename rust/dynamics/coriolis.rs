@@ -59,7 +59,9 @@ mod tests {
     use crate::Vec3;
 
     fn lcg(seed: &mut u64) -> f64 {
-        *seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        *seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
         ((*seed >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
     }
 
@@ -98,7 +100,10 @@ mod tests {
                 let tt = coriolis_gravity(&Trig::new(&gamma), &y, prm.g_m_s2, munk) * th;
                 let want = kirchhoff(&prm, &gamma, &y, munk);
                 let err = (tt - want).norm() / want.norm();
-                assert!(err < 1e-13, "munk={munk}: relative error {err:e}\n{tt}\n{want}");
+                assert!(
+                    err < 1e-13,
+                    "munk={munk}: relative error {err:e}\n{tt}\n{want}"
+                );
             }
         }
     }

@@ -20,12 +20,42 @@ pub fn input_matrix(prm: &AirshipParams, q_pa: f64) -> Mat6 {
     let y4 = 2.0 * q_pa * prm.c_y[3];
     let z4 = 2.0 * q_pa * prm.c_z[3];
     Mat6::new(
-        -zp * s, zp * s, yp, -yp, 0.0, 0.0,
-        zp * c, zp * c, -xp, -xp, 0.0, -m4,
-        xp * s - yp * c, -xp * s + yp * c, 0.0, 0.0, -n4, 0.0,
-        c, c, 0.0, 0.0, 0.0, 0.0,
-        s, -s, 0.0, 0.0, y4, 0.0,
-        0.0, 0.0, 1.0, 1.0, 0.0, -z4,
+        -zp * s,
+        zp * s,
+        yp,
+        -yp,
+        0.0,
+        0.0,
+        zp * c,
+        zp * c,
+        -xp,
+        -xp,
+        0.0,
+        -m4,
+        xp * s - yp * c,
+        -xp * s + yp * c,
+        0.0,
+        0.0,
+        -n4,
+        0.0,
+        c,
+        c,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        s,
+        -s,
+        0.0,
+        0.0,
+        y4,
+        0.0,
+        0.0,
+        0.0,
+        1.0,
+        1.0,
+        0.0,
+        -z4,
     )
 }
 
@@ -33,7 +63,14 @@ pub fn input_matrix(prm: &AirshipParams, q_pa: f64) -> Mat6 {
 /// delta_R, delta_E]` with `F_i = hypot(u_i, u_{i+2})`, `mu_i = atan2(u_{i+2}, u_i)`.
 #[inline]
 pub fn actuators(u: &Vec6) -> Vec6 {
-    Vec6::new(u[0].hypot(u[2]), u[1].hypot(u[3]), u[2].atan2(u[0]), u[3].atan2(u[1]), u[4], u[5])
+    Vec6::new(
+        u[0].hypot(u[2]),
+        u[1].hypot(u[3]),
+        u[2].atan2(u[0]),
+        u[3].atan2(u[1]),
+        u[4],
+        u[5],
+    )
 }
 
 #[cfg(test)]
@@ -49,9 +86,13 @@ mod tests {
             let (s, c) = prm.xi_rad.sin_cos();
             let (xp, yp) = (prm.x_p_m, prm.y_p_m);
             let (cm4, cn4, cy4, cz4) = (prm.c_m[3], prm.c_n[3], prm.c_y[3], prm.c_z[3]);
-            let want = 16.0 * q * q * yp * c * (cm4 + xp * cz4) * (cn4 * s + cy4 * xp * s - cy4 * yp * c);
+            let want =
+                16.0 * q * q * yp * c * (cm4 + xp * cz4) * (cn4 * s + cy4 * xp * s - cy4 * yp * c);
             let det = b.determinant();
-            assert!((det - want).abs() < 1e-9 * want.abs(), "det {det:e} vs {want:e}");
+            assert!(
+                (det - want).abs() < 1e-9 * want.abs(),
+                "det {det:e} vs {want:e}"
+            );
         }
         assert!(input_matrix(&prm, 0.0).determinant().abs() < 1e-6);
     }
@@ -62,8 +103,16 @@ mod tests {
         let b = input_matrix(&prm, 1.0);
         let (s, c) = prm.xi_rad.sin_cos();
         let cases = [
-            (0, Vec3::new(prm.x_p_m, prm.y_p_m, prm.z_p_m), Vec3::new(c, s, 0.0)),
-            (1, Vec3::new(prm.x_p_m, -prm.y_p_m, prm.z_p_m), Vec3::new(c, -s, 0.0)),
+            (
+                0,
+                Vec3::new(prm.x_p_m, prm.y_p_m, prm.z_p_m),
+                Vec3::new(c, s, 0.0),
+            ),
+            (
+                1,
+                Vec3::new(prm.x_p_m, -prm.y_p_m, prm.z_p_m),
+                Vec3::new(c, -s, 0.0),
+            ),
             (2, Vec3::new(prm.x_p_m, prm.y_p_m, prm.z_p_m), Vec3::z()),
             (3, Vec3::new(prm.x_p_m, -prm.y_p_m, prm.z_p_m), Vec3::z()),
         ];
@@ -78,7 +127,14 @@ mod tests {
     #[test]
     fn actuators_invert_thrust_decomposition() {
         let (f1, f2, m1, m2) = (1200.0f64, 800.0f64, 0.4f64, -2.0f64);
-        let u = Vec6::new(f1 * m1.cos(), f2 * m2.cos(), f1 * m1.sin(), f2 * m2.sin(), 0.1, -0.2);
+        let u = Vec6::new(
+            f1 * m1.cos(),
+            f2 * m2.cos(),
+            f1 * m1.sin(),
+            f2 * m2.sin(),
+            0.1,
+            -0.2,
+        );
         let a = actuators(&u);
         let want = Vec6::new(f1, f2, m1, m2, 0.1, -0.2);
         assert!((a - want).norm() < 1e-12);

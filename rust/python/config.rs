@@ -23,37 +23,62 @@ fn join(path: &str, key: &str) -> String {
 }
 
 fn repr(v: &Bound<'_, PyAny>) -> String {
-    v.repr().map(|r| r.to_string()).unwrap_or_else(|_| "<unprintable>".into())
+    v.repr()
+        .map(|r| r.to_string())
+        .unwrap_or_else(|_| "<unprintable>".into())
 }
 
 fn item<'py>(d: &Bound<'py, PyDict>, key: &str, path: &str) -> Result<Bound<'py, PyAny>, SimError> {
     match d.get_item(key) {
         Ok(Some(v)) => Ok(v),
-        Ok(None) => Err(SimError::config(join(path, key), "<missing>", "is required")),
+        Ok(None) => Err(SimError::config(
+            join(path, key),
+            "<missing>",
+            "is required",
+        )),
         Err(e) => Err(SimError::config(join(path, key), "<error>", e.to_string())),
     }
 }
 
 fn number(v: &Bound<'_, PyAny>, name: &str) -> Result<f64, SimError> {
     if v.is_instance_of::<pyo3::types::PyString>() {
-        return Err(SimError::config(name, repr(v), "must be a real number, not a string"));
+        return Err(SimError::config(
+            name,
+            repr(v),
+            "must be a real number, not a string",
+        ));
     }
-    v.extract::<f64>().map_err(|_| SimError::config(name, repr(v), "must be a real number"))
+    v.extract::<f64>()
+        .map_err(|_| SimError::config(name, repr(v), "must be a real number"))
 }
 
 pub fn f64_at(d: &Bound<'_, PyDict>, key: &str, path: &str) -> Result<f64, SimError> {
     number(&item(d, key, path)?, &join(path, key))
 }
 
-pub fn arr_at<const K: usize>(d: &Bound<'_, PyDict>, key: &str, path: &str) -> Result<[f64; K], SimError> {
+pub fn arr_at<const K: usize>(
+    d: &Bound<'_, PyDict>,
+    key: &str,
+    path: &str,
+) -> Result<[f64; K], SimError> {
     let name = join(path, key);
     let v = item(d, key, path)?;
     let seq: Vec<Bound<'_, PyAny>> = v
         .try_iter()
         .and_then(|it| it.collect::<PyResult<Vec<_>>>())
-        .map_err(|_| SimError::config(&name, repr(&v), format!("must be a sequence of {K} numbers")))?;
+        .map_err(|_| {
+            SimError::config(
+                &name,
+                repr(&v),
+                format!("must be a sequence of {K} numbers"),
+            )
+        })?;
     if seq.len() != K {
-        return Err(SimError::config(&name, repr(&v), format!("must have exactly {K} entries, got {}", seq.len())));
+        return Err(SimError::config(
+            &name,
+            repr(&v),
+            format!("must have exactly {K} entries, got {}", seq.len()),
+        ));
     }
     let mut out = [0.0; K];
     for (i, x) in seq.iter().enumerate() {
@@ -62,19 +87,31 @@ pub fn arr_at<const K: usize>(d: &Bound<'_, PyDict>, key: &str, path: &str) -> R
     Ok(out)
 }
 
-fn dict_at<'py>(d: &Bound<'py, PyDict>, key: &str, path: &str) -> Result<Bound<'py, PyDict>, SimError> {
+fn dict_at<'py>(
+    d: &Bound<'py, PyDict>,
+    key: &str,
+    path: &str,
+) -> Result<Bound<'py, PyDict>, SimError> {
     let v = item(d, key, path)?;
-    v.cast_into::<PyDict>().map_err(|e| SimError::config(join(path, key), repr(e.into_inner().as_any()), "must be a dict"))
+    v.cast_into::<PyDict>().map_err(|e| {
+        SimError::config(
+            join(path, key),
+            repr(e.into_inner().as_any()),
+            "must be a dict",
+        )
+    })
 }
 
 fn str_at(d: &Bound<'_, PyDict>, key: &str, path: &str) -> Result<String, SimError> {
     let v = item(d, key, path)?;
-    v.extract::<String>().map_err(|_| SimError::config(join(path, key), repr(&v), "must be a string"))
+    v.extract::<String>()
+        .map_err(|_| SimError::config(join(path, key), repr(&v), "must be a string"))
 }
 
 fn bool_at(d: &Bound<'_, PyDict>, key: &str, path: &str) -> Result<bool, SimError> {
     let v = item(d, key, path)?;
-    v.extract::<bool>().map_err(|_| SimError::config(join(path, key), repr(&v), "must be True or False"))
+    v.extract::<bool>()
+        .map_err(|_| SimError::config(join(path, key), repr(&v), "must be True or False"))
 }
 
 fn vec3(a: [f64; 3]) -> Vec3 {
@@ -121,8 +158,15 @@ fn trajectory(d: &Bound<'_, PyDict>) -> Result<Arc<dyn Trajectory>, SimError> {
             vec3(arr_at::<3>(d, "center_m", path)?),
             f64_at(d, "phase_rad", path)?,
         )?)),
-        "line" => Ok(Arc::new(Line::new(vec3(arr_at::<3>(d, "start_m", path)?), vec3(arr_at::<3>(d, "velocity_m_s", path)?))?)),
-        other => Err(SimError::config("trajectory.kind", format!("{other:?}"), "must be \"helix\" or \"line\"")),
+        "line" => Ok(Arc::new(Line::new(
+            vec3(arr_at::<3>(d, "start_m", path)?),
+            vec3(arr_at::<3>(d, "velocity_m_s", path)?),
+        )?)),
+        other => Err(SimError::config(
+            "trajectory.kind",
+            format!("{other:?}"),
+            "must be \"helix\" or \"line\"",
+        )),
     }
 }
 
@@ -140,11 +184,19 @@ fn controller(d: &Bound<'_, PyDict>) -> Result<ControllerConfig, SimError> {
             k_i: Vec6::from(arr_at::<6>(d, "k_i", path)?),
             k_d: Vec6::from(arr_at::<6>(d, "k_d", path)?),
             mode: PidMode::parse(&str_at(d, "mode", path)?).map_err(|e| match e {
-                SimError::Config { value, reason, .. } => SimError::Config { param: "controller.mode".into(), value, reason },
+                SimError::Config { value, reason, .. } => SimError::Config {
+                    param: "controller.mode".into(),
+                    value,
+                    reason,
+                },
                 other => other,
             })?,
         })),
-        other => Err(SimError::config("controller.kind", format!("{other:?}"), "must be \"adaptive\" or \"pid\"")),
+        other => Err(SimError::config(
+            "controller.kind",
+            format!("{other:?}"),
+            "must be \"adaptive\" or \"pid\"",
+        )),
     }
 }
 
@@ -155,7 +207,13 @@ pub fn scenario(d: &Bound<'_, PyDict>) -> Result<Scenario, SimError> {
     let attitude_mode = match str_at(d, "attitude_mode", "")?.as_str() {
         "frenet" => AttitudeMode::Frenet,
         "level" => AttitudeMode::Level,
-        other => return Err(SimError::config("attitude_mode", format!("{other:?}"), "must be \"frenet\" or \"level\"")),
+        other => {
+            return Err(SimError::config(
+                "attitude_mode",
+                format!("{other:?}"),
+                "must be \"frenet\" or \"level\"",
+            ))
+        }
     };
     let ini = dict_at(d, "initial", "")?;
     let initial = InitialState {

@@ -21,7 +21,9 @@ fn class_name(e: &SimError) -> &'static str {
     match e {
         SimError::Config { .. } => "ConfigurationError",
         SimError::Diverged { .. } | SimError::NonFinite { .. } => "DivergenceError",
-        SimError::EulerSingularity { .. } | SimError::AirspeedTooLow { .. } | SimError::SingularInput { .. } => "SingularityError",
+        SimError::EulerSingularity { .. }
+        | SimError::AirspeedTooLow { .. }
+        | SimError::SingularInput { .. } => "SingularityError",
         SimError::FrenetDegenerate { .. } | SimError::FrenetFlip { .. } => "TrajectoryError",
         SimError::Interrupted { .. } => "KeyboardInterrupt",
     }
@@ -32,12 +34,21 @@ fn attributes<'py>(py: Python<'py>, e: &SimError) -> PyResult<Bound<'py, PyDict>
     let d = PyDict::new(py);
     d.set_item("t_s", e.time_s())?;
     match e {
-        SimError::Config { param, value, reason } => {
+        SimError::Config {
+            param,
+            value,
+            reason,
+        } => {
             d.set_item("param", param)?;
             d.set_item("value", value)?;
             d.set_item("reason", reason)?;
         }
-        SimError::Diverged { state, value, limit, .. } => {
+        SimError::Diverged {
+            state,
+            value,
+            limit,
+            ..
+        } => {
             d.set_item("state", state)?;
             d.set_item("value", value)?;
             d.set_item("limit", limit)?;
@@ -46,12 +57,18 @@ fn attributes<'py>(py: Python<'py>, e: &SimError) -> PyResult<Bound<'py, PyDict>
             d.set_item("state", state)?;
             d.set_item("value", value)?;
         }
-        SimError::EulerSingularity { theta_rad, limit_rad, .. } => {
+        SimError::EulerSingularity {
+            theta_rad,
+            limit_rad,
+            ..
+        } => {
             d.set_item("state", "x[1] (theta)")?;
             d.set_item("value", theta_rad)?;
             d.set_item("limit", limit_rad)?;
         }
-        SimError::AirspeedTooLow { speed_m_s, min_m_s, .. } => {
+        SimError::AirspeedTooLow {
+            speed_m_s, min_m_s, ..
+        } => {
             d.set_item("state", "airspeed |[u, v, w]| (m/s)")?;
             d.set_item("value", speed_m_s)?;
             d.set_item("limit", min_m_s)?;
@@ -77,10 +94,60 @@ pub fn to_pyerr(py: Python<'_>, e: &SimError) -> PyErr {
     build(py, e).unwrap_or_else(|err| err)
 }
 
+/// Numbers printed by `Display` come out in full decimal (hundreds of digits for 1e-300):
+/// shorten every such long number in a configuration value or reason to Rust's `Debug` form
+/// (`1e-300`). Other text is kept as is.
+fn tidy_numbers(text: &str) -> String {
+    if text.len() <= 24 {
+        return text.to_string();
+    }
+    let mut out = String::with_capacity(text.len().min(256));
+    let mut token = String::new();
+    let flush = |token: &mut String, out: &mut String| {
+        if token.len() > 24 {
+            if let Ok(x) = token.parse::<f64>() {
+                out.push_str(&format!("{x:?}"));
+                token.clear();
+                return;
+            }
+        }
+        out.push_str(token);
+        token.clear();
+    };
+    for c in text.chars() {
+        if c.is_ascii_digit() || matches!(c, '.' | '-' | '+' | 'e' | 'E') {
+            token.push(c);
+        } else {
+            flush(&mut token, &mut out);
+            out.push(c);
+        }
+    }
+    flush(&mut token, &mut out);
+    out
+}
+
 fn build(py: Python<'_>, e: &SimError) -> PyResult<PyErr> {
+    let tidied;
+    let e = match e {
+        SimError::Config {
+            param,
+            value,
+            reason,
+        } => {
+            tidied = SimError::Config {
+                param: param.clone(),
+                value: tidy_numbers(value),
+                reason: tidy_numbers(reason),
+            };
+            &tidied
+        }
+        other => other,
+    };
     let msg = e.to_string();
-    if let SimError::Interrupted { .. } = e {
-        return Ok(PyKeyboardInterrupt::new_err(msg));
+    if let SimError::Interrupted { t_s } = e {
+        let exc = py.get_type::<PyKeyboardInterrupt>().call1((msg,))?;
+        exc.setattr("t_s", *t_s)?;
+        return Ok(PyErr::from_value(exc));
     }
     let module = py.import("stratotrack.errors")?;
     let cls = module.getattr(class_name(e))?;
@@ -94,7 +161,11 @@ fn build(py: Python<'_>, e: &SimError) -> PyResult<PyErr> {
 /// An internal error (a caught Rust panic): a bug in stratotrack, never the user's fault.
 pub fn internal(py: Python<'_>, what: &str) -> PyErr {
     let msg = format!("internal error in stratotrack (please report): {what}");
-    match py.import("stratotrack.errors").and_then(|m| m.getattr("InternalError")).and_then(|c| c.call1((msg.clone(),))) {
+    match py
+        .import("stratotrack.errors")
+        .and_then(|m| m.getattr("InternalError"))
+        .and_then(|c| c.call1((msg.clone(),)))
+    {
         Ok(exc) => PyErr::from_value(exc),
         Err(_) => PyRuntimeError::new_err(msg),
     }

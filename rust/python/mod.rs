@@ -31,15 +31,18 @@ mod _core {
     /// Actuator outputs of Remark 3 for an (n, 6) array of u: (n, 6) array of
     /// [F_1, F_2, mu_1, mu_2, delta_R, delta_E].
     #[pyfunction]
-    fn actuators<'py>(py: Python<'py>, u: numpy::PyReadonlyArray2<'py, f64>) -> PyResult<Bound<'py, numpy::PyArray2<f64>>> {
+    fn actuators<'py>(
+        py: Python<'py>,
+        u: numpy::PyReadonlyArray2<'py, f64>,
+    ) -> PyResult<Bound<'py, numpy::PyArray2<f64>>> {
         super::simulator::actuators_array(py, u)
     }
 
     /// The true parameter vector theta of an airship parameter dict.
     #[pyfunction]
     fn theta_of(params: &Bound<'_, pyo3::types::PyDict>) -> PyResult<Vec<f64>> {
-        let p = super::config::airship(params, "plant").map_err(|e| super::errors::to_pyerr(params.py(), &e))?;
+        let p = super::config::airship(params, "plant")
+            .map_err(|e| super::errors::to_pyerr(params.py(), &e))?;
         Ok(p.theta().as_slice().to_vec())
     }
 }
-

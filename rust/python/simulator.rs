@@ -6,6 +6,7 @@
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray2, PyUntypedArrayMethods};
+use pyo3::exceptions::PyKeyboardInterrupt;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -22,7 +23,12 @@ pub struct PySimulator {
     inner: Simulator,
 }
 
-fn array2<'py>(py: Python<'py>, v: Vec<f64>, n: usize, w: usize) -> PyResult<Bound<'py, PyArray2<f64>>> {
+fn array2<'py>(
+    py: Python<'py>,
+    v: Vec<f64>,
+    n: usize,
+    w: usize,
+) -> PyResult<Bound<'py, PyArray2<f64>>> {
     PyArray1::from_vec(py, v).reshape([n, w])
 }
 
@@ -45,7 +51,12 @@ fn record_dict<'py>(py: Python<'py>, r: Record) -> PyResult<Bound<'py, PyDict>> 
 
 /// Run one simulator with the GIL released; Ctrl-C and the progress callback are serviced
 /// every `SIGNAL_CHUNK` steps.
-fn run_detached(py: Python<'_>, sim: &Simulator, cfg: RunConfig, progress: Option<Py<PyAny>>) -> PyResult<(RunResult, Option<PyErr>)> {
+fn run_detached(
+    py: Python<'_>,
+    sim: &Simulator,
+    cfg: RunConfig,
+    progress: Option<Py<PyAny>>,
+) -> PyResult<(RunResult, Option<PyErr>)> {
     let mut py_err: Option<PyErr> = None;
     let total = cfg.n_steps().unwrap_or(0);
     let every = (total / 100).max(1);
@@ -63,7 +74,9 @@ fn run_detached(py: Python<'_>, sim: &Simulator, cfg: RunConfig, progress: Optio
                     });
                     r.map_err(|e| {
                         py_err = Some(e);
-                        SimError::Interrupted { t_s: done as f64 * cfg.dt_s }
+                        SimError::Interrupted {
+                            t_s: done as f64 * cfg.dt_s,
+                        }
                     })
                 })
             };
@@ -76,6 +89,149 @@ fn run_detached(py: Python<'_>, sim: &Simulator, cfg: RunConfig, progress: Optio
     }
 }
 
+/// `RunConfig::n_steps`, plus: a positive horizon shorter than half a step (which rounds to
+/// zero steps and would silently return only t = 0) is rejected.
+fn checked_steps(cfg: &RunConfig) -> Result<usize, SimError> {
+    let n = cfg.n_steps()?;
+    if n == 0 && cfg.t_final_s > 0.0 {
+        return Err(SimError::config(
+            "t_final_s",
+            format!("{:?}", cfg.t_final_s),
+            format!(
+                "is shorter than half a step dt_s = {:?}: the run would take no step",
+                cfg.dt_s
+            ),
+        ));
+    }
+    Ok(n)
+}
+
+/// Most numbers `states()` may return (800 MB of f64).
+const MAX_STATE_VALUES: usize = 100_000_000;
+
+/// A failure of the closed loop at t = 0 (nothing simulated yet) is a configuration error: name
+/// the part of the scenario to fix.
+fn failure_at_t0(e: SimError) -> SimError {
+    let (param, value) = match &e {
+        SimError::Config { .. } => return e,
+        SimError::FrenetDegenerate { what, value, .. } => {
+            ("trajectory", format!("{what} = {value:?}"))
+        }
+        SimError::FrenetFlip { e_b3, .. } => ("trajectory", format!("e_b3 = {e_b3:?}")),
+        SimError::NonFinite { state, value, .. } if state.starts_with("reference") => {
+            ("trajectory", format!("{state} = {value:?}"))
+        }
+        SimError::NonFinite { state, value, .. } => ("scenario", format!("{state} = {value:?}")),
+        SimError::EulerSingularity { theta_rad, .. } => {
+            ("initial.gamma_rad", format!("theta = {theta_rad:?}"))
+        }
+        SimError::AirspeedTooLow { speed_m_s, .. } => {
+            ("initial.upsilon_m_s", format!("airspeed = {speed_m_s:?}"))
+        }
+        SimError::Diverged { state, value, .. } => {
+            let p = if state.starts_with("airspeed") {
+                "initial.upsilon_m_s"
+            } else if state.starts_with("position error") {
+                "initial.zeta_m"
+            } else if state.starts_with("y[") {
+                "initial.omega_rad_s"
+            } else {
+                "scenario"
+            };
+            (p, format!("{state} = {value:?}"))
+        }
+        SimError::SingularInput { matrix, .. } => ("model", format!("matrix {matrix}")),
+        SimError::Interrupted { .. } => ("scenario", "interrupted".to_string()),
+    };
+    SimError::config(
+        param,
+        value,
+        format!("the closed loop is not defined at t = 0: {e}"),
+    )
+}
+
+/// The `ConfigurationError` for a scenario that fails at t = 0, chained (`__cause__`) to the
+/// simulation error (e.g. `TrajectoryError`) that the failure would raise during a run.
+fn t0_pyerr(py: Python<'_>, e: SimError) -> PyErr {
+    let is_config = matches!(e, SimError::Config { .. });
+    let err = to_pyerr(py, &failure_at_t0(e.clone()));
+    if !is_config {
+        err.set_cause(py, Some(to_pyerr(py, &e)));
+    }
+    err
+}
+
+/// Name of each recorded signal, its width and its data.
+fn signals(r: &Record) -> [(&'static str, usize, &[f64]); 10] {
+    [
+        ("t", 1, &r.t),
+        ("x", 6, &r.x),
+        ("y", 6, &r.y),
+        ("x_ref", 6, &r.x_ref),
+        ("y_ref", 6, &r.y_ref),
+        ("z1", 6, &r.z1),
+        ("z2", 6, &r.z2),
+        ("theta_est", 8, &r.theta_est),
+        ("u", 6, &r.u),
+        ("tau", 6, &r.raw),
+    ]
+}
+
+/// Guarantee that no NaN or infinity reaches Python: find the first recorded sample with a
+/// non-finite value (in any signal, or in the actuator outputs derived from u), cut the record
+/// there and report it as a `NonFinite` error at that sample's time (unless an earlier-stopping
+/// error is already set, whose time is then later or equal).
+fn sanitize(mut r: Record, error: Option<SimError>) -> (Record, Option<SimError>) {
+    let mut bad: Option<(usize, String, f64)> = None;
+    'rows: for k in 0..r.n {
+        for (name, w, data) in signals(&r) {
+            let row = &data[k * w..(k + 1) * w];
+            if let Some(j) = row.iter().position(|v| !v.is_finite()) {
+                bad = Some((
+                    k,
+                    if w == 1 {
+                        name.to_string()
+                    } else {
+                        format!("recorded {name}[{j}]")
+                    },
+                    row[j],
+                ));
+                break 'rows;
+            }
+        }
+        let u = Vec6::from_column_slice(&r.u[6 * k..6 * k + 6]);
+        let a = crate::dynamics::actuators(&u);
+        if let Some(j) = a.iter().position(|v| !v.is_finite()) {
+            bad = Some((
+                k,
+                format!("actuators[{j}] (from u = {:?})", u.as_slice()),
+                a[j],
+            ));
+            break 'rows;
+        }
+    }
+    let Some((k, state, value)) = bad else {
+        return (r, error);
+    };
+    let t_s = if r.t[k].is_finite() { r.t[k] } else { f64::NAN };
+    r.n = k;
+    r.t.truncate(k);
+    for v in [
+        &mut r.x,
+        &mut r.y,
+        &mut r.x_ref,
+        &mut r.y_ref,
+        &mut r.z1,
+        &mut r.z2,
+        &mut r.u,
+        &mut r.raw,
+    ] {
+        v.truncate(6 * k);
+    }
+    r.theta_est.truncate(8 * k);
+    (r, Some(SimError::NonFinite { t_s, state, value }))
+}
+
 #[pymethods]
 impl PySimulator {
     /// Build from a configuration dict (see `stratotrack.Scenario.to_config`).
@@ -86,7 +242,20 @@ impl PySimulator {
             .map_err(|e| to_pyerr(py, &e))?;
         let inner = catch_unwind(AssertUnwindSafe(|| Simulator::new(scn)))
             .map_err(|p| internal(py, &panic_text(p.as_ref())))?
-            .map_err(|e| to_pyerr(py, &e))?;
+            .map_err(|e| t0_pyerr(py, e))?;
+        // Evaluate the closed loop once at t = 0 (reference, initial state against the limits,
+        // finite controller output): a scenario that cannot even start is a configuration error.
+        let probe = RunConfig {
+            t_final_s: 0.0,
+            dt_s: 1.0,
+            record_every: 1,
+        };
+        let res = catch_unwind(AssertUnwindSafe(|| inner.run(&probe)))
+            .map_err(|p| internal(py, &panic_text(p.as_ref())))?;
+        let (_, err) = sanitize(res.record, res.error);
+        if let Some(e) = err {
+            return Err(t0_pyerr(py, e));
+        }
         Ok(PySimulator { inner })
     }
 
@@ -114,15 +283,32 @@ impl PySimulator {
         progress: Option<Py<PyAny>>,
     ) -> PyResult<(Bound<'py, PyDict>, Option<Py<PyAny>>)> {
         if record_every < 1 {
-            return Err(to_pyerr(py, &SimError::config("record_every", record_every, "must be >= 1")));
+            return Err(to_pyerr(
+                py,
+                &SimError::config("record_every", record_every, "must be >= 1"),
+            ));
         }
-        let cfg = RunConfig { t_final_s, dt_s, record_every: record_every as usize };
-        if let Err(e) = cfg.n_steps() {
+        let cfg = RunConfig {
+            t_final_s,
+            dt_s,
+            record_every: record_every as usize,
+        };
+        if let Err(e) = checked_steps(&cfg) {
             return Err(to_pyerr(py, &e));
         }
         let (res, py_err) = run_detached(py, &self.inner, cfg, progress)?;
-        let arrays = record_dict(py, res.record)?;
-        let err = match (py_err, res.error) {
+        let (record, error) = sanitize(res.record, res.error);
+        let arrays = record_dict(py, record)?;
+        let err = match (py_err, error) {
+            // Ctrl-C: raise our KeyboardInterrupt, whose message and `t_s` give the simulated time.
+            (Some(e), error) if e.is_instance_of::<PyKeyboardInterrupt>(py) => {
+                let t_s = error.as_ref().and_then(|e| e.time_s()).unwrap_or(f64::NAN);
+                Some(
+                    to_pyerr(py, &SimError::Interrupted { t_s })
+                        .into_value(py)
+                        .into_any(),
+                )
+            }
             (Some(e), _) => Some(e.into_value(py).into_any()),
             (None, Some(e)) => Some(to_pyerr(py, &e).into_value(py).into_any()),
             (None, None) => None,
@@ -132,9 +318,27 @@ impl PySimulator {
 
     /// The full closed-loop state (n_steps + 1, n_states) at every step (for tests and
     /// diagnostics: memory grows with the number of steps).
-    fn states<'py>(&self, py: Python<'py>, t_final_s: f64, dt_s: f64) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let cfg = RunConfig { t_final_s, dt_s, record_every: 1 };
+    fn states<'py>(
+        &self,
+        py: Python<'py>,
+        t_final_s: f64,
+        dt_s: f64,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let cfg = RunConfig {
+            t_final_s,
+            dt_s,
+            record_every: 1,
+        };
         let n_states = self.inner.n_states();
+        let n = checked_steps(&cfg).map_err(|e| to_pyerr(py, &e))?;
+        if (n + 1).saturating_mul(n_states) > MAX_STATE_VALUES {
+            let e = SimError::config(
+                "t_final_s",
+                format!("{t_final_s:?}"),
+                format!("states() would return {} x {n_states} numbers (limit {MAX_STATE_VALUES}); use run() with record_every", n + 1),
+            );
+            return Err(to_pyerr(py, &e));
+        }
         let sim = &self.inner;
         let out = py
             .detach(|| catch_unwind(AssertUnwindSafe(|| sim.trajectory_states(&cfg))))
@@ -145,15 +349,24 @@ impl PySimulator {
     }
 
     fn __repr__(&self) -> String {
-        format!("<stratotrack._core.Simulator with {} states>", self.inner.n_states())
+        format!(
+            "<stratotrack._core.Simulator with {} states>",
+            self.inner.n_states()
+        )
     }
 }
 
 /// Remark 3 actuator outputs for each row of an (n, 6) array.
-pub fn actuators_array<'py>(py: Python<'py>, u: PyReadonlyArray2<'py, f64>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+pub fn actuators_array<'py>(
+    py: Python<'py>,
+    u: PyReadonlyArray2<'py, f64>,
+) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let shape = u.shape();
     if shape[1] != 6 {
-        return Err(to_pyerr(py, &SimError::config("u", format!("shape {shape:?}"), "must have shape (n, 6)")));
+        return Err(to_pyerr(
+            py,
+            &SimError::config("u", format!("shape {shape:?}"), "must have shape (n, 6)"),
+        ));
     }
     let n = shape[0];
     let view = u.as_array();
@@ -164,4 +377,3 @@ pub fn actuators_array<'py>(py: Python<'py>, u: PyReadonlyArray2<'py, f64>) -> P
     }
     array2(py, out, n, 6)
 }
-

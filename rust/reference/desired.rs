@@ -67,6 +67,33 @@ pub struct Desired {
     pub gammadot_c: Vec3,
     /// `d^2/dt^2 gamma_c` (rad/s^2).
     pub gammaddot_c: Vec3,
+    /// `xdot_c = [gammadot_c; zetadot_c] = R_c y_c`.
+    pub xdot_c: Vec6,
+    /// `xddot_c = [gammaddot_c; zetaddot_c] = Rdot_c y_c + R_c ydot_c`.
+    pub xddot_c: Vec6,
+}
+
+/// The reference in the x coordinates of the error dynamics, all the controller needs:
+/// `x_c = [gamma_c; zeta_c]`, `xdot_c = [gammadot_c; zetadot_c]`,
+/// `xddot_c = [gammaddot_c; zetaddot_c]`. Cheaper than [`Desired`] (no trigonometry of
+/// gamma_c, no body-frame quantities).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct XRef {
+    pub x_c: Vec6,
+    pub xdot_c: Vec6,
+    pub xddot_c: Vec6,
+}
+
+impl Desired {
+    /// The x-coordinate part.
+    #[inline]
+    pub fn xref(&self) -> XRef {
+        XRef {
+            x_c: self.x_c,
+            xdot_c: self.xdot_c,
+            xddot_c: self.xddot_c,
+        }
+    }
 }
 
 /// Turns a [`Trajectory`] into desired states; cheap to clone (the trajectory is shared).
@@ -120,7 +147,7 @@ impl ReferenceGenerator {
     /// speed < [`MIN_SPEED_M_S`], horizontal speed < [`MIN_HORIZONTAL_SPEED_M_S`] (pitch
     /// +-pi/2) and, in Frenet mode, curvature < [`MIN_CURVATURE_1_M`] or
     /// `|e_b3| <` [`MIN_ABS_EB3`]; `FrenetFlip` when `sgn(e_b3) != sigma`.
-    pub fn eval(&self, t_s: f64, psi_hint_rad: f64) -> Result<Desired, SimError> {
+    pub fn eval_x(&self, t_s: f64, psi_hint_rad: f64) -> Result<XRef, SimError> {
         if !psi_hint_rad.is_finite() {
             return Err(SimError::NonFinite {
                 t_s,
@@ -169,9 +196,22 @@ impl ReferenceGenerator {
         };
         psi.v += TAU * ((psi_hint_rad - psi.v) / TAU).round();
 
-        let gamma = Vec3::new(phi.v, theta.v, psi.v);
-        let gammadot = Vec3::new(phi.d1, theta.d1, psi.d1);
-        let gammaddot = Vec3::new(phi.d2, theta.d2, psi.d2);
+        Ok(XRef {
+            x_c: Vec6::new(phi.v, theta.v, psi.v, d[0].x, d[0].y, d[0].z),
+            xdot_c: Vec6::new(phi.d1, theta.d1, psi.d1, d[1].x, d[1].y, d[1].z),
+            xddot_c: Vec6::new(phi.d2, theta.d2, psi.d2, d[2].x, d[2].y, d[2].z),
+        })
+    }
+
+    /// Desired states at `t_s` (s): [`eval_x`](Self::eval_x) plus the body-frame rates
+    /// `y_c`, `ydot_c` of spec (4) and `R_c`, `Rdot_c` (same errors as `eval_x`).
+    pub fn eval(&self, t_s: f64, psi_hint_rad: f64) -> Result<Desired, SimError> {
+        let xr = self.eval_x(t_s, psi_hint_rad)?;
+        let zd = Vec3::new(xr.xdot_c[3], xr.xdot_c[4], xr.xdot_c[5]);
+        let zdd = Vec3::new(xr.xddot_c[3], xr.xddot_c[4], xr.xddot_c[5]);
+        let gamma = Vec3::new(xr.x_c[0], xr.x_c[1], xr.x_c[2]);
+        let gammadot = Vec3::new(xr.xdot_c[0], xr.xdot_c[1], xr.xdot_c[2]);
+        let gammaddot = Vec3::new(xr.xddot_c[0], xr.xddot_c[1], xr.xddot_c[2]);
 
         let trig = Trig::new(&gamma);
         let r_gamma_inv = trig.r_gamma_inv();
@@ -179,18 +219,19 @@ impl ReferenceGenerator {
         let r_gamma_dot = trig.r_gamma_dot(gammadot.x, gammadot.y);
         let omega = r_gamma_inv * gammadot;
         let omegadot = r_gamma_inv * (gammaddot - r_gamma_dot * omega);
-        let v = r_g.tr_mul(&d[1]);
-        let vdot = r_g.tr_mul(&d[2]) - omega.cross(&v);
+        let v = r_g.tr_mul(&zd);
+        let vdot = r_g.tr_mul(&zdd) - omega.cross(&v);
 
-        let z = &d[0];
         Ok(Desired {
-            x_c: Vec6::new(gamma.x, gamma.y, gamma.z, z.x, z.y, z.z),
+            x_c: xr.x_c,
             y_c: Vec6::new(omega.x, omega.y, omega.z, v.x, v.y, v.z),
             ydot_c: Vec6::new(omegadot.x, omegadot.y, omegadot.z, vdot.x, vdot.y, vdot.z),
             r_c: Blk::new(trig.r_gamma(), r_g),
             rdot_c: Blk::new(r_gamma_dot, r_g * skew(&omega)),
             gammadot_c: gammadot,
             gammaddot_c: gammaddot,
+            xdot_c: xr.xdot_c,
+            xddot_c: xr.xddot_c,
         })
     }
 }

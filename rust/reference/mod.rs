@@ -15,5 +15,5 @@ pub mod desired;
 pub mod jet;
 pub mod trajectory;
 
-pub use desired::{AttitudeMode, Desired, ReferenceGenerator};
+pub use desired::{AttitudeMode, Desired, ReferenceGenerator, XRef};
 pub use trajectory::{Derivs, Helix, Line, Trajectory};

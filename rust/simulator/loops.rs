@@ -1,8 +1,11 @@
 //! The two closed loops: plant + adaptive controller (80 states) and plant + PID (18 states).
 //!
 //! State layouts (all SI):
-//! * adaptive: `x` 0..6, `y` 6..12, `zf1` 12..18, `zf2` 18..24, `Yf` 24..72 (column-major 6x8:
-//!   entry (i, j) at 24 + 6 j + i), `thetahat` 72..80;
+//! * adaptive, as integrated (68 numbers): `x` 0..6, `y` 6..12, `zf1` 12..18, `zf2` 18..24,
+//!   `Yf` 24..60 in the compact [`Reg`] form (its 12 structurally zero entries are not
+//!   integrated), `thetahat` 60..68;
+//! * adaptive, spec layout (80 numbers, [`ClosedLoop::full_state`]): `x`, `y`, `zf1`, `zf2`,
+//!   `Yf` 24..72 (column-major 6x8: entry (i, j) at 24 + 6 j + i), `thetahat` 72..80;
 //! * PID: `x` 0..6, `y` 6..12, `int z1 dt` 12..18.
 //!
 //! Per right-hand-side evaluation the kinematics, `T(gamma, y)`, the tracking errors and `w`
@@ -12,13 +15,19 @@ use nalgebra::SVector;
 
 use crate::control::adaptive::{self, AdaptiveGains, AdaptiveState};
 use crate::control::pid::{computed_torque, PidGains, PidMode};
+use crate::control::regressor::{Reg, REG_LEN};
 use crate::control::TrackingContext;
 use crate::error::SimError;
-use crate::reference::Desired;
+use crate::reference::{Desired, XRef};
 use crate::simulator::plant::{Command, Plant};
-use crate::{Mat6, Mat68, Vec6, Vec8};
+use crate::{Mat6, Vec6, Vec8};
 
-pub const ADAPTIVE_N: usize = 80;
+/// States integrated by the adaptive loop.
+pub const ADAPTIVE_N: usize = 68;
+/// States of the adaptive loop in the spec's layout (with the zero block of Yf).
+pub const ADAPTIVE_FULL_N: usize = 80;
+const YF: usize = 24;
+const TH: usize = YF + REG_LEN;
 pub const PID_N: usize = 18;
 const X_LABELS: [&str; 6] = ["phi", "theta", "psi", "x_n", "y_e", "z_d"];
 const Y_LABELS: [&str; 6] = ["p", "q", "r", "u", "v", "w"];
@@ -39,15 +48,23 @@ pub struct Outputs {
 /// A closed loop of `N` states.
 pub trait ClosedLoop<const N: usize>: Sync {
     fn plant(&self) -> &Plant;
-    fn initial_state(&self, x0: &Vec6, y0: &Vec6, d0: &Desired) -> SVector<f64, N>;
-    fn rhs(&self, t_s: f64, s: &SVector<f64, N>, d: &Desired) -> Result<SVector<f64, N>, SimError>;
+    fn initial_state(&self, x0: &Vec6, y0: &Vec6, d0: &XRef) -> SVector<f64, N>;
+    fn rhs(&self, t_s: f64, s: &SVector<f64, N>, d: &XRef) -> Result<SVector<f64, N>, SimError>;
     fn outputs(&self, t_s: f64, s: &SVector<f64, N>, d: &Desired) -> Result<Outputs, SimError>;
+    /// Label of integrated state `i`.
     fn state_label(&self, i: usize) -> String;
+    /// The state in the spec's layout (identity except for the adaptive loop's Yf).
+    fn full_state(&self, s: &SVector<f64, N>) -> Vec<f64> {
+        s.as_slice().to_vec()
+    }
 }
 
 #[inline]
 fn plant_states<const N: usize>(s: &SVector<f64, N>) -> (Vec6, Vec6) {
-    (s.fixed_rows::<6>(0).into_owned(), s.fixed_rows::<6>(6).into_owned())
+    (
+        s.fixed_rows::<6>(0).into_owned(),
+        s.fixed_rows::<6>(6).into_owned(),
+    )
 }
 
 fn plant_label(i: usize) -> Option<String> {
@@ -72,13 +89,13 @@ impl AdaptiveLoop {
         AdaptiveState {
             zf1: s.fixed_rows::<6>(12).into_owned(),
             zf2: s.fixed_rows::<6>(18).into_owned(),
-            yf: Mat68::from_column_slice(&s.as_slice()[24..72]),
-            theta_hat: s.fixed_rows::<8>(72).into_owned(),
+            yf: Reg::read(&s.as_slice()[YF..TH]),
+            theta_hat: s.fixed_rows::<8>(TH).into_owned(),
         }
     }
 
     #[inline]
-    fn context(&self, x: &Vec6, y: &Vec6, d: &Desired) -> TrackingContext {
+    fn context(&self, x: &Vec6, y: &Vec6, d: &XRef) -> TrackingContext {
         TrackingContext::new(x, y, d, self.plant.prm.g_m_s2, self.plant.munk)
     }
 }
@@ -88,7 +105,7 @@ impl ClosedLoop<ADAPTIVE_N> for AdaptiveLoop {
         &self.plant
     }
 
-    fn initial_state(&self, x0: &Vec6, y0: &Vec6, d0: &Desired) -> SVector<f64, ADAPTIVE_N> {
+    fn initial_state(&self, x0: &Vec6, y0: &Vec6, d0: &XRef) -> SVector<f64, ADAPTIVE_N> {
         let ctx = self.context(x0, y0, d0);
         let (zf1, zf2) = self.gains.initial_filters(&ctx.z1, &ctx.z2);
         let mut s = SVector::<f64, ADAPTIVE_N>::zeros();
@@ -96,42 +113,80 @@ impl ClosedLoop<ADAPTIVE_N> for AdaptiveLoop {
         s.fixed_rows_mut::<6>(6).copy_from(y0);
         s.fixed_rows_mut::<6>(12).copy_from(&zf1);
         s.fixed_rows_mut::<6>(18).copy_from(&zf2);
-        s.fixed_rows_mut::<8>(72).copy_from(&self.theta_hat0);
+        s.fixed_rows_mut::<8>(TH).copy_from(&self.theta_hat0);
         s
     }
 
     #[inline]
-    fn rhs(&self, t_s: f64, s: &SVector<f64, ADAPTIVE_N>, d: &Desired) -> Result<SVector<f64, ADAPTIVE_N>, SimError> {
+    fn rhs(
+        &self,
+        t_s: f64,
+        s: &SVector<f64, ADAPTIVE_N>,
+        d: &XRef,
+    ) -> Result<SVector<f64, ADAPTIVE_N>, SimError> {
         let (x, y) = plant_states(s);
         let st = Self::split(s);
         let ctx = self.context(&x, &y, d);
         let out = adaptive::evaluate(&ctx, &self.gains, &st);
-        let wrench = self.plant.applied_wrench(&y, &Command::Wrench(ctx.kin.r.tr_mul_vec(&out.tau)), t_s)?;
+        let wrench = self
+            .plant
+            .applied_wrench(&y, &Command::Wrench(out.wrench), t_s)?;
         let mut ds = SVector::<f64, ADAPTIVE_N>::zeros();
         ds.fixed_rows_mut::<6>(0).copy_from(&ctx.kin.r.mul_vec(&y));
-        ds.fixed_rows_mut::<6>(6).copy_from(&self.plant.ydot(&ctx.t_mat, &wrench));
+        ds.fixed_rows_mut::<6>(6)
+            .copy_from(&self.plant.ydot(&ctx.t_reg, &wrench));
         ds.fixed_rows_mut::<6>(12).copy_from(&out.dzf1);
         ds.fixed_rows_mut::<6>(18).copy_from(&out.dzf2);
-        ds.as_mut_slice()[24..72].copy_from_slice(out.dyf.as_slice());
-        ds.fixed_rows_mut::<8>(72).copy_from(&out.dtheta_hat);
+        out.dyf.write(&mut ds.as_mut_slice()[YF..TH]);
+        ds.fixed_rows_mut::<8>(TH).copy_from(&out.dtheta_hat);
         Ok(ds)
     }
 
-    fn outputs(&self, t_s: f64, s: &SVector<f64, ADAPTIVE_N>, d: &Desired) -> Result<Outputs, SimError> {
+    fn outputs(
+        &self,
+        t_s: f64,
+        s: &SVector<f64, ADAPTIVE_N>,
+        d: &Desired,
+    ) -> Result<Outputs, SimError> {
         let (x, y) = plant_states(s);
-        let ctx = self.context(&x, &y, d);
+        let ctx = self.context(&x, &y, &d.xref());
         let out = adaptive::evaluate(&ctx, &self.gains, &Self::split(s));
-        let u = self.plant.actuator_vector(&y, &Command::Wrench(ctx.kin.r.tr_mul_vec(&out.tau)), t_s)?;
-        Ok(Outputs { z1: ctx.z1, z2: ctx.z2, u, raw: out.tau, theta_est: out.theta_est })
+        let u = self
+            .plant
+            .actuator_vector(&y, &Command::Wrench(out.wrench), t_s)?;
+        Ok(Outputs {
+            z1: ctx.z1,
+            z2: ctx.z2,
+            u,
+            raw: out.tau(&ctx),
+            theta_est: out.theta_est,
+        })
     }
 
     fn state_label(&self, i: usize) -> String {
         plant_label(i).unwrap_or_else(|| match i {
             12..=17 => format!("zf1[{}]", i - 12),
             18..=23 => format!("zf2[{}]", i - 18),
-            24..=71 => format!("Yf[{}, {}]", (i - 24) % 6, (i - 24) / 6),
-            _ => format!("thetahat[{}]", i - 72),
+            YF..=59 => {
+                let k = i - YF;
+                let (r, c) = if k < 24 {
+                    (k / 8, k % 8)
+                } else {
+                    (3 + (k - 24) / 4, 4 + (k - 24) % 4)
+                };
+                format!("Yf[{r}, {c}]")
+            }
+            _ => format!("thetahat[{}]", i - TH),
         })
+    }
+
+    fn full_state(&self, s: &SVector<f64, ADAPTIVE_N>) -> Vec<f64> {
+        let mut out = vec![0.0; ADAPTIVE_FULL_N];
+        out[..YF].copy_from_slice(&s.as_slice()[..YF]);
+        let yf = Reg::read(&s.as_slice()[YF..TH]).to_mat68();
+        out[YF..72].copy_from_slice(yf.as_slice());
+        out[72..].copy_from_slice(&s.as_slice()[TH..]);
+        out
     }
 }
 
@@ -147,7 +202,7 @@ pub struct PidLoop {
 
 impl PidLoop {
     #[inline]
-    fn command(&self, s: &SVector<f64, PID_N>, d: &Desired) -> (TrackingContext, Vec6, Command) {
+    fn command(&self, s: &SVector<f64, PID_N>, d: &XRef) -> (TrackingContext, Vec6, Command) {
         let (x, y) = plant_states(s);
         let ctx = TrackingContext::new(&x, &y, d, self.plant.prm.g_m_s2, self.plant.munk);
         let z1_int: Vec6 = s.fixed_rows::<6>(12).into_owned();
@@ -169,7 +224,7 @@ impl ClosedLoop<PID_N> for PidLoop {
         &self.plant
     }
 
-    fn initial_state(&self, x0: &Vec6, y0: &Vec6, _d0: &Desired) -> SVector<f64, PID_N> {
+    fn initial_state(&self, x0: &Vec6, y0: &Vec6, _d0: &XRef) -> SVector<f64, PID_N> {
         let mut s = SVector::<f64, PID_N>::zeros();
         s.fixed_rows_mut::<6>(0).copy_from(x0);
         s.fixed_rows_mut::<6>(6).copy_from(y0);
@@ -177,22 +232,34 @@ impl ClosedLoop<PID_N> for PidLoop {
     }
 
     #[inline]
-    fn rhs(&self, t_s: f64, s: &SVector<f64, PID_N>, d: &Desired) -> Result<SVector<f64, PID_N>, SimError> {
+    fn rhs(
+        &self,
+        t_s: f64,
+        s: &SVector<f64, PID_N>,
+        d: &XRef,
+    ) -> Result<SVector<f64, PID_N>, SimError> {
         let (_, y) = plant_states(s);
         let (ctx, _, cmd) = self.command(s, d);
         let wrench = self.plant.applied_wrench(&y, &cmd, t_s)?;
         let mut ds = SVector::<f64, PID_N>::zeros();
         ds.fixed_rows_mut::<6>(0).copy_from(&ctx.kin.r.mul_vec(&y));
-        ds.fixed_rows_mut::<6>(6).copy_from(&self.plant.ydot(&ctx.t_mat, &wrench));
+        ds.fixed_rows_mut::<6>(6)
+            .copy_from(&self.plant.ydot(&ctx.t_reg, &wrench));
         ds.fixed_rows_mut::<6>(12).copy_from(&ctx.z1);
         Ok(ds)
     }
 
     fn outputs(&self, t_s: f64, s: &SVector<f64, PID_N>, d: &Desired) -> Result<Outputs, SimError> {
         let (_, y) = plant_states(s);
-        let (ctx, u_pid, cmd) = self.command(s, d);
+        let (ctx, u_pid, cmd) = self.command(s, &d.xref());
         let u = self.plant.actuator_vector(&y, &cmd, t_s)?;
-        Ok(Outputs { z1: ctx.z1, z2: ctx.z2, u, raw: u_pid, theta_est: self.theta_nom })
+        Ok(Outputs {
+            z1: ctx.z1,
+            z2: ctx.z2,
+            u,
+            raw: u_pid,
+            theta_est: self.theta_nom,
+        })
     }
 
     fn state_label(&self, i: usize) -> String {

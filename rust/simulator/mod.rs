@@ -16,13 +16,13 @@ use std::sync::Arc;
 
 use nalgebra::SVector;
 
-pub use loops::{AdaptiveLoop, ClosedLoop, Outputs, PidLoop, ADAPTIVE_N, PID_N};
+pub use loops::{AdaptiveLoop, ClosedLoop, Outputs, PidLoop, ADAPTIVE_FULL_N, ADAPTIVE_N, PID_N};
 pub use plant::Plant;
 pub use record::Record;
 
 use crate::error::SimError;
 use crate::integrator::rk4_step;
-use crate::reference::{Desired, ReferenceGenerator};
+use crate::reference::{ReferenceGenerator, XRef};
 use crate::scenario::{ControllerConfig, Limits, Scenario};
 use crate::Vec6;
 
@@ -50,17 +50,28 @@ impl RunConfig {
             return Err(SimError::config("t_final_s", t, "must be finite and >= 0"));
         }
         if self.record_every < 1 {
-            return Err(SimError::config("record_every", self.record_every, "must be >= 1"));
+            return Err(SimError::config(
+                "record_every",
+                self.record_every,
+                "must be >= 1",
+            ));
         }
         let n = (t / dt).round();
         if n as u64 > MAX_STEPS {
-            return Err(SimError::config("dt_s", dt, format!("t_final_s / dt_s = {n:e} steps exceeds the limit {MAX_STEPS:e}")));
+            return Err(SimError::config(
+                "dt_s",
+                dt,
+                format!("t_final_s / dt_s = {n:e} steps exceeds the limit {MAX_STEPS:e}"),
+            ));
         }
         if (n * dt - t).abs() > 1e-9 * t.max(dt) {
             return Err(SimError::config(
                 "t_final_s",
                 t,
-                format!("must be a whole number of steps dt_s = {dt} (nearest: {} s)", n * dt),
+                format!(
+                    "must be a whole number of steps dt_s = {dt} (nearest: {} s)",
+                    n * dt
+                ),
             ));
         }
         let n = n as usize;
@@ -68,7 +79,10 @@ impl RunConfig {
             return Err(SimError::config(
                 "record_every",
                 self.record_every,
-                format!("would record {} samples (limit {MAX_RECORDS}); record less often", n / self.record_every + 1),
+                format!(
+                    "would record {} samples (limit {MAX_RECORDS}); record less often",
+                    n / self.record_every + 1
+                ),
             ));
         }
         Ok(n)
@@ -103,10 +117,15 @@ pub struct Simulator {
 impl Simulator {
     pub fn new(scenario: Scenario) -> Result<Self, SimError> {
         scenario.validate()?;
-        let refgen = ReferenceGenerator::new(Arc::clone(&scenario.trajectory), scenario.attitude_mode)?;
+        let refgen =
+            ReferenceGenerator::new(Arc::clone(&scenario.trajectory), scenario.attitude_mode)?;
         let plant = Plant::new(scenario.plant, scenario.model, scenario.munk)?;
         let kind = match scenario.controller {
-            ControllerConfig::Adaptive(gains) => LoopKind::Adaptive(AdaptiveLoop { plant, gains, theta_hat0: scenario.theta_hat0 }),
+            ControllerConfig::Adaptive(gains) => LoopKind::Adaptive(AdaptiveLoop {
+                plant,
+                gains,
+                theta_hat0: scenario.theta_hat0,
+            }),
             ControllerConfig::Pid(gains) => LoopKind::Pid(PidLoop {
                 plant,
                 gains,
@@ -114,7 +133,11 @@ impl Simulator {
                 m_nom: crate::dynamics::mass_matrix(&scenario.theta_hat0),
             }),
         };
-        Ok(Simulator { scenario, refgen, kind })
+        Ok(Simulator {
+            scenario,
+            refgen,
+            kind,
+        })
     }
 
     pub fn scenario(&self) -> &Scenario {
@@ -125,10 +148,10 @@ impl Simulator {
         &self.refgen
     }
 
-    /// Number of closed-loop states (80 adaptive, 18 PID).
+    /// Number of closed-loop states in the spec's layout (80 adaptive, 18 PID).
     pub fn n_states(&self) -> usize {
         match self.kind {
-            LoopKind::Adaptive(_) => ADAPTIVE_N,
+            LoopKind::Adaptive(_) => ADAPTIVE_FULL_N,
             LoopKind::Pid(_) => PID_N,
         }
     }
@@ -137,11 +160,20 @@ impl Simulator {
     pub fn run_with(&self, cfg: &RunConfig, chunk: usize, hook: Hook) -> RunResult {
         let n_steps = match cfg.n_steps() {
             Ok(n) => n,
-            Err(e) => return RunResult { record: Record::with_capacity(0), error: Some(e) },
+            Err(e) => {
+                return RunResult {
+                    record: Record::with_capacity(0),
+                    error: Some(e),
+                }
+            }
         };
         match &self.kind {
-            LoopKind::Adaptive(l) => run_loop(l, &self.refgen, &self.scenario, cfg, n_steps, chunk, hook),
-            LoopKind::Pid(l) => run_loop(l, &self.refgen, &self.scenario, cfg, n_steps, chunk, hook),
+            LoopKind::Adaptive(l) => {
+                run_loop(l, &self.refgen, &self.scenario, cfg, n_steps, chunk, hook)
+            }
+            LoopKind::Pid(l) => {
+                run_loop(l, &self.refgen, &self.scenario, cfg, n_steps, chunk, hook)
+            }
         }
     }
 
@@ -155,67 +187,143 @@ impl Simulator {
     pub fn trajectory_states(&self, cfg: &RunConfig) -> Result<Vec<Vec<f64>>, SimError> {
         let n = cfg.n_steps()?;
         let mut out = Vec::with_capacity(n + 1);
-        let mut push = |s: &[f64]| out.push(s.to_vec());
+        let mut push = |s: Vec<f64>| out.push(s);
         match &self.kind {
-            LoopKind::Adaptive(l) => states_loop(l, &self.refgen, &self.scenario, cfg.dt_s, n, &mut push)?,
-            LoopKind::Pid(l) => states_loop(l, &self.refgen, &self.scenario, cfg.dt_s, n, &mut push)?,
+            LoopKind::Adaptive(l) => {
+                states_loop(l, &self.refgen, &self.scenario, cfg.dt_s, n, &mut push)?
+            }
+            LoopKind::Pid(l) => {
+                states_loop(l, &self.refgen, &self.scenario, cfg.dt_s, n, &mut push)?
+            }
         }
         Ok(out)
     }
 }
 
 /// Checks after every step: finite states, Euler singularity, airspeed, divergence bounds.
-fn check_state<const N: usize, L: ClosedLoop<N>>(l: &L, t_s: f64, s: &SVector<f64, N>, d: &Desired, lim: &Limits) -> Result<(), SimError> {
-    if let Some(i) = s.iter().position(|v| !v.is_finite()) {
-        return Err(SimError::NonFinite { t_s, state: l.state_label(i), value: s[i] });
+fn check_state<const N: usize, L: ClosedLoop<N>>(
+    l: &L,
+    t_s: f64,
+    s: &SVector<f64, N>,
+    d: &XRef,
+    lim: &Limits,
+) -> Result<(), SimError> {
+    // inf * 0 and NaN * 0 are NaN: one vectorizable pass, the search only on failure.
+    let sl = s.as_slice();
+    if !sl.iter().fold(0.0, |acc, v| acc + v * 0.0).is_finite() {
+        let i = sl.iter().position(|v| !v.is_finite()).unwrap_or(0);
+        return Err(SimError::NonFinite {
+            t_s,
+            state: l.state_label(i),
+            value: s[i],
+        });
     }
     if s[1].abs() >= lim.max_pitch_rad {
-        return Err(SimError::EulerSingularity { t_s, theta_rad: s[1], limit_rad: lim.max_pitch_rad });
+        return Err(SimError::EulerSingularity {
+            t_s,
+            theta_rad: s[1],
+            limit_rad: lim.max_pitch_rad,
+        });
     }
     let speed = (s[9] * s[9] + s[10] * s[10] + s[11] * s[11]).sqrt();
     if speed < lim.min_airspeed_m_s {
-        return Err(SimError::AirspeedTooLow { t_s, speed_m_s: speed, min_m_s: lim.min_airspeed_m_s });
+        return Err(SimError::AirspeedTooLow {
+            t_s,
+            speed_m_s: speed,
+            min_m_s: lim.min_airspeed_m_s,
+        });
     }
     if speed > lim.max_speed_m_s {
-        return Err(SimError::Diverged { t_s, state: "airspeed |[u, v, w]| (m/s)".into(), value: speed, limit: lim.max_speed_m_s });
+        return Err(SimError::Diverged {
+            t_s,
+            state: "airspeed |[u, v, w]| (m/s)".into(),
+            value: speed,
+            limit: lim.max_speed_m_s,
+        });
     }
     for i in 6..9 {
         if s[i].abs() > lim.max_rate_rad_s {
-            return Err(SimError::Diverged { t_s, state: l.state_label(i), value: s[i], limit: lim.max_rate_rad_s });
+            return Err(SimError::Diverged {
+                t_s,
+                state: l.state_label(i),
+                value: s[i],
+                limit: lim.max_rate_rad_s,
+            });
         }
     }
     for i in 3..6 {
         let e = s[i] - d.x_c[i];
         if e.abs() > lim.max_position_error_m {
-            return Err(SimError::Diverged { t_s, state: format!("position error z1[{i}] ({})", l.state_label(i)), value: e, limit: lim.max_position_error_m });
+            return Err(SimError::Diverged {
+                t_s,
+                state: format!("position error z1[{i}] ({})", l.state_label(i)),
+                value: e,
+                limit: lim.max_position_error_m,
+            });
         }
     }
     Ok(())
 }
 
-/// Integrate from t = 0 for `n` steps, calling `on_step(k, t, s, d)` after each accepted step
-/// (k = 1..=n) and once for the initial state (k = 0). Stops at the first error.
+/// Integrate from t = 0 for `n` steps (see [`integrate_impl`]). On x86-64 CPUs with AVX2 the
+/// same code is compiled a second time with AVX2 enabled and chosen at run time; the
+/// arithmetic is the same operation by operation (no FMA contraction, no reassociation), so
+/// both paths give bit-identical results.
 fn integrate<const N: usize, L: ClosedLoop<N>>(
     l: &L,
     refgen: &ReferenceGenerator,
     scn: &Scenario,
     dt: f64,
     n: usize,
-    on_step: &mut dyn FnMut(usize, f64, &SVector<f64, N>, &Desired) -> Result<(), SimError>,
+    on_step: &mut dyn FnMut(usize, f64, &SVector<f64, N>, &XRef) -> Result<(), SimError>,
+) -> Result<(), SimError> {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU supports AVX2 (checked just above).
+            return unsafe { integrate_avx2(l, refgen, scn, dt, n, on_step) };
+        }
+    }
+    integrate_impl(l, refgen, scn, dt, n, on_step)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn integrate_avx2<const N: usize, L: ClosedLoop<N>>(
+    l: &L,
+    refgen: &ReferenceGenerator,
+    scn: &Scenario,
+    dt: f64,
+    n: usize,
+    on_step: &mut dyn FnMut(usize, f64, &SVector<f64, N>, &XRef) -> Result<(), SimError>,
+) -> Result<(), SimError> {
+    integrate_impl(l, refgen, scn, dt, n, on_step)
+}
+
+/// Integrate from t = 0 for `n` steps, calling `on_step(k, t, s, d)` after each accepted step
+/// (k = 1..=n) and once for the initial state (k = 0). Stops at the first error.
+#[inline(always)]
+fn integrate_impl<const N: usize, L: ClosedLoop<N>>(
+    l: &L,
+    refgen: &ReferenceGenerator,
+    scn: &Scenario,
+    dt: f64,
+    n: usize,
+    on_step: &mut dyn FnMut(usize, f64, &SVector<f64, N>, &XRef) -> Result<(), SimError>,
 ) -> Result<(), SimError> {
     let (x0, y0): (Vec6, Vec6) = (scn.initial.x(), scn.initial.y());
-    let mut d = refgen.eval(0.0, x0[2])?;
+    let mut d = refgen.eval_x(0.0, x0[2])?;
     let mut s = l.initial_state(&x0, &y0, &d);
     check_state(l, 0.0, &s, &d, &scn.limits)?;
     on_step(0, 0.0, &s, &d)?;
-    let f = |c: &(f64, Desired), x: &SVector<f64, N>| l.rhs(c.0, x, &c.1);
+    let f = |c: &(f64, XRef), x: &SVector<f64, N>| l.rhs(c.0, x, &c.1);
     for k in 0..n {
         let t = k as f64 * dt;
         let t_next = (k + 1) as f64 * dt;
         let psi = d.x_c[2];
         let c0 = (t, d);
-        let c_half = (t + 0.5 * dt, refgen.eval(t + 0.5 * dt, psi)?);
-        let c1 = (t_next, refgen.eval(t_next, psi)?);
+        let c_half = (t + 0.5 * dt, refgen.eval_x(t + 0.5 * dt, psi)?);
+        let c1 = (t_next, refgen.eval_x(t_next, psi)?);
         s = rk4_step(&f, &s, dt, &c0, &c_half, &c1)?;
         d = c1.1;
         check_state(l, t_next, &s, &d, &scn.limits)?;
@@ -236,20 +344,29 @@ fn run_loop<const N: usize, L: ClosedLoop<N>>(
     let every = cfg.record_every;
     let mut rec = Record::with_capacity(n / every + 1);
     let chunk = chunk.max(1);
-    let res = integrate(l, refgen, scn, cfg.dt_s, n, &mut |k, t, s, d| {
+    let res = integrate(l, refgen, scn, cfg.dt_s, n, &mut |k, t, s, xr| {
         if k % every == 0 {
-            let out = l.outputs(t, s, d)?;
+            // The full desired state (body rates, R_c) only where it is recorded.
+            let d = refgen.eval(t, xr.x_c[2])?;
+            let out = l.outputs(t, s, &d)?;
             if let Some(i) = out.u.iter().position(|v| !v.is_finite()) {
-                return Err(SimError::NonFinite { t_s: t, state: format!("u[{i}]"), value: out.u[i] });
+                return Err(SimError::NonFinite {
+                    t_s: t,
+                    state: format!("u[{i}]"),
+                    value: out.u[i],
+                });
             }
-            rec.push(t, s.as_slice(), d, &out);
+            rec.push(t, s.as_slice(), &d, &out);
         }
         if k > 0 && k % chunk == 0 {
             hook(k, n)?;
         }
         Ok(())
     });
-    RunResult { record: rec, error: res.err() }
+    RunResult {
+        record: rec,
+        error: res.err(),
+    }
 }
 
 fn states_loop<const N: usize, L: ClosedLoop<N>>(
@@ -258,10 +375,10 @@ fn states_loop<const N: usize, L: ClosedLoop<N>>(
     scn: &Scenario,
     dt: f64,
     n: usize,
-    push: &mut dyn FnMut(&[f64]),
+    push: &mut dyn FnMut(Vec<f64>),
 ) -> Result<(), SimError> {
     integrate(l, refgen, scn, dt, n, &mut |_, _, s, _| {
-        push(s.as_slice());
+        push(l.full_state(s));
         Ok(())
     })
 }

@@ -6,10 +6,11 @@
 //! propeller data are identical ("matched"), that is exactly `F` and the solve is skipped in the
 //! hot loop (u is still computed for the record).
 
+use crate::control::Reg;
 use crate::dynamics::{aero_forces, input_matrix, mass_matrix, AirData};
 use crate::error::SimError;
 use crate::params::AirshipParams;
-use crate::{Mat6, Mat68, Vec6, Vec8};
+use crate::{Mat6, Vec6, Vec8};
 
 /// What the controller asks of the actuators.
 #[derive(Debug, Clone, Copy)]
@@ -54,7 +55,14 @@ impl Plant {
         let m_inv = mass_matrix(&theta)
             .try_inverse()
             .ok_or_else(|| SimError::config("plant", "theta", "mass matrix is singular"))?;
-        Ok(Plant { prm, model, theta, m_inv, matched: aero_matched(&prm, &model), munk })
+        Ok(Plant {
+            prm,
+            model,
+            theta,
+            m_inv,
+            matched: aero_matched(&prm, &model),
+            munk,
+        })
     }
 
     /// `u = B_model^-1 (F - N3_model)`.
@@ -62,11 +70,16 @@ impl Plant {
     pub fn u_for_wrench(&self, y: &Vec6, wrench: &Vec6, t_s: f64) -> Result<Vec6, SimError> {
         let ad = AirData::new(self.model.rho_kg_m3, y);
         let b = input_matrix(&self.model, ad.q_pa);
-        b.lu().solve(&(wrench - aero_forces(&self.model, &ad))).ok_or_else(|| SimError::SingularInput {
-            t_s,
-            matrix: "B".into(),
-            detail: format!("dynamic pressure Q = {:e} Pa at airspeed {:e} m/s", ad.q_pa, ad.speed_m_s),
-        })
+        b.lu()
+            .solve(&(wrench - aero_forces(&self.model, &ad)))
+            .ok_or_else(|| SimError::SingularInput {
+                t_s,
+                matrix: "B".into(),
+                detail: format!(
+                    "dynamic pressure Q = {:e} Pa at airspeed {:e} m/s",
+                    ad.q_pa, ad.speed_m_s
+                ),
+            })
     }
 
     /// `N3_plant + B_plant u`.
@@ -97,7 +110,7 @@ impl Plant {
 
     /// `ydot = M^-1 (T theta + wrench)`.
     #[inline]
-    pub fn ydot(&self, t_mat: &Mat68, wrench: &Vec6) -> Vec6 {
-        self.m_inv * (t_mat * self.theta + wrench)
+    pub fn ydot(&self, t_reg: &Reg, wrench: &Vec6) -> Vec6 {
+        self.m_inv * (t_reg.mul_vec(&self.theta) + wrench)
     }
 }

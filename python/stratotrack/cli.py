@@ -1,0 +1,113 @@
+"""Command line: ``stratotrack paper --out DIR [--t-final S] [--dt S]``.
+
+Runs the paper's cases (adaptive gain sets A and B, PID in every output mode) on the paper's
+helix scenario, with a progress bar per case, and writes the figures (PNG and PDF),
+``summary.json`` and ``summary.md`` to ``DIR``. A case that diverges is reported as
+"diverged at t = ..." and the others carry on. See ``docs/reproduction.md``.
+
+Exit status: 0 when the pipeline ran (diverging PID modes are an expected outcome), 1 when an
+adaptive case failed, 2 on a usage or configuration error.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from typing import List, Optional
+
+__all__ = ["main", "build_parser"]
+
+
+def build_parser() -> argparse.ArgumentParser:
+    from . import __version__
+    from .paper import CASES, DEFAULT_RECORD_DT_S
+
+    parser = argparse.ArgumentParser(
+        prog="stratotrack",
+        description="Closed-loop simulation of stratospheric-airship trajectory tracking "
+                    "(non-certainty-equivalence adaptive controller and PID baseline).",
+    )
+    parser.add_argument("--version", action="version", version=f"stratotrack {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    p = sub.add_parser(
+        "paper",
+        help="reproduce the paper's simulation section (Figs. 2-11, energy, PID comparison)",
+        description="Run gain set A, gain set B and the PID baseline (every output mode) on the "
+                    "paper's helix scenario and write figures, summary.json and summary.md.",
+    )
+    p.add_argument("--out", required=True, metavar="DIR", help="output folder (created if missing)")
+    p.add_argument("--t-final", type=float, default=100.0, metavar="S",
+                   help="simulated horizon in s (default: 100)")
+    p.add_argument("--dt", type=float, default=1e-3, metavar="S", help="RK4 step in s (default: 0.001)")
+    p.add_argument("--record-dt", type=float, default=DEFAULT_RECORD_DT_S, metavar="S",
+                   help=f"recording cadence in s, also the energy quadrature step (default: {DEFAULT_RECORD_DT_S:g})")
+    p.add_argument("--cases", nargs="+", choices=list(CASES), metavar="CASE",
+                   help=f"run only these cases (default: all of {', '.join(CASES)})")
+    p.add_argument("--no-pdf", action="store_true", help="write PNG figures only")
+    p.add_argument("--no-figures", action="store_true", help="write the summaries only")
+    p.add_argument("--jobs", type=int, default=None, metavar="N",
+                   help="processes drawing the figures in parallel (default: 1)")
+    p.add_argument("--no-progress", action="store_true", help="no progress bars")
+    p.add_argument("-q", "--quiet", action="store_true", help="print nothing but errors")
+    return parser
+
+
+def _paper(args) -> int:
+    from .errors import ConfigurationError
+    from .paper import reproduce, summary_markdown
+
+    say = (lambda *a: None) if args.quiet else (lambda *a: print(*a, flush=True))
+    formats = () if args.no_figures else (("png",) if args.no_pdf else ("png", "pdf"))
+
+    def on_done(run):
+        if run.error is None:
+            c = run.result
+            say(f"{run.name}: ok, {c.t[-1]:g} s simulated in {c.wall_time_s:.2f} s")
+        else:
+            say(f"{run.name}: {run.status_text}")
+
+    start = time.perf_counter()
+    try:
+        summary = reproduce(args.out, t_final_s=args.t_final, dt_s=args.dt, record_dt_s=args.record_dt,
+                            formats=formats, progress=not (args.no_progress or args.quiet),
+                            cases=args.cases, on_done=on_done, jobs=args.jobs)
+    except ConfigurationError as e:
+        print(f"stratotrack paper: error: {e}", file=sys.stderr)
+        return 2
+    cases = summary["cases"]
+    say("")
+    say(f"{'case':<18} {'outcome':<10} {'pos err (m)':>12} {'att err (rad)':>13} {'band from':>10} "
+        f"{'E(u) 0-10s':>11} {'E(tau)':>10}")
+    for name, c in cases.items():
+        tb = c["band"]["t_enter_both_s"]
+        e = c["energy"]
+        say(f"{name:<18} {c['status']:<10} {c['final']['position_error_m']:>12.4g} "
+            f"{c['final']['attitude_error_rad']:>13.4g} {('-' if tb is None else f'{tb:.3g} s'):>10} "
+            f"{e['u']:>11.4g} {e['tau']:>10.4g}")
+    say(f"paper: E = {summary['paper']['energy_adaptive']:.4g} (adaptive), {summary['paper']['energy_pid']:.4g} (PID)")
+    for mode, v in summary["pid_modes"].items():
+        say(f"PID mode {mode}: {v['text']}")
+    say(f"wrote {len(summary['files'])} files to {args.out} in {time.perf_counter() - start:.1f} s "
+        f"(summary.md, summary.json, figures)")
+    failed = [n for n, c in cases.items() if c["controller"]["kind"] == "adaptive" and c["status"] != "ok"]
+    if failed:
+        print(f"stratotrack paper: adaptive case(s) failed: {', '.join(failed)}", file=sys.stderr)
+        return 1
+    return 0
+
+
+def main(argv: Optional[List[str]] = None) -> int:
+    """Entry point of the ``stratotrack`` console script."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if args.command == "paper":
+        if not (args.t_final > 0) or not (args.dt > 0) or not (args.record_dt > 0):
+            parser.error("--t-final, --dt and --record-dt must be positive")
+        return _paper(args)
+    parser.print_help()
+    return 2
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,332 @@
+//! The 6x8 regressor-shaped matrices (`L(a)`, `T`, `Y`, `Yf`) in a compact block form.
+//!
+//! Every such matrix has the same sparsity: its angular rows 0..3 may use all eight columns,
+//! but its linear rows 3..6 only use columns 4..8 (`L(a)` rows 4-6 and `T` rows 4-6 have no
+//! inertia columns, and block-diagonal factors `P^T`, `(P Rdot)^T` preserve the row blocks;
+//! `Yf` inherits it from `Y` and `Yf(0) = 0`). [`Reg`] stores the 3x8 top block and the 3x4
+//! bottom block: 36 numbers instead of 48, row-major so that the inner loops run over
+//! contiguous columns.
+
+use crate::kinematics::{Blk, Trig};
+use crate::{Mat3, Mat68, Vec6, Vec8};
+
+/// Numbers stored by a [`Reg`].
+pub const REG_LEN: usize = 36;
+
+/// A 6x8 matrix whose rows 3..6 vanish in columns 0..4.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Reg {
+    /// Rows 0..3, columns 0..8.
+    pub top: [[f64; 8]; 3],
+    /// Rows 3..6, columns 4..8.
+    pub bot: [[f64; 4]; 3],
+}
+
+impl Reg {
+    pub const ZERO: Reg = Reg {
+        top: [[0.0; 8]; 3],
+        bot: [[0.0; 4]; 3],
+    };
+
+    /// `L(a)` of spec 3.3 (`M a = L(a) theta`).
+    #[inline]
+    pub fn l_of(a: &Vec6) -> Reg {
+        Reg {
+            top: [
+                [a[0], 0.0, 0.0, -a[2], 0.0, 0.0, 0.0, -a[4]],
+                [0.0, a[1], 0.0, 0.0, 0.0, 0.0, -a[5], a[3]],
+                [0.0, 0.0, a[2], -a[0], 0.0, 0.0, a[4], 0.0],
+            ],
+            bot: [
+                [a[3], 0.0, 0.0, a[1]],
+                [0.0, a[4], a[2], -a[0]],
+                [0.0, a[5], -a[1], 0.0],
+            ],
+        }
+    }
+
+    /// `T(gamma, y)` of spec 3.4 (`N1 + N2 = T theta`), optionally with the Munk moment.
+    #[inline]
+    pub fn coriolis(trig: &Trig, y: &Vec6, g_m_s2: f64, munk: bool) -> Reg {
+        let (p, q, r, u, v, w) = (y[0], y[1], y[2], y[3], y[4], y[5]);
+        let gcs = g_m_s2 * trig.cth * trig.sphi;
+        let gcc = g_m_s2 * trig.cth * trig.cphi;
+        let gs = g_m_s2 * trig.sth;
+        let (muw, muv) = if munk { (u * w, u * v) } else { (0.0, 0.0) };
+        Reg {
+            top: [
+                [
+                    0.0,
+                    q * r,
+                    -q * r,
+                    p * q,
+                    0.0,
+                    0.0,
+                    0.0,
+                    u * r - w * p - gcs,
+                ],
+                [
+                    -p * r,
+                    0.0,
+                    p * r,
+                    r * r - p * p,
+                    -muw,
+                    muw,
+                    v * p - u * q - gcc,
+                    v * r - w * q - gs,
+                ],
+                [
+                    p * q,
+                    -p * q,
+                    0.0,
+                    -q * r,
+                    muv,
+                    -muv,
+                    w * p - u * r + gcs,
+                    0.0,
+                ],
+            ],
+            bot: [
+                [0.0, v * r - w * q, q * q + r * r, -p * r],
+                [-u * r, w * p, -p * q, -q * r],
+                [u * q, -v * p, -p * r, p * p + q * q],
+            ],
+        }
+    }
+
+    /// `self + k o`.
+    #[inline]
+    pub fn axpy(&self, k: f64, o: &Reg) -> Reg {
+        let mut out = *self;
+        for i in 0..3 {
+            for j in 0..8 {
+                out.top[i][j] += k * o.top[i][j];
+            }
+            for j in 0..4 {
+                out.bot[i][j] += k * o.bot[i][j];
+            }
+        }
+        out
+    }
+
+    /// `self += L(a)` (16 entries).
+    #[inline]
+    pub fn add_l(&mut self, a: &Vec6) {
+        let (t, b) = (&mut self.top, &mut self.bot);
+        t[0][0] += a[0];
+        t[0][3] -= a[2];
+        t[0][7] -= a[4];
+        t[1][1] += a[1];
+        t[1][6] -= a[5];
+        t[1][7] += a[3];
+        t[2][2] += a[2];
+        t[2][3] -= a[0];
+        t[2][6] += a[4];
+        b[0][0] += a[3];
+        b[0][3] += a[1];
+        b[1][1] += a[4];
+        b[1][2] += a[2];
+        b[1][3] -= a[0];
+        b[2][1] += a[5];
+        b[2][2] -= a[1];
+    }
+
+    /// `self -= Q^T L(a)` for a block-diagonal `Q`.
+    #[inline]
+    pub fn sub_blk_tr_mul_l(&mut self, q: &Blk, a: &Vec6) {
+        let l = Reg::l_of(a);
+        for i in 0..3 {
+            for k in 0..3 {
+                let c = q.a[(k, i)];
+                for j in 0..8 {
+                    self.top[i][j] -= c * l.top[k][j];
+                }
+                let c = q.g[(k, i)];
+                for j in 0..4 {
+                    self.bot[i][j] -= c * l.bot[k][j];
+                }
+            }
+        }
+    }
+
+    /// `(self^T v1, self^T v2, self^T v3)` in one pass.
+    #[inline]
+    pub fn tr_mul_vec3(&self, v1: &Vec6, v2: &Vec6, v3: &Vec6) -> (Vec8, Vec8, Vec8) {
+        let (mut o1, mut o2, mut o3) = ([0.0; 8], [0.0; 8], [0.0; 8]);
+        for i in 0..3 {
+            for j in 0..8 {
+                let m = self.top[i][j];
+                o1[j] += m * v1[i];
+                o2[j] += m * v2[i];
+                o3[j] += m * v3[i];
+            }
+            for j in 0..4 {
+                let m = self.bot[i][j];
+                o1[4 + j] += m * v1[3 + i];
+                o2[4 + j] += m * v2[3 + i];
+                o3[4 + j] += m * v3[3 + i];
+            }
+        }
+        (Vec8::from(o1), Vec8::from(o2), Vec8::from(o3))
+    }
+
+    /// With `Y = P^T self`: returns `(Y - k Yf, Y^T v)` without storing Y.
+    #[inline]
+    pub fn regressor_update(&self, p: &Blk, yf: &Reg, k: f64, v: &Vec6) -> (Reg, Vec8) {
+        let mut dyf = Reg::ZERO;
+        let mut ytv = [0.0; 8];
+        for i in 0..3 {
+            let mut row = [0.0; 8];
+            for kk in 0..3 {
+                let c = p.a[(kk, i)];
+                for j in 0..8 {
+                    row[j] += c * self.top[kk][j];
+                }
+            }
+            for j in 0..8 {
+                dyf.top[i][j] = row[j] - k * yf.top[i][j];
+                ytv[j] += row[j] * v[i];
+            }
+            let mut row = [0.0; 4];
+            for kk in 0..3 {
+                let c = p.g[(kk, i)];
+                for j in 0..4 {
+                    row[j] += c * self.bot[kk][j];
+                }
+            }
+            for j in 0..4 {
+                dyf.bot[i][j] = row[j] - k * yf.bot[i][j];
+                ytv[4 + j] += row[j] * v[3 + i];
+            }
+        }
+        (dyf, Vec8::from(ytv))
+    }
+
+    /// `B^T self` for a block-diagonal `B`.
+    #[inline]
+    pub fn blk_tr_mul(b: &Blk, m: &Reg) -> Reg {
+        Reg {
+            top: tr_mul_rows(&b.a, &m.top),
+            bot: tr_mul_rows(&b.g, &m.bot),
+        }
+    }
+
+    /// `self theta`.
+    #[inline]
+    pub fn mul_vec(&self, th: &Vec8) -> Vec6 {
+        let mut out = Vec6::zeros();
+        for i in 0..3 {
+            let mut s = 0.0;
+            for j in 0..8 {
+                s += self.top[i][j] * th[j];
+            }
+            out[i] = s;
+            let mut s = 0.0;
+            for j in 0..4 {
+                s += self.bot[i][j] * th[4 + j];
+            }
+            out[3 + i] = s;
+        }
+        out
+    }
+
+    /// `self^T v`.
+    #[inline]
+    pub fn tr_mul_vec(&self, v: &Vec6) -> Vec8 {
+        let mut out = [0.0; 8];
+        for i in 0..3 {
+            for j in 0..8 {
+                out[j] += self.top[i][j] * v[i];
+            }
+            for j in 0..4 {
+                out[4 + j] += self.bot[i][j] * v[3 + i];
+            }
+        }
+        Vec8::from(out)
+    }
+
+    /// Read from / write to a flat slice of [`REG_LEN`] numbers (top row-major, then bottom).
+    #[inline]
+    pub fn read(s: &[f64]) -> Reg {
+        let mut m = Reg::ZERO;
+        for i in 0..3 {
+            m.top[i].copy_from_slice(&s[8 * i..8 * i + 8]);
+            m.bot[i].copy_from_slice(&s[24 + 4 * i..28 + 4 * i]);
+        }
+        m
+    }
+
+    #[inline]
+    pub fn write(&self, s: &mut [f64]) {
+        for i in 0..3 {
+            s[8 * i..8 * i + 8].copy_from_slice(&self.top[i]);
+            s[24 + 4 * i..28 + 4 * i].copy_from_slice(&self.bot[i]);
+        }
+    }
+
+    /// The dense 6x8 matrix.
+    pub fn to_mat68(&self) -> Mat68 {
+        let mut m = Mat68::zeros();
+        for i in 0..3 {
+            for j in 0..8 {
+                m[(i, j)] = self.top[i][j];
+            }
+            for j in 0..4 {
+                m[(3 + i, 4 + j)] = self.bot[i][j];
+            }
+        }
+        m
+    }
+}
+
+/// `a^T m` for a 3x3 `a` and a 3xK row-major `m`.
+#[inline]
+fn tr_mul_rows<const K: usize>(a: &Mat3, m: &[[f64; K]; 3]) -> [[f64; K]; 3] {
+    let mut out = [[0.0; K]; 3];
+    for i in 0..3 {
+        for k in 0..3 {
+            let c = a[(k, i)];
+            for j in 0..K {
+                out[i][j] += c * m[k][j];
+            }
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dynamics::{coriolis_gravity, l_mat};
+    use crate::Vec3;
+
+    #[test]
+    fn compact_forms_equal_dense_ones() {
+        let a = Vec6::new(1.0, -2.0, 3.0, -4.0, 5.0, -6.0);
+        assert_eq!(Reg::l_of(&a).to_mat68(), l_mat(&a));
+        let trig = Trig::new(&Vec3::new(0.2, -0.3, 1.1));
+        let y = Vec6::new(0.1, -0.2, 0.3, 5.0, -1.0, 2.0);
+        for munk in [false, true] {
+            assert_eq!(
+                Reg::coriolis(&trig, &y, 9.81, munk).to_mat68(),
+                coriolis_gravity(&trig, &y, 9.81, munk)
+            );
+        }
+        let m = Reg::coriolis(&trig, &y, 9.81, true).axpy(0.5, &Reg::l_of(&a));
+        let th = Vec8::from_fn(|i, _| 1.0 + i as f64);
+        let v6 = Vec6::from_fn(|i, _| 2.0 - i as f64);
+        let d = m.to_mat68();
+        assert!((m.mul_vec(&th) - d * th).norm() < 1e-12);
+        assert!((m.tr_mul_vec(&v6) - d.transpose() * v6).norm() < 1e-12);
+        let k = crate::kinematics::Kinematics::new(
+            &Vec3::new(0.3, 0.2, -1.0),
+            &Vec3::new(0.1, 0.2, 0.3),
+        );
+        let got = Reg::blk_tr_mul(&k.p, &m).to_mat68();
+        let want = k.p.to_mat6().transpose() * d;
+        assert!((got - want).abs().max() < 1e-12);
+        let mut buf = [0.0; REG_LEN];
+        m.write(&mut buf);
+        assert_eq!(Reg::read(&buf), m);
+    }
+}
