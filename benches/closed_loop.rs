@@ -1,9 +1,9 @@
 //! Criterion benchmarks of the closed loop (`cargo bench --bench closed_loop`).
 //!
-//! For the adaptive loop (80 states, gain set A) and the PID loop in acceleration mode
+//! For the adaptive loop (80 states in the spec's layout, integrated as `ADAPTIVE_N`, gain set A) and the PID loop in acceleration mode
 //! (18 states), on the paper's helix scenario:
 //! * `rhs`: one right-hand-side evaluation (`ClosedLoop::rhs`) at a paper state (t = 5 s of the
-//!   paper run, after the initial transient, with the desired state at that time);
+//!   paper run, after the initial transient, with the reference at that time);
 //! * `rk4_step`: one RK4 step including the two reference evaluations it needs
 //!   (`t + dt/2`, `t + dt`; the `t` evaluation is reused from the previous step, as in the
 //!   simulator);
@@ -23,7 +23,7 @@ use nalgebra::SVector;
 use stratotrack::control::{AdaptiveGains, PidGains, PidMode};
 use stratotrack::dynamics::mass_matrix;
 use stratotrack::integrator::rk4_step;
-use stratotrack::reference::{Desired, ReferenceGenerator};
+use stratotrack::reference::{ReferenceGenerator, XRef};
 use stratotrack::scenario::{ControllerConfig, Scenario};
 use stratotrack::simulator::{
     AdaptiveLoop, ClosedLoop, PidLoop, Plant, RunConfig, Simulator, ADAPTIVE_N, PID_N,
@@ -43,9 +43,41 @@ fn pid_scenario() -> Scenario {
     )))
 }
 
-/// The closed-loop state and desired state at `T_STATE` of the paper run.
-fn paper_state<const N: usize>(scn: &Scenario) -> (SVector<f64, N>, Desired, ReferenceGenerator) {
+/// RK4 step of the closed loop from `t` with the reference `d` at `t`, exactly as the simulator
+/// does it: the reference is evaluated at `t + dt/2` and `t + dt` (psi_c on the branch nearest
+/// psi_c(t)); returns the new state and the reference at `t + dt`.
+#[inline]
+fn step<const N: usize, L: ClosedLoop<N>>(
+    l: &L,
+    refgen: &ReferenceGenerator,
+    t: f64,
+    s: &SVector<f64, N>,
+    d: &XRef,
+) -> (SVector<f64, N>, XRef) {
+    let f = |ctx: &(f64, XRef), x: &SVector<f64, N>| l.rhs(ctx.0, x, &ctx.1);
+    let psi = d.x_c[2];
+    let c0 = (t, *d);
+    let c_half = (t + 0.5 * DT, refgen.eval_x(t + 0.5 * DT, psi).unwrap());
+    let c1 = (t + DT, refgen.eval_x(t + DT, psi).unwrap());
+    (rk4_step(&f, s, DT, &c0, &c_half, &c1).unwrap(), c1.1)
+}
+
+/// The integrated closed-loop state and the reference at `T_STATE` of the paper run, obtained
+/// through the `ClosedLoop` trait (so the bench does not depend on the internal state layout)
+/// and checked against the simulator's own trajectory.
+fn paper_state<const N: usize, L: ClosedLoop<N>>(
+    l: &L,
+    scn: &Scenario,
+) -> (SVector<f64, N>, XRef, ReferenceGenerator) {
     let sim = Simulator::new(scn.clone()).expect("paper scenario");
+    let refgen = sim.reference().clone();
+    let (x0, y0) = (scn.initial.x(), scn.initial.y());
+    let mut d = refgen.eval_x(0.0, x0[2]).unwrap();
+    let mut s = l.initial_state(&x0, &y0, &d);
+    let n = (T_STATE / DT).round() as usize;
+    for k in 0..n {
+        (s, d) = step(l, &refgen, k as f64 * DT, &s, &d);
+    }
     let st = sim
         .trajectory_states(&RunConfig {
             t_final_s: T_STATE,
@@ -53,10 +85,13 @@ fn paper_state<const N: usize>(scn: &Scenario) -> (SVector<f64, N>, Desired, Ref
             record_every: 1,
         })
         .expect("paper run");
-    let s = SVector::<f64, N>::from_column_slice(st.last().unwrap());
-    // Desired state at T_STATE with psi_c on the branch nearest the plant's yaw (continuous run).
-    let refgen = sim.reference().clone();
-    let d = refgen.eval(T_STATE, s[2]).expect("reference");
+    let want = st.last().unwrap();
+    for i in 0..12 {
+        assert!(
+            (s[i] - want[i]).abs() <= 1e-9 * want[i].abs().max(1.0),
+            "bench loop differs from the simulator at state {i}"
+        );
+    }
     (s, d, refgen)
 }
 
@@ -66,7 +101,7 @@ fn bench_loop<const N: usize, L: ClosedLoop<N>>(
     l: &L,
     scn: Scenario,
 ) {
-    let (s, d, refgen) = paper_state::<N>(&scn);
+    let (s, d, refgen) = paper_state(l, &scn);
     let mut g = c.benchmark_group(name);
     g.warm_up_time(Duration::from_millis(500))
         .measurement_time(Duration::from_secs(3));
@@ -79,15 +114,7 @@ fn bench_loop<const N: usize, L: ClosedLoop<N>>(
     });
 
     g.bench_function("rk4_step", |b| {
-        let f = |ctx: &(f64, Desired), x: &SVector<f64, N>| l.rhs(ctx.0, x, &ctx.1);
-        b.iter(|| {
-            let (t, x) = (black_box(T_STATE), black_box(&s));
-            let psi = d.x_c[2];
-            let c0 = (t, d);
-            let c_half = (t + 0.5 * DT, refgen.eval(t + 0.5 * DT, psi).unwrap());
-            let c1 = (t + DT, refgen.eval(t + DT, psi).unwrap());
-            rk4_step(&f, x, DT, &c0, &c_half, &c1).unwrap()
-        })
+        b.iter(|| step(l, &refgen, black_box(T_STATE), black_box(&s), black_box(&d)))
     });
 
     // The full run: 10 samples (the minimum criterion accepts), flat sampling (the same number

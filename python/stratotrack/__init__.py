@@ -39,11 +39,15 @@ from .scenario import (
     paper_scenario,
 )
 from .simulator import DEFAULT_DT_S, Simulator
+from .batch import DEFAULT_SPREAD, monte_carlo, run_batch
 
 __all__ = [
     "__version__",
     "errors",
     "Simulator",
+    "run_batch",
+    "monte_carlo",
+    "DEFAULT_SPREAD",
     "SimulationResult",
     "Scenario",
     "paper_scenario",

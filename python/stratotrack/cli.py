@@ -84,7 +84,7 @@ def _paper(args) -> int:
         e = c["energy"]
         say(f"{name:<18} {c['status']:<10} {c['final']['position_error_m']:>12.4g} "
             f"{c['final']['attitude_error_rad']:>13.4g} {('-' if tb is None else f'{tb:.3g} s'):>10} "
-            f"{e['u']:>11.4g} {e['tau']:>10.4g}")
+            f"{e['u']:>11.4g} {e['tau']:>10.4g}" + ("" if e["complete"] else f"  (E over 0-{e['t_end_s']:.3g} s only)"))
     say(f"paper: E = {summary['paper']['energy_adaptive']:.4g} (adaptive), {summary['paper']['energy_pid']:.4g} (PID)")
     for mode, v in summary["pid_modes"].items():
         say(f"PID mode {mode}: {v['text']}")

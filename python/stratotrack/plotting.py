@@ -338,7 +338,8 @@ def plot_comparison(results: Results, ax=None, time_range=None,
             a.axhline(band, color="0.35", lw=0.9, ls="-.")
             a.annotate(f"{band:g} {unit} band", xy=(1.0, band), xycoords=("axes fraction", "data"),
                        xytext=(-4, 3), textcoords="offset points", ha="right", va="bottom",
-                       fontsize="small", color="0.35")
+                       fontsize="small", color="0.25",
+                       bbox=dict(boxstyle="round,pad=0.15", fc="white", ec="none", alpha=0.8))
         a.set_ylabel(ylabel)
         a.grid(True, which="major", alpha=0.3)
     a = axs[3]
@@ -346,9 +347,11 @@ def plot_comparison(results: Results, ax=None, time_range=None,
         p = np.einsum("ij,ij->i", r.u, r.u)
         e = np.concatenate(([0.0], np.cumsum(0.5 * (p[1:] + p[:-1]) * np.diff(r.t))))
         a.semilogy(r.t, _positive(e), **_style(name, i))
-    for k, (lab, val) in enumerate(paper_energy.items()):
-        a.plot([energy_t_s], [val], marker="*" if k == 0 else "P", ms=11, ls="none", color="k",
-               mfc="gold" if k == 0 else "w", label=f"{lab} = {val:.4g} at t = {energy_t_s:g} s")
+    # the paper's two figures are nearly equal: a large open marker under a small filled one
+    for k, (lab, val) in reversed(list(enumerate(paper_energy.items()))):
+        a.plot([energy_t_s], [val], marker="*" if k == 0 else "o", ms=9 if k == 0 else 15, ls="none",
+               color="k", mfc="gold" if k == 0 else "none", mew=1.2, zorder=5 + (k == 0),
+               label=f"{lab} = {val:.4g} at t = {energy_t_s:g} s")
     a.axvline(energy_t_s, color="0.5", lw=0.8, ls=":")
     a.set_ylabel(r"energy $\int_0^t \|u\|^2\,dt$")
     a.grid(True, which="major", alpha=0.3)
@@ -403,7 +406,8 @@ def plot_overview(res: SimulationResult, fig=None, time_range=None):
     ax3 = fig.add_subplot(gs[0, 0], projection="3d")
     plot_path_3d(res, ax=ax3)
     ax3.set_title("3-D path", fontsize="medium")
-    ax3.set_zlabel("altitude $h$ (m)", labelpad=10)
+    ax3.set_zlabel("altitude $h$ (m)", labelpad=12)
+    ax3.set_box_aspect(None, zoom=0.82)  # room for the axis labels inside the panel
     ax3.legend(loc="upper left", fontsize="x-small")
     a = fig.add_subplot(gs[0, 1])
     a.semilogy(res.t, _positive(np.linalg.norm(res.z1[:, 3:], axis=1)), label=r"$\|z_{1,xyz}\|$ (m)")

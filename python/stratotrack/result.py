@@ -61,6 +61,8 @@ class SimulationResult:
         self.wall_time_s = float(wall_time_s)
         #: "ok", or the message of the error that stopped the run early.
         self.status = status
+        #: The exception that stopped the run early (batch runs), else None.
+        self.error = None
 
     # ------------------------------------------------------------------ derived signals
     @property

@@ -75,6 +75,14 @@ class Simulator:
         t_final_s, dt_s, _ = _check_run_args(t_final_s, dt_s, 1)
         return self._core.states(t_final_s, dt_s)
 
+    @staticmethod
+    def run_batch(scenarios, t_final_s: float = 100.0, dt_s: float = DEFAULT_DT_S, record_every: int = 100,
+                  threads=None, progress: Progress = False):
+        """Run many scenarios in parallel: see :func:`stratotrack.run_batch`."""
+        from .batch import run_batch
+
+        return run_batch(scenarios, t_final_s, dt_s, record_every, threads, progress)
+
     def __repr__(self) -> str:
         return f"<stratotrack.Simulator {self.scenario.name!r}, {self.n_states} states>"
 

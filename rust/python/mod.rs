@@ -16,7 +16,7 @@ use pyo3::prelude::*;
 #[pymodule]
 mod _core {
     #[pymodule_export]
-    use super::simulator::PySimulator;
+    use super::simulator::{run_batch, PySimulator};
 
     use pyo3::prelude::*;
 

@@ -348,6 +348,39 @@ impl PySimulator {
         array2(py, out.into_iter().flatten().collect(), n, n_states)
     }
 
+    /// Benchmark helper: the shortest wall time (s) of `repeats` runs measured inside Rust, with
+    /// no Python object created (the "pure Rust time" of a run).
+    #[pyo3(signature = (t_final_s, dt_s, record_every = 1, repeats = 5))]
+    fn time_run(
+        &self,
+        py: Python<'_>,
+        t_final_s: f64,
+        dt_s: f64,
+        record_every: usize,
+        repeats: usize,
+    ) -> PyResult<f64> {
+        let cfg = RunConfig {
+            t_final_s,
+            dt_s,
+            record_every: record_every.max(1),
+        };
+        cfg.n_steps().map_err(|e| to_pyerr(py, &e))?;
+        let sim = &self.inner;
+        let best = py.detach(|| {
+            catch_unwind(AssertUnwindSafe(|| {
+                let mut best = f64::INFINITY;
+                for _ in 0..repeats.max(1) {
+                    let t0 = std::time::Instant::now();
+                    let r = sim.run(&cfg);
+                    best = best.min(t0.elapsed().as_secs_f64());
+                    std::hint::black_box(r);
+                }
+                best
+            }))
+        });
+        best.map_err(|p| internal(py, &panic_text(p.as_ref())))
+    }
+
     fn __repr__(&self) -> String {
         format!(
             "<stratotrack._core.Simulator with {} states>",
@@ -376,4 +409,83 @@ pub fn actuators_array<'py>(
         out.extend_from_slice(crate::dynamics::actuators(&v).as_slice());
     }
     array2(py, out, n, 6)
+}
+
+/// Run many simulators in parallel (GIL released); returns a list of `(arrays, error)` in
+/// input order. Ctrl-C and the progress callback are serviced between chunks of runs.
+#[pyfunction]
+#[pyo3(signature = (sims, t_final_s, dt_s, record_every = 1, threads = None, progress = None))]
+pub fn run_batch<'py>(
+    py: Python<'py>,
+    sims: Vec<Py<PySimulator>>,
+    t_final_s: f64,
+    dt_s: f64,
+    record_every: i64,
+    threads: Option<i64>,
+    progress: Option<Py<PyAny>>,
+) -> PyResult<Vec<(Bound<'py, PyDict>, Option<Py<PyAny>>)>> {
+    if record_every < 1 {
+        return Err(to_pyerr(
+            py,
+            &SimError::config("record_every", record_every, "must be >= 1"),
+        ));
+    }
+    let threads = match threads {
+        None => None,
+        Some(n) if (1..=1024).contains(&n) => Some(n as usize),
+        Some(n) => {
+            return Err(to_pyerr(
+                py,
+                &SimError::config(
+                    "threads",
+                    n,
+                    "must be between 1 and 1024 (or None for all cores)",
+                ),
+            ))
+        }
+    };
+    let cfg = RunConfig {
+        t_final_s,
+        dt_s,
+        record_every: record_every as usize,
+    };
+    if let Err(e) = cfg.n_steps() {
+        return Err(to_pyerr(py, &e));
+    }
+    let n_threads = threads.unwrap_or_else(rayon::current_num_threads);
+    let chunk = (4 * n_threads).max(sims.len() / 50).max(1);
+    let refs: Vec<&Simulator> = sims.iter().map(|s| &s.get().inner).collect();
+    let mut py_err: Option<PyErr> = None;
+    let outcome = py.detach(|| {
+        catch_unwind(AssertUnwindSafe(|| {
+            let mut hook = |done: usize, total: usize| -> Result<(), SimError> {
+                Python::attach(|py| {
+                    let r = py.check_signals().and_then(|_| match &progress {
+                        Some(cb) => cb.call1(py, (done, total)).map(|_| ()),
+                        None => Ok(()),
+                    });
+                    r.map_err(|e| {
+                        py_err = Some(e);
+                        SimError::Interrupted { t_s: 0.0 }
+                    })
+                })
+            };
+            crate::simulator::run_batch(&refs, &cfg, threads, chunk, &mut hook)
+        }))
+    });
+    let results = match outcome {
+        Err(p) => return Err(internal(py, &panic_text(p.as_ref()))),
+        Ok(Err(e)) => return Err(py_err.unwrap_or_else(|| to_pyerr(py, &e))),
+        Ok(Ok(r)) => r,
+    };
+    results
+        .into_iter()
+        .map(|res| {
+            let err = res
+                .error
+                .as_ref()
+                .map(|e| to_pyerr(py, e).into_value(py).into_any());
+            Ok((record_dict(py, res.record)?, err))
+        })
+        .collect()
 }

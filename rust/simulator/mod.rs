@@ -382,3 +382,39 @@ fn states_loop<const N: usize, L: ClosedLoop<N>>(
         Ok(())
     })
 }
+
+/// Run many simulators on `threads` worker threads (rayon; `None`: all cores), in chunks of
+/// `chunk` runs; `between_chunks(done, total)` is called after each chunk (progress, Ctrl-C)
+/// and stops the batch when it returns an error (runs not started are then absent from the
+/// result). Results are in input order and identical to single runs.
+pub fn run_batch(
+    sims: &[&Simulator],
+    cfg: &RunConfig,
+    threads: Option<usize>,
+    chunk: usize,
+    between_chunks: &mut dyn FnMut(usize, usize) -> Result<(), SimError>,
+) -> Result<Vec<RunResult>, SimError> {
+    use rayon::prelude::*;
+    let mut builder = rayon::ThreadPoolBuilder::new();
+    if let Some(n) = threads {
+        builder = builder.num_threads(n);
+    }
+    let pool = builder.build().map_err(|e| {
+        SimError::config(
+            "threads",
+            format!("{threads:?}"),
+            format!("cannot start the thread pool: {e}"),
+        )
+    })?;
+    let chunk = chunk.max(1);
+    let mut out = Vec::with_capacity(sims.len());
+    for part in sims.chunks(chunk) {
+        let results: Vec<RunResult> =
+            pool.install(|| part.par_iter().map(|s| s.run(cfg)).collect());
+        out.extend(results);
+        if let Err(e) = between_chunks(out.len(), sims.len()) {
+            return Err(e);
+        }
+    }
+    Ok(out)
+}

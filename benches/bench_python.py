@@ -1,0 +1,127 @@
+"""Python-side benchmark: the Rust core against the numpy yardstick, in the same process.
+
+    python benches/bench_python.py [--json out.json] [--quick]
+
+Prints (and optionally writes as JSON):
+* microseconds per RK4 step of the numpy yardstick (benches/numpy_yardstick.py, the same
+  80-state closed loop written the way a researcher would) and of the Rust core, and their
+  ratio;
+* the real-time factor of the Rust core at the documented step (simulated s per wall s);
+* the cost of the Python call: a 1 s simulated run through ``Simulator.run`` (arrays, result
+  object) against the same run timed inside Rust (``_core.Simulator.time_run``);
+* batch throughput on 1 thread and on all cores (``run_batch``) and the speed-up;
+* peak memory of a long run recording 1 sample in 1000 against recording every step.
+Figures are best-of-N wall times; run on an otherwise idle machine.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import subprocess
+import sys
+import time
+
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(__file__))
+
+import numpy_yardstick as ny  # noqa: E402
+
+import stratotrack as st  # noqa: E402
+
+
+def best_of(fn, repeats):
+    best = float("inf")
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        fn()
+        best = min(best, time.perf_counter() - t0)
+    return best
+
+
+def machine() -> str:
+    cpu = platform.processor() or "unknown CPU"
+    try:
+        with open("/proc/cpuinfo") as f:
+            for line in f:
+                if line.startswith("model name"):
+                    cpu = line.split(":", 1)[1].strip()
+                    break
+    except OSError:
+        pass
+    return f"{cpu}, {os.cpu_count()} logical cores, {platform.system()} {platform.release()}, Python {platform.python_version()}"
+
+
+def peak_rss_mb(t_final_s: float, record_every: int) -> float:
+    code = (
+        "import resource, stratotrack as st;"
+        f"st.Simulator().run(t_final_s={t_final_s}, dt_s=1e-3, record_every={record_every});"
+        "print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024)"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    return float(out.stdout.strip())
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--json", help="write the figures to this JSON file")
+    ap.add_argument("--quick", action="store_true", help="fewer repeats (for a smoke run)")
+    args = ap.parse_args()
+    rep = 2 if args.quick else 5
+    dt = st.DEFAULT_DT_S
+    fig = {"machine": machine(), "dt_s": dt}
+
+    # numpy yardstick: 0.2 s = 200 steps.
+    steps_np = 100 if args.quick else 200
+    t_np = best_of(lambda: ny.simulate("A", t_final_s=steps_np * dt, dt_s=dt, record_every=steps_np), max(1, rep // 2))
+    fig["numpy_us_per_step"] = t_np / steps_np * 1e6
+
+    # Rust core: 100 s, timed inside Rust.
+    sim = st.Simulator(st.paper_scenario("A"))
+    t_final = 20.0 if args.quick else 100.0
+    t_rs = sim._core.time_run(t_final, dt, 1000, rep)
+    steps_rs = round(t_final / dt)
+    fig["rust_us_per_step"] = t_rs / steps_rs * 1e6
+    fig["speedup_vs_numpy"] = fig["numpy_us_per_step"] / fig["rust_us_per_step"]
+    fig["real_time_factor"] = t_final / t_rs
+
+    # PID acceleration loop.
+    pid = st.Simulator(st.paper_scenario("pid", pid_mode="acceleration"))
+    fig["rust_pid_us_per_step"] = pid._core.time_run(t_final, dt, 1000, rep) / steps_rs * 1e6
+
+    # Python call overhead on a 1 s run (record every step: the worst case for conversion).
+    for every in (1, 100):
+        t_core = sim._core.time_run(1.0, dt, every, rep * 4)
+        t_py = best_of(lambda: sim.run(t_final_s=1.0, dt_s=dt, record_every=every), rep * 4)
+        fig[f"call_overhead_ratio_1s_record{every}"] = t_py / t_core
+    fig["rust_1s_run_ms"] = sim._core.time_run(1.0, dt, 100, rep * 4) * 1e3
+
+    # Batch scaling.
+    scns = st.monte_carlo(st.paper_scenario("A"), n=16 if args.quick else 32, seed=0)
+    horizon = 5.0 if args.quick else 20.0
+    t1 = best_of(lambda: st.run_batch(scns, t_final_s=horizon, record_every=1000, threads=1), max(1, rep // 2))
+    tn = best_of(lambda: st.run_batch(scns, t_final_s=horizon, record_every=1000), max(1, rep // 2))
+    fig["batch_runs"] = len(scns)
+    fig["batch_runs_per_s_1_thread"] = len(scns) / t1
+    fig["batch_runs_per_s_all_cores"] = len(scns) / tn
+    fig["batch_speedup"] = t1 / tn
+
+    # Memory: a long run recording sparsely vs every step.
+    long_t = 100.0 if args.quick else 1000.0
+    fig["peak_rss_mb_sparse"] = peak_rss_mb(long_t, 1000)
+    fig["peak_rss_mb_every_step"] = peak_rss_mb(long_t, 1)
+    fig["long_run_s"] = long_t
+
+    width = max(len(k) for k in fig)
+    for k, v in fig.items():
+        print(f"{k:<{width}}  {v:.4g}" if isinstance(v, float) else f"{k:<{width}}  {v}")
+    if args.json:
+        with open(args.json, "w") as f:
+            json.dump(fig, f, indent=2)
+
+
+if __name__ == "__main__":
+    main()
