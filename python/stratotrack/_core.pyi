@@ -1,0 +1,41 @@
+"""Type stubs of the native module ``stratotrack._core`` (written by hand)."""
+
+from typing import Any, Callable, Dict, List, Optional, Tuple
+
+import numpy as np
+import numpy.typing as npt
+
+__version__: str
+ADAPTIVE_STATES: int
+PID_STATES: int
+
+Arrays = Dict[str, npt.NDArray[np.float64]]
+
+class Simulator:
+    """A validated scenario ready to run (frozen; safe to share between threads)."""
+
+    def __init__(self, config: Dict[str, Any]) -> None: ...
+    @property
+    def n_states(self) -> int: ...
+    @property
+    def sigma(self) -> float: ...
+    def run(
+        self,
+        t_final_s: float,
+        dt_s: float,
+        record_every: int = 1,
+        progress: Optional[Callable[[int, int], Any]] = None,
+    ) -> Tuple[Arrays, Optional[BaseException]]: ...
+    def states(self, t_final_s: float, dt_s: float) -> npt.NDArray[np.float64]: ...
+    def time_run(self, t_final_s: float, dt_s: float, record_every: int = 1, repeats: int = 5) -> float: ...
+
+def run_batch(
+    sims: List[Simulator],
+    t_final_s: float,
+    dt_s: float,
+    record_every: int = 1,
+    threads: Optional[int] = None,
+    progress: Optional[Callable[[int, int], Any]] = None,
+) -> List[Tuple[Arrays, Optional[BaseException]]]: ...
+def actuators(u: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]: ...
+def theta_of(params: Dict[str, Any]) -> List[float]: ...
