@@ -358,7 +358,7 @@ fn run_loop<const N: usize, L: ClosedLoop<N>>(
             }
             rec.push(t, s.as_slice(), &d, &out);
         }
-        if k > 0 && k % chunk == 0 {
+        if k > 0 && (k % chunk == 0 || k == n) {
             hook(k, n)?;
         }
         Ok(())
