@@ -55,7 +55,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 def _paper(args) -> int:
     from .errors import ConfigurationError
-    from .paper import reproduce, summary_markdown
+    from .paper import reproduce
 
     say = (lambda *a: None) if args.quiet else (lambda *a: print(*a, flush=True))
     formats = () if args.no_figures else (("png",) if args.no_pdf else ("png", "pdf"))

@@ -26,17 +26,15 @@ Metrics (all computed from the recorded arrays, see :func:`case_summary`):
 
 from __future__ import annotations
 
-import dataclasses
-import json
 import math
 import os
-import time
 from dataclasses import dataclass
 from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 
 from .errors import SimulationError
+from .report import _verdict, summary_markdown, write_summary_json, write_summary_md  # noqa: F401 (re-exported)
 from .result import ACTUATOR_LABELS, ACTUATOR_UNITS, SimulationResult
 from .scenario import PID_MODES, THETA_LABELS, Scenario, paper_scenario
 from .simulator import DEFAULT_DT_S, Simulator
@@ -305,16 +303,6 @@ def case_summary(run: CaseRun, times_s: Sequence[float] = DEFAULT_TIMES_S,
     }
 
 
-def _verdict(c: Dict[str, Any]) -> str:
-    if c["status"] != "ok":
-        return c["status_text"]
-    if c["converged"]:
-        return (f"converges (inside {c['band']['position_band_m']:g} m / {c['band']['attitude_band_rad']:g} rad "
-                f"from t = {c['band']['t_enter_both_s']:.4g} s)")
-    return (f"does not converge by t = {c['t_end_s']:.4g} s (final position error {c['final']['position_error_m']:.3g} m, "
-            f"attitude error {c['final']['attitude_error_rad']:.3g} rad)")
-
-
 def summarize(runs: Dict[str, CaseRun], times_s: Sequence[float] = DEFAULT_TIMES_S,
               position_band_m: float = POSITION_BAND_M, attitude_band_rad: float = ATTITUDE_BAND_RAD,
               energy_t_s: float = PAPER_ENERGY_T_S) -> Dict[str, Any]:
@@ -380,155 +368,7 @@ def summarize(runs: Dict[str, CaseRun], times_s: Sequence[float] = DEFAULT_TIMES
 
 
 # ---------------------------------------------------------------------------- outputs
-def _sci(v, digits: int = 3) -> str:
-    if v is None:
-        return "—"
-    if isinstance(v, bool):
-        return "yes" if v else "no"
-    if v == 0:
-        return "0"
-    a = abs(v)
-    if 1e-2 <= a < 1e4:
-        return f"{v:.{digits}g}"
-    return f"{v:.{digits - 1}e}"
 
-
-def _time(v) -> str:
-    return "not reached" if v is None else f"{v:.3g} s"
-
-
-def summary_markdown(summary: Dict[str, Any]) -> str:
-    """The ``summary.md`` text: tables of the summary, cases as columns."""
-    cases = summary["cases"]
-    names = list(cases)
-    s = summary["settings"]
-    lines: List[str] = []
-    w = lines.append
-
-    def table(title: str, rows: List[Tuple[str, List[str]]], note: Optional[str] = None):
-        w(f"## {title}\n")
-        if note:
-            w(note + "\n")
-        w("| | " + " | ".join(f"`{n}`" for n in names) + " |")
-        w("|---|" + "---:|" * len(names))
-        for label, vals in rows:
-            w(f"| {label} | " + " | ".join(vals) + " |")
-        w("")
-
-    w("# stratotrack: reproduction of the paper's simulation section\n")
-    w(f"stratotrack {summary['stratotrack_version']}; paper helix scenario (spec section 8); "
-      f"RK4 with dt = {s['dt_s']:g} s over 0-{s['t_final_s']:g} s, recorded every {s['sample_dt_s']:g} s. "
-      f"Position error = {s['position_error']}; attitude error = {s['attitude_error']}. "
-      f"Band entry = {s['band_entry']}.\n")
-
-    w("## Outcome\n")
-    w("| case | controller | outcome |")
-    w("|---|---|---|")
-    for n in names:
-        c = cases[n]
-        ctl = c["controller"]
-        desc = (f"adaptive, k_p = {ctl['k_p']:g}, k_d = {ctl['k_d']:g}, k_z = {ctl['k_z']:g}, delta = {ctl['delta']:g}"
-                if ctl["kind"] == "adaptive" else f"PID, output mode `{ctl['mode']}`")
-        w(f"| `{n}` | {desc} | {_verdict(c)} |")
-    w("")
-
-    rows = [
-        ("run ends at (s)", [f"{cases[n]['t_end_s']:.4g}" for n in names]),
-        ("final position error (m)", [_sci(cases[n]["final"]["position_error_m"]) for n in names]),
-        ("final attitude error (rad)", [_sci(cases[n]["final"]["attitude_error_rad"]) for n in names]),
-        ("final velocity error (m/s)", [_sci(cases[n]["final"]["velocity_error_m_s"]) for n in names]),
-        ("final rate error (rad/s)", [_sci(cases[n]["final"]["rate_error_rad_s"]) for n in names]),
-        (f"enters {s['position_band_m']:g} m band at", [_time(cases[n]["band"]["t_enter_position_s"]) for n in names]),
-        (f"enters {s['attitude_band_rad']:g} rad band at", [_time(cases[n]["band"]["t_enter_attitude_s"]) for n in names]),
-        ("inside both bands from", [_time(cases[n]["band"]["t_enter_both_s"]) for n in names]),
-    ]
-    table("Tracking errors", rows)
-
-    rows = []
-    for tt in s["times_s"]:
-        def at(n, key):
-            for a in cases[n]["at_times"]:
-                if abs(a["t_s"] - tt) < 1e-9:
-                    return _sci(a[key])
-            return "—"
-        rows.append((f"position error at t = {tt:g} s (m)", [at(n, "position_error_m") for n in names]))
-    for tt in s["times_s"]:
-        def at(n, key):
-            for a in cases[n]["at_times"]:
-                if abs(a["t_s"] - tt) < 1e-9:
-                    return _sci(a[key])
-            return "—"
-        rows.append((f"attitude error at t = {tt:g} s (rad)", [at(n, "attitude_error_rad") for n in names]))
-    table("Errors at chosen times", rows, "'—': the run had stopped before that time.")
-
-    def e_txt(n, key):
-        e = cases[n]["energy"]
-        v = _sci(e[key], 4)
-        return v if e["complete"] else f"{v} (0-{e['t_end_s']:.3g} s only)"
-
-    rows = [
-        (f"E of u over 0-{s['energy_t_s']:g} s", [e_txt(n, "u") for n in names]),
-        (f"E of raw output tau over 0-{s['energy_t_s']:g} s", [e_txt(n, "tau") for n in names]),
-        ("paper's E", [_sci(cases[n]["energy"]["paper"], 4) for n in names]),
-        ("E(u) / paper", [_sci(cases[n]["energy"]["u_over_paper"]) for n in names]),
-        ("E(tau) / paper", [_sci(cases[n]["energy"]["tau_over_paper"]) for n in names]),
-    ]
-    table("Control energy", rows,
-          "E = int_0^T |s|^2 dt (trapezoid over the recorded samples). The paper prints "
-          f"{summary['paper']['energy_adaptive']:.4g} (adaptive) and {summary['paper']['energy_pid']:.4g} (PID). "
-          "tau is the raw controller output: the adaptive controller's tau (error coordinates), the PID's u_pid.")
-
-    rows = [("peak \\|u\\|", [_sci(cases[n]["peak"]["norm_u"]) for n in names])]
-    for j in range(6):
-        rows.append((f"peak \\|u{j + 1}\\|", [_sci(cases[n]["peak"]["abs_u"][j]) for n in names]))
-    rows.append(("peak \\|tau\\|", [_sci(cases[n]["peak"]["norm_tau"]) for n in names]))
-    for lab in ACTUATOR_LABELS:
-        unit = cases[names[0]]["peak"]["actuator_units"][lab]
-        rows.append((f"peak \\|{lab}\\| ({unit})", [_sci(cases[n]["peak"]["actuators"][lab]) for n in names]))
-    table("Peak actuator values", rows,
-          "u = [F_1 cos mu_1, F_2 cos mu_2, F_1 sin mu_1, F_2 sin mu_2, delta_R, delta_E] (spec 3.6); "
-          "thrusts in N, vectoring angles in rad, deflections as the model's dimensionless inputs.")
-
-    rows = []
-    for i, lab in enumerate(THETA_LABELS):
-        rows.append((f"theta_{i + 1} = {lab}", [_sci(cases[n]["theta"][lab]["relative_error"]) for n in names]))
-    table("Final estimate error per parameter", rows,
-          "Relative error (thetahat + kappa - theta) / theta at the end of the run. The PID holds the "
-          "nominal thetahat(0) (its column is the initial error).")
-
-    w("## PID output modes\n")
-    for mode, v in summary["pid_modes"].items():
-        w(f"- `{mode}`: {v['text']}")
-    w("")
-    if summary["comparison"]:
-        w("## Adaptive against the converging PID\n")
-        w("| adaptive | PID | inside both bands from (adaptive / PID) | final position error (m) | final attitude error (rad) | adaptive better |")
-        w("|---|---|---|---|---|---|")
-        for c in summary["comparison"]:
-            ta, tp = c["t_enter_band_s"]
-            w(f"| `{c['adaptive']}` | `{c['pid']}` | {_time(ta)} / {_time(tp)} | "
-              f"{_sci(c['final_position_error_m'][0])} / {_sci(c['final_position_error_m'][1])} | "
-              f"{_sci(c['final_attitude_error_rad'][0])} / {_sci(c['final_attitude_error_rad'][1])} | "
-              f"{'yes' if c['adaptive_better'] else 'no'} |")
-        w("")
-    else:
-        w("No PID mode converged within the horizon: no adaptive-vs-PID comparison.\n")
-    return "\n".join(lines)
-
-
-def write_summary_json(summary: Dict[str, Any], path) -> None:
-    with open(path, "w", encoding="utf-8") as f:
-        json.dump(summary, f, indent=2, allow_nan=False)
-        f.write("\n")
-
-
-def write_summary_md(summary: Dict[str, Any], path) -> None:
-    with open(path, "w", encoding="utf-8") as f:
-        f.write(summary_markdown(summary))
-
-
-#: The figures of the pipeline: file stem, plotting helper, the case it draws (a key of
-#: PAPER_FIGURE_CASE or a case name; None: every case) and keyword arguments.
 FIGURES: Tuple[Tuple[str, str, Optional[str], Dict[str, Any]], ...] = (
     ("fig02_path_3d_A", "plot_path_3d", "A", {}),
     ("fig03_attitude_errors_A", "plot_attitude_errors", "A", {}),

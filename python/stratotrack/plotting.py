@@ -32,12 +32,11 @@ matplotlib is imported lazily; install it with ``pip install stratotrack[plot]``
 
 from __future__ import annotations
 
-from typing import Dict, Iterable, List, Mapping, Optional, Sequence, Tuple, Union
+from typing import Iterable, List, Mapping, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
-from .result import ACTUATOR_LABELS, SimulationResult
-from .scenario import THETA_LABELS
+from .result import SimulationResult
 
 __all__ = [
     "plot_path_3d",

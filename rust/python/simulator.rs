@@ -4,6 +4,7 @@
 //! attach the part recorded before a failure to the exception it raises.
 
 use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::exceptions::PyKeyboardInterrupt;
@@ -89,23 +90,6 @@ fn run_detached(
     }
 }
 
-/// `RunConfig::n_steps`, plus: a positive horizon shorter than half a step (which rounds to
-/// zero steps and would silently return only t = 0) is rejected.
-fn checked_steps(cfg: &RunConfig) -> Result<usize, SimError> {
-    let n = cfg.n_steps()?;
-    if n == 0 && cfg.t_final_s > 0.0 {
-        return Err(SimError::config(
-            "t_final_s",
-            format!("{:?}", cfg.t_final_s),
-            format!(
-                "is shorter than half a step dt_s = {:?}: the run would take no step",
-                cfg.dt_s
-            ),
-        ));
-    }
-    Ok(n)
-}
-
 /// Most numbers `states()` may return (800 MB of f64).
 const MAX_STATE_VALUES: usize = 100_000_000;
 
@@ -161,77 +145,6 @@ fn t0_pyerr(py: Python<'_>, e: SimError) -> PyErr {
     err
 }
 
-/// Name of each recorded signal, its width and its data.
-fn signals(r: &Record) -> [(&'static str, usize, &[f64]); 10] {
-    [
-        ("t", 1, &r.t),
-        ("x", 6, &r.x),
-        ("y", 6, &r.y),
-        ("x_ref", 6, &r.x_ref),
-        ("y_ref", 6, &r.y_ref),
-        ("z1", 6, &r.z1),
-        ("z2", 6, &r.z2),
-        ("theta_est", 8, &r.theta_est),
-        ("u", 6, &r.u),
-        ("tau", 6, &r.raw),
-    ]
-}
-
-/// Guarantee that no NaN or infinity reaches Python: find the first recorded sample with a
-/// non-finite value (in any signal, or in the actuator outputs derived from u), cut the record
-/// there and report it as a `NonFinite` error at that sample's time (unless an earlier-stopping
-/// error is already set, whose time is then later or equal).
-fn sanitize(mut r: Record, error: Option<SimError>) -> (Record, Option<SimError>) {
-    let mut bad: Option<(usize, String, f64)> = None;
-    'rows: for k in 0..r.n {
-        for (name, w, data) in signals(&r) {
-            let row = &data[k * w..(k + 1) * w];
-            if let Some(j) = row.iter().position(|v| !v.is_finite()) {
-                bad = Some((
-                    k,
-                    if w == 1 {
-                        name.to_string()
-                    } else {
-                        format!("recorded {name}[{j}]")
-                    },
-                    row[j],
-                ));
-                break 'rows;
-            }
-        }
-        let u = Vec6::from_column_slice(&r.u[6 * k..6 * k + 6]);
-        let a = crate::dynamics::actuators(&u);
-        if let Some(j) = a.iter().position(|v| !v.is_finite()) {
-            bad = Some((
-                k,
-                format!("actuators[{j}] (from u = {:?})", u.as_slice()),
-                a[j],
-            ));
-            break 'rows;
-        }
-    }
-    let Some((k, state, value)) = bad else {
-        return (r, error);
-    };
-    let t_s = if r.t[k].is_finite() { r.t[k] } else { f64::NAN };
-    r.n = k;
-    r.t.truncate(k);
-    for v in [
-        &mut r.x,
-        &mut r.y,
-        &mut r.x_ref,
-        &mut r.y_ref,
-        &mut r.z1,
-        &mut r.z2,
-        &mut r.u,
-        &mut r.raw,
-    ] {
-        v.truncate(6 * k);
-    }
-    r.theta_est.truncate(8 * k);
-    (r, Some(SimError::NonFinite { t_s, state, value }))
-}
-
 #[pymethods]
 impl PySimulator {
     /// Build from a configuration dict (see `stratotrack.Scenario.to_config`).
@@ -252,8 +165,7 @@ impl PySimulator {
         };
         let res = catch_unwind(AssertUnwindSafe(|| inner.run(&probe)))
             .map_err(|p| internal(py, &panic_text(p.as_ref())))?;
-        let (_, err) = sanitize(res.record, res.error);
-        if let Some(e) = err {
+        if let Some(e) = res.error {
             return Err(t0_pyerr(py, e));
         }
         Ok(PySimulator { inner })
@@ -293,11 +205,11 @@ impl PySimulator {
             dt_s,
             record_every: record_every as usize,
         };
-        if let Err(e) = checked_steps(&cfg) {
+        if let Err(e) = cfg.n_steps() {
             return Err(to_pyerr(py, &e));
         }
         let (res, py_err) = run_detached(py, &self.inner, cfg, progress)?;
-        let (record, error) = sanitize(res.record, res.error);
+        let (record, error) = (res.record, res.error);
         let arrays = record_dict(py, record)?;
         let err = match (py_err, error) {
             // Ctrl-C: raise our KeyboardInterrupt, whose message and `t_s` give the simulated time.
@@ -330,7 +242,7 @@ impl PySimulator {
             record_every: 1,
         };
         let n_states = self.inner.n_states();
-        let n = checked_steps(&cfg).map_err(|e| to_pyerr(py, &e))?;
+        let n = cfg.n_steps().map_err(|e| to_pyerr(py, &e))?;
         if (n + 1).saturating_mul(n_states) > MAX_STATE_VALUES {
             let e = SimError::config(
                 "t_final_s",
@@ -356,9 +268,22 @@ impl PySimulator {
         py: Python<'_>,
         t_final_s: f64,
         dt_s: f64,
-        record_every: usize,
-        repeats: usize,
+        record_every: i64,
+        repeats: i64,
     ) -> PyResult<f64> {
+        if record_every < 1 {
+            return Err(to_pyerr(
+                py,
+                &SimError::config("record_every", record_every, "must be >= 1"),
+            ));
+        }
+        if !(1..=1000).contains(&repeats) {
+            return Err(to_pyerr(
+                py,
+                &SimError::config("repeats", repeats, "must be between 1 and 1000"),
+            ));
+        }
+        let (record_every, repeats) = (record_every as usize, repeats as usize);
         let cfg = RunConfig {
             t_final_s,
             dt_s,
@@ -369,7 +294,7 @@ impl PySimulator {
         let best = py.detach(|| {
             catch_unwind(AssertUnwindSafe(|| {
                 let mut best = f64::INFINITY;
-                for _ in 0..repeats.max(1) {
+                for _ in 0..repeats {
                     let t0 = std::time::Instant::now();
                     let r = sim.run(&cfg);
                     best = best.min(t0.elapsed().as_secs_f64());
@@ -412,7 +337,9 @@ pub fn actuators_array<'py>(
 }
 
 /// Run many simulators in parallel (GIL released); returns a list of `(arrays, error)` in
-/// input order. Ctrl-C and the progress callback are serviced between chunks of runs.
+/// input order. The batch runs on worker threads while this thread checks for Ctrl-C and
+/// reports progress every 20 ms; Ctrl-C stops every run within a few thousand steps and raises
+/// `KeyboardInterrupt`.
 #[pyfunction]
 #[pyo3(signature = (sims, t_final_s, dt_s, record_every = 1, threads = None, progress = None))]
 pub fn run_batch<'py>(
@@ -449,35 +376,55 @@ pub fn run_batch<'py>(
         dt_s,
         record_every: record_every as usize,
     };
-    if let Err(e) = cfg.n_steps() {
-        return Err(to_pyerr(py, &e));
-    }
-    let n_threads = threads.unwrap_or_else(rayon::current_num_threads);
-    let chunk = (4 * n_threads).max(sims.len() / 50).max(1);
+    cfg.n_steps().map_err(|e| to_pyerr(py, &e))?;
     let refs: Vec<&Simulator> = sims.iter().map(|s| &s.get().inner).collect();
+    let total = refs.len();
+    let cancel = AtomicBool::new(false);
+    let done = AtomicUsize::new(0);
     let mut py_err: Option<PyErr> = None;
     let outcome = py.detach(|| {
-        catch_unwind(AssertUnwindSafe(|| {
-            let mut hook = |done: usize, total: usize| -> Result<(), SimError> {
+        std::thread::scope(|scope| {
+            let worker = scope.spawn(|| {
+                catch_unwind(AssertUnwindSafe(|| {
+                    crate::simulator::run_batch(&refs, &cfg, threads, &cancel, &done)
+                }))
+            });
+            let mut reported = usize::MAX;
+            loop {
+                let finished = worker.is_finished();
                 Python::attach(|py| {
+                    if py_err.is_some() {
+                        return;
+                    }
+                    let n = done.load(Ordering::Relaxed);
                     let r = py.check_signals().and_then(|_| match &progress {
-                        Some(cb) => cb.call1(py, (done, total)).map(|_| ()),
-                        None => Ok(()),
+                        Some(cb) if n != reported => {
+                            reported = n;
+                            cb.call1(py, (n, total)).map(|_| ())
+                        }
+                        _ => Ok(()),
                     });
-                    r.map_err(|e| {
+                    if let Err(e) = r {
                         py_err = Some(e);
-                        SimError::Interrupted { t_s: 0.0 }
-                    })
-                })
-            };
-            crate::simulator::run_batch(&refs, &cfg, threads, chunk, &mut hook)
-        }))
+                        cancel.store(true, Ordering::Relaxed);
+                    }
+                });
+                if finished {
+                    break;
+                }
+                std::thread::sleep(std::time::Duration::from_millis(20));
+            }
+            worker.join().unwrap_or_else(|p| Err(p))
+        })
     });
     let results = match outcome {
         Err(p) => return Err(internal(py, &panic_text(p.as_ref()))),
-        Ok(Err(e)) => return Err(py_err.unwrap_or_else(|| to_pyerr(py, &e))),
+        Ok(Err(e)) => return Err(to_pyerr(py, &e)),
         Ok(Ok(r)) => r,
     };
+    if let Some(e) = py_err {
+        return Err(e);
+    }
     results
         .into_iter()
         .map(|res| {

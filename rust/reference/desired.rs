@@ -160,7 +160,7 @@ impl ReferenceGenerator {
         let d = &derivs.d;
         let speed = check_speed(t_s, &d[1])?;
         let hspeed = d[1].x.hypot(d[1].y);
-        if hspeed < MIN_HORIZONTAL_SPEED_M_S {
+        if !(hspeed >= MIN_HORIZONTAL_SPEED_M_S) {
             return Err(SimError::FrenetDegenerate {
                 t_s,
                 what: "horizontal speed (m/s) (vertical path: desired pitch would be +-pi/2)"
@@ -256,7 +256,7 @@ fn check_derivs(t_s: f64, d: &Derivs) -> Result<(), SimError> {
 #[inline]
 fn check_speed(t_s: f64, zd: &Vec3) -> Result<f64, SimError> {
     let speed = zd.norm();
-    if speed < MIN_SPEED_M_S {
+    if !(speed >= MIN_SPEED_M_S) {
         return Err(SimError::FrenetDegenerate {
             t_s,
             what: "speed |zeta_c'| (m/s)".into(),
@@ -271,7 +271,7 @@ fn check_speed(t_s: f64, zd: &Vec3) -> Result<f64, SimError> {
 fn frenet_eb3(t_s: f64, c: &Vec3, speed: f64) -> Result<f64, SimError> {
     let cn = c.norm();
     let kappa = cn / (speed * speed * speed);
-    if kappa < MIN_CURVATURE_1_M {
+    if !(kappa >= MIN_CURVATURE_1_M) {
         return Err(SimError::FrenetDegenerate {
             t_s,
             what: "curvature (1/m)".into(),
@@ -279,7 +279,7 @@ fn frenet_eb3(t_s: f64, c: &Vec3, speed: f64) -> Result<f64, SimError> {
         });
     }
     let eb3 = c.z / cn;
-    if eb3.abs() < MIN_ABS_EB3 {
+    if !(eb3.abs() >= MIN_ABS_EB3) {
         return Err(SimError::FrenetDegenerate {
             t_s,
             what: "e_b3".into(),

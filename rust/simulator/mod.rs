@@ -12,6 +12,7 @@ pub mod loops;
 pub mod plant;
 mod record;
 
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::Arc;
 
 use nalgebra::SVector;
@@ -22,7 +23,7 @@ pub use record::Record;
 
 use crate::error::SimError;
 use crate::integrator::rk4_step;
-use crate::reference::{ReferenceGenerator, XRef};
+use crate::reference::{Desired, ReferenceGenerator, XRef};
 use crate::scenario::{ControllerConfig, Limits, Scenario};
 use crate::Vec6;
 
@@ -72,6 +73,13 @@ impl RunConfig {
                     "must be a whole number of steps dt_s = {dt} (nearest: {} s)",
                     n * dt
                 ),
+            ));
+        }
+        if n == 0.0 && t > 0.0 {
+            return Err(SimError::config(
+                "t_final_s",
+                t,
+                format!("is shorter than half a step dt_s = {dt}: the run would take no step"),
             ));
         }
         let n = n as usize;
@@ -265,6 +273,29 @@ fn check_state<const N: usize, L: ClosedLoop<N>>(
     Ok(())
 }
 
+/// No NaN or infinity may be recorded: the outputs and the reference of a sample must be finite.
+fn check_outputs(t_s: f64, o: &Outputs, d: &Desired) -> Result<(), SimError> {
+    let signals: [(&str, &[f64]); 7] = [
+        ("u", o.u.as_slice()),
+        ("tau", o.raw.as_slice()),
+        ("z1", o.z1.as_slice()),
+        ("z2", o.z2.as_slice()),
+        ("theta_est", o.theta_est.as_slice()),
+        ("x_ref", d.x_c.as_slice()),
+        ("y_ref", d.y_c.as_slice()),
+    ];
+    for (name, v) in signals {
+        if let Some(i) = v.iter().position(|x| !x.is_finite()) {
+            return Err(SimError::NonFinite {
+                t_s,
+                state: format!("recorded {name}[{i}]"),
+                value: v[i],
+            });
+        }
+    }
+    Ok(())
+}
+
 /// Integrate from t = 0 for `n` steps (see [`integrate_impl`]). On x86-64 CPUs with AVX2 the
 /// same code is compiled a second time with AVX2 enabled and chosen at run time; the
 /// arithmetic is the same operation by operation (no FMA contraction, no reassociation), so
@@ -342,20 +373,22 @@ fn run_loop<const N: usize, L: ClosedLoop<N>>(
     hook: Hook,
 ) -> RunResult {
     let every = cfg.record_every;
-    let mut rec = Record::with_capacity(n / every + 1);
+    let mut rec = match Record::try_with_capacity(n / every + 1) {
+        Ok(r) => r,
+        Err(e) => {
+            return RunResult {
+                record: Record::default(),
+                error: Some(e),
+            }
+        }
+    };
     let chunk = chunk.max(1);
     let res = integrate(l, refgen, scn, cfg.dt_s, n, &mut |k, t, s, xr| {
         if k % every == 0 {
             // The full desired state (body rates, R_c) only where it is recorded.
             let d = refgen.eval(t, xr.x_c[2])?;
             let out = l.outputs(t, s, &d)?;
-            if let Some(i) = out.u.iter().position(|v| !v.is_finite()) {
-                return Err(SimError::NonFinite {
-                    t_s: t,
-                    state: format!("u[{i}]"),
-                    value: out.u[i],
-                });
-            }
+            check_outputs(t, &out, &d)?;
             rec.push(t, s.as_slice(), &d, &out);
         }
         if k > 0 && (k % chunk == 0 || k == n) {
@@ -383,16 +416,19 @@ fn states_loop<const N: usize, L: ClosedLoop<N>>(
     })
 }
 
-/// Run many simulators on `threads` worker threads (rayon; `None`: all cores), in chunks of
-/// `chunk` runs; `between_chunks(done, total)` is called after each chunk (progress, Ctrl-C)
-/// and stops the batch when it returns an error (runs not started are then absent from the
-/// result). Results are in input order and identical to single runs.
+/// Steps between two looks at the cancel flag of a batch run.
+pub const CANCEL_CHECK_STEPS: usize = 2048;
+
+/// Run many simulators on `threads` worker threads (rayon; `None`: all cores). Results are in
+/// input order and identical to single runs. `done` counts finished runs (for progress
+/// reports from another thread); setting `cancel` stops every run within
+/// [`CANCEL_CHECK_STEPS`] steps (their results end with [`SimError::Interrupted`]).
 pub fn run_batch(
     sims: &[&Simulator],
     cfg: &RunConfig,
     threads: Option<usize>,
-    chunk: usize,
-    between_chunks: &mut dyn FnMut(usize, usize) -> Result<(), SimError>,
+    cancel: &AtomicBool,
+    done: &AtomicUsize,
 ) -> Result<Vec<RunResult>, SimError> {
     use rayon::prelude::*;
     let mut builder = rayon::ThreadPoolBuilder::new();
@@ -406,15 +442,27 @@ pub fn run_batch(
             format!("cannot start the thread pool: {e}"),
         )
     })?;
-    let chunk = chunk.max(1);
-    let mut out = Vec::with_capacity(sims.len());
-    for part in sims.chunks(chunk) {
-        let results: Vec<RunResult> =
-            pool.install(|| part.par_iter().map(|s| s.run(cfg)).collect());
-        out.extend(results);
-        if let Err(e) = between_chunks(out.len(), sims.len()) {
-            return Err(e);
-        }
-    }
-    Ok(out)
+    let interrupted = |t_s: f64| SimError::Interrupted { t_s };
+    Ok(pool.install(|| {
+        sims.par_iter()
+            .map(|sim| {
+                let res = if cancel.load(Ordering::Relaxed) {
+                    RunResult {
+                        record: Record::default(),
+                        error: Some(interrupted(0.0)),
+                    }
+                } else {
+                    sim.run_with(cfg, CANCEL_CHECK_STEPS, &mut |k, _| {
+                        if cancel.load(Ordering::Relaxed) {
+                            Err(interrupted(k as f64 * cfg.dt_s))
+                        } else {
+                            Ok(())
+                        }
+                    })
+                };
+                done.fetch_add(1, Ordering::Relaxed);
+                res
+            })
+            .collect()
+    }))
 }

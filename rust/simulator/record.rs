@@ -1,6 +1,7 @@
 //! Time-major recorded signals of one run, stored flat (row k of a signal of width w is
 //! `[k * w .. (k + 1) * w]`). Memory grows with the number of recorded samples only.
 
+use crate::error::SimError;
 use crate::reference::Desired;
 use crate::simulator::loops::Outputs;
 
@@ -24,7 +25,36 @@ pub struct Record {
     pub raw: Vec<f64>,
 }
 
+fn try_vec(n: usize) -> Result<Vec<f64>, SimError> {
+    let mut v = Vec::new();
+    v.try_reserve_exact(n).map_err(|_| {
+        SimError::config(
+            "record_every",
+            format!("{n} values"),
+            "not enough memory for the record: record less often or shorten t_final_s",
+        )
+    })?;
+    Ok(v)
+}
+
 impl Record {
+    /// Room for `n` samples, or a configuration error if that much memory is not available.
+    pub fn try_with_capacity(n: usize) -> Result<Self, SimError> {
+        Ok(Record {
+            n: 0,
+            t: try_vec(n)?,
+            x: try_vec(6 * n)?,
+            y: try_vec(6 * n)?,
+            x_ref: try_vec(6 * n)?,
+            y_ref: try_vec(6 * n)?,
+            z1: try_vec(6 * n)?,
+            z2: try_vec(6 * n)?,
+            theta_est: try_vec(8 * n)?,
+            u: try_vec(6 * n)?,
+            raw: try_vec(6 * n)?,
+        })
+    }
+
     pub fn with_capacity(n: usize) -> Self {
         Record {
             n: 0,

@@ -126,7 +126,7 @@ CONFIG_CASES = [
     ("line-frenet", lambda: replace(PAPER, trajectory=st.Line()), "trajectory", "curvature"),
     ("line-vertical", lambda: replace(PAPER, trajectory=st.Line(velocity_m_s=(0.0, 0.0, -1.0)), attitude_mode="level"),
      "trajectory", "horizontal speed"),
-    ("helix-overflow", lambda: replace(PAPER, trajectory=st.Helix(radius_m=1e300)), "trajectory", "e_b3"),
+    ("helix-overflow", lambda: replace(PAPER, trajectory=st.Helix(radius_m=1e300)), "trajectory", "curvature"),
     ("helix-fast", lambda: replace(PAPER, trajectory=st.Helix(rate_rad_s=1e100)), "trajectory", "NaN"),
     ("gains-overflow", lambda: replace(PAPER, controller=st.AdaptiveGains(k_p=1e300)), "scenario", "u["),
     ("paper-key", lambda: st.paper_scenario("C"), "controller", "'C'"),
