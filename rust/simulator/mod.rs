@@ -296,45 +296,9 @@ fn check_outputs(t_s: f64, o: &Outputs, d: &Desired) -> Result<(), SimError> {
     Ok(())
 }
 
-/// Integrate from t = 0 for `n` steps (see [`integrate_impl`]). On x86-64 CPUs with AVX2 the
-/// same code is compiled a second time with AVX2 enabled and chosen at run time; the
-/// arithmetic is the same operation by operation (no FMA contraction, no reassociation), so
-/// both paths give bit-identical results.
-fn integrate<const N: usize, L: ClosedLoop<N>>(
-    l: &L,
-    refgen: &ReferenceGenerator,
-    scn: &Scenario,
-    dt: f64,
-    n: usize,
-    on_step: &mut dyn FnMut(usize, f64, &SVector<f64, N>, &XRef) -> Result<(), SimError>,
-) -> Result<(), SimError> {
-    #[cfg(target_arch = "x86_64")]
-    {
-        if std::arch::is_x86_feature_detected!("avx2") {
-            // SAFETY: the CPU supports AVX2 (checked just above).
-            return unsafe { integrate_avx2(l, refgen, scn, dt, n, on_step) };
-        }
-    }
-    integrate_impl(l, refgen, scn, dt, n, on_step)
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-unsafe fn integrate_avx2<const N: usize, L: ClosedLoop<N>>(
-    l: &L,
-    refgen: &ReferenceGenerator,
-    scn: &Scenario,
-    dt: f64,
-    n: usize,
-    on_step: &mut dyn FnMut(usize, f64, &SVector<f64, N>, &XRef) -> Result<(), SimError>,
-) -> Result<(), SimError> {
-    integrate_impl(l, refgen, scn, dt, n, on_step)
-}
-
 /// Integrate from t = 0 for `n` steps, calling `on_step(k, t, s, d)` after each accepted step
 /// (k = 1..=n) and once for the initial state (k = 0). Stops at the first error.
-#[inline(always)]
-fn integrate_impl<const N: usize, L: ClosedLoop<N>>(
+fn integrate<const N: usize, L: ClosedLoop<N>>(
     l: &L,
     refgen: &ReferenceGenerator,
     scn: &Scenario,
