@@ -86,21 +86,14 @@ def summary_markdown(summary: Dict[str, Any]) -> str:
     ]
     table("Tracking errors", rows)
 
-    rows = []
-    for tt in s["times_s"]:
-        def at(n, key):
-            for a in cases[n]["at_times"]:
-                if abs(a["t_s"] - tt) < 1e-9:
-                    return _sci(a[key])
-            return "—"
-        rows.append((f"position error at t = {tt:g} s (m)", [at(n, "position_error_m") for n in names]))
-    for tt in s["times_s"]:
-        def at(n, key):
-            for a in cases[n]["at_times"]:
-                if abs(a["t_s"] - tt) < 1e-9:
-                    return _sci(a[key])
-            return "—"
-        rows.append((f"attitude error at t = {tt:g} s (rad)", [at(n, "attitude_error_rad") for n in names]))
+    def at(n, tt, key):
+        for a in cases[n]["at_times"]:
+            if abs(a["t_s"] - tt) < 1e-9:
+                return _sci(a[key])
+        return "—"
+
+    rows = [(f"position error at t = {tt:g} s (m)", [at(n, tt, "position_error_m") for n in names]) for tt in s["times_s"]]
+    rows += [(f"attitude error at t = {tt:g} s (rad)", [at(n, tt, "attitude_error_rad") for n in names]) for tt in s["times_s"]]
     table("Errors at chosen times", rows, "'—': the run had stopped before that time.")
 
     def e_txt(n, key):

@@ -9,7 +9,6 @@ recorded up to the failure.
 
 from __future__ import annotations
 
-import math
 import time
 from typing import Callable, Optional, Union
 
@@ -18,7 +17,7 @@ import numpy as np
 from . import _core
 from ._progress import ProgressBar
 from .result import SimulationResult
-from .scenario import Scenario, _err, paper_scenario
+from .scenario import Scenario, _err, _real, paper_scenario
 
 __all__ = ["Simulator", "DEFAULT_DT_S"]
 
@@ -95,25 +94,12 @@ def _check_run_args(t_final_s, dt_s, record_every):
     """Types and basic ranges of the run arguments; the core checks the rest (whole number of
     steps, step and sample limits)."""
 
-    def real(name, v):
-        if isinstance(v, (bool, str, bytes)):
-            raise _err(name, v, "must be a real number")
-        try:
-            f = float(v)
-        except (TypeError, ValueError):
-            raise _err(name, v, "must be a real number") from None
-        except OverflowError:
-            raise _err(name, v, "must be finite (too large for a float)") from None
-        if not math.isfinite(f):
-            raise _err(name, v, "must be finite")
-        return f
-
     if isinstance(record_every, bool) or not isinstance(record_every, (int, np.integer)):
         raise _err("record_every", record_every, "must be an integer >= 1")
     record_every = int(record_every)
     if not 1 <= record_every <= _MAX_RECORD_EVERY:
         raise _err("record_every", record_every, f"must be an integer in [1, {_MAX_RECORD_EVERY}]")
-    t_final_s, dt_s = real("t_final_s", t_final_s), real("dt_s", dt_s)
+    t_final_s, dt_s = _real("t_final_s", t_final_s), _real("dt_s", dt_s)
     if not dt_s > 0.0:
         raise _err("dt_s", dt_s, "must be > 0")
     if not t_final_s >= 0.0:
