@@ -9,7 +9,7 @@
 //! `-C1 z2 - C2 = P^T M w + P^T T theta` (derivation in `docs/derivations.md`).
 
 use crate::control::regressor::Reg;
-use crate::kinematics::{Blk, Kinematics};
+use crate::kinematics::{skew, Blk, Kinematics};
 use crate::reference::XRef;
 use crate::{Vec3, Vec6};
 
@@ -43,7 +43,7 @@ impl TrackingContext {
         let w = kin.p.mul_vec(&rdy_minus_xddc);
         TrackingContext {
             kin,
-            p_rdot: kin.p.mul(&kin.rdot),
+            p_rdot: Blk::new(kin.p.a * kin.rdot.a, skew(&omega)),
             t_reg,
             z1,
             z2,
