@@ -29,6 +29,7 @@ __all__ = [
     "AirshipParams",
     "Helix",
     "Line",
+    "Fourier",
     "circle",
     "AdaptiveGains",
     "PidGains",
@@ -200,6 +201,56 @@ class Line:
         return {"kind": "line", "start_m": self.start_m, "velocity_m_s": self.velocity_m_s}
 
 
+_AXES = {"x": 0, "n": 0, "north": 0, "y": 1, "e": 1, "east": 1, "z": 2, "d": 2, "down": 2}
+
+
+@dataclass(frozen=True)
+class Fourier:
+    """Any smooth path as a line plus sinusoids:
+    ``zeta_c(t) = offset_m + velocity_m_s t + sum_k a_k sin(w_k t + ph_k) e_axis_k`` (m, NED).
+
+    ``terms`` is a sequence of ``(axis, amplitude_m, omega_rad_s, phase_rad)`` with ``axis`` 0/1/2
+    or ``"x"``/``"y"``/``"z"`` (north, east, down); at most 64 terms. Derivatives are exact. The
+    paper's helix is ``Fourier(offset_m=(0, 0, -20000), velocity_m_s=(0, 0, -2),
+    terms=[("x", 500, 0.01, 0), ("y", 500, 0.01, pi/2)])``; a figure-eight is
+    ``[("x", 400, 0.01, 0), ("y", 200, 0.02, 0)]``. In Frenet mode the path must curve and keep
+    the third component of its binormal away from zero (a frame flip is a TrajectoryError)."""
+
+    offset_m: Tuple[float, float, float] = (0.0, 0.0, -20000.0)
+    velocity_m_s: Tuple[float, float, float] = (0.0, 0.0, 0.0)
+    terms: Tuple[Tuple[float, float, float, float], ...] = ()
+
+    def __post_init__(self):
+        _coerce(self, "fourier", (), (("offset_m", 3), ("velocity_m_s", 3)))
+        if isinstance(self.terms, (str, bytes)):
+            raise _err("fourier.terms", self.terms, "must be a sequence of (axis, amplitude_m, omega_rad_s, phase_rad)")
+        try:
+            raw = list(self.terms)
+        except TypeError:
+            raise _err("fourier.terms", self.terms, "must be a sequence of (axis, amplitude_m, omega_rad_s, phase_rad)") from None
+        if len(raw) > 64:
+            raise _err("fourier.terms", len(raw), "at most 64 terms")
+        terms = []
+        for k, t in enumerate(raw):
+            name = f"fourier.terms[{k}]"
+            try:
+                axis, amp, omega, phase = t
+            except (TypeError, ValueError):
+                raise _err(name, t, "must be (axis, amplitude_m, omega_rad_s, phase_rad)") from None
+            if isinstance(axis, str):
+                if axis.lower() not in _AXES:
+                    raise _err(f"{name}.axis", axis, 'must be 0, 1, 2 or "x", "y", "z"')
+                axis = _AXES[axis.lower()]
+            elif isinstance(axis, bool) or axis not in (0, 1, 2):
+                raise _err(f"{name}.axis", axis, 'must be 0, 1, 2 or "x", "y", "z"')
+            terms.append((float(int(axis)), _real(f"{name}.amplitude_m", amp), _real(f"{name}.omega_rad_s", omega),
+                          _real(f"{name}.phase_rad", phase)))
+        object.__setattr__(self, "terms", tuple(terms))
+
+    def to_config(self) -> dict:
+        return {"kind": "fourier", "offset_m": self.offset_m, "velocity_m_s": self.velocity_m_s, "terms": self.terms}
+
+
 @dataclass(frozen=True)
 class AdaptiveGains:
     """Gains of the adaptive controller (spec section 6): ``k_p, k_d, k_z > 0``,
@@ -275,7 +326,7 @@ class Limits:
 
 
 Controller = Union[AdaptiveGains, PidGains]
-Trajectory = Union[Helix, Line]
+Trajectory = Union[Helix, Line, Fourier]
 
 
 @dataclass(frozen=True)
@@ -302,7 +353,7 @@ class Scenario:
     def __post_init__(self):
         for fname, types in (
             ("plant", AirshipParams),
-            ("trajectory", (Helix, Line)),
+            ("trajectory", (Helix, Line, Fourier)),
             ("controller", (AdaptiveGains, PidGains)),
             ("initial", InitialState),
             ("limits", Limits),

@@ -10,7 +10,8 @@ use pyo3::types::PyDict;
 use crate::control::{AdaptiveGains, PidGains, PidMode};
 use crate::error::SimError;
 use crate::params::AirshipParams;
-use crate::reference::{AttitudeMode, Helix, Line, Trajectory};
+use crate::reference::fourier::MAX_TERMS;
+use crate::reference::{AttitudeMode, Fourier, Helix, Line, Term, Trajectory};
 use crate::scenario::{ControllerConfig, InitialState, Limits, Scenario};
 use crate::{Vec3, Vec6, Vec8};
 
@@ -148,6 +149,65 @@ pub fn airship(d: &Bound<'_, PyDict>, path: &str) -> Result<AirshipParams, SimEr
     Ok(p)
 }
 
+fn seq<'py>(
+    v: &Bound<'py, PyAny>,
+    name: &str,
+    what: &str,
+) -> Result<Vec<Bound<'py, PyAny>>, SimError> {
+    v.try_iter()
+        .and_then(|it| it.collect::<PyResult<Vec<_>>>())
+        .map_err(|_| SimError::config(name, repr(v), format!("must be {what}")))
+}
+
+/// `{"kind": "fourier", "offset_m", "velocity_m_s", "terms": [(axis, amplitude_m, omega_rad_s, phase_rad), ...]}`.
+fn fourier(d: &Bound<'_, PyDict>) -> Result<Arc<dyn Trajectory>, SimError> {
+    let path = "trajectory";
+    let v = item(d, "terms", path)?;
+    let items = seq(
+        &v,
+        "trajectory.terms",
+        "a sequence of (axis, amplitude_m, omega_rad_s, phase_rad)",
+    )?;
+    if items.len() > MAX_TERMS {
+        return Err(SimError::config(
+            "trajectory.terms",
+            items.len(),
+            format!("at most {MAX_TERMS} terms"),
+        ));
+    }
+    let mut terms = Vec::with_capacity(items.len());
+    for (k, t) in items.iter().enumerate() {
+        let name = format!("trajectory.terms[{k}]");
+        let parts = seq(t, &name, "(axis, amplitude_m, omega_rad_s, phase_rad)")?;
+        if parts.len() != 4 {
+            return Err(SimError::config(
+                &name,
+                repr(t),
+                "must have 4 entries: (axis, amplitude_m, omega_rad_s, phase_rad)",
+            ));
+        }
+        let axis = number(&parts[0], &format!("{name}.axis"))?;
+        if !(axis == 0.0 || axis == 1.0 || axis == 2.0) {
+            return Err(SimError::config(
+                format!("{name}.axis"),
+                axis,
+                "must be 0 (north), 1 (east) or 2 (down)",
+            ));
+        }
+        terms.push(Term {
+            axis: axis as usize,
+            amplitude_m: number(&parts[1], &format!("{name}.amplitude_m"))?,
+            omega_rad_s: number(&parts[2], &format!("{name}.omega_rad_s"))?,
+            phase_rad: number(&parts[3], &format!("{name}.phase_rad"))?,
+        });
+    }
+    Ok(Arc::new(Fourier::new(
+        vec3(arr_at::<3>(d, "offset_m", path)?),
+        vec3(arr_at::<3>(d, "velocity_m_s", path)?),
+        terms,
+    )?))
+}
+
 fn trajectory(d: &Bound<'_, PyDict>) -> Result<Arc<dyn Trajectory>, SimError> {
     let path = "trajectory";
     match str_at(d, "kind", path)?.as_str() {
@@ -162,10 +222,11 @@ fn trajectory(d: &Bound<'_, PyDict>) -> Result<Arc<dyn Trajectory>, SimError> {
             vec3(arr_at::<3>(d, "start_m", path)?),
             vec3(arr_at::<3>(d, "velocity_m_s", path)?),
         )?)),
+        "fourier" => fourier(d),
         other => Err(SimError::config(
             "trajectory.kind",
             format!("{other:?}"),
-            "must be \"helix\" or \"line\"",
+            "must be \"helix\", \"line\" or \"fourier\"",
         )),
     }
 }

@@ -6,14 +6,16 @@
 //! velocities in m/s. 6-vectors use the crate order (angular part first).
 //!
 //! * [`trajectory`]: the position trajectory `zeta_c(t)` and its 1st..4th derivatives
-//!   ([`Helix`], [`Line`], or any [`Trajectory`]).
+//!   ([`Helix`], [`Line`], or any [`Trajectory`]); [`fourier`]: a line plus sinusoids per axis.
 //! * [`jet`]: a 2nd-order truncated Taylor jet used to differentiate `gamma_c(t)` exactly.
 //! * [`desired`]: [`ReferenceGenerator`], producing [`Desired`] (`x_c`, `y_c`, `ydot_c`, `R_c`,
 //!   `Rdot_c`) in Frenet or level attitude mode.
 
 pub mod desired;
+pub mod fourier;
 pub mod jet;
 pub mod trajectory;
 
 pub use desired::{AttitudeMode, Desired, ReferenceGenerator, XRef};
+pub use fourier::{Fourier, Term};
 pub use trajectory::{Derivs, Helix, Line, Trajectory};
