@@ -98,15 +98,20 @@ def main() -> None:
         fig[f"call_overhead_ratio_1s_record{every}"] = t_py / t_core
     fig["rust_1s_run_ms"] = sim._core.time_run(1.0, dt, 100, rep * 4) * 1e3
 
-    # Batch scaling.
-    scns = st.monte_carlo(st.paper_scenario("A"), n=16 if args.quick else 32, seed=0)
+    # Batch scaling: the paper scenario repeated (controller model = plant, the wrench is applied
+    # directly) and Monte-Carlo samples (plant air density differs from the model's, so B is
+    # solved in every stage).
     horizon = 5.0 if args.quick else 20.0
-    t1 = best_of(lambda: st.run_batch(scns, t_final_s=horizon, record_every=1000, threads=1), max(1, rep // 2))
-    tn = best_of(lambda: st.run_batch(scns, t_final_s=horizon, record_every=1000), max(1, rep // 2))
-    fig["batch_runs"] = len(scns)
-    fig["batch_runs_per_s_1_thread"] = len(scns) / t1
-    fig["batch_runs_per_s_all_cores"] = len(scns) / tn
-    fig["batch_speedup"] = t1 / tn
+    n_runs = 16 if args.quick else 32
+    for label, scns in (("paper", [st.paper_scenario("A")] * n_runs),
+                        ("monte_carlo", st.monte_carlo(st.paper_scenario("A"), n=n_runs, seed=0))):
+        t1 = best_of(lambda: st.run_batch(scns, t_final_s=horizon, record_every=1000, threads=1), max(1, rep // 2))
+        tn = best_of(lambda: st.run_batch(scns, t_final_s=horizon, record_every=1000), max(1, rep // 2))
+        fig[f"batch_{label}_runs_per_s_1_thread"] = len(scns) / t1
+        fig[f"batch_{label}_runs_per_s_all_cores"] = len(scns) / tn
+        fig[f"batch_{label}_speedup"] = t1 / tn
+    fig["batch_runs"] = n_runs
+    fig["batch_horizon_s"] = horizon
 
     # Memory: a long run recording sparsely vs every step.
     long_t = 100.0 if args.quick else 1000.0

@@ -67,34 +67,47 @@ impl Plant {
 
     /// `u = B_model^-1 (F - N3_model)`.
     #[inline]
-    pub fn u_for_wrench(&self, y: &Vec6, wrench: &Vec6, t_s: f64) -> Result<Vec6, SimError> {
-        let ad = AirData::new(self.model.rho_kg_m3, y);
-        let b = input_matrix(&self.model, ad.q_pa);
-        b.lu()
-            .solve(&(wrench - aero_forces(&self.model, &ad)))
+    fn u_for_wrench_at(&self, ad: &AirData, wrench: &Vec6, t_s: f64) -> Result<Vec6, SimError> {
+        let q = ad.q_pa(self.model.rho_kg_m3);
+        input_matrix(&self.model, q)
+            .lu()
+            .solve(&(wrench - aero_forces(&self.model, ad)))
             .ok_or_else(|| SimError::SingularInput {
                 t_s,
                 matrix: "B".into(),
                 detail: format!(
-                    "dynamic pressure Q = {:e} Pa at airspeed {:e} m/s",
-                    ad.q_pa, ad.speed_m_s
+                    "dynamic pressure Q = {q:e} Pa at airspeed {:e} m/s",
+                    ad.speed_m_s
                 ),
             })
     }
 
     /// `N3_plant + B_plant u`.
     #[inline]
-    pub fn wrench_of_u(&self, y: &Vec6, u: &Vec6) -> Vec6 {
-        let ad = AirData::new(self.prm.rho_kg_m3, y);
-        aero_forces(&self.prm, &ad) + input_matrix(&self.prm, ad.q_pa) * u
+    fn wrench_of_u_at(&self, ad: &AirData, u: &Vec6) -> Vec6 {
+        aero_forces(&self.prm, ad) + input_matrix(&self.prm, ad.q_pa(self.prm.rho_kg_m3)) * u
     }
 
-    /// The wrench the plant actually feels for a command.
+    /// `u = B_model^-1 (F - N3_model)` at body velocity `y`.
+    pub fn u_for_wrench(&self, y: &Vec6, wrench: &Vec6, t_s: f64) -> Result<Vec6, SimError> {
+        self.u_for_wrench_at(&AirData::new(y), wrench, t_s)
+    }
+
+    /// `N3_plant + B_plant u` at body velocity `y`.
+    pub fn wrench_of_u(&self, y: &Vec6, u: &Vec6) -> Vec6 {
+        self.wrench_of_u_at(&AirData::new(y), u)
+    }
+
+    /// The wrench the plant actually feels for a command (the air data are computed once and
+    /// shared by the model's and the plant's N3 and B).
     #[inline]
     pub fn applied_wrench(&self, y: &Vec6, cmd: &Command, t_s: f64) -> Result<Vec6, SimError> {
         match cmd {
             Command::Wrench(f) if self.matched => Ok(*f),
-            Command::Wrench(f) => Ok(self.wrench_of_u(y, &self.u_for_wrench(y, f, t_s)?)),
+            Command::Wrench(f) => {
+                let ad = AirData::new(y);
+                Ok(self.wrench_of_u_at(&ad, &self.u_for_wrench_at(&ad, f, t_s)?))
+            }
             Command::Actuator(u) => Ok(self.wrench_of_u(y, u)),
         }
     }
