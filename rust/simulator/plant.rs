@@ -30,6 +30,11 @@ pub struct Plant {
     pub m_inv: Mat6,
     /// Plant and model share aerodynamics and propeller geometry.
     pub matched: bool,
+    /// `B_model(Q = 1)^-1` and `B_plant(Q = 1)`: B depends on Q only through its last two
+    /// columns, `B(Q) = B(1) diag(1, 1, 1, 1, Q, Q)`, so `B(Q)^-1 = diag(1, 1, 1, 1, 1/Q, 1/Q)
+    /// B(1)^-1` needs no factorization in the hot loop.
+    b1_inv_model: Mat6,
+    b1_plant: Mat6,
     pub munk: bool,
 }
 
@@ -55,6 +60,13 @@ impl Plant {
         let m_inv = mass_matrix(&theta)
             .try_inverse()
             .ok_or_else(|| SimError::config("plant", "theta", "mass matrix is singular"))?;
+        let b1_inv_model = input_matrix(&model, 1.0).try_inverse().ok_or_else(|| {
+            SimError::config(
+                "model",
+                "input matrix",
+                "B is singular for these propeller positions and control-surface coefficients (C_m4 + x_p C_z4 or C_n4 sin(xi) + C_y4 (x_p sin(xi) - y_p cos(xi)) is zero)",
+            )
+        })?;
         Ok(Plant {
             prm,
             model,
@@ -62,6 +74,8 @@ impl Plant {
             m_inv,
             matched: aero_matched(&prm, &model),
             munk,
+            b1_inv_model,
+            b1_plant: input_matrix(&prm, 1.0),
         })
     }
 
@@ -69,23 +83,28 @@ impl Plant {
     #[inline]
     fn u_for_wrench_at(&self, ad: &AirData, wrench: &Vec6, t_s: f64) -> Result<Vec6, SimError> {
         let q = ad.q_pa(self.model.rho_kg_m3);
-        input_matrix(&self.model, q)
-            .lu()
-            .solve(&(wrench - aero_forces(&self.model, ad)))
-            .ok_or_else(|| SimError::SingularInput {
+        if !(q > 0.0) {
+            return Err(SimError::SingularInput {
                 t_s,
                 matrix: "B".into(),
                 detail: format!(
                     "dynamic pressure Q = {q:e} Pa at airspeed {:e} m/s",
                     ad.speed_m_s
                 ),
-            })
+            });
+        }
+        let mut u = self.b1_inv_model * (wrench - aero_forces(&self.model, ad));
+        u[4] /= q;
+        u[5] /= q;
+        Ok(u)
     }
 
     /// `N3_plant + B_plant u`.
     #[inline]
     fn wrench_of_u_at(&self, ad: &AirData, u: &Vec6) -> Vec6 {
-        aero_forces(&self.prm, ad) + input_matrix(&self.prm, ad.q_pa(self.prm.rho_kg_m3)) * u
+        let q = ad.q_pa(self.prm.rho_kg_m3);
+        let scaled = Vec6::new(u[0], u[1], u[2], u[3], q * u[4], q * u[5]);
+        aero_forces(&self.prm, ad) + self.b1_plant * scaled
     }
 
     /// `u = B_model^-1 (F - N3_model)` at body velocity `y`.
@@ -125,5 +144,43 @@ impl Plant {
     #[inline]
     pub fn ydot(&self, t_reg: &Reg, wrench: &Vec6) -> Vec6 {
         self.m_inv * (t_reg.mul_vec(&self.theta) + wrench)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The factorization-free `B(Q)^-1 = diag(1, 1, 1, 1, 1/Q, 1/Q) B(1)^-1` and
+    /// `B(Q) = B(1) diag(1, 1, 1, 1, Q, Q)` equal a direct solve with `B(Q)`.
+    #[test]
+    fn scaled_input_matrix_equals_direct_solve() {
+        let model = AirshipParams {
+            rho_kg_m3: 0.08,
+            ..AirshipParams::default()
+        };
+        let prm = AirshipParams::default();
+        let plant = Plant::new(prm, model, false).unwrap();
+        assert!(!plant.matched);
+        for (k, speed) in [0.5, 5.0, 30.0].iter().enumerate() {
+            let y = Vec6::new(0.01, -0.02, 0.03, *speed, 0.1 * k as f64, -0.2);
+            let f = Vec6::new(1e5, -2e6, 3e5, 4e4, -5e3, 6e4);
+            let ad = AirData::new(&y);
+            let b = input_matrix(&model, ad.q_pa(model.rho_kg_m3));
+            let want = b.lu().solve(&(f - aero_forces(&model, &ad))).unwrap();
+            let got = plant.u_for_wrench(&y, &f, 0.0).unwrap();
+            assert!(
+                (got - want).norm() <= 1e-11 * want.norm(),
+                "{got} vs {want}"
+            );
+            let bp = input_matrix(&prm, ad.q_pa(prm.rho_kg_m3));
+            let want_w = aero_forces(&prm, &ad) + bp * got;
+            assert!((plant.wrench_of_u(&y, &got) - want_w).norm() <= 1e-12 * want_w.norm());
+        }
+        let still = Vec6::zeros();
+        assert!(matches!(
+            plant.u_for_wrench(&still, &Vec6::zeros(), 1.5),
+            Err(SimError::SingularInput { .. })
+        ));
     }
 }
