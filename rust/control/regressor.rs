@@ -131,20 +131,39 @@ impl Reg {
         b[2][2] -= a[1];
     }
 
-    /// `self -= Q^T L(a)` for a block-diagonal `Q`.
+    /// `self -= Q^T L(a)` for a block-diagonal `Q`, using the 16 nonzeros of `L(a)` (48
+    /// multiply-adds instead of 108).
     #[inline]
     pub fn sub_blk_tr_mul_l(&mut self, q: &Blk, a: &Vec6) {
-        let l = Reg::l_of(a);
-        for i in 0..3 {
-            for k in 0..3 {
-                let c = q.a[(k, i)];
-                for j in 0..8 {
-                    self.top[i][j] -= c * l.top[k][j];
-                }
-                let c = q.g[(k, i)];
-                for j in 0..4 {
-                    self.bot[i][j] -= c * l.bot[k][j];
-                }
+        // Nonzeros of L(a): (row within the block, column within the block, value).
+        let top = [
+            (0, 0, a[0]),
+            (0, 3, -a[2]),
+            (0, 7, -a[4]),
+            (1, 1, a[1]),
+            (1, 6, -a[5]),
+            (1, 7, a[3]),
+            (2, 2, a[2]),
+            (2, 3, -a[0]),
+            (2, 6, a[4]),
+        ];
+        let bot = [
+            (0, 0, a[3]),
+            (0, 3, a[1]),
+            (1, 1, a[4]),
+            (1, 2, a[2]),
+            (1, 3, -a[0]),
+            (2, 1, a[5]),
+            (2, 2, -a[1]),
+        ];
+        for (k, j, v) in top {
+            for i in 0..3 {
+                self.top[i][j] -= q.a[(k, i)] * v;
+            }
+        }
+        for (k, j, v) in bot {
+            for i in 0..3 {
+                self.bot[i][j] -= q.g[(k, i)] * v;
             }
         }
     }
@@ -325,6 +344,10 @@ mod tests {
         let got = Reg::blk_tr_mul(&k.p, &m).to_mat68();
         let want = k.p.to_mat6().transpose() * d;
         assert!((got - want).abs().max() < 1e-12);
+        let mut sub = m;
+        sub.sub_blk_tr_mul_l(&k.rdot, &a);
+        let want = d - k.rdot.to_mat6().transpose() * l_mat(&a);
+        assert!((sub.to_mat68() - want).abs().max() < 1e-12);
         let mut buf = [0.0; REG_LEN];
         m.write(&mut buf);
         assert_eq!(Reg::read(&buf), m);
