@@ -33,9 +33,9 @@ pub struct Trig {
 impl Trig {
     #[inline]
     pub fn new(gamma: &Vec3) -> Self {
-        let (sphi, cphi) = gamma.x.sin_cos();
-        let (sth, cth) = gamma.y.sin_cos();
-        let (spsi, cpsi) = gamma.z.sin_cos();
+        let (sphi, cphi) = crate::fastmath::sin_cos(gamma.x);
+        let (sth, cth) = crate::fastmath::sin_cos(gamma.y);
+        let (spsi, cpsi) = crate::fastmath::sin_cos(gamma.z);
         Trig {
             sphi,
             cphi,

@@ -15,6 +15,7 @@
 pub mod control;
 pub mod dynamics;
 pub mod error;
+pub mod fastmath;
 pub mod integrator;
 pub mod kinematics;
 pub mod params;

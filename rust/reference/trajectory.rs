@@ -107,7 +107,7 @@ impl Trajectory for Helix {
     #[inline]
     fn eval(&self, t_s: f64) -> Derivs {
         let (r, w) = (self.radius_m, self.rate_rad_s);
-        let (s, c) = (w * t_s + self.phase_rad).sin_cos();
+        let (s, c) = crate::fastmath::sin_cos(w * t_s + self.phase_rad);
         let (rw, rw2) = (r * w, r * w * w);
         let (rw3, rw4) = (rw2 * w, rw2 * w * w);
         let cm = &self.center_m;
