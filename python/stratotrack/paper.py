@@ -112,10 +112,8 @@ def run_case(name: str, scenario: Optional[Scenario] = None, t_final_s: float = 
     scn = scenario if scenario is not None else CASES[name]()
     rec = record_every if record_every is not None else record_every_for(dt_s)
     bar = _FinishingBar(name) if progress is True else progress
-    completed = False
     try:
         res = Simulator(scn).run(t_final_s=t_final_s, dt_s=dt_s, record_every=rec, progress=bar)
-        completed = True
         return CaseRun(name, scn, res, None, float(t_final_s))
     except SimulationError as e:
         if e.partial is None:  # pragma: no cover - the simulator always attaches it
@@ -123,7 +121,7 @@ def run_case(name: str, scenario: Optional[Scenario] = None, t_final_s: float = 
         return CaseRun(name, scn, e.partial, e, float(t_final_s))
     finally:
         if isinstance(bar, _FinishingBar):
-            bar.finish(completed)
+            bar.finish()
 
 
 class _FinishingBar:

@@ -260,3 +260,15 @@ def test_summary_energy_is_far_from_the_paper(full_summary):
     assert e["complete"] and e["t_end_s"] == 10.0
     assert e["u"] > 1e3 * 4.334e9 and e["tau"] > e["u"]
     assert math.isfinite(full_summary["cases"]["pid-acceleration"]["energy"]["u"])
+
+
+def test_progress_bars_reach_the_end_and_close(capsys):
+    """The default CLI path (progress bars on): a completed case's bar reaches 100 %, and no
+    bar is left unterminated when a case stops early (the literal PID diverges)."""
+    from stratotrack import paper
+
+    runs = paper.run_cases(t_final_s=1.0, cases=["adaptive-A", "pid-actuator"], progress=True)
+    err = capsys.readouterr().err
+    assert runs["adaptive-A"].error is None and runs["pid-actuator"].error is not None
+    assert "adaptive-A" in err and "100.0%" in err
+    assert err.endswith("\n")
