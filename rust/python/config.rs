@@ -64,16 +64,7 @@ pub fn arr_at<const K: usize>(
 ) -> Result<[f64; K], SimError> {
     let name = join(path, key);
     let v = item(d, key, path)?;
-    let seq: Vec<Bound<'_, PyAny>> = v
-        .try_iter()
-        .and_then(|it| it.collect::<PyResult<Vec<_>>>())
-        .map_err(|_| {
-            SimError::config(
-                &name,
-                repr(&v),
-                format!("must be a sequence of {K} numbers"),
-            )
-        })?;
+    let seq = seq(&v, &name, &format!("a sequence of {K} numbers"))?;
     if seq.len() != K {
         return Err(SimError::config(
             &name,
