@@ -11,7 +11,7 @@
 //! All matrices here are block diagonal; [`Blk`] stores the two 3x3 blocks and applies them
 //! without forming the 6x6 matrix.
 
-use crate::{Mat3, Mat6, Mat68, Vec3, Vec6};
+use crate::{Mat3, Mat6, Vec3, Vec6};
 
 /// Skew-symmetric matrix with `S(a) b = a x b`.
 #[inline]
@@ -138,14 +138,6 @@ impl Blk {
     }
 
     #[inline]
-    pub fn zeros() -> Self {
-        Blk {
-            a: Mat3::zeros(),
-            g: Mat3::zeros(),
-        }
-    }
-
-    #[inline]
     pub fn mul_vec(&self, v: &Vec6) -> Vec6 {
         let top = self.a * v.fixed_rows::<3>(0);
         let bot = self.g * v.fixed_rows::<3>(3);
@@ -158,41 +150,6 @@ impl Blk {
         let top = self.a.tr_mul(&v.fixed_rows::<3>(0));
         let bot = self.g.tr_mul(&v.fixed_rows::<3>(3));
         Vec6::new(top.x, top.y, top.z, bot.x, bot.y, bot.z)
-    }
-
-    #[inline]
-    pub fn mul(&self, o: &Blk) -> Blk {
-        Blk {
-            a: self.a * o.a,
-            g: self.g * o.g,
-        }
-    }
-
-    #[inline]
-    pub fn transpose(&self) -> Blk {
-        Blk {
-            a: self.a.transpose(),
-            g: self.g.transpose(),
-        }
-    }
-
-    #[inline]
-    pub fn sub(&self, o: &Blk) -> Blk {
-        Blk {
-            a: self.a - o.a,
-            g: self.g - o.g,
-        }
-    }
-
-    /// `self^T m` for a 6x8 matrix.
-    #[inline]
-    pub fn tr_mul_mat68(&self, m: &Mat68) -> Mat68 {
-        let mut out = Mat68::zeros();
-        out.fixed_rows_mut::<3>(0)
-            .copy_from(&self.a.tr_mul(&m.fixed_rows::<3>(0)));
-        out.fixed_rows_mut::<3>(3)
-            .copy_from(&self.g.tr_mul(&m.fixed_rows::<3>(3)));
-        out
     }
 
     /// The dense 6x6 matrix (for tests and diagnostics).

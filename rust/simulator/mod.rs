@@ -170,7 +170,7 @@ impl Simulator {
             Ok(n) => n,
             Err(e) => {
                 return RunResult {
-                    record: Record::with_capacity(0),
+                    record: Record::default(),
                     error: Some(e),
                 }
             }

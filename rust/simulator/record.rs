@@ -55,22 +55,6 @@ impl Record {
         })
     }
 
-    pub fn with_capacity(n: usize) -> Self {
-        Record {
-            n: 0,
-            t: Vec::with_capacity(n),
-            x: Vec::with_capacity(6 * n),
-            y: Vec::with_capacity(6 * n),
-            x_ref: Vec::with_capacity(6 * n),
-            y_ref: Vec::with_capacity(6 * n),
-            z1: Vec::with_capacity(6 * n),
-            z2: Vec::with_capacity(6 * n),
-            theta_est: Vec::with_capacity(8 * n),
-            u: Vec::with_capacity(6 * n),
-            raw: Vec::with_capacity(6 * n),
-        }
-    }
-
     pub(crate) fn push(&mut self, t: f64, s: &[f64], d: &Desired, o: &Outputs) {
         self.n += 1;
         self.t.push(t);
@@ -83,10 +67,5 @@ impl Record {
         self.theta_est.extend_from_slice(o.theta_est.as_slice());
         self.u.extend_from_slice(o.u.as_slice());
         self.raw.extend_from_slice(o.raw.as_slice());
-    }
-
-    /// Row `k` of a flat signal of width `w`.
-    pub fn row<'a>(sig: &'a [f64], w: usize, k: usize) -> &'a [f64] {
-        &sig[k * w..(k + 1) * w]
     }
 }

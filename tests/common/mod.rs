@@ -80,7 +80,7 @@ pub fn max_block_rel_diff(a: &[Vec<f64>], b: &[Vec<f64>]) -> f64 {
 }
 
 pub fn row(sig: &[f64], w: usize, k: usize) -> &[f64] {
-    Record::row(sig, w, k)
+    &sig[k * w..(k + 1) * w]
 }
 
 pub fn norm3(v: &[f64]) -> f64 {
