@@ -22,11 +22,11 @@ use nalgebra::SVector;
 
 use stratotrack::control::{AdaptiveGains, PidGains, PidMode};
 use stratotrack::dynamics::mass_matrix;
-use stratotrack::integrator::rk4_step;
+use stratotrack::integrator::{rk4_step, Rk4Work};
 use stratotrack::reference::{ReferenceGenerator, XRef};
 use stratotrack::scenario::{ControllerConfig, Scenario};
 use stratotrack::simulator::{
-    AdaptiveLoop, ClosedLoop, PidLoop, Plant, RunConfig, Simulator, ADAPTIVE_N, PID_N,
+    AdaptiveLoop, ClosedLoop, LoopRhs, PidLoop, Plant, RunConfig, Simulator, ADAPTIVE_N, PID_N,
 };
 
 const DT: f64 = 1e-3;
@@ -51,15 +51,17 @@ fn step<const N: usize, L: ClosedLoop<N>>(
     l: &L,
     refgen: &ReferenceGenerator,
     t: f64,
-    s: &SVector<f64, N>,
+    s: &mut SVector<f64, N>,
     d: &XRef,
-) -> (SVector<f64, N>, XRef) {
-    let f = |ctx: &(f64, XRef), x: &SVector<f64, N>| l.rhs(ctx.0, x, &ctx.1);
+    work: &mut Rk4Work<N>,
+) -> XRef {
+    let f = LoopRhs(l);
     let psi = d.x_c[2];
     let c0 = (t, *d);
     let c_half = (t + 0.5 * DT, refgen.eval_x(t + 0.5 * DT, psi).unwrap());
     let c1 = (t + DT, refgen.eval_x(t + DT, psi).unwrap());
-    (rk4_step(&f, s, DT, &c0, &c_half, &c1).unwrap(), c1.1)
+    rk4_step(&f, s, DT, &c0, &c_half, &c1, work).unwrap();
+    c1.1
 }
 
 /// The integrated closed-loop state and the reference at `T_STATE` of the paper run, obtained
@@ -75,8 +77,9 @@ fn paper_state<const N: usize, L: ClosedLoop<N>>(
     let mut d = refgen.eval_x(0.0, x0[2]).unwrap();
     let mut s = l.initial_state(&x0, &y0, &d);
     let n = (T_STATE / DT).round() as usize;
+    let mut work = Rk4Work::default();
     for k in 0..n {
-        (s, d) = step(l, &refgen, k as f64 * DT, &s, &d);
+        d = step(l, &refgen, k as f64 * DT, &mut s, &d, &mut work);
     }
     let st = sim
         .trajectory_states(&RunConfig {
@@ -106,15 +109,30 @@ fn bench_loop<const N: usize, L: ClosedLoop<N>>(
     g.warm_up_time(Duration::from_millis(500))
         .measurement_time(Duration::from_secs(3));
 
+    let mut ds = SVector::<f64, N>::zeros();
     g.bench_function("rhs", |b| {
         b.iter(|| {
-            l.rhs(black_box(T_STATE), black_box(&s), black_box(&d))
-                .unwrap()
+            l.rhs(black_box(T_STATE), black_box(&s), black_box(&d), &mut ds)
+                .unwrap();
+            black_box(&ds);
         })
     });
 
+    let mut work = Rk4Work::default();
     g.bench_function("rk4_step", |b| {
-        b.iter(|| step(l, &refgen, black_box(T_STATE), black_box(&s), black_box(&d)))
+        b.iter(|| {
+            // From the same state every time (the copy of 68 numbers is part of the figure).
+            let mut s1 = black_box(s);
+            let d1 = step(
+                l,
+                &refgen,
+                black_box(T_STATE),
+                &mut s1,
+                black_box(&d),
+                &mut work,
+            );
+            black_box((&s1, &d1));
+        })
     });
 
     // The full run: 10 samples (the minimum criterion accepts), flat sampling (the same number

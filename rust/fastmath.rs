@@ -10,6 +10,8 @@ const P1: f64 = 1.570_796_251_296_997_070_31;
 const P2: f64 = 7.549_789_415_861_596_353_35e-8;
 const P3: f64 = 5.390_302_858_158_119_052_90e-15;
 
+const ROUND_MAGIC: f64 = 6_755_399_441_055_744.0;
+
 const S: [f64; 6] = [
     1.589_623_015_765_465_680_60e-10,
     -2.505_074_776_285_780_728_66e-8,
@@ -28,12 +30,15 @@ const C: [f64; 6] = [
 ];
 
 /// `(sin x, cos x)`.
-#[inline]
+#[inline(always)]
 pub fn sin_cos(x: f64) -> (f64, f64) {
     if !(x.abs() < 1.0e5) {
         return x.sin_cos();
     }
-    let k = (x * FRAC_2_PI).round();
+    // Round to nearest by the 1.5 * 2^52 trick: exact for |x * 2/pi| < 2^51, and a single
+    // add/sub pair where `f64::round` is a library call on the baseline x86-64 target (no
+    // SSE4.1 `roundsd`). Ties go to even instead of away from zero; either keeps |r| <= pi/4.
+    let k = (x * FRAC_2_PI + ROUND_MAGIC) - ROUND_MAGIC;
     let r = ((x - k * P1) - k * P2) - k * P3;
     let z = r * r;
     let ps = ((((S[0] * z + S[1]) * z + S[2]) * z + S[3]) * z + S[4]) * z + S[5];

@@ -7,25 +7,85 @@
 
 use nalgebra::SVector;
 
-/// One RK4 step of `x' = f(ctx, x)` with contexts at `t`, `t + h/2` and `t + h`.
-#[inline]
-pub fn rk4_step<const N: usize, C, E, F>(
+/// Stage derivatives and the stage state of one RK4 step, reused from step to step so that a
+/// step writes into memory it already owns (no large values are returned or copied).
+#[derive(Debug, Clone)]
+pub struct Rk4Work<const N: usize> {
+    k: [SVector<f64, N>; 4],
+    stage: SVector<f64, N>,
+}
+
+impl<const N: usize> Default for Rk4Work<N> {
+    fn default() -> Self {
+        Rk4Work {
+            k: [SVector::zeros(); 4],
+            stage: SVector::zeros(),
+        }
+    }
+}
+
+/// A right-hand side `x' = f(ctx, x)` that writes the derivative into `out`.
+///
+/// A trait rather than a closure so that the implementation can be `#[inline(always)]`:
+/// a closure is a function of its own, compiled for the baseline instruction set even when it
+/// is called from an AVX2 function, and the simulator's AVX2 build needs the whole right-hand
+/// side inlined into it.
+pub trait Rhs<const N: usize> {
+    type Ctx;
+    type Error;
+    fn eval(
+        &self,
+        ctx: &Self::Ctx,
+        x: &SVector<f64, N>,
+        out: &mut SVector<f64, N>,
+    ) -> Result<(), Self::Error>;
+}
+
+/// One RK4 step of `x' = f(ctx, x)` with contexts at `t`, `t + h/2` and `t + h`. `x` is
+/// advanced in place, and only when all four stages succeeded (on an error it keeps the
+/// state at `t`).
+///
+/// The arithmetic is the textbook one, element by element:
+/// `x + (k1 + (k2 + k3) * 2 + k4) * (h / 6)` with stage states `x + k1 h/2`, `x + k2 h/2`,
+/// `x + k3 h`.
+#[inline(always)]
+pub fn rk4_step<const N: usize, F: Rhs<N>>(
     f: &F,
-    x: &SVector<f64, N>,
+    x: &mut SVector<f64, N>,
     h: f64,
-    c0: &C,
-    c_half: &C,
-    c1: &C,
-) -> Result<SVector<f64, N>, E>
-where
-    F: Fn(&C, &SVector<f64, N>) -> Result<SVector<f64, N>, E>,
-{
+    c0: &F::Ctx,
+    c_half: &F::Ctx,
+    c1: &F::Ctx,
+    w: &mut Rk4Work<N>,
+) -> Result<(), F::Error> {
     let hh = 0.5 * h;
-    let k1 = f(c0, x)?;
-    let k2 = f(c_half, &(x + k1 * hh))?;
-    let k3 = f(c_half, &(x + k2 * hh))?;
-    let k4 = f(c1, &(x + k3 * h))?;
-    Ok(x + (k1 + (k2 + k3) * 2.0 + k4) * (h / 6.0))
+    let [k1, k2, k3, k4] = &mut w.k;
+    let stage = &mut w.stage;
+    f.eval(c0, x, k1)?;
+    axpy_into(stage, x, hh, k1);
+    f.eval(c_half, stage, k2)?;
+    axpy_into(stage, x, hh, k2);
+    f.eval(c_half, stage, k3)?;
+    axpy_into(stage, x, h, k3);
+    f.eval(c1, stage, k4)?;
+    let h6 = h / 6.0;
+    for i in 0..N {
+        x[i] += (k1[i] + (k2[i] + k3[i]) * 2.0 + k4[i]) * h6;
+    }
+    Ok(())
+}
+
+/// `out = x + k a` (the stage state).
+#[inline(always)]
+fn axpy_into<const N: usize>(
+    out: &mut SVector<f64, N>,
+    x: &SVector<f64, N>,
+    a: f64,
+    k: &SVector<f64, N>,
+) {
+    for i in 0..N {
+        out[i] = x[i] + k[i] * a;
+    }
 }
 
 #[cfg(test)]
@@ -36,15 +96,24 @@ mod tests {
     /// Non-autonomous linear test problem with a closed-form solution:
     /// x1' = x2, x2' = -x1 + cos(t)  (resonant forcing), x(0) = (1, 0):
     /// x1 = cos t + t sin t / 2.
+    struct Resonant;
+    impl Rhs<2> for Resonant {
+        type Ctx = f64;
+        type Error = ();
+        fn eval(&self, t: &f64, x: &Vector2<f64>, out: &mut Vector2<f64>) -> Result<(), ()> {
+            *out = Vector2::new(x[1], -x[0] + t.cos());
+            Ok(())
+        }
+    }
+
     fn integrate(h: f64, t_end: f64) -> f64 {
-        let f = |t: &f64, x: &Vector2<f64>| -> Result<Vector2<f64>, ()> {
-            Ok(Vector2::new(x[1], -x[0] + t.cos()))
-        };
+        let f = Resonant;
         let n = (t_end / h).round() as usize;
         let mut x = Vector2::new(1.0, 0.0);
+        let mut w = Rk4Work::default();
         for k in 0..n {
             let t = k as f64 * h;
-            x = rk4_step(&f, &x, h, &t, &(t + 0.5 * h), &(t + h)).unwrap();
+            rk4_step(&f, &mut x, h, &t, &(t + 0.5 * h), &(t + h), &mut w).unwrap();
         }
         x[0]
     }

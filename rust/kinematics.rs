@@ -14,7 +14,7 @@
 use crate::{Mat3, Mat6, Vec3, Vec6};
 
 /// Skew-symmetric matrix with `S(a) b = a x b`.
-#[inline]
+#[inline(always)]
 pub fn skew(a: &Vec3) -> Mat3 {
     Mat3::new(0.0, -a.z, a.y, a.z, 0.0, -a.x, -a.y, a.x, 0.0)
 }
@@ -31,7 +31,7 @@ pub struct Trig {
 }
 
 impl Trig {
-    #[inline]
+    #[inline(always)]
     pub fn new(gamma: &Vec3) -> Self {
         let (sphi, cphi) = crate::fastmath::sin_cos(gamma.x);
         let (sth, cth) = crate::fastmath::sin_cos(gamma.y);
@@ -47,7 +47,7 @@ impl Trig {
     }
 
     /// `R_gamma`: body rates -> Euler-angle rates.
-    #[inline]
+    #[inline(always)]
     pub fn r_gamma(&self) -> Mat3 {
         let t = self.sth / self.cth;
         Mat3::new(
@@ -64,7 +64,7 @@ impl Trig {
     }
 
     /// `R_gamma^-1`: Euler-angle rates -> body rates.
-    #[inline]
+    #[inline(always)]
     pub fn r_gamma_inv(&self) -> Mat3 {
         Mat3::new(
             1.0,
@@ -80,7 +80,7 @@ impl Trig {
     }
 
     /// `Rdot_gamma = dR_gamma/dphi * phidot + dR_gamma/dtheta * thetadot`.
-    #[inline]
+    #[inline(always)]
     pub fn r_gamma_dot(&self, phidot: f64, thetadot: f64) -> Mat3 {
         let (s, c) = (self.sphi, self.cphi);
         let t = self.sth / self.cth;
@@ -100,7 +100,7 @@ impl Trig {
     }
 
     /// `R_g`: body -> Earth (NED) rotation.
-    #[inline]
+    #[inline(always)]
     pub fn r_g(&self) -> Mat3 {
         let Trig {
             sphi,
@@ -132,12 +132,12 @@ pub struct Blk {
 }
 
 impl Blk {
-    #[inline]
+    #[inline(always)]
     pub fn new(a: Mat3, g: Mat3) -> Self {
         Blk { a, g }
     }
 
-    #[inline]
+    #[inline(always)]
     pub fn mul_vec(&self, v: &Vec6) -> Vec6 {
         let top = self.a * v.fixed_rows::<3>(0);
         let bot = self.g * v.fixed_rows::<3>(3);
@@ -145,7 +145,7 @@ impl Blk {
     }
 
     /// `self^T v`.
-    #[inline]
+    #[inline(always)]
     pub fn tr_mul_vec(&self, v: &Vec6) -> Vec6 {
         let top = self.a.tr_mul(&v.fixed_rows::<3>(0));
         let bot = self.g.tr_mul(&v.fixed_rows::<3>(3));
@@ -172,7 +172,7 @@ pub struct Kinematics {
 
 impl Kinematics {
     /// Kinematic matrices at attitude `gamma` (rad) and body angular rate `omega` (rad/s).
-    #[inline]
+    #[inline(always)]
     pub fn new(gamma: &Vec3, omega: &Vec3) -> Self {
         let trig = Trig::new(gamma);
         let r_gamma = trig.r_gamma();
@@ -189,13 +189,13 @@ impl Kinematics {
 }
 
 /// Split a 6-vector into its angular (first) and linear (second) halves.
-#[inline]
+#[inline(always)]
 pub fn halves(v: &Vec6) -> (Vec3, Vec3) {
     (Vec3::new(v[0], v[1], v[2]), Vec3::new(v[3], v[4], v[5]))
 }
 
 /// Join two 3-vectors into a 6-vector.
-#[inline]
+#[inline(always)]
 pub fn join(a: &Vec3, b: &Vec3) -> Vec6 {
     Vec6::new(a.x, a.y, a.z, b.x, b.y, b.z)
 }

@@ -21,6 +21,7 @@ pub mod kinematics;
 pub mod params;
 pub mod reference;
 pub mod scenario;
+pub mod simd;
 pub mod simulator;
 
 #[cfg(feature = "python")]

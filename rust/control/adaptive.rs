@@ -13,7 +13,7 @@
 //! * Control: `tau = -Y (thetahat + kappa) - delta Yf Yf^T b` (generalized force in the error
 //!   coordinates, N m and N); the body wrench is `R^T tau = N3 + B u`.
 
-use crate::control::regressor::Reg;
+use crate::control::regressor::{Reg, REG_LEN};
 use crate::control::tracking::TrackingContext;
 use crate::error::{check_positive, SimError};
 use crate::{Vec6, Vec8};
@@ -86,6 +86,12 @@ impl AdaptiveGains {
     }
 }
 
+/// Numbers in the controller's state as integrated: `zf1` (6), `zf2` (6), `Yf` in the compact
+/// [`Reg`] form ([`REG_LEN`]), `thetahat` (8), in this order ([`AdaptiveState::read`]).
+pub const STATE_LEN: usize = 12 + REG_LEN + 8;
+const YF: usize = 12;
+const TH: usize = YF + REG_LEN;
+
 /// The controller's own states.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AdaptiveState {
@@ -93,6 +99,28 @@ pub struct AdaptiveState {
     pub zf2: Vec6,
     pub yf: Reg,
     pub theta_hat: Vec8,
+}
+
+impl AdaptiveState {
+    /// From the flat layout of [`STATE_LEN`] numbers.
+    #[inline(always)]
+    pub fn read(s: &[f64; STATE_LEN]) -> Self {
+        AdaptiveState {
+            zf1: Vec6::from_column_slice(&s[0..6]),
+            zf2: Vec6::from_column_slice(&s[6..12]),
+            yf: Reg::read(&s[YF..TH]),
+            theta_hat: Vec8::from_column_slice(&s[TH..]),
+        }
+    }
+
+    /// To the flat layout of [`STATE_LEN`] numbers.
+    #[inline(always)]
+    pub fn write(&self, s: &mut [f64; STATE_LEN]) {
+        s[0..6].copy_from_slice(self.zf1.as_slice());
+        s[6..12].copy_from_slice(self.zf2.as_slice());
+        self.yf.write(&mut s[YF..TH]);
+        s[TH..].copy_from_slice(self.theta_hat.as_slice());
+    }
 }
 
 /// What one evaluation of the controller produces (the control force in error coordinates is
@@ -103,15 +131,13 @@ pub struct AdaptiveOutput {
     pub wrench: Vec6,
     /// `thetahat + kappa`.
     pub theta_est: Vec8,
-    pub dzf1: Vec6,
-    pub dzf2: Vec6,
-    pub dyf: Reg,
-    pub dtheta_hat: Vec8,
+    /// Time derivative of the controller's states.
+    pub deriv: AdaptiveState,
 }
 
 impl AdaptiveOutput {
     /// `tau = -Y (thetahat + kappa) - delta Yf Yf^T b = P^T wrench` (because `wrench = R^T tau`).
-    #[inline]
+    #[inline(always)]
     pub fn tau(&self, ctx: &TrackingContext) -> Vec6 {
         ctx.kin.p.tr_mul_vec(&self.wrench)
     }
@@ -119,52 +145,66 @@ impl AdaptiveOutput {
 
 /// `R^T Y` (the bracket of the factored regressor) at the given context and `b`:
 /// `L(a) - (P Rdot)^T L(P b) + T` with `a = P (k_d z2 + k_p z1 + Rdot y - xddot_c - Rdot P b)`.
-#[inline]
+#[inline(always)]
 fn regressor_inner(ctx: &TrackingContext, g: &AdaptiveGains, b: &Vec6) -> Reg {
     let p = &ctx.kin.p;
     let pb = p.mul_vec(b);
     let a = p.mul_vec(
         &(g.k_d * ctx.z2 + g.k_p * ctx.z1 + ctx.rdy_minus_xddc - ctx.kin.rdot.mul_vec(&pb)),
     );
-    let mut inner = ctx.t_reg;
-    inner.add_l(&a);
-    inner.sub_blk_tr_mul_l(&ctx.p_rdot, &pb);
-    inner
+    ctx.t_reg.plus_l_minus_blk_tr_l(&a, &ctx.p_rdot, &pb)
 }
 
 /// The regressor `Y` at the given context and `b`.
-#[inline]
+#[inline(always)]
 pub fn regressor(ctx: &TrackingContext, g: &AdaptiveGains, b: &Vec6) -> Reg {
     Reg::blk_tr_mul(&ctx.kin.p, &regressor_inner(ctx, g, b))
 }
 
 /// `b = (k_d - k_z) zf2 + k_p zf1 + z2`.
-#[inline]
+#[inline(always)]
 pub fn b_vec(ctx: &TrackingContext, g: &AdaptiveGains, st: &AdaptiveState) -> Vec6 {
     (g.k_d - g.k_z) * st.zf2 + g.k_p * st.zf1 + ctx.z2
 }
 
-/// Evaluate the controller: control force, estimate and the derivatives of its states.
+/// Evaluate the controller: writes the derivative of its states (layout of [`STATE_LEN`]) into
+/// `deriv` and returns the body wrench it asks for and the estimate `thetahat + kappa`.
 ///
 /// Uses `(k_z Yf - Y)^T zf2 + Yf^T (k_d zf2 + k_p zf1) = Yf^T ((k_z + k_d) zf2 + k_p zf1) - Y^T zf2`
 /// and `R^T Y = inner` (because `R^T P^T = I`), and never stores Y itself.
-#[inline]
-pub fn evaluate(ctx: &TrackingContext, g: &AdaptiveGains, st: &AdaptiveState) -> AdaptiveOutput {
+#[inline(always)]
+pub fn evaluate_into(
+    ctx: &TrackingContext,
+    g: &AdaptiveGains,
+    st: &AdaptiveState,
+    deriv: &mut [f64; STATE_LEN],
+) -> (Vec6, Vec8) {
     let b = b_vec(ctx, g, st);
     let inner = regressor_inner(ctx, g, &b);
     let yf = &st.yf;
     let c = (g.k_z + g.k_d) * st.zf2 + g.k_p * st.zf1;
     let (yf_zf2, yf_b, yf_c) = yf.tr_mul_vec3(&st.zf2, &b, &c);
     let theta_est = st.theta_hat + g.delta * yf_zf2;
-    let (dyf, y_zf2) = inner.regressor_update(&ctx.kin.p, yf, g.k_z, &st.zf2);
+    let y_zf2 = inner.regressor_update(&ctx.kin.p, yf, g.k_z, &st.zf2, &mut deriv[YF..TH]);
     let wrench = -(inner.mul_vec(&theta_est)) - g.delta * ctx.kin.r.tr_mul_vec(&yf.mul_vec(&yf_b));
+    for i in 0..6 {
+        deriv[i] = ctx.z1[i] - g.k_z * st.zf1[i];
+        deriv[6 + i] = ctx.z2[i] - g.k_z * st.zf2[i];
+    }
+    for j in 0..8 {
+        deriv[TH + j] = g.delta * (yf_c[j] - y_zf2[j]);
+    }
+    (wrench, theta_est)
+}
+
+/// [`evaluate_into`] with the derivative returned as an [`AdaptiveState`].
+pub fn evaluate(ctx: &TrackingContext, g: &AdaptiveGains, st: &AdaptiveState) -> AdaptiveOutput {
+    let mut deriv = [0.0; STATE_LEN];
+    let (wrench, theta_est) = evaluate_into(ctx, g, st, &mut deriv);
     AdaptiveOutput {
         wrench,
         theta_est,
-        dzf1: ctx.z1 - g.k_z * st.zf1,
-        dzf2: ctx.z2 - g.k_z * st.zf2,
-        dyf,
-        dtheta_hat: g.delta * (yf_c - y_zf2),
+        deriv: AdaptiveState::read(&deriv),
     }
 }
 
@@ -329,9 +369,10 @@ mod tests {
                     <= 1e-12 * out.wrench.norm()
             );
             assert!((out.theta_est - est).norm() <= 1e-14 * est.norm());
-            assert!((out.dtheta_hat - dth).norm() <= 1e-12 * dth.norm().max(1e-30));
+            assert!((out.deriv.theta_hat - dth).norm() <= 1e-12 * dth.norm().max(1e-30));
             assert!(
-                (out.dyf.to_mat68() - (ym - g.k_z * yfm)).abs().max() <= 1e-12 * ym.abs().max()
+                (out.deriv.yf.to_mat68() - (ym - g.k_z * yfm)).abs().max()
+                    <= 1e-12 * ym.abs().max()
             );
         }
     }

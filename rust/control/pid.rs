@@ -82,7 +82,7 @@ impl PidGains {
     }
 
     /// `u_pid` from the errors and the integral of z1.
-    #[inline]
+    #[inline(always)]
     pub fn output(&self, z1: &Vec6, z1_int: &Vec6, z2: &Vec6) -> Vec6 {
         -(self.k_p.component_mul(z1) + self.k_i.component_mul(z1_int) + self.k_d.component_mul(z2))
     }
@@ -90,7 +90,7 @@ impl PidGains {
 
 /// Computed torque `tau = H a + C1 z2 + C2 = P^T (M (P a - w) - T theta)` for the desired
 /// error acceleration `a`, with the model mass matrix `m` of parameters `theta`.
-#[inline]
+#[inline(always)]
 pub fn computed_torque(ctx: &TrackingContext, m: &Mat6, theta: &Vec8, accel: &Vec6) -> Vec6 {
     let p = &ctx.kin.p;
     p.tr_mul_vec(&(m * (p.mul_vec(accel) - ctx.w) - ctx.t_reg.mul_vec(theta)))

@@ -8,6 +8,7 @@
 //! contiguous columns.
 
 use crate::kinematics::{Blk, Trig};
+use crate::simd::F4;
 use crate::{Mat3, Mat68, Vec6, Vec8};
 
 /// Numbers stored by a [`Reg`].
@@ -15,6 +16,7 @@ pub const REG_LEN: usize = 36;
 
 /// A 6x8 matrix whose rows 3..6 vanish in columns 0..4.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[repr(C, align(32))]
 pub struct Reg {
     /// Rows 0..3, columns 0..8.
     pub top: [[f64; 8]; 3],
@@ -29,7 +31,7 @@ impl Reg {
     };
 
     /// `L(a)` of spec 3.3 (`M a = L(a) theta`).
-    #[inline]
+    #[inline(always)]
     pub fn l_of(a: &Vec6) -> Reg {
         Reg {
             top: [
@@ -46,7 +48,7 @@ impl Reg {
     }
 
     /// `T(gamma, y)` of spec 3.4 (`N1 + N2 = T theta`), optionally with the Munk moment.
-    #[inline]
+    #[inline(always)]
     pub fn coriolis(trig: &Trig, y: &Vec6, g_m_s2: f64, munk: bool) -> Reg {
         let (p, q, r, u, v, w) = (y[0], y[1], y[2], y[3], y[4], y[5]);
         let gcs = g_m_s2 * trig.cth * trig.sphi;
@@ -95,7 +97,7 @@ impl Reg {
     }
 
     /// `self + k o`.
-    #[inline]
+    #[inline(always)]
     pub fn axpy(&self, k: f64, o: &Reg) -> Reg {
         let mut out = *self;
         for i in 0..3 {
@@ -109,120 +111,84 @@ impl Reg {
         out
     }
 
-    /// `self += L(a)` (16 entries).
-    #[inline]
-    pub fn add_l(&mut self, a: &Vec6) {
-        let (t, b) = (&mut self.top, &mut self.bot);
-        t[0][0] += a[0];
-        t[0][3] -= a[2];
-        t[0][7] -= a[4];
-        t[1][1] += a[1];
-        t[1][6] -= a[5];
-        t[1][7] += a[3];
-        t[2][2] += a[2];
-        t[2][3] -= a[0];
-        t[2][6] += a[4];
-        b[0][0] += a[3];
-        b[0][3] += a[1];
-        b[1][1] += a[4];
-        b[1][2] += a[2];
-        b[1][3] -= a[0];
-        b[2][1] += a[5];
-        b[2][2] -= a[1];
-    }
-
-    /// `self -= Q^T L(a)` for a block-diagonal `Q`, using the 16 nonzeros of `L(a)` (48
-    /// multiply-adds instead of 108).
-    #[inline]
-    pub fn sub_blk_tr_mul_l(&mut self, q: &Blk, a: &Vec6) {
-        // Nonzeros of L(a): (row within the block, column within the block, value).
-        let top = [
-            (0, 0, a[0]),
-            (0, 3, -a[2]),
-            (0, 7, -a[4]),
-            (1, 1, a[1]),
-            (1, 6, -a[5]),
-            (1, 7, a[3]),
-            (2, 2, a[2]),
-            (2, 3, -a[0]),
-            (2, 6, a[4]),
-        ];
-        let bot = [
-            (0, 0, a[3]),
-            (0, 3, a[1]),
-            (1, 1, a[4]),
-            (1, 2, a[2]),
-            (1, 3, -a[0]),
-            (2, 1, a[5]),
-            (2, 2, -a[1]),
-        ];
-        for (k, j, v) in top {
-            for i in 0..3 {
-                self.top[i][j] -= q.a[(k, i)] * v;
+    /// `self + L(a) - Q^T L(b)` for a block-diagonal `Q` (the bracket of the factored
+    /// regressor), on four-lane rows: `L(.)` is formed densely (its zeros cost less than
+    /// scattered scalar updates).
+    #[inline(always)]
+    pub fn plus_l_minus_blk_tr_l(&self, a: &Vec6, q: &Blk, b: &Vec6) -> Reg {
+        let la = l_rows(a);
+        let lb = l_rows(b);
+        let mut out = Reg::ZERO;
+        for i in 0..3 {
+            let (t0, t1, tb) = self.row_f4(i);
+            let (mut r0, mut r1, mut rb) = (t0 + la[i][0], t1 + la[i][1], tb + la[i][2]);
+            for (k, lk) in lb.iter().enumerate() {
+                let (ca, cg) = (q.a[(k, i)], q.g[(k, i)]);
+                r0 -= lk[0] * ca;
+                r1 -= lk[1] * ca;
+                rb -= lk[2] * cg;
             }
+            r0.store(&mut out.top[i][0..4]);
+            r1.store(&mut out.top[i][4..8]);
+            rb.store(&mut out.bot[i]);
         }
-        for (k, j, v) in bot {
-            for i in 0..3 {
-                self.bot[i][j] -= q.g[(k, i)] * v;
-            }
-        }
+        out
     }
 
     /// `(self^T v1, self^T v2, self^T v3)` in one pass.
-    #[inline]
+    #[inline(always)]
     pub fn tr_mul_vec3(&self, v1: &Vec6, v2: &Vec6, v3: &Vec6) -> (Vec8, Vec8, Vec8) {
-        let (mut o1, mut o2, mut o3) = ([0.0; 8], [0.0; 8], [0.0; 8]);
+        let vs = [v1, v2, v3];
+        let mut o = [[F4::ZERO; 2]; 3];
         for i in 0..3 {
-            for j in 0..8 {
-                let m = self.top[i][j];
-                o1[j] += m * v1[i];
-                o2[j] += m * v2[i];
-                o3[j] += m * v3[i];
-            }
-            for j in 0..4 {
-                let m = self.bot[i][j];
-                o1[4 + j] += m * v1[3 + i];
-                o2[4 + j] += m * v2[3 + i];
-                o3[4 + j] += m * v3[3 + i];
+            let (r0, r1, rb) = self.row_f4(i);
+            for (on, v) in o.iter_mut().zip(vs) {
+                on[0] += r0 * v[i];
+                on[1] += r1 * v[i];
+                on[1] += rb * v[3 + i];
             }
         }
-        (Vec8::from(o1), Vec8::from(o2), Vec8::from(o3))
+        (vec8(&o[0]), vec8(&o[1]), vec8(&o[2]))
     }
 
-    /// With `Y = P^T self`: returns `(Y - k Yf, Y^T v)` without storing Y.
-    #[inline]
-    pub fn regressor_update(&self, p: &Blk, yf: &Reg, k: f64, v: &Vec6) -> (Reg, Vec8) {
-        let mut dyf = Reg::ZERO;
-        let mut ytv = [0.0; 8];
+    /// Row `i` of the top block (columns 0..4, 4..8) and of the bottom block (columns 4..8).
+    #[inline(always)]
+    fn row_f4(&self, i: usize) -> (F4, F4, F4) {
+        (
+            F4::load(&self.top[i][0..4]),
+            F4::load(&self.top[i][4..8]),
+            F4::load(&self.bot[i]),
+        )
+    }
+
+    /// With `Y = P^T self`: writes `Y - k Yf` into `dyf` (the layout of [`Reg::write`]) and
+    /// returns `Y^T v`, without storing Y.
+    #[inline(always)]
+    pub fn regressor_update(&self, p: &Blk, yf: &Reg, k: f64, v: &Vec6, dyf: &mut [f64]) -> Vec8 {
+        let dyf: &mut [f64; REG_LEN] = dyf.try_into().expect("dyf holds REG_LEN numbers");
+        let mut ytv = [F4::ZERO; 2];
         for i in 0..3 {
-            let mut row = [0.0; 8];
+            let (mut y0, mut y1, mut yb) = (F4::ZERO, F4::ZERO, F4::ZERO);
             for kk in 0..3 {
-                let c = p.a[(kk, i)];
-                for j in 0..8 {
-                    row[j] += c * self.top[kk][j];
-                }
+                let (r0, r1, rb) = self.row_f4(kk);
+                let (ca, cg) = (p.a[(kk, i)], p.g[(kk, i)]);
+                y0 += r0 * ca;
+                y1 += r1 * ca;
+                yb += rb * cg;
             }
-            for j in 0..8 {
-                dyf.top[i][j] = row[j] - k * yf.top[i][j];
-                ytv[j] += row[j] * v[i];
-            }
-            let mut row = [0.0; 4];
-            for kk in 0..3 {
-                let c = p.g[(kk, i)];
-                for j in 0..4 {
-                    row[j] += c * self.bot[kk][j];
-                }
-            }
-            for j in 0..4 {
-                dyf.bot[i][j] = row[j] - k * yf.bot[i][j];
-                ytv[4 + j] += row[j] * v[3 + i];
-            }
+            let (f0, f1, fb) = yf.row_f4(i);
+            (y0 - f0 * k).store(&mut dyf[8 * i..]);
+            (y1 - f1 * k).store(&mut dyf[8 * i + 4..]);
+            (yb - fb * k).store(&mut dyf[24 + 4 * i..]);
+            ytv[0] += y0 * v[i];
+            ytv[1] += y1 * v[i];
+            ytv[1] += yb * v[3 + i];
         }
-        (dyf, Vec8::from(ytv))
+        vec8(&ytv)
     }
 
     /// `B^T self` for a block-diagonal `B`.
-    #[inline]
+    #[inline(always)]
     pub fn blk_tr_mul(b: &Blk, m: &Reg) -> Reg {
         Reg {
             top: tr_mul_rows(&b.a, &m.top),
@@ -230,27 +196,22 @@ impl Reg {
         }
     }
 
-    /// `self theta`.
-    #[inline]
+    /// `self theta` (each row's dot product summed in two halves of four lanes, pairwise).
+    #[inline(always)]
     pub fn mul_vec(&self, th: &Vec8) -> Vec6 {
+        let t0 = F4::load(&th.as_slice()[0..4]);
+        let t1 = F4::load(&th.as_slice()[4..8]);
         let mut out = Vec6::zeros();
         for i in 0..3 {
-            let mut s = 0.0;
-            for j in 0..8 {
-                s += self.top[i][j] * th[j];
-            }
-            out[i] = s;
-            let mut s = 0.0;
-            for j in 0..4 {
-                s += self.bot[i][j] * th[4 + j];
-            }
-            out[3 + i] = s;
+            let (r0, r1, rb) = self.row_f4(i);
+            out[i] = (r0 * t0 + r1 * t1).sum();
+            out[3 + i] = (rb * t1).sum();
         }
         out
     }
 
     /// `self^T v`.
-    #[inline]
+    #[inline(always)]
     pub fn tr_mul_vec(&self, v: &Vec6) -> Vec8 {
         let mut out = [0.0; 8];
         for i in 0..3 {
@@ -265,7 +226,7 @@ impl Reg {
     }
 
     /// Read from / write to a flat slice of [`REG_LEN`] numbers (top row-major, then bottom).
-    #[inline]
+    #[inline(always)]
     pub fn read(s: &[f64]) -> Reg {
         let mut m = Reg::ZERO;
         for i in 0..3 {
@@ -275,7 +236,7 @@ impl Reg {
         m
     }
 
-    #[inline]
+    #[inline(always)]
     pub fn write(&self, s: &mut [f64]) {
         for i in 0..3 {
             s[8 * i..8 * i + 8].copy_from_slice(&self.top[i]);
@@ -298,8 +259,37 @@ impl Reg {
     }
 }
 
+/// The rows of `L(a)` as four-lane values: (top columns 0..4, top columns 4..8, bottom).
+#[inline(always)]
+fn l_rows(a: &Vec6) -> [[F4; 3]; 3] {
+    [
+        [
+            F4([a[0], 0.0, 0.0, -a[2]]),
+            F4([0.0, 0.0, 0.0, -a[4]]),
+            F4([a[3], 0.0, 0.0, a[1]]),
+        ],
+        [
+            F4([0.0, a[1], 0.0, 0.0]),
+            F4([0.0, 0.0, -a[5], a[3]]),
+            F4([0.0, a[4], a[2], -a[0]]),
+        ],
+        [
+            F4([0.0, 0.0, a[2], -a[0]]),
+            F4([0.0, 0.0, a[4], 0.0]),
+            F4([0.0, a[5], -a[1], 0.0]),
+        ],
+    ]
+}
+
+/// The 8-vector of two four-lane halves.
+#[inline(always)]
+fn vec8(o: &[F4; 2]) -> Vec8 {
+    let (a, b) = (o[0].0, o[1].0);
+    Vec8::from([a[0], a[1], a[2], a[3], b[0], b[1], b[2], b[3]])
+}
+
 /// `a^T m` for a 3x3 `a` and a 3xK row-major `m`.
-#[inline]
+#[inline(always)]
 fn tr_mul_rows<const K: usize>(a: &Mat3, m: &[[f64; K]; 3]) -> [[f64; K]; 3] {
     let mut out = [[0.0; K]; 3];
     for i in 0..3 {
@@ -344,10 +334,16 @@ mod tests {
         let got = Reg::blk_tr_mul(&k.p, &m).to_mat68();
         let want = k.p.to_mat6().transpose() * d;
         assert!((got - want).abs().max() < 1e-12);
-        let mut sub = m;
-        sub.sub_blk_tr_mul_l(&k.rdot, &a);
-        let want = d - k.rdot.to_mat6().transpose() * l_mat(&a);
-        assert!((sub.to_mat68() - want).abs().max() < 1e-12);
+        let b = Vec6::new(0.3, 2.0, -1.5, 7.0, -0.25, 4.0);
+        let got = m.plus_l_minus_blk_tr_l(&a, &k.rdot, &b).to_mat68();
+        let want = d + l_mat(&a) - k.rdot.to_mat6().transpose() * l_mat(&b);
+        assert!((got - want).abs().max() < 1e-12);
+        assert_eq!(
+            Reg::l_of(&b).to_mat68(),
+            Reg::ZERO
+                .plus_l_minus_blk_tr_l(&b, &Blk::new(Mat3::zeros(), Mat3::zeros()), &a)
+                .to_mat68()
+        );
         let mut buf = [0.0; REG_LEN];
         m.write(&mut buf);
         assert_eq!(Reg::read(&buf), m);

@@ -31,7 +31,7 @@ pub struct TrackingContext {
 }
 
 impl TrackingContext {
-    #[inline]
+    #[inline(always)]
     pub fn new(x: &Vec6, y: &Vec6, d: &XRef, g_m_s2: f64, munk: bool) -> Self {
         let gamma = Vec3::new(x[0], x[1], x[2]);
         let omega = Vec3::new(y[0], y[1], y[2]);

@@ -27,7 +27,7 @@ pub struct AirData {
 }
 
 /// `(sin, cos)` of `atan2(y, x)` (`(0, 1)` for `x = y = 0`).
-#[inline]
+#[inline(always)]
 fn atan2_sin_cos(y: f64, x: f64) -> (f64, f64) {
     let r = x.hypot(y);
     if r > 0.0 {
@@ -38,7 +38,7 @@ fn atan2_sin_cos(y: f64, x: f64) -> (f64, f64) {
 }
 
 /// `(sin(a/2), cos(a/2))` for `a` in (-pi, pi] from `sin a`, `cos a`.
-#[inline]
+#[inline(always)]
 fn half_angle(s: f64, c: f64) -> (f64, f64) {
     if c >= 0.0 {
         let ch = (0.5 * (1.0 + c)).sqrt();
@@ -50,7 +50,7 @@ fn half_angle(s: f64, c: f64) -> (f64, f64) {
 }
 
 impl AirData {
-    #[inline]
+    #[inline(always)]
     pub fn new(y: &Vec6) -> Self {
         let (u, v, w) = (y[3], y[4], y[5]);
         let v2 = u * u + v * v + w * w;
@@ -72,7 +72,7 @@ impl AirData {
     }
 
     /// Dynamic pressure `Q = rho V^2 / 2` (Pa).
-    #[inline]
+    #[inline(always)]
     pub fn q_pa(&self, rho_kg_m3: f64) -> f64 {
         0.5 * rho_kg_m3 * self.v2
     }
@@ -89,7 +89,7 @@ impl AirData {
 }
 
 /// `N3` at the given air data, with the dynamic pressure of `prm.rho_kg_m3`.
-#[inline]
+#[inline(always)]
 pub fn aero_forces(prm: &AirshipParams, ad: &AirData) -> Vec6 {
     let q = ad.q_pa(prm.rho_kg_m3);
     let (sa, ca, sb, cb) = (ad.sa, ad.ca, ad.sb, ad.cb);

@@ -13,7 +13,7 @@
 
 use nalgebra::SVector;
 
-use crate::control::adaptive::{self, AdaptiveGains, AdaptiveState};
+use crate::control::adaptive::{self, AdaptiveGains, AdaptiveState, STATE_LEN};
 use crate::control::pid::{computed_torque, PidGains, PidMode};
 use crate::control::regressor::{Reg, REG_LEN};
 use crate::control::TrackingContext;
@@ -23,7 +23,7 @@ use crate::simulator::plant::{Command, Plant};
 use crate::{Mat6, Vec6, Vec8};
 
 /// States integrated by the adaptive loop.
-pub const ADAPTIVE_N: usize = 68;
+pub const ADAPTIVE_N: usize = 12 + STATE_LEN;
 /// States of the adaptive loop in the spec's layout (with the zero block of Yf).
 pub const ADAPTIVE_FULL_N: usize = 80;
 const YF: usize = 24;
@@ -49,7 +49,14 @@ pub struct Outputs {
 pub trait ClosedLoop<const N: usize>: Sync {
     fn plant(&self) -> &Plant;
     fn initial_state(&self, x0: &Vec6, y0: &Vec6, d0: &XRef) -> SVector<f64, N>;
-    fn rhs(&self, t_s: f64, s: &SVector<f64, N>, d: &XRef) -> Result<SVector<f64, N>, SimError>;
+    /// Write the time derivative of state `s` at `t_s` (reference `d`) into `ds`.
+    fn rhs(
+        &self,
+        t_s: f64,
+        s: &SVector<f64, N>,
+        d: &XRef,
+        ds: &mut SVector<f64, N>,
+    ) -> Result<(), SimError>;
     fn outputs(&self, t_s: f64, s: &SVector<f64, N>, d: &Desired) -> Result<Outputs, SimError>;
     /// Label of integrated state `i`.
     fn state_label(&self, i: usize) -> String;
@@ -59,12 +66,32 @@ pub trait ClosedLoop<const N: usize>: Sync {
     }
 }
 
-#[inline]
+#[inline(always)]
 fn plant_states<const N: usize>(s: &SVector<f64, N>) -> (Vec6, Vec6) {
     (
         s.fixed_rows::<6>(0).into_owned(),
         s.fixed_rows::<6>(6).into_owned(),
     )
+}
+
+/// `xdot` and `ydot` into the first twelve numbers of a derivative.
+#[inline(always)]
+fn write_plant_derivs<const N: usize>(ds: &mut SVector<f64, N>, xdot: &Vec6, ydot: &Vec6) {
+    ds.fixed_rows_mut::<6>(0).copy_from(xdot);
+    ds.fixed_rows_mut::<6>(6).copy_from(ydot);
+}
+
+/// The controller's states (after the twelve plant states) of the adaptive loop.
+#[inline(always)]
+fn controller_part(s: &SVector<f64, ADAPTIVE_N>) -> &[f64; STATE_LEN] {
+    let (_, c) = s.as_slice().split_at(12);
+    c.try_into().expect("ADAPTIVE_N = 12 + STATE_LEN")
+}
+
+#[inline(always)]
+fn controller_part_mut(s: &mut SVector<f64, ADAPTIVE_N>) -> &mut [f64; STATE_LEN] {
+    let (_, c) = s.as_mut_slice().split_at_mut(12);
+    c.try_into().expect("ADAPTIVE_N = 12 + STATE_LEN")
 }
 
 fn plant_label(i: usize) -> Option<String> {
@@ -84,17 +111,12 @@ pub struct AdaptiveLoop {
 }
 
 impl AdaptiveLoop {
-    #[inline]
+    #[inline(always)]
     fn split(s: &SVector<f64, ADAPTIVE_N>) -> AdaptiveState {
-        AdaptiveState {
-            zf1: s.fixed_rows::<6>(12).into_owned(),
-            zf2: s.fixed_rows::<6>(18).into_owned(),
-            yf: Reg::read(&s.as_slice()[YF..TH]),
-            theta_hat: s.fixed_rows::<8>(TH).into_owned(),
-        }
+        AdaptiveState::read(controller_part(s))
     }
 
-    #[inline]
+    #[inline(always)]
     fn context(&self, x: &Vec6, y: &Vec6, d: &XRef) -> TrackingContext {
         TrackingContext::new(x, y, d, self.plant.prm.g_m_s2, self.plant.munk)
     }
@@ -117,29 +139,27 @@ impl ClosedLoop<ADAPTIVE_N> for AdaptiveLoop {
         s
     }
 
-    #[inline]
+    #[inline(always)]
     fn rhs(
         &self,
         t_s: f64,
         s: &SVector<f64, ADAPTIVE_N>,
         d: &XRef,
-    ) -> Result<SVector<f64, ADAPTIVE_N>, SimError> {
+        ds: &mut SVector<f64, ADAPTIVE_N>,
+    ) -> Result<(), SimError> {
         let (x, y) = plant_states(s);
         let st = Self::split(s);
         let ctx = self.context(&x, &y, d);
-        let out = adaptive::evaluate(&ctx, &self.gains, &st);
+        let (wrench, _) = adaptive::evaluate_into(&ctx, &self.gains, &st, controller_part_mut(ds));
         let wrench = self
             .plant
-            .applied_wrench(&y, &Command::Wrench(out.wrench), t_s)?;
-        let mut ds = SVector::<f64, ADAPTIVE_N>::zeros();
-        ds.fixed_rows_mut::<6>(0).copy_from(&ctx.kin.r.mul_vec(&y));
-        ds.fixed_rows_mut::<6>(6)
-            .copy_from(&self.plant.ydot(&ctx.t_reg, &wrench));
-        ds.fixed_rows_mut::<6>(12).copy_from(&out.dzf1);
-        ds.fixed_rows_mut::<6>(18).copy_from(&out.dzf2);
-        out.dyf.write(&mut ds.as_mut_slice()[YF..TH]);
-        ds.fixed_rows_mut::<8>(TH).copy_from(&out.dtheta_hat);
-        Ok(ds)
+            .applied_wrench(&y, &Command::Wrench(wrench), t_s)?;
+        write_plant_derivs(
+            ds,
+            &ctx.kin.r.mul_vec(&y),
+            &self.plant.ydot(&ctx.t_reg, &wrench),
+        );
+        Ok(())
     }
 
     fn outputs(
@@ -201,7 +221,7 @@ pub struct PidLoop {
 }
 
 impl PidLoop {
-    #[inline]
+    #[inline(always)]
     fn command(&self, s: &SVector<f64, PID_N>, d: &XRef) -> (TrackingContext, Vec6, Command) {
         let (x, y) = plant_states(s);
         let ctx = TrackingContext::new(&x, &y, d, self.plant.prm.g_m_s2, self.plant.munk);
@@ -231,22 +251,24 @@ impl ClosedLoop<PID_N> for PidLoop {
         s
     }
 
-    #[inline]
+    #[inline(always)]
     fn rhs(
         &self,
         t_s: f64,
         s: &SVector<f64, PID_N>,
         d: &XRef,
-    ) -> Result<SVector<f64, PID_N>, SimError> {
+        ds: &mut SVector<f64, PID_N>,
+    ) -> Result<(), SimError> {
         let (_, y) = plant_states(s);
         let (ctx, _, cmd) = self.command(s, d);
         let wrench = self.plant.applied_wrench(&y, &cmd, t_s)?;
-        let mut ds = SVector::<f64, PID_N>::zeros();
-        ds.fixed_rows_mut::<6>(0).copy_from(&ctx.kin.r.mul_vec(&y));
-        ds.fixed_rows_mut::<6>(6)
-            .copy_from(&self.plant.ydot(&ctx.t_reg, &wrench));
+        write_plant_derivs(
+            ds,
+            &ctx.kin.r.mul_vec(&y),
+            &self.plant.ydot(&ctx.t_reg, &wrench),
+        );
         ds.fixed_rows_mut::<6>(12).copy_from(&ctx.z1);
-        Ok(ds)
+        Ok(())
     }
 
     fn outputs(&self, t_s: f64, s: &SVector<f64, PID_N>, d: &Desired) -> Result<Outputs, SimError> {

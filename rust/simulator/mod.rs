@@ -22,7 +22,7 @@ pub use plant::Plant;
 pub use record::Record;
 
 use crate::error::SimError;
-use crate::integrator::rk4_step;
+use crate::integrator::{rk4_step, Rhs, Rk4Work};
 use crate::reference::{Desired, ReferenceGenerator, XRef};
 use crate::scenario::{ControllerConfig, Limits, Scenario};
 use crate::Vec6;
@@ -209,6 +209,7 @@ impl Simulator {
 }
 
 /// Checks after every step: finite states, Euler singularity, airspeed, divergence bounds.
+#[inline(always)]
 fn check_state<const N: usize, L: ClosedLoop<N>>(
     l: &L,
     t_s: f64,
@@ -304,14 +305,42 @@ fn integrate<const N: usize, L: ClosedLoop<N>>(
     scn: &Scenario,
     dt: f64,
     n: usize,
-    on_step: &mut dyn FnMut(usize, f64, &SVector<f64, N>, &XRef) -> Result<(), SimError>,
+    on_step: &mut OnStep<N>,
 ) -> Result<(), SimError> {
     let (x0, y0): (Vec6, Vec6) = (scn.initial.x(), scn.initial.y());
-    let mut d = refgen.eval_x(0.0, x0[2])?;
-    let mut s = l.initial_state(&x0, &y0, &d);
+    let d = refgen.eval_x(0.0, x0[2])?;
+    let s = l.initial_state(&x0, &y0, &d);
     check_state(l, 0.0, &s, &d, &scn.limits)?;
     on_step(0, 0.0, &s, &d)?;
-    let f = |c: &(f64, XRef), x: &SVector<f64, N>| l.rhs(c.0, x, &c.1);
+    #[cfg(target_arch = "x86_64")]
+    if crate::simd::avx2_enabled() {
+        // SAFETY: the CPU has AVX2 (checked at run time by `avx2_enabled`).
+        return unsafe { steps_avx2(l, refgen, &scn.limits, dt, n, s, d, on_step) };
+    }
+    steps(l, refgen, &scn.limits, dt, n, s, d, on_step)
+}
+
+type OnStep<'a, const N: usize> =
+    dyn FnMut(usize, f64, &SVector<f64, N>, &XRef) -> Result<(), SimError> + 'a;
+
+/// The step loop from the state `s` at t = 0 (reference `d`). Inlined, with the whole
+/// right-hand side, into [`steps_avx2`] as well, so that the same source is compiled once for
+/// the baseline instruction set and once for AVX2 (same operations in the same order: the
+/// results are bit-identical, `tests/closed_loop.rs` checks it).
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn steps<const N: usize, L: ClosedLoop<N>>(
+    l: &L,
+    refgen: &ReferenceGenerator,
+    lim: &Limits,
+    dt: f64,
+    n: usize,
+    mut s: SVector<f64, N>,
+    mut d: XRef,
+    on_step: &mut OnStep<N>,
+) -> Result<(), SimError> {
+    let f = LoopRhs(l);
+    let mut work = Rk4Work::default();
     for k in 0..n {
         let t = k as f64 * dt;
         let t_next = (k + 1) as f64 * dt;
@@ -319,12 +348,46 @@ fn integrate<const N: usize, L: ClosedLoop<N>>(
         let c0 = (t, d);
         let c_half = (t + 0.5 * dt, refgen.eval_x(t + 0.5 * dt, psi)?);
         let c1 = (t_next, refgen.eval_x(t_next, psi)?);
-        s = rk4_step(&f, &s, dt, &c0, &c_half, &c1)?;
+        rk4_step(&f, &mut s, dt, &c0, &c_half, &c1, &mut work)?;
         d = c1.1;
-        check_state(l, t_next, &s, &d, &scn.limits)?;
+        check_state(l, t_next, &s, &d, lim)?;
         on_step(k + 1, t_next, &s, &d)?;
     }
     Ok(())
+}
+
+/// A closed loop as the integrator's right-hand side; the stage context is the stage time and
+/// the reference at that time.
+pub struct LoopRhs<'a, L>(pub &'a L);
+
+impl<const N: usize, L: ClosedLoop<N>> Rhs<N> for LoopRhs<'_, L> {
+    type Ctx = (f64, XRef);
+    type Error = SimError;
+    #[inline(always)]
+    fn eval(
+        &self,
+        c: &(f64, XRef),
+        x: &SVector<f64, N>,
+        ds: &mut SVector<f64, N>,
+    ) -> Result<(), SimError> {
+        self.0.rhs(c.0, x, &c.1, ds)
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[allow(clippy::too_many_arguments)]
+fn steps_avx2<const N: usize, L: ClosedLoop<N>>(
+    l: &L,
+    refgen: &ReferenceGenerator,
+    lim: &Limits,
+    dt: f64,
+    n: usize,
+    s: SVector<f64, N>,
+    d: XRef,
+    on_step: &mut OnStep<N>,
+) -> Result<(), SimError> {
+    steps(l, refgen, lim, dt, n, s, d, on_step)
 }
 
 fn run_loop<const N: usize, L: ClosedLoop<N>>(

@@ -80,7 +80,7 @@ impl Plant {
     }
 
     /// `u = B_model^-1 (F - N3_model)`.
-    #[inline]
+    #[inline(always)]
     fn u_for_wrench_at(&self, ad: &AirData, wrench: &Vec6, t_s: f64) -> Result<Vec6, SimError> {
         let q = ad.q_pa(self.model.rho_kg_m3);
         if !(q > 0.0) {
@@ -100,7 +100,7 @@ impl Plant {
     }
 
     /// `N3_plant + B_plant u`.
-    #[inline]
+    #[inline(always)]
     fn wrench_of_u_at(&self, ad: &AirData, u: &Vec6) -> Vec6 {
         let q = ad.q_pa(self.prm.rho_kg_m3);
         let scaled = Vec6::new(u[0], u[1], u[2], u[3], q * u[4], q * u[5]);
@@ -119,7 +119,7 @@ impl Plant {
 
     /// The wrench the plant actually feels for a command (the air data are computed once and
     /// shared by the model's and the plant's N3 and B).
-    #[inline]
+    #[inline(always)]
     pub fn applied_wrench(&self, y: &Vec6, cmd: &Command, t_s: f64) -> Result<Vec6, SimError> {
         match cmd {
             Command::Wrench(f) if self.matched => Ok(*f),
@@ -132,7 +132,7 @@ impl Plant {
     }
 
     /// The actuator vector of a command (for the record).
-    #[inline]
+    #[inline(always)]
     pub fn actuator_vector(&self, y: &Vec6, cmd: &Command, t_s: f64) -> Result<Vec6, SimError> {
         match cmd {
             Command::Wrench(f) => self.u_for_wrench(y, f, t_s),
@@ -141,7 +141,7 @@ impl Plant {
     }
 
     /// `ydot = M^-1 (T theta + wrench)`.
-    #[inline]
+    #[inline(always)]
     pub fn ydot(&self, t_reg: &Reg, wrench: &Vec6) -> Vec6 {
         self.m_inv * (t_reg.mul_vec(&self.theta) + wrench)
     }
