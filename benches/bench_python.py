@@ -7,6 +7,7 @@ Prints (and optionally writes as JSON):
   80-state closed loop written the way a researcher would) and of the Rust core, and their
   ratio;
 * the real-time factor of the Rust core at the documented step (simulated s per wall s);
+* where the CPU has AVX2, the same figures for the baseline (SSE2) build of the step loop;
 * the cost of the Python call: a 1 s simulated run through ``Simulator.run`` (arrays, result
   object) against the same run timed inside Rust (``_core.Simulator.time_run``);
 * batch throughput on 1 thread and on all cores (``run_batch``) and the speed-up;
@@ -86,6 +87,16 @@ def main() -> None:
     fig["rust_us_per_step"] = t_rs / steps_rs * 1e6
     fig["speedup_vs_numpy"] = fig["numpy_us_per_step"] / fig["rust_us_per_step"]
     fig["real_time_factor"] = t_final / t_rs
+    fig["simd_build"] = st._core.simd_build()
+    if fig["simd_build"] == "avx2":
+        # The same source compiled for the baseline x86-64 instruction set (bit-identical).
+        st._core.set_baseline_only(True)
+        try:
+            t_base = sim._core.time_run(t_final, dt, 1000, rep)
+        finally:
+            st._core.set_baseline_only(False)
+        fig["rust_baseline_build_us_per_step"] = t_base / steps_rs * 1e6
+        fig["speedup_vs_numpy_baseline_build"] = fig["numpy_us_per_step"] / fig["rust_baseline_build_us_per_step"]
 
     # PID acceleration loop.
     pid = st.Simulator(st.paper_scenario("pid", pid_mode="acceleration"))

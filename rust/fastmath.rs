@@ -4,6 +4,9 @@
 //! trigonometry of the hot loop, where it is about 3x cheaper than glibc's `sincos`.
 
 use std::f64::consts::FRAC_2_PI;
+use std::ops::{Add, Mul, Sub};
+
+use crate::simd::F4;
 
 // pi/2 = P1 + P2 + P3, P1 and P2 with trailing zero bits so that k * P1, k * P2 are exact.
 const P1: f64 = 1.570_796_251_296_997_070_31;
@@ -29,28 +32,65 @@ const C: [f64; 6] = [
     4.166_666_666_666_659_292_18e-2,
 ];
 
-/// `(sin x, cos x)`.
+/// Arithmetic the kernel needs; implemented by `f64` and by the four-lane [`F4`].
+trait Lane:
+    Copy
+    + Add<Output = Self>
+    + Sub<Output = Self>
+    + Mul<Output = Self>
+    + Add<f64, Output = Self>
+    + Sub<f64, Output = Self>
+    + Mul<f64, Output = Self>
+{
+}
+impl Lane for f64 {}
+impl Lane for F4 {}
+
+/// `(k, sin r, cos r)` with `x = k pi/2 + r`, `|r| <= pi/4` (for `|x| < 1e5`).
 #[inline(always)]
-pub fn sin_cos(x: f64) -> (f64, f64) {
-    if !(x.abs() < 1.0e5) {
-        return x.sin_cos();
-    }
+fn kernel<T: Lane>(x: T) -> (T, T, T) {
     // Round to nearest by the 1.5 * 2^52 trick: exact for |x * 2/pi| < 2^51, and a single
     // add/sub pair where `f64::round` is a library call on the baseline x86-64 target (no
     // SSE4.1 `roundsd`). Ties go to even instead of away from zero; either keeps |r| <= pi/4.
     let k = (x * FRAC_2_PI + ROUND_MAGIC) - ROUND_MAGIC;
     let r = ((x - k * P1) - k * P2) - k * P3;
     let z = r * r;
-    let ps = ((((S[0] * z + S[1]) * z + S[2]) * z + S[3]) * z + S[4]) * z + S[5];
-    let pc = ((((C[0] * z + C[1]) * z + C[2]) * z + C[3]) * z + C[4]) * z + C[5];
-    let s = r + r * z * ps;
-    let c = 1.0 - 0.5 * z + z * z * pc;
+    let ps = ((((z * S[0] + S[1]) * z + S[2]) * z + S[3]) * z + S[4]) * z + S[5];
+    let pc = ((((z * C[0] + C[1]) * z + C[2]) * z + C[3]) * z + C[4]) * z + C[5];
+    // 1 - z/2 + z^2 pc, written with the constant on the right (the same IEEE operations).
+    (k, r + r * z * ps, (z * -0.5 + 1.0) + z * z * pc)
+}
+
+/// `(sin x, cos x)` from the kernel's `sin r`, `cos r` and the quadrant `k`.
+#[inline(always)]
+fn quadrant(k: f64, s: f64, c: f64) -> (f64, f64) {
     match (k as i64) & 3 {
         0 => (s, c),
         1 => (c, -s),
         2 => (-s, -c),
         _ => (-c, s),
     }
+}
+
+/// `(sin x, cos x)`.
+#[inline(always)]
+pub fn sin_cos(x: f64) -> (f64, f64) {
+    if !(x.abs() < 1.0e5) {
+        return x.sin_cos();
+    }
+    let (k, s, c) = kernel(x);
+    quadrant(k, s, c)
+}
+
+/// `(sin, cos)` of three angles at once, on four lanes: bit-identical to three [`sin_cos`]
+/// calls (the same operations per lane).
+#[inline(always)]
+pub fn sin_cos3(x: [f64; 3]) -> [(f64, f64); 3] {
+    if !(x[0].abs() < 1.0e5 && x[1].abs() < 1.0e5 && x[2].abs() < 1.0e5) {
+        return x.map(sin_cos);
+    }
+    let (k, s, c) = kernel(F4([x[0], x[1], x[2], 0.0]));
+    [0, 1, 2].map(|i| quadrant(k.0[i], s.0[i], c.0[i]))
 }
 
 #[cfg(test)]
@@ -84,6 +124,18 @@ mod tests {
             check(x);
         }
         assert!(worst <= 4.5e-16, "worst absolute error {worst:e}");
+        let triples = (0..100_000).map(|i| {
+            let x = -4.0e4 + i as f64 * 0.812_345;
+            (x, -0.37 * x, 1e-3 * x)
+        });
+        for (a, b, c) in triples.chain([(0.3, -1.2, 7.5), (1e4, -3.0, 0.0), (-0.0, 2e5, f64::NAN)])
+        {
+            let got = sin_cos3([a, b, c]);
+            for (g, x) in got.iter().zip([a, b, c]) {
+                let want = sin_cos(x);
+                assert!(g.0.to_bits() == want.0.to_bits() && g.1.to_bits() == want.1.to_bits());
+            }
+        }
         assert!(sin_cos(f64::NAN).0.is_nan() && sin_cos(f64::INFINITY).1.is_nan());
         assert_eq!(sin_cos(0.0), (0.0, 1.0));
     }

@@ -19,6 +19,20 @@ pub fn skew(a: &Vec3) -> Mat3 {
     Mat3::new(0.0, -a.z, a.y, a.z, 0.0, -a.x, -a.y, a.x, 0.0)
 }
 
+/// `a S(w)`: row `i` is `a_i x w` (18 multiplications instead of the 27 of a dense product,
+/// whose multiplications by the zeros of `S(w)` cannot be dropped under IEEE rules).
+#[inline(always)]
+pub fn mul_skew(a: &Mat3, w: &Vec3) -> Mat3 {
+    let row = |i: usize| {
+        let (x, y, z) = (a[(i, 0)], a[(i, 1)], a[(i, 2)]);
+        [y * w.z - z * w.y, z * w.x - x * w.z, x * w.y - y * w.x]
+    };
+    let (r0, r1, r2) = (row(0), row(1), row(2));
+    Mat3::new(
+        r0[0], r0[1], r0[2], r1[0], r1[1], r1[2], r2[0], r2[1], r2[2],
+    )
+}
+
 /// Sines and cosines of the Euler angles, computed once and shared by every matrix.
 #[derive(Debug, Clone, Copy)]
 pub struct Trig {
@@ -33,9 +47,8 @@ pub struct Trig {
 impl Trig {
     #[inline(always)]
     pub fn new(gamma: &Vec3) -> Self {
-        let (sphi, cphi) = crate::fastmath::sin_cos(gamma.x);
-        let (sth, cth) = crate::fastmath::sin_cos(gamma.y);
-        let (spsi, cpsi) = crate::fastmath::sin_cos(gamma.z);
+        let [(sphi, cphi), (sth, cth), (spsi, cpsi)] =
+            crate::fastmath::sin_cos3([gamma.x, gamma.y, gamma.z]);
         Trig {
             sphi,
             cphi,
@@ -178,7 +191,10 @@ impl Kinematics {
         let r_gamma = trig.r_gamma();
         let r_g = trig.r_g();
         let gammadot = r_gamma * omega;
-        let rdot = Blk::new(trig.r_gamma_dot(gammadot.x, gammadot.y), r_g * skew(omega));
+        let rdot = Blk::new(
+            trig.r_gamma_dot(gammadot.x, gammadot.y),
+            mul_skew(&r_g, omega),
+        );
         Kinematics {
             trig,
             r: Blk::new(r_gamma, r_g),
@@ -231,6 +247,14 @@ mod tests {
         let fd = (-r_at(2.0 * h) + 8.0 * r_at(h) - 8.0 * r_at(-h) + r_at(-2.0 * h)) / (12.0 * h);
         let err = (fd - k.rdot.to_mat6()).abs().max();
         assert!(err < 1e-10, "Rdot vs 5-point FD: {err:e}");
+    }
+
+    #[test]
+    fn mul_skew_equals_dense_product() {
+        let (g, w) = sample();
+        let a =
+            Trig::new(&g).r_g() * 3.0 + Mat3::new(0.1, -0.2, 0.3, 0.0, 1.0, -2.0, 4.0, 0.5, 0.0);
+        assert!((mul_skew(&a, &w) - a * skew(&w)).abs().max() <= 1e-15);
     }
 
     #[test]

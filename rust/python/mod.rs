@@ -38,6 +38,24 @@ mod _core {
         super::simulator::actuators_array(py, u)
     }
 
+    /// Which build of the step loop runs: "avx2" or "baseline" (both give bit-identical
+    /// results; the AVX2 build is chosen at run time where the CPU has it).
+    #[pyfunction]
+    fn simd_build() -> &'static str {
+        if crate::simd::avx2_enabled() {
+            "avx2"
+        } else {
+            "baseline"
+        }
+    }
+
+    /// Force the baseline build of the step loop (`True`) or allow AVX2 again (`False`);
+    /// process-wide, for benchmarks and tests.
+    #[pyfunction]
+    fn set_baseline_only(on: bool) {
+        crate::simd::set_baseline_only(on);
+    }
+
     /// The true parameter vector theta of an airship parameter dict.
     #[pyfunction]
     fn theta_of(params: &Bound<'_, pyo3::types::PyDict>) -> PyResult<Vec<f64>> {
