@@ -87,10 +87,15 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
 #[inline(always)]
 pub fn sin_cos3(x: [f64; 3]) -> [(f64, f64); 3] {
     if !(x[0].abs() < 1.0e5 && x[1].abs() < 1.0e5 && x[2].abs() < 1.0e5) {
-        return x.map(sin_cos);
+        return [sin_cos(x[0]), sin_cos(x[1]), sin_cos(x[2])];
     }
     let (k, s, c) = kernel(F4([x[0], x[1], x[2], 0.0]));
-    [0, 1, 2].map(|i| quadrant(k.0[i], s.0[i], c.0[i]))
+    // Written out: `array::map` is not always inlined, and the AVX2 build needs it inlined.
+    [
+        quadrant(k.0[0], s.0[0], c.0[0]),
+        quadrant(k.0[1], s.0[1], c.0[1]),
+        quadrant(k.0[2], s.0[2], c.0[2]),
+    ]
 }
 
 #[cfg(test)]

@@ -116,13 +116,13 @@ impl Reg {
     /// scattered scalar updates).
     #[inline(always)]
     pub fn plus_l_minus_blk_tr_l(&self, a: &Vec6, q: &Blk, b: &Vec6) -> Reg {
-        let la = l_rows(a);
-        let lb = l_rows(b);
         let mut out = Reg::ZERO;
         for i in 0..3 {
             let (t0, t1, tb) = self.row_f4(i);
-            let (mut r0, mut r1, mut rb) = (t0 + la[i][0], t1 + la[i][1], tb + la[i][2]);
-            for (k, lk) in lb.iter().enumerate() {
+            let la = l_row(a, i);
+            let (mut r0, mut r1, mut rb) = (t0 + la[0], t1 + la[1], tb + la[2]);
+            for k in 0..3 {
+                let lk = l_row(b, k);
                 let (ca, cg) = (q.a[(k, i)], q.g[(k, i)]);
                 r0 -= lk[0] * ca;
                 r1 -= lk[1] * ca;
@@ -259,26 +259,26 @@ impl Reg {
     }
 }
 
-/// The rows of `L(a)` as four-lane values: (top columns 0..4, top columns 4..8, bottom).
+/// Row `i` of `L(a)` as four-lane values: (top columns 0..4, top columns 4..8, bottom).
 #[inline(always)]
-fn l_rows(a: &Vec6) -> [[F4; 3]; 3] {
-    [
-        [
+fn l_row(a: &Vec6, i: usize) -> [F4; 3] {
+    match i {
+        0 => [
             F4([a[0], 0.0, 0.0, -a[2]]),
             F4([0.0, 0.0, 0.0, -a[4]]),
             F4([a[3], 0.0, 0.0, a[1]]),
         ],
-        [
+        1 => [
             F4([0.0, a[1], 0.0, 0.0]),
             F4([0.0, 0.0, -a[5], a[3]]),
             F4([0.0, a[4], a[2], -a[0]]),
         ],
-        [
+        _ => [
             F4([0.0, 0.0, a[2], -a[0]]),
             F4([0.0, 0.0, a[4], 0.0]),
             F4([0.0, a[5], -a[1], 0.0]),
         ],
-    ]
+    }
 }
 
 /// The 8-vector of two four-lane halves.

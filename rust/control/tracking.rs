@@ -11,7 +11,7 @@
 use crate::control::regressor::Reg;
 use crate::kinematics::{skew, Blk, Kinematics};
 use crate::reference::XRef;
-use crate::{Vec3, Vec6};
+use crate::{Mat3, Vec3, Vec6};
 
 /// Per-evaluation context shared by the controller and the plant: kinematics at the current
 /// state, `T(gamma, y)`, the tracking errors and the vector `w`.
@@ -43,7 +43,7 @@ impl TrackingContext {
         let w = kin.p.mul_vec(&rdy_minus_xddc);
         TrackingContext {
             kin,
-            p_rdot: Blk::new(kin.p.a * kin.rdot.a, skew(&omega)),
+            p_rdot: Blk::new(p_rdot_gamma(&kin), skew(&omega)),
             t_reg,
             z1,
             z2,
@@ -51,6 +51,25 @@ impl TrackingContext {
             w,
         }
     }
+}
+
+/// `R_gamma^-1 Rdot_gamma` from the structure of both factors: the first column of
+/// `Rdot_gamma` is zero and `R_gamma^-1 = [[1, 0, -s_th], [0, c_phi, s_phi c_th],
+/// [0, -s_phi, c_phi c_th]]` (12 multiplications instead of 27; the same value as the dense
+/// product, whose extra terms are exact zeros).
+#[inline(always)]
+fn p_rdot_gamma(kin: &Kinematics) -> Mat3 {
+    let (p, d) = (&kin.p.a, &kin.rdot.a);
+    let col = |j: usize| {
+        let (a0, a1, a2) = (d[(0, j)], d[(1, j)], d[(2, j)]);
+        [
+            a0 + p[(0, 2)] * a2,
+            p[(1, 1)] * a1 + p[(1, 2)] * a2,
+            p[(2, 1)] * a1 + p[(2, 2)] * a2,
+        ]
+    };
+    let (c1, c2) = (col(1), col(2));
+    Mat3::new(0.0, c1[0], c2[0], 0.0, c1[1], c2[1], 0.0, c1[2], c2[2])
 }
 
 #[cfg(test)]
@@ -87,6 +106,19 @@ mod tests {
     use super::*;
     use crate::reference::{AttitudeMode, Helix, ReferenceGenerator, Trajectory};
     use std::sync::Arc;
+
+    /// The structured `R_gamma^-1 Rdot_gamma` equals the dense product.
+    #[test]
+    fn p_rdot_gamma_equals_dense_product() {
+        for (g, w) in [
+            (Vec3::new(0.3, -0.7, 2.1), Vec3::new(0.05, -0.02, 0.11)),
+            (Vec3::new(-1.2, 1.1, -0.4), Vec3::new(-0.3, 0.2, 0.0)),
+        ] {
+            let kin = Kinematics::new(&g, &w);
+            let dense = kin.p.a * kin.rdot.a;
+            assert!((p_rdot_gamma(&kin) - dense).abs().max() <= 1e-15 * dense.abs().max());
+        }
+    }
 
     /// The reference generator's xdot_c and xddot_c equal R_c y_c and Rdot_c y_c + R_c ydot_c
     /// (the identities the factored w relies on), on the paper helix and a wavy helix.
