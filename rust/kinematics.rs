@@ -62,7 +62,9 @@ impl Trig {
     /// `R_gamma`: body rates -> Euler-angle rates.
     #[inline(always)]
     pub fn r_gamma(&self) -> Mat3 {
-        let t = self.sth / self.cth;
+        // One division (sec theta) instead of three.
+        let sec = 1.0 / self.cth;
+        let t = self.sth * sec;
         Mat3::new(
             1.0,
             self.sphi * t,
@@ -71,8 +73,8 @@ impl Trig {
             self.cphi,
             -self.sphi,
             0.0,
-            self.sphi / self.cth,
-            self.cphi / self.cth,
+            self.sphi * sec,
+            self.cphi * sec,
         )
     }
 
@@ -96,8 +98,8 @@ impl Trig {
     #[inline(always)]
     pub fn r_gamma_dot(&self, phidot: f64, thetadot: f64) -> Mat3 {
         let (s, c) = (self.sphi, self.cphi);
-        let t = self.sth / self.cth;
         let sec = 1.0 / self.cth;
+        let t = self.sth * sec;
         let sec2 = sec * sec;
         Mat3::new(
             0.0,
