@@ -82,7 +82,8 @@ impl Jet2 {
         self.chain(self.v.asin(), fp, self.v * fp / q)
     }
 
-    /// Four-quadrant `atan2(y, x)` (value in `(-pi, pi]`); derivatives need `x^2 + y^2 > 0`.
+    /// Four-quadrant `atan2(y, x)` (value in `[-pi, pi]` via [`crate::fastmath::atan2`], within
+    /// 2 ulp of `f64::atan2`); derivatives need `x^2 + y^2 > 0`.
     #[inline]
     pub fn atan2(y: Self, x: Self) -> Self {
         let m = x.v * x.v + y.v * y.v;
@@ -92,16 +93,16 @@ impl Jet2 {
         let m1 = 2.0 * (x.v * x.d1 + y.v * y.d1);
         let d1 = n / m;
         Jet2 {
-            v: y.v.atan2(x.v),
+            v: crate::fastmath::atan2(y.v, x.v),
             d1,
             d2: (n1 - d1 * m1) / m,
         }
     }
 
-    /// `sqrt(a^2 + b^2)` (value via `f64::hypot`); derivatives need it to be > 0.
+    /// `sqrt(a^2 + b^2)` (value via [`crate::fastmath::hypot`]); derivatives need it to be > 0.
     #[inline]
     pub fn hypot(a: Self, b: Self) -> Self {
-        let r = a.v.hypot(b.v);
+        let r = crate::fastmath::hypot(a.v, b.v);
         let r1 = (a.v * a.d1 + b.v * b.d1) / r;
         Jet2 {
             v: r,
