@@ -15,8 +15,9 @@
 //! Outputs (units rad, rad/s, rad/s^2, m, m/s, m/s^2): `x_c = [gamma_c; zeta_c]`,
 //! `y_c = [omega_c; v_c]`, `ydot_c = [omegadot_c; vdot_c]`, `R_c = R(gamma_c)`,
 //! `Rdot_c = d/dt R(gamma_c(t))`. `gamma_c(t)` is evaluated on second-order jets
-//! ([`super::jet`]) seeded with `zd, zdd` and their derivatives, so `gammadot_c`, `gammaddot_c`
-//! and everything derived from them are exact (no finite differences):
+//! ([`super::jet`]) of `zd, zdd` and their derivatives (written out in `eval_x` so that the
+//! three atan2 share their sums), so `gammadot_c`, `gammaddot_c` and everything derived from
+//! them are exact (no finite differences):
 //!
 //! ```text
 //! omega_c    = R_gamma^-1 gammadot_c
@@ -24,10 +25,10 @@
 //! v_c        = R_g^T zd,    vdot_c = R_g^T zdd - omega_c x v_c
 //! ```
 
-use super::jet::{Jet2, Jet3v};
+use super::jet::Jet2;
 use super::trajectory::{Derivs, Trajectory};
 use crate::kinematics::{skew, Blk, Trig};
-use crate::{SimError, Vec3, Vec6};
+use crate::{fastmath, SimError, Vec3, Vec6};
 use std::f64::consts::TAU;
 use std::sync::Arc;
 
@@ -149,52 +150,89 @@ impl ReferenceGenerator {
     /// `|e_b3| <` [`MIN_ABS_EB3`]; `FrenetFlip` when `sgn(e_b3) != sigma`.
     pub fn eval_x(&self, t_s: f64, psi_hint_rad: f64) -> Result<XRef, SimError> {
         if !psi_hint_rad.is_finite() {
-            return Err(SimError::NonFinite {
+            return Err(non_finite(
                 t_s,
-                state: "psi hint for the reference yaw (rad)".into(),
-                value: psi_hint_rad,
-            });
+                "psi hint for the reference yaw (rad)".into(),
+                psi_hint_rad,
+            ));
         }
         let derivs = self.traj.eval(t_s);
         check_derivs(t_s, &derivs)?;
         let d = &derivs.d;
         let speed = check_speed(t_s, &d[1])?;
-        let hspeed = d[1].x.hypot(d[1].y);
+        let hspeed = fastmath::hypot(d[1].x, d[1].y);
         if !(hspeed >= MIN_HORIZONTAL_SPEED_M_S) {
-            return Err(SimError::FrenetDegenerate {
+            return Err(degenerate(
                 t_s,
-                what: "horizontal speed (m/s) (vertical path: desired pitch would be +-pi/2)"
-                    .into(),
-                value: hspeed,
-            });
+                "horizontal speed (m/s) (vertical path: desired pitch would be +-pi/2)",
+                hspeed,
+            ));
         }
-        // Jets of zd and zdd as functions of time.
-        let zd = Jet3v::new(&d[1], &d[2], &d[3]);
-        let zdd = Jet3v::new(&d[2], &d[3], &d[4]);
+        // Jets in time, written out to share the pieces (h = hypot(zd_1, zd_2) = hspeed,
+        // s = |zd| = speed): h^2 = x^2 + y^2 with (h^2)' = 2 p, (h^2)'' = 2 q, and
+        // (s^2)' = 2 (p + z z'), (s^2)'' = 2 (q + z'^2 + z z''), for zd = [x, y, z].
+        let (x, y, z) = (d[1].x, d[1].y, d[1].z);
+        let (x1, y1, z1) = (d[2].x, d[2].y, d[2].z);
+        let (x2, y2, z2) = (d[3].x, d[3].y, d[3].z);
+        let h2 = x * x + y * y;
+        let p = x * x1 + y * y1;
+        let q = x1 * x1 + y1 * y1 + (x * x2 + y * y2);
+        let ps = p + z * z1;
+        let qs = q + z1 * z1 + z * z2;
 
         // psi = atan2(e_t2, e_t1), theta = atan2(-e_t3, hypot(e_t1, e_t2)); the positive factor
         // 1/|zd| cancels inside atan2.
-        let mut psi = Jet2::atan2(zd.y, zd.x);
-        let theta = Jet2::atan2(-zd.z, Jet2::hypot(zd.x, zd.y));
+        let mut psi = atan2_jet(
+            fastmath::atan2(y, x),
+            Jet2::new(y, y1, y2),
+            Jet2::new(x, x1, x2),
+            h2,
+            p,
+        );
+        let h1 = p / hspeed;
+        let h = Jet2::new(hspeed, h1, (q - h1 * h1) / hspeed);
+        let theta = atan2_jet(
+            fastmath::atan2(-z, hspeed),
+            Jet2::new(-z, -z1, -z2),
+            h,
+            h2 + z * z,
+            ps,
+        );
         let phi = match self.mode {
             AttitudeMode::Level => Jet2::constant(0.0),
             AttitudeMode::Frenet => {
-                let c = zd.cross(&zdd);
-                let eb3 = frenet_eb3(t_s, &c.value(), speed)?;
+                let c0 = d[1].cross(&d[2]);
+                let eb3 = frenet_eb3(t_s, &c0, speed)?;
                 if eb3.signum() != self.sigma {
-                    return Err(SimError::FrenetFlip {
-                        t_s,
-                        e_b3: eb3,
-                        sigma: self.sigma,
-                    });
+                    return Err(flip(t_s, eb3, self.sigma));
                 }
                 // r32 = sigma e_n3 = sigma (c x zd)_3 / (|c| |zd|), r33 = sigma e_b3
-                // = sigma c_3 / |c|; multiply both by |c| |zd| > 0.
-                let n = c.cross(&zd);
-                Jet2::atan2(n.z * self.sigma, zd.norm() * c.z * self.sigma)
+                // = sigma c_3 / |c|; multiply both by |c| |zd| > 0. For c = zd x zdd,
+                // (c x zd)_3 = z' h^2 - z p and c_3 = x y' - y x' (psi's numerator); with p' = q
+                // and q' = 3 (x' x'' + y' y'') + x x''' + y y''' their jets need no cross product.
+                let (x3, y3, z3) = (d[4].x, d[4].y, d[4].z);
+                let q1 = 3.0 * (x1 * x2 + y1 * y2) + (x * x3 + y * y3);
+                let n3 = Jet2::new(
+                    z1 * h2 - z * p,
+                    z2 * h2 + z1 * p - z * q,
+                    z3 * h2 + 3.0 * z2 * p - z * q1,
+                );
+                let c3 = Jet2::new(c0.z, x * y2 - y * x2, x1 * y2 - y1 * x2 + (x * y3 - y * x3));
+                let s1 = ps / speed;
+                let s = Jet2::new(speed, s1, (qs - s1 * s1) / speed);
+                let r33 = s * c3;
+                // The derivatives of atan2 are even in (y, x) -> (-y, -x): sigma only enters
+                // the value.
+                atan2_jet(
+                    fastmath::atan2(n3.v * self.sigma, r33.v * self.sigma),
+                    n3,
+                    r33,
+                    n3.v * n3.v + r33.v * r33.v,
+                    n3.v * n3.d1 + r33.v * r33.d1,
+                )
             }
         };
-        psi.v += TAU * ((psi_hint_rad - psi.v) / TAU).round();
+        psi.v += TAU * fastmath::round((psi_hint_rad - psi.v) / TAU);
 
         Ok(XRef {
             x_c: Vec6::new(phi.v, theta.v, psi.v, d[0].x, d[0].y, d[0].z),
@@ -239,14 +277,28 @@ impl ReferenceGenerator {
 /// All 15 trajectory numbers must be finite.
 #[inline]
 fn check_derivs(t_s: f64, d: &Derivs) -> Result<(), SimError> {
+    // The sum is finite if all are (NaN or infinite otherwise); a finite sum is the fast path,
+    // the rest (including an overflowing sum of finite numbers) is sorted out off line.
+    let mut sum = 0.0;
+    for v in &d.d {
+        sum += v.x + v.y + v.z;
+    }
+    if sum.is_finite() {
+        Ok(())
+    } else {
+        first_non_finite(t_s, d)
+    }
+}
+
+/// The error for the first non-finite trajectory number, if any.
+#[cold]
+#[inline(never)]
+fn first_non_finite(t_s: f64, d: &Derivs) -> Result<(), SimError> {
     for (k, v) in d.d.iter().enumerate() {
         for i in 0..3 {
             if !v[i].is_finite() {
-                return Err(SimError::NonFinite {
-                    t_s,
-                    state: format!("reference trajectory d^{k} zeta_c/dt^{k} [{i}]"),
-                    value: v[i],
-                });
+                let state = format!("reference trajectory d^{k} zeta_c/dt^{k} [{i}]");
+                return Err(non_finite(t_s, state, v[i]));
             }
         }
     }
@@ -257,11 +309,7 @@ fn check_derivs(t_s: f64, d: &Derivs) -> Result<(), SimError> {
 fn check_speed(t_s: f64, zd: &Vec3) -> Result<f64, SimError> {
     let speed = zd.norm();
     if !(speed >= MIN_SPEED_M_S) {
-        return Err(SimError::FrenetDegenerate {
-            t_s,
-            what: "speed |zeta_c'| (m/s)".into(),
-            value: speed,
-        });
+        return Err(degenerate(t_s, "speed |zeta_c'| (m/s)", speed));
     }
     Ok(speed)
 }
@@ -272,21 +320,45 @@ fn frenet_eb3(t_s: f64, c: &Vec3, speed: f64) -> Result<f64, SimError> {
     let cn = c.norm();
     let kappa = cn / (speed * speed * speed);
     if !(kappa >= MIN_CURVATURE_1_M) {
-        return Err(SimError::FrenetDegenerate {
-            t_s,
-            what: "curvature (1/m)".into(),
-            value: kappa,
-        });
+        return Err(degenerate(t_s, "curvature (1/m)", kappa));
     }
     let eb3 = c.z / cn;
     if !(eb3.abs() >= MIN_ABS_EB3) {
-        return Err(SimError::FrenetDegenerate {
-            t_s,
-            what: "e_b3".into(),
-            value: eb3,
-        });
+        return Err(degenerate(t_s, "e_b3", eb3));
     }
     Ok(eb3)
+}
+
+/// The jet of `atan2(y, x)` given its value `v`, `m = x^2 + y^2 > 0` and `p = (x^2 + y^2)' / 2`:
+/// `atan2' = (x y' - y x') / m`, `atan2'' = ((x y'' - y x'') - 2 p atan2') / m` (the `x' y'`
+/// terms cancel).
+#[inline]
+fn atan2_jet(v: f64, y: Jet2, x: Jet2, m: f64, p: f64) -> Jet2 {
+    let d1 = (x.v * y.d1 - y.v * x.d1) / m;
+    Jet2::new(v, d1, ((x.v * y.d2 - y.v * x.d2) - 2.0 * d1 * p) / m)
+}
+
+// The error constructors, out of line (they allocate; keeps the hot path short).
+#[cold]
+#[inline(never)]
+fn non_finite(t_s: f64, state: String, value: f64) -> SimError {
+    SimError::NonFinite { t_s, state, value }
+}
+
+#[cold]
+#[inline(never)]
+fn degenerate(t_s: f64, what: &str, value: f64) -> SimError {
+    SimError::FrenetDegenerate {
+        t_s,
+        what: what.into(),
+        value,
+    }
+}
+
+#[cold]
+#[inline(never)]
+fn flip(t_s: f64, e_b3: f64, sigma: f64) -> SimError {
+    SimError::FrenetFlip { t_s, e_b3, sigma }
 }
 
 #[cfg(test)]
