@@ -69,12 +69,12 @@ fn kernel<T: Lane>(x: T) -> (T, T, T) {
 /// `(sin x, cos x)` from the kernel's `sin r`, `cos r` and the quadrant `k`.
 #[inline(always)]
 fn quadrant(k: f64, s: f64, c: f64) -> (f64, f64) {
-    match (k as i64) & 3 {
-        0 => (s, c),
-        1 => (c, -s),
-        2 => (-s, -c),
-        _ => (-c, s),
-    }
+    // Branch-free form of: 0 => (s, c), 1 => (c, -s), 2 => (-s, -c), 3 => (-c, s).
+    let k = k as i64;
+    let (s1, c1) = if k & 1 == 0 { (s, c) } else { (c, s) };
+    let s2 = if k & 2 == 0 { s1 } else { -s1 };
+    let c2 = if (k + 1) & 2 == 0 { c1 } else { -c1 };
+    (s2, c2)
 }
 
 /// `(sin x, cos x)`.
