@@ -152,7 +152,10 @@ fn regressor_inner(ctx: &TrackingContext, g: &AdaptiveGains, b: &Vec6) -> Reg {
     let a = p.mul_vec(
         &(g.k_d * ctx.z2 + g.k_p * ctx.z1 + ctx.rdy_minus_xddc - ctx.kin.rdot.mul_vec(&pb)),
     );
-    ctx.t_reg.plus_l_minus_blk_tr_l(&a, &ctx.p_rdot, &pb)
+    let mut inner = ctx.t_reg;
+    inner.add_l(&a);
+    inner.sub_blk_tr_mul_l(&ctx.p_rdot, &pb);
+    inner
 }
 
 /// The regressor `Y` at the given context and `b`.

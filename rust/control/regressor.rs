@@ -111,28 +111,63 @@ impl Reg {
         out
     }
 
-    /// `self + L(a) - Q^T L(b)` for a block-diagonal `Q` (the bracket of the factored
-    /// regressor), on four-lane rows: `L(.)` is formed densely (its zeros cost less than
-    /// scattered scalar updates).
+    /// `self += L(a)` (16 entries).
     #[inline(always)]
-    pub fn plus_l_minus_blk_tr_l(&self, a: &Vec6, q: &Blk, b: &Vec6) -> Reg {
-        let mut out = Reg::ZERO;
-        for i in 0..3 {
-            let (t0, t1, tb) = self.row_f4(i);
-            let la = l_row(a, i);
-            let (mut r0, mut r1, mut rb) = (t0 + la[0], t1 + la[1], tb + la[2]);
-            for k in 0..3 {
-                let lk = l_row(b, k);
-                let (ca, cg) = (q.a[(k, i)], q.g[(k, i)]);
-                r0 -= lk[0] * ca;
-                r1 -= lk[1] * ca;
-                rb -= lk[2] * cg;
+    pub fn add_l(&mut self, a: &Vec6) {
+        let (t, b) = (&mut self.top, &mut self.bot);
+        t[0][0] += a[0];
+        t[0][3] -= a[2];
+        t[0][7] -= a[4];
+        t[1][1] += a[1];
+        t[1][6] -= a[5];
+        t[1][7] += a[3];
+        t[2][2] += a[2];
+        t[2][3] -= a[0];
+        t[2][6] += a[4];
+        b[0][0] += a[3];
+        b[0][3] += a[1];
+        b[1][1] += a[4];
+        b[1][2] += a[2];
+        b[1][3] -= a[0];
+        b[2][1] += a[5];
+        b[2][2] -= a[1];
+    }
+
+    /// `self -= Q^T L(a)` for a block-diagonal `Q`, using the 16 nonzeros of `L(a)` (48
+    /// multiply-adds instead of 108).
+    #[inline(always)]
+    pub fn sub_blk_tr_mul_l(&mut self, q: &Blk, a: &Vec6) {
+        // Nonzeros of L(a): (row within the block, column within the block, value).
+        let top = [
+            (0, 0, a[0]),
+            (0, 3, -a[2]),
+            (0, 7, -a[4]),
+            (1, 1, a[1]),
+            (1, 6, -a[5]),
+            (1, 7, a[3]),
+            (2, 2, a[2]),
+            (2, 3, -a[0]),
+            (2, 6, a[4]),
+        ];
+        let bot = [
+            (0, 0, a[3]),
+            (0, 3, a[1]),
+            (1, 1, a[4]),
+            (1, 2, a[2]),
+            (1, 3, -a[0]),
+            (2, 1, a[5]),
+            (2, 2, -a[1]),
+        ];
+        for (k, j, v) in top {
+            for i in 0..3 {
+                self.top[i][j] -= q.a[(k, i)] * v;
             }
-            r0.store(&mut out.top[i][0..4]);
-            r1.store(&mut out.top[i][4..8]);
-            rb.store(&mut out.bot[i]);
         }
-        out
+        for (k, j, v) in bot {
+            for i in 0..3 {
+                self.bot[i][j] -= q.g[(k, i)] * v;
+            }
+        }
     }
 
     /// `(self^T v1, self^T v2, self^T v3)` in one pass.
@@ -259,28 +294,6 @@ impl Reg {
     }
 }
 
-/// Row `i` of `L(a)` as four-lane values: (top columns 0..4, top columns 4..8, bottom).
-#[inline(always)]
-fn l_row(a: &Vec6, i: usize) -> [F4; 3] {
-    match i {
-        0 => [
-            F4([a[0], 0.0, 0.0, -a[2]]),
-            F4([0.0, 0.0, 0.0, -a[4]]),
-            F4([a[3], 0.0, 0.0, a[1]]),
-        ],
-        1 => [
-            F4([0.0, a[1], 0.0, 0.0]),
-            F4([0.0, 0.0, -a[5], a[3]]),
-            F4([0.0, a[4], a[2], -a[0]]),
-        ],
-        _ => [
-            F4([0.0, 0.0, a[2], -a[0]]),
-            F4([0.0, 0.0, a[4], 0.0]),
-            F4([0.0, a[5], -a[1], 0.0]),
-        ],
-    }
-}
-
 /// The 8-vector of two four-lane halves.
 #[inline(always)]
 fn vec8(o: &[F4; 2]) -> Vec8 {
@@ -334,16 +347,13 @@ mod tests {
         let got = Reg::blk_tr_mul(&k.p, &m).to_mat68();
         let want = k.p.to_mat6().transpose() * d;
         assert!((got - want).abs().max() < 1e-12);
-        let b = Vec6::new(0.3, 2.0, -1.5, 7.0, -0.25, 4.0);
-        let got = m.plus_l_minus_blk_tr_l(&a, &k.rdot, &b).to_mat68();
-        let want = d + l_mat(&a) - k.rdot.to_mat6().transpose() * l_mat(&b);
-        assert!((got - want).abs().max() < 1e-12);
-        assert_eq!(
-            Reg::l_of(&b).to_mat68(),
-            Reg::ZERO
-                .plus_l_minus_blk_tr_l(&b, &Blk::new(Mat3::zeros(), Mat3::zeros()), &a)
-                .to_mat68()
-        );
+        let mut sub = m;
+        sub.sub_blk_tr_mul_l(&k.rdot, &a);
+        let want = d - k.rdot.to_mat6().transpose() * l_mat(&a);
+        assert!((sub.to_mat68() - want).abs().max() < 1e-12);
+        let mut added = m;
+        added.add_l(&a);
+        assert_eq!(added.to_mat68(), d + l_mat(&a));
         let mut buf = [0.0; REG_LEN];
         m.write(&mut buf);
         assert_eq!(Reg::read(&buf), m);
