@@ -22,6 +22,8 @@ pub struct TrackingContext {
     pub p_rdot: Blk,
     /// `T(gamma, y)` with `N1 + N2 = T theta`.
     pub t_reg: Reg,
+    /// `xdot = R y` (the kinematics, spec (1)).
+    pub xdot: Vec6,
     pub z1: Vec6,
     pub z2: Vec6,
     /// `Rdot y - xddot_c` (so that `w = P` times this).
@@ -38,13 +40,15 @@ impl TrackingContext {
         let kin = Kinematics::new(&gamma, &omega);
         let t_reg = Reg::coriolis(&kin.trig, y, g_m_s2, munk);
         let z1 = x - d.x_c;
-        let z2 = kin.r.mul_vec(y) - d.xdot_c;
+        let xdot = kin.r.mul_vec(y);
+        let z2 = xdot - d.xdot_c;
         let rdy_minus_xddc = kin.rdot.mul_vec(y) - d.xddot_c;
         let w = kin.p.mul_vec(&rdy_minus_xddc);
         TrackingContext {
             kin,
             p_rdot: Blk::new(p_rdot_gamma(&kin), skew(&omega)),
             t_reg,
+            xdot,
             z1,
             z2,
             rdy_minus_xddc,

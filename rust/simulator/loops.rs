@@ -156,7 +156,7 @@ impl ClosedLoop<ADAPTIVE_N> for AdaptiveLoop {
             .applied_wrench(&y, &Command::Wrench(wrench), t_s)?;
         write_plant_derivs(
             ds,
-            &ctx.kin.r.mul_vec(&y),
+            &ctx.xdot,
             &self.plant.ydot(&ctx.t_reg, &wrench),
         );
         Ok(())
@@ -264,7 +264,7 @@ impl ClosedLoop<PID_N> for PidLoop {
         let wrench = self.plant.applied_wrench(&y, &cmd, t_s)?;
         write_plant_derivs(
             ds,
-            &ctx.kin.r.mul_vec(&y),
+            &ctx.xdot,
             &self.plant.ydot(&ctx.t_reg, &wrench),
         );
         ds.fixed_rows_mut::<6>(12).copy_from(&ctx.z1);
