@@ -2,11 +2,13 @@
 //!
 //! For the adaptive loop (80 states in the spec's layout, integrated as `ADAPTIVE_N`, gain set A) and the PID loop in acceleration mode
 //! (18 states), on the paper's helix scenario:
-//! * `rhs`: one right-hand-side evaluation (`ClosedLoop::rhs`) at a paper state (t = 5 s of the
-//!   paper run, after the initial transient, with the reference at that time);
-//! * `rk4_step`: one RK4 step including the two reference evaluations it needs
-//!   (`t + dt/2`, `t + dt`; the `t` evaluation is reused from the previous step, as in the
-//!   simulator);
+//! * `rhs_avx2` (`rhs_baseline` on a CPU without AVX2): one right-hand-side evaluation
+//!   (`ClosedLoop::rhs`) at a paper state (t = 5 s of the paper run, after the initial
+//!   transient, with the reference at that time), in the build the simulator runs;
+//! * `rk4_step_avx2` / `rk4_step_baseline`: one RK4 step including the two reference
+//!   evaluations it needs (`t + dt/2`, `t + dt`; the `t` evaluation is reused from the previous
+//!   step, as in the simulator), compiled for AVX2 and for the baseline x86-64 instruction set
+//!   (the simulator picks the first where the CPU has it; the results are bit-identical);
 //! * `paper_100s`: the full paper scenario, 100 s at dt = 1e-3 s (1e5 steps), record_every = 100,
 //!   through `Simulator::run`. After it, the real-time factor (simulated seconds per wall second)
 //!   and the cost per RK4 step are printed from the criterion measurements themselves.
@@ -25,6 +27,7 @@ use stratotrack::dynamics::mass_matrix;
 use stratotrack::integrator::{rk4_step, Rk4Work};
 use stratotrack::reference::{ReferenceGenerator, XRef};
 use stratotrack::scenario::{ControllerConfig, Scenario};
+use stratotrack::simd::avx2_enabled;
 use stratotrack::simulator::{
     AdaptiveLoop, ClosedLoop, LoopRhs, PidLoop, Plant, RunConfig, Simulator, ADAPTIVE_N, PID_N,
 };
@@ -45,8 +48,9 @@ fn pid_scenario() -> Scenario {
 
 /// RK4 step of the closed loop from `t` with the reference `d` at `t`, exactly as the simulator
 /// does it: the reference is evaluated at `t + dt/2` and `t + dt` (psi_c on the branch nearest
-/// psi_c(t)); returns the new state and the reference at `t + dt`.
-#[inline]
+/// psi_c(t)); returns the new state and the reference at `t + dt`. Inlined into
+/// [`step_avx2`] (the simulator's AVX2 build) and, for the baseline figure, called as is.
+#[inline(always)]
 fn step<const N: usize, L: ClosedLoop<N>>(
     l: &L,
     refgen: &ReferenceGenerator,
@@ -64,6 +68,50 @@ fn step<const N: usize, L: ClosedLoop<N>>(
     c1.1
 }
 
+/// [`step`] compiled for AVX2, as `Simulator::run` does where the CPU has it.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn step_avx2<const N: usize, L: ClosedLoop<N>>(
+    l: &L,
+    refgen: &ReferenceGenerator,
+    t: f64,
+    s: &mut SVector<f64, N>,
+    d: &XRef,
+    work: &mut Rk4Work<N>,
+) -> XRef {
+    step(l, refgen, t, s, d, work)
+}
+
+/// One right-hand side compiled for AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn rhs_avx2<const N: usize, L: ClosedLoop<N>>(
+    l: &L,
+    s: &SVector<f64, N>,
+    d: &XRef,
+    ds: &mut SVector<f64, N>,
+) {
+    l.rhs(T_STATE, s, d, ds).unwrap();
+}
+
+/// The build the simulator runs: [`step_avx2`] where the CPU has AVX2, [`step`] otherwise.
+#[inline(always)]
+fn step_dispatch<const N: usize, L: ClosedLoop<N>>(
+    l: &L,
+    refgen: &ReferenceGenerator,
+    t: f64,
+    s: &mut SVector<f64, N>,
+    d: &XRef,
+    work: &mut Rk4Work<N>,
+) -> XRef {
+    #[cfg(target_arch = "x86_64")]
+    if avx2_enabled() {
+        // SAFETY: the CPU has AVX2.
+        return unsafe { step_avx2(l, refgen, t, s, d, work) };
+    }
+    step(l, refgen, t, s, d, work)
+}
+
 /// The integrated closed-loop state and the reference at `T_STATE` of the paper run, obtained
 /// through the `ClosedLoop` trait (so the bench does not depend on the internal state layout)
 /// and checked against the simulator's own trajectory.
@@ -79,7 +127,7 @@ fn paper_state<const N: usize, L: ClosedLoop<N>>(
     let n = (T_STATE / DT).round() as usize;
     let mut work = Rk4Work::default();
     for k in 0..n {
-        d = step(l, &refgen, k as f64 * DT, &mut s, &d, &mut work);
+        d = step_dispatch(l, &refgen, k as f64 * DT, &mut s, &d, &mut work);
     }
     let st = sim
         .trajectory_states(&RunConfig {
@@ -109,9 +157,18 @@ fn bench_loop<const N: usize, L: ClosedLoop<N>>(
     g.warm_up_time(Duration::from_millis(500))
         .measurement_time(Duration::from_secs(3));
 
+    // The build the simulator runs (AVX2 where available), then the baseline build of the step.
+    let build = if avx2_enabled() { "avx2" } else { "baseline" };
     let mut ds = SVector::<f64, N>::zeros();
-    g.bench_function("rhs", |b| {
+    g.bench_function(format!("rhs_{build}"), |b| {
         b.iter(|| {
+            #[cfg(target_arch = "x86_64")]
+            if avx2_enabled() {
+                // SAFETY: the CPU has AVX2.
+                unsafe { rhs_avx2(l, black_box(&s), black_box(&d), &mut ds) };
+                black_box(&ds);
+                return;
+            }
             l.rhs(black_box(T_STATE), black_box(&s), black_box(&d), &mut ds)
                 .unwrap();
             black_box(&ds);
@@ -119,21 +176,24 @@ fn bench_loop<const N: usize, L: ClosedLoop<N>>(
     });
 
     let mut work = Rk4Work::default();
-    g.bench_function("rk4_step", |b| {
-        b.iter(|| {
-            // From the same state every time (the copy of 68 numbers is part of the figure).
-            let mut s1 = black_box(s);
-            let d1 = step(
-                l,
-                &refgen,
-                black_box(T_STATE),
-                &mut s1,
-                black_box(&d),
-                &mut work,
-            );
-            black_box((&s1, &d1));
-        })
+    let mut bench_step = |id: String, f: &dyn Fn(&mut SVector<f64, N>, &mut Rk4Work<N>) -> XRef| {
+        g.bench_function(id, |b| {
+            b.iter(|| {
+                // From the same state every time (the copy of the state is part of the figure).
+                let mut s1 = black_box(s);
+                let d1 = f(&mut s1, &mut work);
+                black_box((&s1, &d1));
+            })
+        });
+    };
+    bench_step(format!("rk4_step_{build}"), &|s1, w| {
+        step_dispatch(l, &refgen, black_box(T_STATE), s1, black_box(&d), w)
     });
+    if build == "avx2" {
+        bench_step("rk4_step_baseline".into(), &|s1, w| {
+            step(l, &refgen, black_box(T_STATE), s1, black_box(&d), w)
+        });
+    }
 
     // The full run: 10 samples (the minimum criterion accepts), flat sampling (the same number
     // of runs per sample), so the group stays at ~6 s per loop.

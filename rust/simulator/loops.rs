@@ -154,11 +154,7 @@ impl ClosedLoop<ADAPTIVE_N> for AdaptiveLoop {
         let wrench = self
             .plant
             .applied_wrench(&y, &Command::Wrench(wrench), t_s)?;
-        write_plant_derivs(
-            ds,
-            &ctx.xdot,
-            &self.plant.ydot(&ctx.t_reg, &wrench),
-        );
+        write_plant_derivs(ds, &ctx.xdot, &self.plant.ydot(&ctx.t_reg, &wrench));
         Ok(())
     }
 
@@ -262,11 +258,7 @@ impl ClosedLoop<PID_N> for PidLoop {
         let (_, y) = plant_states(s);
         let (ctx, _, cmd) = self.command(s, d);
         let wrench = self.plant.applied_wrench(&y, &cmd, t_s)?;
-        write_plant_derivs(
-            ds,
-            &ctx.xdot,
-            &self.plant.ydot(&ctx.t_reg, &wrench),
-        );
+        write_plant_derivs(ds, &ctx.xdot, &self.plant.ydot(&ctx.t_reg, &wrench));
         ds.fixed_rows_mut::<6>(12).copy_from(&ctx.z1);
         Ok(())
     }
