@@ -28,6 +28,7 @@ use stratotrack::integrator::{rk4_step, Rk4Work};
 use stratotrack::reference::{ReferenceGenerator, XRef};
 use stratotrack::scenario::{ControllerConfig, Scenario};
 use stratotrack::simd::avx2_enabled;
+use stratotrack::simulator::build::{Avx2, Baseline, Build};
 use stratotrack::simulator::{
     AdaptiveLoop, ClosedLoop, LoopRhs, PidLoop, Plant, RunConfig, Simulator, ADAPTIVE_N, PID_N,
 };
@@ -51,7 +52,7 @@ fn pid_scenario() -> Scenario {
 /// psi_c(t)); returns the new state and the reference at `t + dt`. Inlined into
 /// [`step_avx2`] (the simulator's AVX2 build) and, for the baseline figure, called as is.
 #[inline(always)]
-fn step<const N: usize, L: ClosedLoop<N>>(
+fn step<const N: usize, L: ClosedLoop<N>, B: Build>(
     l: &L,
     refgen: &ReferenceGenerator,
     t: f64,
@@ -59,7 +60,7 @@ fn step<const N: usize, L: ClosedLoop<N>>(
     d: &XRef,
     work: &mut Rk4Work<N>,
 ) -> XRef {
-    let f = LoopRhs(l);
+    let f = LoopRhs::<L, B>::new(l);
     let psi = d.x_c[2];
     let c0 = (t, *d);
     let c_half = (t + 0.5 * DT, refgen.eval_x(t + 0.5 * DT, psi).unwrap());
@@ -79,7 +80,7 @@ fn step_avx2<const N: usize, L: ClosedLoop<N>>(
     d: &XRef,
     work: &mut Rk4Work<N>,
 ) -> XRef {
-    step(l, refgen, t, s, d, work)
+    step::<N, L, Avx2>(l, refgen, t, s, d, work)
 }
 
 /// One right-hand side compiled for AVX2.
@@ -91,7 +92,7 @@ fn rhs_avx2<const N: usize, L: ClosedLoop<N>>(
     d: &XRef,
     ds: &mut SVector<f64, N>,
 ) {
-    l.rhs(T_STATE, s, d, ds).unwrap();
+    l.rhs::<Avx2>(T_STATE, s, d, ds).unwrap();
 }
 
 /// The build the simulator runs: [`step_avx2`] where the CPU has AVX2, [`step`] otherwise.
@@ -109,7 +110,7 @@ fn step_dispatch<const N: usize, L: ClosedLoop<N>>(
         // SAFETY: the CPU has AVX2.
         return unsafe { step_avx2(l, refgen, t, s, d, work) };
     }
-    step(l, refgen, t, s, d, work)
+    step::<N, L, Baseline>(l, refgen, t, s, d, work)
 }
 
 /// The integrated closed-loop state and the reference at `T_STATE` of the paper run, obtained
@@ -169,7 +170,7 @@ fn bench_loop<const N: usize, L: ClosedLoop<N>>(
                 black_box(&ds);
                 return;
             }
-            l.rhs(black_box(T_STATE), black_box(&s), black_box(&d), &mut ds)
+            l.rhs::<Baseline>(black_box(T_STATE), black_box(&s), black_box(&d), &mut ds)
                 .unwrap();
             black_box(&ds);
         })
@@ -191,7 +192,7 @@ fn bench_loop<const N: usize, L: ClosedLoop<N>>(
     });
     if build == "avx2" {
         bench_step("rk4_step_baseline".into(), &|s1, w| {
-            step(l, &refgen, black_box(T_STATE), s1, black_box(&d), w)
+            step::<N, L, Baseline>(l, &refgen, black_box(T_STATE), s1, black_box(&d), w)
         });
     }
 

@@ -19,6 +19,7 @@ use crate::control::regressor::{Reg, REG_LEN};
 use crate::control::TrackingContext;
 use crate::error::SimError;
 use crate::reference::{Desired, XRef};
+use crate::simulator::build::{Baseline, Build};
 use crate::simulator::plant::{Command, Plant};
 use crate::{Mat6, Vec6, Vec8};
 
@@ -49,8 +50,9 @@ pub struct Outputs {
 pub trait ClosedLoop<const N: usize>: Sync {
     fn plant(&self) -> &Plant;
     fn initial_state(&self, x0: &Vec6, y0: &Vec6, d0: &XRef) -> SVector<f64, N>;
-    /// Write the time derivative of state `s` at `t_s` (reference `d`) into `ds`.
-    fn rhs(
+    /// Write the time derivative of state `s` at `t_s` (reference `d`) into `ds`, with the
+    /// instruction-set build `B` of its large parts.
+    fn rhs<B: Build>(
         &self,
         t_s: f64,
         s: &SVector<f64, N>,
@@ -117,8 +119,8 @@ impl AdaptiveLoop {
     }
 
     #[inline(always)]
-    fn context(&self, x: &Vec6, y: &Vec6, d: &XRef) -> TrackingContext {
-        TrackingContext::new(x, y, d, self.plant.prm.g_m_s2, self.plant.munk)
+    fn context<B: Build>(&self, x: &Vec6, y: &Vec6, d: &XRef) -> TrackingContext {
+        B::context(x, y, d, self.plant.prm.g_m_s2, self.plant.munk)
     }
 }
 
@@ -128,7 +130,7 @@ impl ClosedLoop<ADAPTIVE_N> for AdaptiveLoop {
     }
 
     fn initial_state(&self, x0: &Vec6, y0: &Vec6, d0: &XRef) -> SVector<f64, ADAPTIVE_N> {
-        let ctx = self.context(x0, y0, d0);
+        let ctx = self.context::<Baseline>(x0, y0, d0);
         let (zf1, zf2) = self.gains.initial_filters(&ctx.z1, &ctx.z2);
         let mut s = SVector::<f64, ADAPTIVE_N>::zeros();
         s.fixed_rows_mut::<6>(0).copy_from(x0);
@@ -140,7 +142,7 @@ impl ClosedLoop<ADAPTIVE_N> for AdaptiveLoop {
     }
 
     #[inline(always)]
-    fn rhs(
+    fn rhs<B: Build>(
         &self,
         t_s: f64,
         s: &SVector<f64, ADAPTIVE_N>,
@@ -149,7 +151,7 @@ impl ClosedLoop<ADAPTIVE_N> for AdaptiveLoop {
     ) -> Result<(), SimError> {
         let (x, y) = plant_states(s);
         let st = Self::split(s);
-        let ctx = self.context(&x, &y, d);
+        let ctx = self.context::<B>(&x, &y, d);
         let (wrench, _) = adaptive::evaluate_into(&ctx, &self.gains, &st, controller_part_mut(ds));
         let wrench = self
             .plant
@@ -165,7 +167,7 @@ impl ClosedLoop<ADAPTIVE_N> for AdaptiveLoop {
         d: &Desired,
     ) -> Result<Outputs, SimError> {
         let (x, y) = plant_states(s);
-        let ctx = self.context(&x, &y, &d.xref());
+        let ctx = self.context::<Baseline>(&x, &y, &d.xref());
         let out = adaptive::evaluate(&ctx, &self.gains, &Self::split(s));
         let u = self
             .plant
@@ -218,9 +220,13 @@ pub struct PidLoop {
 
 impl PidLoop {
     #[inline(always)]
-    fn command(&self, s: &SVector<f64, PID_N>, d: &XRef) -> (TrackingContext, Vec6, Command) {
+    fn command<B: Build>(
+        &self,
+        s: &SVector<f64, PID_N>,
+        d: &XRef,
+    ) -> (TrackingContext, Vec6, Command) {
         let (x, y) = plant_states(s);
-        let ctx = TrackingContext::new(&x, &y, d, self.plant.prm.g_m_s2, self.plant.munk);
+        let ctx = B::context(&x, &y, d, self.plant.prm.g_m_s2, self.plant.munk);
         let z1_int: Vec6 = s.fixed_rows::<6>(12).into_owned();
         let u_pid = self.gains.output(&ctx.z1, &z1_int, &ctx.z2);
         let cmd = match self.gains.mode {
@@ -248,7 +254,7 @@ impl ClosedLoop<PID_N> for PidLoop {
     }
 
     #[inline(always)]
-    fn rhs(
+    fn rhs<B: Build>(
         &self,
         t_s: f64,
         s: &SVector<f64, PID_N>,
@@ -256,7 +262,7 @@ impl ClosedLoop<PID_N> for PidLoop {
         ds: &mut SVector<f64, PID_N>,
     ) -> Result<(), SimError> {
         let (_, y) = plant_states(s);
-        let (ctx, _, cmd) = self.command(s, d);
+        let (ctx, _, cmd) = self.command::<B>(s, d);
         let wrench = self.plant.applied_wrench(&y, &cmd, t_s)?;
         write_plant_derivs(ds, &ctx.xdot, &self.plant.ydot(&ctx.t_reg, &wrench));
         ds.fixed_rows_mut::<6>(12).copy_from(&ctx.z1);
@@ -265,7 +271,7 @@ impl ClosedLoop<PID_N> for PidLoop {
 
     fn outputs(&self, t_s: f64, s: &SVector<f64, PID_N>, d: &Desired) -> Result<Outputs, SimError> {
         let (_, y) = plant_states(s);
-        let (ctx, u_pid, cmd) = self.command(s, &d.xref());
+        let (ctx, u_pid, cmd) = self.command::<Baseline>(s, &d.xref());
         let u = self.plant.actuator_vector(&y, &cmd, t_s)?;
         Ok(Outputs {
             z1: ctx.z1,

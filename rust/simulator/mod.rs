@@ -8,6 +8,7 @@
 //!
 //! A failing run keeps what it recorded so far ([`RunResult::error`] says why it stopped).
 
+pub mod build;
 pub mod loops;
 pub mod plant;
 mod record;
@@ -26,6 +27,8 @@ use crate::integrator::{rk4_step, Rhs, Rk4Work};
 use crate::reference::{Desired, ReferenceGenerator, XRef};
 use crate::scenario::{ControllerConfig, Limits, Scenario};
 use crate::Vec6;
+use build::{Avx2, Baseline, Build};
+use std::marker::PhantomData;
 
 /// Most samples one run may record (each sample holds 80 numbers): about 6.4 GB.
 pub const MAX_RECORDS: usize = 10_000_000;
@@ -317,19 +320,20 @@ fn integrate<const N: usize, L: ClosedLoop<N>>(
         // SAFETY: the CPU has AVX2 (checked at run time by `avx2_enabled`).
         return unsafe { steps_avx2(l, refgen, &scn.limits, dt, n, s, d, on_step) };
     }
-    steps(l, refgen, &scn.limits, dt, n, s, d, on_step)
+    steps::<N, L, Baseline>(l, refgen, &scn.limits, dt, n, s, d, on_step)
 }
 
 type OnStep<'a, const N: usize> =
     dyn FnMut(usize, f64, &SVector<f64, N>, &XRef) -> Result<(), SimError> + 'a;
 
-/// The step loop from the state `s` at t = 0 (reference `d`). Inlined, with the whole
-/// right-hand side, into [`steps_avx2`] as well, so that the same source is compiled once for
-/// the baseline instruction set and once for AVX2 (same operations in the same order: the
-/// results are bit-identical, `tests/closed_loop.rs` checks it).
+/// The step loop from the state `s` at t = 0 (reference `d`), with build `B` of the
+/// right-hand side's large parts ([`build`]). Inlined into [`steps_avx2`] as well, so that the
+/// same source is compiled once for the baseline instruction set and once for AVX2 (same
+/// operations in the same order: the results are bit-identical, `tests/simd_builds.rs`
+/// checks it).
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-fn steps<const N: usize, L: ClosedLoop<N>>(
+fn steps<const N: usize, L: ClosedLoop<N>, B: Build>(
     l: &L,
     refgen: &ReferenceGenerator,
     lim: &Limits,
@@ -339,7 +343,7 @@ fn steps<const N: usize, L: ClosedLoop<N>>(
     mut d: XRef,
     on_step: &mut OnStep<N>,
 ) -> Result<(), SimError> {
-    let f = LoopRhs(l);
+    let f = LoopRhs::<L, B>::new(l);
     let mut work = Rk4Work::default();
     for k in 0..n {
         let t = k as f64 * dt;
@@ -356,11 +360,17 @@ fn steps<const N: usize, L: ClosedLoop<N>>(
     Ok(())
 }
 
-/// A closed loop as the integrator's right-hand side; the stage context is the stage time and
-/// the reference at that time.
-pub struct LoopRhs<'a, L>(pub &'a L);
+/// A closed loop as the integrator's right-hand side in build `B`; the stage context is the
+/// stage time and the reference at that time.
+pub struct LoopRhs<'a, L, B>(pub &'a L, pub PhantomData<B>);
 
-impl<const N: usize, L: ClosedLoop<N>> Rhs<N> for LoopRhs<'_, L> {
+impl<'a, L, B> LoopRhs<'a, L, B> {
+    pub fn new(l: &'a L) -> Self {
+        LoopRhs(l, PhantomData)
+    }
+}
+
+impl<const N: usize, L: ClosedLoop<N>, B: Build> Rhs<N> for LoopRhs<'_, L, B> {
     type Ctx = (f64, XRef);
     type Error = SimError;
     #[inline(always)]
@@ -370,7 +380,7 @@ impl<const N: usize, L: ClosedLoop<N>> Rhs<N> for LoopRhs<'_, L> {
         x: &SVector<f64, N>,
         ds: &mut SVector<f64, N>,
     ) -> Result<(), SimError> {
-        self.0.rhs(c.0, x, &c.1, ds)
+        self.0.rhs::<B>(c.0, x, &c.1, ds)
     }
 }
 
@@ -387,7 +397,7 @@ fn steps_avx2<const N: usize, L: ClosedLoop<N>>(
     d: XRef,
     on_step: &mut OnStep<N>,
 ) -> Result<(), SimError> {
-    steps(l, refgen, lim, dt, n, s, d, on_step)
+    steps::<N, L, Avx2>(l, refgen, lim, dt, n, s, d, on_step)
 }
 
 fn run_loop<const N: usize, L: ClosedLoop<N>>(
