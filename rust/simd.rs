@@ -7,24 +7,30 @@
 //! the results do not depend on the instruction set. There is no fused multiply-add and no
 //! reassociation except where a function says so ([`F4::sum`]).
 
-use std::ops::{Add, AddAssign, Mul, Neg, Sub, SubAssign};
+use std::ops::{Add, AddAssign, Mul, MulAssign, Sub, SubAssign};
 use std::sync::atomic::{AtomicBool, Ordering};
 
 static BASELINE_ONLY: AtomicBool = AtomicBool::new(false);
+
+/// Whether the CPU has AVX2 (cached by the standard library after the first call).
+#[inline(always)]
+pub fn cpu_has_avx2() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("avx2")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
 
 /// Whether the simulator's step loop runs its AVX2 build: the CPU has AVX2 and
 /// [`set_baseline_only`] was not asked for. Both builds give bit-identical results; AVX2 is
 /// only faster.
 #[inline]
 pub fn avx2_enabled() -> bool {
-    #[cfg(target_arch = "x86_64")]
-    {
-        !BASELINE_ONLY.load(Ordering::Relaxed) && std::arch::is_x86_feature_detected!("avx2")
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    {
-        false
-    }
+    !BASELINE_ONLY.load(Ordering::Relaxed) && cpu_has_avx2()
 }
 
 /// Use the baseline (SSE2) build of the step loop even where AVX2 is available (for tests
@@ -92,29 +98,7 @@ macro_rules! lanewise {
 
 lanewise!(Add, add, +, AddAssign, add_assign);
 lanewise!(Sub, sub, -, SubAssign, sub_assign);
-impl Mul for F4 {
-    type Output = F4;
-    #[inline(always)]
-    fn mul(self, o: F4) -> F4 {
-        let (a, b) = (self.0, o.0);
-        F4([a[0] * b[0], a[1] * b[1], a[2] * b[2], a[3] * b[3]])
-    }
-}
-impl Mul<f64> for F4 {
-    type Output = F4;
-    #[inline(always)]
-    fn mul(self, o: f64) -> F4 {
-        self * F4::splat(o)
-    }
-}
-impl Neg for F4 {
-    type Output = F4;
-    #[inline(always)]
-    fn neg(self) -> F4 {
-        let a = self.0;
-        F4([-a[0], -a[1], -a[2], -a[3]])
-    }
-}
+lanewise!(Mul, mul, *, MulAssign, mul_assign);
 
 #[cfg(test)]
 mod tests {
@@ -129,7 +113,6 @@ mod tests {
             assert_eq!((a - b).0[i], a.0[i] - b.0[i]);
             assert_eq!((a * b).0[i], a.0[i] * b.0[i]);
             assert_eq!((a * 0.3).0[i], a.0[i] * 0.3);
-            assert_eq!((-a).0[i], -a.0[i]);
         }
         let mut c = a;
         c += b;

@@ -12,6 +12,8 @@
 use crate::control::adaptive::{self, AdaptiveGains, AdaptiveState, STATE_LEN};
 use crate::control::TrackingContext;
 use crate::reference::XRef;
+#[cfg(target_arch = "x86_64")]
+use crate::simd::cpu_has_avx2;
 use crate::{Vec6, Vec8};
 
 /// One instruction-set build of the right-hand side's two large parts.
@@ -81,23 +83,11 @@ fn evaluate_avx2(
     adaptive::evaluate_into(ctx, g, st, deriv)
 }
 
-#[inline(always)]
-fn has_avx2() -> bool {
-    #[cfg(target_arch = "x86_64")]
-    {
-        std::arch::is_x86_feature_detected!("avx2")
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    {
-        false
-    }
-}
-
 impl Build for Avx2 {
     #[inline(always)]
     fn context(x: &Vec6, y: &Vec6, d: &XRef, g_m_s2: f64, munk: bool) -> TrackingContext {
         #[cfg(target_arch = "x86_64")]
-        if has_avx2() {
+        if cpu_has_avx2() {
             // SAFETY: the CPU has AVX2 (checked just above).
             return unsafe { context_avx2(x, y, d, g_m_s2, munk) };
         }
@@ -111,7 +101,7 @@ impl Build for Avx2 {
         deriv: &mut [f64; STATE_LEN],
     ) -> (Vec6, Vec8) {
         #[cfg(target_arch = "x86_64")]
-        if has_avx2() {
+        if cpu_has_avx2() {
             // SAFETY: the CPU has AVX2 (checked just above).
             return unsafe { evaluate_avx2(ctx, g, st, deriv) };
         }

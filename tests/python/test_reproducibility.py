@@ -59,6 +59,24 @@ def test_repeated_runs_are_bit_identical(serial):
         assert first == serial[key]
 
 
+def test_instruction_set_builds_are_bit_identical(serial):
+    """The AVX2 and the baseline build of the step loop (chosen at run time) agree bit for bit,
+    through the Python API, on every scenario (munk, mismatched model, PID modes, a line)."""
+    from stratotrack import _core
+
+    assert _core.simd_build() in ("avx2", "baseline")
+    _core.set_baseline_only(True)
+    try:
+        assert _core.simd_build() == "baseline"
+        baseline = {k: run(s) for k, s in scenarios().items()}
+        batch = st.run_batch(list(scenarios().values()), t_final_s=T_FINAL, dt_s=DT, record_every=EVERY)
+    finally:
+        _core.set_baseline_only(False)
+    for (key, res), b in zip(baseline.items(), batch):
+        same_bits(res, serial[key])
+        same_bits(b, serial[key])
+
+
 def test_recording_cadence_does_not_change_the_trajectory(serial):
     dense = st.Simulator(scenarios()["A"]).run(T_FINAL, DT, 1)
     sparse = serial["A"]
