@@ -13,7 +13,7 @@
 //! * Control: `tau = -Y (thetahat + kappa) - delta Yf Yf^T b` (generalized force in the error
 //!   coordinates, N m and N); the body wrench is `R^T tau = N3 + B u`.
 
-use crate::control::regressor::{Reg, REG_LEN};
+use crate::control::regressor::{Reg, RegRows, REG_LEN};
 use crate::control::tracking::TrackingContext;
 use crate::error::{check_positive, SimError};
 use crate::{Vec6, Vec8};
@@ -166,12 +166,13 @@ pub fn regressor(ctx: &TrackingContext, g: &AdaptiveGains, b: &Vec6) -> Reg {
 
 /// `b = (k_d - k_z) zf2 + k_p zf1 + z2`.
 #[inline(always)]
-pub fn b_vec(ctx: &TrackingContext, g: &AdaptiveGains, st: &AdaptiveState) -> Vec6 {
-    (g.k_d - g.k_z) * st.zf2 + g.k_p * st.zf1 + ctx.z2
+pub fn b_vec(ctx: &TrackingContext, g: &AdaptiveGains, zf1: &Vec6, zf2: &Vec6) -> Vec6 {
+    (g.k_d - g.k_z) * zf2 + g.k_p * zf1 + ctx.z2
 }
 
-/// Evaluate the controller: writes the derivative of its states (layout of [`STATE_LEN`]) into
-/// `deriv` and returns the body wrench it asks for and the estimate `thetahat + kappa`.
+/// Evaluate the controller at its states `s` (the flat layout of [`STATE_LEN`] numbers, read in
+/// place): writes their derivative (same layout) into `deriv` and returns the body wrench it
+/// asks for and the estimate `thetahat + kappa`.
 ///
 /// Uses `(k_z Yf - Y)^T zf2 + Yf^T (k_d zf2 + k_p zf1) = Yf^T ((k_z + k_d) zf2 + k_p zf1) - Y^T zf2`
 /// and `R^T Y = inner` (because `R^T P^T = I`), and never stores Y itself.
@@ -179,20 +180,23 @@ pub fn b_vec(ctx: &TrackingContext, g: &AdaptiveGains, st: &AdaptiveState) -> Ve
 pub fn evaluate_into(
     ctx: &TrackingContext,
     g: &AdaptiveGains,
-    st: &AdaptiveState,
+    s: &[f64; STATE_LEN],
     deriv: &mut [f64; STATE_LEN],
 ) -> (Vec6, Vec8) {
-    let b = b_vec(ctx, g, st);
+    let zf1 = Vec6::from_column_slice(&s[0..6]);
+    let zf2 = Vec6::from_column_slice(&s[6..12]);
+    let yf: &[f64; REG_LEN] = s[YF..TH].try_into().expect("Yf holds REG_LEN numbers");
+    let theta_hat = Vec8::from_column_slice(&s[TH..]);
+    let b = b_vec(ctx, g, &zf1, &zf2);
     let inner = regressor_inner(ctx, g, &b);
-    let yf = &st.yf;
-    let c = (g.k_z + g.k_d) * st.zf2 + g.k_p * st.zf1;
-    let (yf_zf2, yf_b, yf_c) = yf.tr_mul_vec3(&st.zf2, &b, &c);
-    let theta_est = st.theta_hat + g.delta * yf_zf2;
-    let y_zf2 = inner.regressor_update(&ctx.kin.p, yf, g.k_z, &st.zf2, &mut deriv[YF..TH]);
+    let c = (g.k_z + g.k_d) * zf2 + g.k_p * zf1;
+    let (yf_zf2, yf_b, yf_c) = yf.tr_mul_vec3(&zf2, &b, &c);
+    let theta_est = theta_hat + g.delta * yf_zf2;
+    let y_zf2 = inner.regressor_update(&ctx.kin.p, yf, g.k_z, &zf2, &mut deriv[YF..TH]);
     let wrench = -(inner.mul_vec(&theta_est)) - g.delta * ctx.kin.r.tr_mul_vec(&yf.mul_vec(&yf_b));
     for i in 0..6 {
-        deriv[i] = ctx.z1[i] - g.k_z * st.zf1[i];
-        deriv[6 + i] = ctx.z2[i] - g.k_z * st.zf2[i];
+        deriv[i] = ctx.z1[i] - g.k_z * zf1[i];
+        deriv[6 + i] = ctx.z2[i] - g.k_z * zf2[i];
     }
     for j in 0..8 {
         deriv[TH + j] = g.delta * (yf_c[j] - y_zf2[j]);
@@ -202,8 +206,10 @@ pub fn evaluate_into(
 
 /// [`evaluate_into`] with the derivative returned as an [`AdaptiveState`].
 pub fn evaluate(ctx: &TrackingContext, g: &AdaptiveGains, st: &AdaptiveState) -> AdaptiveOutput {
+    let mut s = [0.0; STATE_LEN];
+    st.write(&mut s);
     let mut deriv = [0.0; STATE_LEN];
-    let (wrench, theta_est) = evaluate_into(ctx, g, st, &mut deriv);
+    let (wrench, theta_est) = evaluate_into(ctx, g, &s, &mut deriv);
     AdaptiveOutput {
         wrench,
         theta_est,
@@ -293,7 +299,7 @@ mod tests {
                         theta_hat: th,
                     };
                     let ctx = TrackingContext::new(&x, &y, &d.xref(), prm.g_m_s2, munk);
-                    let b = b_vec(&ctx, &g, &st);
+                    let b = b_vec(&ctx, &g, &st.zf1, &st.zf2);
                     let lhs = regressor(&ctx, &g, &b).mul_vec(&th);
                     let n12 = coriolis_gravity(
                         &Trig::new(&Vec3::new(x[0], x[1], x[2])),
@@ -358,7 +364,7 @@ mod tests {
             };
             let ctx = TrackingContext::new(&x, &y, &d.xref(), prm.g_m_s2, false);
             let out = evaluate(&ctx, &g, &st);
-            let b = b_vec(&ctx, &g, &st);
+            let b = b_vec(&ctx, &g, &st.zf1, &st.zf2);
             let ym = regressor(&ctx, &g, &b).to_mat68();
             let yfm = yf.to_mat68();
             let kappa = g.delta * yfm.transpose() * st.zf2;

@@ -8,5 +8,5 @@ pub mod tracking;
 
 pub use adaptive::{AdaptiveGains, AdaptiveOutput, AdaptiveState};
 pub use pid::{PidGains, PidMode};
-pub use regressor::Reg;
+pub use regressor::{Reg, RegRows};
 pub use tracking::TrackingContext;

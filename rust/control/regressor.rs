@@ -170,36 +170,17 @@ impl Reg {
         }
     }
 
-    /// `(self^T v1, self^T v2, self^T v3)` in one pass.
-    #[inline(always)]
-    pub fn tr_mul_vec3(&self, v1: &Vec6, v2: &Vec6, v3: &Vec6) -> (Vec8, Vec8, Vec8) {
-        let vs = [v1, v2, v3];
-        let mut o = [[F4::ZERO; 2]; 3];
-        for i in 0..3 {
-            let (r0, r1, rb) = self.row_f4(i);
-            for (on, v) in o.iter_mut().zip(vs) {
-                on[0] += r0 * v[i];
-                on[1] += r1 * v[i];
-                on[1] += rb * v[3 + i];
-            }
-        }
-        (vec8(&o[0]), vec8(&o[1]), vec8(&o[2]))
-    }
-
-    /// Row `i` of the top block (columns 0..4, 4..8) and of the bottom block (columns 4..8).
-    #[inline(always)]
-    fn row_f4(&self, i: usize) -> (F4, F4, F4) {
-        (
-            F4::load(&self.top[i][0..4]),
-            F4::load(&self.top[i][4..8]),
-            F4::load(&self.bot[i]),
-        )
-    }
-
     /// With `Y = P^T self`: writes `Y - k Yf` into `dyf` (the layout of [`Reg::write`]) and
     /// returns `Y^T v`, without storing Y.
     #[inline(always)]
-    pub fn regressor_update(&self, p: &Blk, yf: &Reg, k: f64, v: &Vec6, dyf: &mut [f64]) -> Vec8 {
+    pub fn regressor_update<Y: RegRows>(
+        &self,
+        p: &Blk,
+        yf: &Y,
+        k: f64,
+        v: &Vec6,
+        dyf: &mut [f64],
+    ) -> Vec8 {
         let dyf: &mut [f64; REG_LEN] = dyf.try_into().expect("dyf holds REG_LEN numbers");
         let mut ytv = [F4::ZERO; 2];
         for i in 0..3 {
@@ -229,20 +210,6 @@ impl Reg {
             top: tr_mul_rows(&b.a, &m.top),
             bot: tr_mul_rows(&b.g, &m.bot),
         }
-    }
-
-    /// `self theta` (each row's dot product summed in two halves of four lanes, pairwise).
-    #[inline(always)]
-    pub fn mul_vec(&self, th: &Vec8) -> Vec6 {
-        let t0 = F4::load(&th.as_slice()[0..4]);
-        let t1 = F4::load(&th.as_slice()[4..8]);
-        let mut out = Vec6::zeros();
-        for i in 0..3 {
-            let (r0, r1, rb) = self.row_f4(i);
-            out[i] = (r0 * t0 + r1 * t1).sum();
-            out[3 + i] = (rb * t1).sum();
-        }
-        out
     }
 
     /// `self^T v`.
@@ -291,6 +258,77 @@ impl Reg {
             }
         }
         m
+    }
+}
+
+/// Row access to a regressor-shaped matrix: a [`Reg`], or the same 36 numbers in the flat
+/// layout of [`Reg::write`] (how `Yf` sits in the integrated state, read there in place).
+pub trait RegRows {
+    /// Row `i` (0..3) of the top block, columns 0..8.
+    fn top(&self, i: usize) -> &[f64; 8];
+    /// Row `i` (0..3) of the bottom block, columns 4..8.
+    fn bot(&self, i: usize) -> &[f64; 4];
+
+    /// `(self^T v1, self^T v2, self^T v3)` in one pass.
+    #[inline(always)]
+    fn tr_mul_vec3(&self, v1: &Vec6, v2: &Vec6, v3: &Vec6) -> (Vec8, Vec8, Vec8) {
+        let vs = [v1, v2, v3];
+        let mut o = [[F4::ZERO; 2]; 3];
+        for i in 0..3 {
+            let (r0, r1, rb) = self.row_f4(i);
+            for (on, v) in o.iter_mut().zip(vs) {
+                on[0] += r0 * v[i];
+                on[1] += r1 * v[i];
+                on[1] += rb * v[3 + i];
+            }
+        }
+        (vec8(&o[0]), vec8(&o[1]), vec8(&o[2]))
+    }
+
+    /// Row `i` of the top block (columns 0..4, 4..8) and of the bottom block (columns 4..8).
+    #[inline(always)]
+    fn row_f4(&self, i: usize) -> (F4, F4, F4) {
+        (
+            F4::load(&self.top(i)[0..4]),
+            F4::load(&self.top(i)[4..8]),
+            F4::load(self.bot(i)),
+        )
+    }
+
+    /// `self theta` (each row's dot product summed in two halves of four lanes, pairwise).
+    #[inline(always)]
+    fn mul_vec(&self, th: &Vec8) -> Vec6 {
+        let t0 = F4::load(&th.as_slice()[0..4]);
+        let t1 = F4::load(&th.as_slice()[4..8]);
+        let mut out = Vec6::zeros();
+        for i in 0..3 {
+            let (r0, r1, rb) = self.row_f4(i);
+            out[i] = (r0 * t0 + r1 * t1).sum();
+            out[3 + i] = (rb * t1).sum();
+        }
+        out
+    }
+}
+
+impl RegRows for Reg {
+    #[inline(always)]
+    fn top(&self, i: usize) -> &[f64; 8] {
+        &self.top[i]
+    }
+    #[inline(always)]
+    fn bot(&self, i: usize) -> &[f64; 4] {
+        &self.bot[i]
+    }
+}
+
+impl RegRows for [f64; REG_LEN] {
+    #[inline(always)]
+    fn top(&self, i: usize) -> &[f64; 8] {
+        self[8 * i..8 * i + 8].try_into().expect("row of 8")
+    }
+    #[inline(always)]
+    fn bot(&self, i: usize) -> &[f64; 4] {
+        self[24 + 4 * i..28 + 4 * i].try_into().expect("row of 4")
     }
 }
 

@@ -9,7 +9,7 @@
 //! back to the baseline copies instead of faulting. Same operations in the same order in both
 //! builds: bit-identical results (`tests/simd_builds.rs`).
 
-use crate::control::adaptive::{self, AdaptiveGains, AdaptiveState, STATE_LEN};
+use crate::control::adaptive::{self, AdaptiveGains, STATE_LEN};
 use crate::control::TrackingContext;
 use crate::reference::XRef;
 #[cfg(target_arch = "x86_64")]
@@ -22,7 +22,7 @@ pub trait Build {
     fn evaluate(
         ctx: &TrackingContext,
         g: &AdaptiveGains,
-        st: &AdaptiveState,
+        s: &[f64; STATE_LEN],
         deriv: &mut [f64; STATE_LEN],
     ) -> (Vec6, Vec8);
 }
@@ -42,10 +42,10 @@ fn context_baseline(x: &Vec6, y: &Vec6, d: &XRef, g_m_s2: f64, munk: bool) -> Tr
 fn evaluate_baseline(
     ctx: &TrackingContext,
     g: &AdaptiveGains,
-    st: &AdaptiveState,
+    s: &[f64; STATE_LEN],
     deriv: &mut [f64; STATE_LEN],
 ) -> (Vec6, Vec8) {
-    adaptive::evaluate_into(ctx, g, st, deriv)
+    adaptive::evaluate_into(ctx, g, s, deriv)
 }
 
 impl Build for Baseline {
@@ -57,10 +57,10 @@ impl Build for Baseline {
     fn evaluate(
         ctx: &TrackingContext,
         g: &AdaptiveGains,
-        st: &AdaptiveState,
+        s: &[f64; STATE_LEN],
         deriv: &mut [f64; STATE_LEN],
     ) -> (Vec6, Vec8) {
-        evaluate_baseline(ctx, g, st, deriv)
+        evaluate_baseline(ctx, g, s, deriv)
     }
 }
 
@@ -77,10 +77,10 @@ fn context_avx2(x: &Vec6, y: &Vec6, d: &XRef, g_m_s2: f64, munk: bool) -> Tracki
 fn evaluate_avx2(
     ctx: &TrackingContext,
     g: &AdaptiveGains,
-    st: &AdaptiveState,
+    s: &[f64; STATE_LEN],
     deriv: &mut [f64; STATE_LEN],
 ) -> (Vec6, Vec8) {
-    adaptive::evaluate_into(ctx, g, st, deriv)
+    adaptive::evaluate_into(ctx, g, s, deriv)
 }
 
 impl Build for Avx2 {
@@ -97,14 +97,14 @@ impl Build for Avx2 {
     fn evaluate(
         ctx: &TrackingContext,
         g: &AdaptiveGains,
-        st: &AdaptiveState,
+        s: &[f64; STATE_LEN],
         deriv: &mut [f64; STATE_LEN],
     ) -> (Vec6, Vec8) {
         #[cfg(target_arch = "x86_64")]
         if cpu_has_avx2() {
             // SAFETY: the CPU has AVX2 (checked just above).
-            return unsafe { evaluate_avx2(ctx, g, st, deriv) };
+            return unsafe { evaluate_avx2(ctx, g, s, deriv) };
         }
-        evaluate_baseline(ctx, g, st, deriv)
+        evaluate_baseline(ctx, g, s, deriv)
     }
 }

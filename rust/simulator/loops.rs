@@ -150,9 +150,13 @@ impl ClosedLoop<ADAPTIVE_N> for AdaptiveLoop {
         ds: &mut SVector<f64, ADAPTIVE_N>,
     ) -> Result<(), SimError> {
         let (x, y) = plant_states(s);
-        let st = Self::split(s);
         let ctx = self.context::<B>(&x, &y, d);
-        let (wrench, _) = adaptive::evaluate_into(&ctx, &self.gains, &st, controller_part_mut(ds));
+        let (wrench, _) = B::evaluate(
+            &ctx,
+            &self.gains,
+            controller_part(s),
+            controller_part_mut(ds),
+        );
         let wrench = self
             .plant
             .applied_wrench(&y, &Command::Wrench(wrench), t_s)?;
