@@ -94,7 +94,7 @@ impl PidGains {
 #[inline(always)]
 pub fn computed_torque(ctx: &TrackingContext, m: &Mat6, theta: &Vec8, accel: &Vec6) -> Vec6 {
     let p = &ctx.kin.p;
-    p.tr_mul_vec(&(m * (p.mul_vec(accel) - ctx.w) - ctx.t_reg.mul_vec(theta)))
+    p.tr_mul_vec(&(m * (p.mul_vec(accel) - ctx.w()) - ctx.t_reg.mul_vec(theta)))
 }
 
 #[cfg(test)]

@@ -14,7 +14,9 @@ use crate::reference::XRef;
 use crate::{Mat3, Vec3, Vec6};
 
 /// Per-evaluation context shared by the controller and the plant: kinematics at the current
-/// state, `T(gamma, y)`, the tracking errors and the vector `w`.
+/// state, `T(gamma, y)`, the tracking errors and `Rdot y - xddot_c` (the vector `w` of the
+/// module documentation is [`TrackingContext::w`], computed on demand: only the PID's
+/// computed-torque mode needs it).
 #[derive(Debug, Clone, Copy)]
 pub struct TrackingContext {
     pub kin: Kinematics,
@@ -28,8 +30,6 @@ pub struct TrackingContext {
     pub z2: Vec6,
     /// `Rdot y - xddot_c` (so that `w = P` times this).
     pub rdy_minus_xddc: Vec6,
-    /// See the module documentation.
-    pub w: Vec6,
 }
 
 impl TrackingContext {
@@ -43,7 +43,6 @@ impl TrackingContext {
         let xdot = kin.r.mul_vec(y);
         let z2 = xdot - d.xdot_c;
         let rdy_minus_xddc = kin.rdot.mul_vec(y) - d.xddot_c;
-        let w = kin.p.mul_vec(&rdy_minus_xddc);
         TrackingContext {
             kin,
             p_rdot: Blk::new(p_rdot_gamma(&kin), skew(&omega)),
@@ -52,8 +51,13 @@ impl TrackingContext {
             z1,
             z2,
             rdy_minus_xddc,
-            w,
         }
+    }
+
+    /// `w = P (Rdot y - xddot_c)` (see the module documentation).
+    #[inline(always)]
+    pub fn w(&self) -> Vec6 {
+        self.kin.p.mul_vec(&self.rdy_minus_xddc)
     }
 }
 
