@@ -13,7 +13,7 @@
 
 use nalgebra::SVector;
 
-use crate::control::adaptive::{self, AdaptiveGains, AdaptiveState, STATE_LEN};
+use crate::control::adaptive::{self, AdaptiveGains, STATE_LEN};
 use crate::control::pid::{computed_torque, PidGains, PidMode};
 use crate::control::regressor::{Reg, REG_LEN};
 use crate::control::TrackingContext;
@@ -114,11 +114,6 @@ pub struct AdaptiveLoop {
 
 impl AdaptiveLoop {
     #[inline(always)]
-    fn split(s: &SVector<f64, ADAPTIVE_N>) -> AdaptiveState {
-        AdaptiveState::read(controller_part(s))
-    }
-
-    #[inline(always)]
     fn context<B: Build>(&self, x: &Vec6, y: &Vec6, d: &XRef) -> TrackingContext {
         B::context(x, y, d, self.plant.prm.g_m_s2, self.plant.munk)
     }
@@ -172,16 +167,19 @@ impl ClosedLoop<ADAPTIVE_N> for AdaptiveLoop {
     ) -> Result<Outputs, SimError> {
         let (x, y) = plant_states(s);
         let ctx = self.context::<Baseline>(&x, &y, &d.xref());
-        let out = adaptive::evaluate(&ctx, &self.gains, &Self::split(s));
+        let mut deriv = [0.0; STATE_LEN];
+        let (wrench, theta_est) =
+            adaptive::evaluate_into(&ctx, &self.gains, controller_part(s), &mut deriv);
         let u = self
             .plant
-            .actuator_vector(&y, &Command::Wrench(out.wrench), t_s)?;
+            .actuator_vector(&y, &Command::Wrench(wrench), t_s)?;
         Ok(Outputs {
             z1: ctx.z1,
             z2: ctx.z2,
             u,
-            raw: out.tau(&ctx),
-            theta_est: out.theta_est,
+            // tau = P^T wrench (see AdaptiveOutput::tau).
+            raw: ctx.kin.p.tr_mul_vec(&wrench),
+            theta_est,
         })
     }
 
