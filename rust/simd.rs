@@ -68,6 +68,16 @@ impl F4 {
         let a = self.0;
         (a[0] + a[1]) + (a[2] + a[3])
     }
+
+    /// The [`F4::sum`] of each of four values, as the lanes of one (pairs of adjacent lanes
+    /// first, then the two pair sums: a horizontal add and a cross-half add on AVX).
+    #[inline(always)]
+    pub fn sum4(v: [F4; 4]) -> F4 {
+        let [a, b, c, d] = v.map(|x| x.0);
+        let lo = F4([a[0] + a[1], b[0] + b[1], c[0] + c[1], d[0] + d[1]]);
+        let hi = F4([a[2] + a[3], b[2] + b[3], c[2] + c[3], d[2] + d[3]]);
+        lo + hi
+    }
 }
 
 macro_rules! lanewise {
@@ -100,6 +110,165 @@ lanewise!(Add, add, +, AddAssign, add_assign);
 lanewise!(Sub, sub, -, SubAssign, sub_assign);
 lanewise!(Mul, mul, *, MulAssign, mul_assign);
 
+/// Four `f64` lanes: the operations the controller's row products need, implemented by the
+/// portable [`F4`] (what the baseline build and other architectures use) and, on x86-64, by
+/// [`Avx4`] (AVX registers, for the AVX2 build). Every operation is lanewise IEEE arithmetic
+/// or, for [`Lane4::sum4`], the same fixed association in both: the two give bit-identical
+/// results.
+pub trait Lane4:
+    Copy
+    + Add<Output = Self>
+    + Sub<Output = Self>
+    + Mul<Output = Self>
+    + Mul<f64, Output = Self>
+    + AddAssign
+    + SubAssign
+{
+    fn zero() -> Self;
+    fn splat(v: f64) -> Self;
+    /// Lanes `s[0..4]`.
+    fn load(s: &[f64]) -> Self;
+    /// Into `s[0..4]`.
+    fn store(self, s: &mut [f64]);
+    fn from_array(a: [f64; 4]) -> Self;
+    fn to_array(self) -> [f64; 4];
+    /// Lane `i` of the result is `(v_i0 + v_i1) + (v_i2 + v_i3)`.
+    fn sum4(v: [Self; 4]) -> Self;
+}
+
+impl Lane4 for F4 {
+    #[inline(always)]
+    fn zero() -> Self {
+        F4::ZERO
+    }
+    #[inline(always)]
+    fn splat(v: f64) -> Self {
+        F4::splat(v)
+    }
+    #[inline(always)]
+    fn load(s: &[f64]) -> Self {
+        F4::load(s)
+    }
+    #[inline(always)]
+    fn store(self, s: &mut [f64]) {
+        F4::store(self, s)
+    }
+    #[inline(always)]
+    fn from_array(a: [f64; 4]) -> Self {
+        F4(a)
+    }
+    #[inline(always)]
+    fn to_array(self) -> [f64; 4] {
+        self.0
+    }
+    #[inline(always)]
+    fn sum4(v: [Self; 4]) -> Self {
+        F4::sum4(v)
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+pub use avx::Avx4;
+
+#[cfg(target_arch = "x86_64")]
+mod avx {
+    //! [`Avx4`]: four lanes in one AVX register.
+    //!
+    //! Soundness: its methods execute AVX instructions. An `Avx4` is only ever created inside
+    //! the `#[target_feature(enable = "avx2")]` copies of the hot loop
+    //! (`crate::simulator::build`), which are entered only after a run-time check that the
+    //! CPU has AVX2; nothing else in the crate names this type.
+    use super::Lane4;
+    use std::arch::x86_64::*;
+    use std::ops::{Add, AddAssign, Mul, Sub, SubAssign};
+
+    #[derive(Clone, Copy)]
+    pub struct Avx4(__m256d);
+
+    macro_rules! binop {
+        ($tr:ident, $f:ident, $intr:ident) => {
+            impl $tr for Avx4 {
+                type Output = Avx4;
+                #[inline(always)]
+                fn $f(self, o: Avx4) -> Avx4 {
+                    // SAFETY: see the module documentation (AVX is available).
+                    Avx4(unsafe { $intr(self.0, o.0) })
+                }
+            }
+        };
+    }
+    binop!(Add, add, _mm256_add_pd);
+    binop!(Sub, sub, _mm256_sub_pd);
+    binop!(Mul, mul, _mm256_mul_pd);
+
+    impl Mul<f64> for Avx4 {
+        type Output = Avx4;
+        #[inline(always)]
+        fn mul(self, o: f64) -> Avx4 {
+            self * Avx4::splat(o)
+        }
+    }
+    impl AddAssign for Avx4 {
+        #[inline(always)]
+        fn add_assign(&mut self, o: Avx4) {
+            *self = *self + o;
+        }
+    }
+    impl SubAssign for Avx4 {
+        #[inline(always)]
+        fn sub_assign(&mut self, o: Avx4) {
+            *self = *self - o;
+        }
+    }
+
+    impl Lane4 for Avx4 {
+        #[inline(always)]
+        fn zero() -> Self {
+            // SAFETY: see the module documentation.
+            Avx4(unsafe { _mm256_setzero_pd() })
+        }
+        #[inline(always)]
+        fn splat(v: f64) -> Self {
+            // SAFETY: see the module documentation.
+            Avx4(unsafe { _mm256_set1_pd(v) })
+        }
+        #[inline(always)]
+        fn load(s: &[f64]) -> Self {
+            let s: &[f64; 4] = s[..4].try_into().expect("four lanes");
+            // SAFETY: `s` holds four f64 (unaligned load); AVX as above.
+            Avx4(unsafe { _mm256_loadu_pd(s.as_ptr()) })
+        }
+        #[inline(always)]
+        fn store(self, s: &mut [f64]) {
+            let s: &mut [f64; 4] = (&mut s[..4]).try_into().expect("four lanes");
+            // SAFETY: `s` holds four f64 (unaligned store); AVX as above.
+            unsafe { _mm256_storeu_pd(s.as_mut_ptr(), self.0) }
+        }
+        #[inline(always)]
+        fn from_array(a: [f64; 4]) -> Self {
+            Avx4::load(&a)
+        }
+        #[inline(always)]
+        fn to_array(self) -> [f64; 4] {
+            let mut a = [0.0; 4];
+            self.store(&mut a);
+            a
+        }
+        #[inline(always)]
+        fn sum4(v: [Self; 4]) -> Self {
+            // SAFETY: see the module documentation.
+            unsafe {
+                // [a0+a1, b0+b1, a2+a3, b2+b3] and the same of c, d.
+                let ab = _mm256_hadd_pd(v[0].0, v[1].0);
+                let cd = _mm256_hadd_pd(v[2].0, v[3].0);
+                let lo = _mm256_permute2f128_pd::<0x20>(ab, cd);
+                let hi = _mm256_permute2f128_pd::<0x31>(ab, cd);
+                Avx4(_mm256_add_pd(lo, hi))
+            }
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -119,6 +288,11 @@ mod tests {
         c -= a;
         assert_eq!(c.0[1], (a.0[1] + b.0[1]) - a.0[1]);
         assert_eq!(F4([1.0, 2.0, 3.0, 4.0]).sum(), 10.0);
+        let v = [a, b, a * b, b - a];
+        let s4 = F4::sum4(v);
+        for (i, x) in v.iter().enumerate() {
+            assert_eq!(s4.0[i].to_bits(), x.sum().to_bits());
+        }
         let mut buf = [0.0; 5];
         a.store(&mut buf[1..]);
         assert_eq!(F4::load(&buf[1..]), a);

@@ -13,7 +13,9 @@
 //! * Control: `tau = -Y (thetahat + kappa) - delta Yf Yf^T b` (generalized force in the error
 //!   coordinates, N m and N); the body wrench is `R^T tau = N3 + B u`.
 
-use crate::control::regressor::{Reg, RegRows, REG_LEN};
+use crate::control::regressor::{Reg, REG_LEN};
+use crate::control::rows::{self, Rows};
+use crate::simd::{Lane4, F4};
 use crate::control::tracking::TrackingContext;
 use crate::error::{check_positive, SimError};
 use crate::{Vec6, Vec8};
@@ -143,25 +145,28 @@ impl AdaptiveOutput {
     }
 }
 
-/// `R^T Y` (the bracket of the factored regressor) at the given context and `b`:
-/// `L(a) - (P Rdot)^T L(P b) + T` with `a = P (k_d z2 + k_p z1 + Rdot y - xddot_c - Rdot P b)`.
+/// `pb = P b` and `a = P (k_d z2 + k_p z1 + Rdot y - xddot_c - Rdot P b)`, the two vectors
+/// the factored regressor applies `L(.)` to.
 #[inline(always)]
-fn regressor_inner(ctx: &TrackingContext, g: &AdaptiveGains, b: &Vec6) -> Reg {
+fn l_arguments(ctx: &TrackingContext, g: &AdaptiveGains, b: &Vec6) -> (Vec6, Vec6) {
     let p = &ctx.kin.p;
     let pb = p.mul_vec(b);
     let a = p.mul_vec(
         &(g.k_d * ctx.z2 + g.k_p * ctx.z1 + ctx.rdy_minus_xddc - ctx.kin.rdot.mul_vec(&pb)),
     );
-    let mut inner = ctx.t_reg;
-    inner.add_l(&a);
-    inner.sub_blk_tr_mul_l(&ctx.p_rdot, &pb);
-    inner
+    (a, pb)
+}
+
+/// `R^T Y = T + L(a) - (P Rdot)^T L(P b)` (the bracket of the factored regressor) as rows.
+#[inline(always)]
+fn regressor_inner<V: Lane4>(ctx: &TrackingContext, g: &AdaptiveGains, b: &Vec6) -> Rows<V> {
+    let (a, pb) = l_arguments(ctx, g, b);
+    rows::inner(&ctx.t_reg, &ctx.p_rdot, &a, &pb)
 }
 
 /// The regressor `Y` at the given context and `b`.
-#[inline(always)]
 pub fn regressor(ctx: &TrackingContext, g: &AdaptiveGains, b: &Vec6) -> Reg {
-    Reg::blk_tr_mul(&ctx.kin.p, &regressor_inner(ctx, g, b))
+    rows::reg_of(&rows::p_tr_mul(&ctx.kin.p, &regressor_inner::<F4>(ctx, g, b)))
 }
 
 /// `b = (k_d - k_z) zf2 + k_p zf1 + z2`.
@@ -175,9 +180,10 @@ pub fn b_vec(ctx: &TrackingContext, g: &AdaptiveGains, zf1: &Vec6, zf2: &Vec6) -
 /// asks for and the estimate `thetahat + kappa`.
 ///
 /// Uses `(k_z Yf - Y)^T zf2 + Yf^T (k_d zf2 + k_p zf1) = Yf^T ((k_z + k_d) zf2 + k_p zf1) - Y^T zf2`
-/// and `R^T Y = inner` (because `R^T P^T = I`), and never stores Y itself.
+/// and `R^T Y = inner` (because `R^T P^T = I`); all regressor-shaped products run on the
+/// four-lane rows of [`rows`].
 #[inline(always)]
-pub fn evaluate_into(
+pub fn evaluate_into<V: Lane4>(
     ctx: &TrackingContext,
     g: &AdaptiveGains,
     s: &[f64; STATE_LEN],
@@ -185,15 +191,22 @@ pub fn evaluate_into(
 ) -> (Vec6, Vec8) {
     let zf1 = Vec6::from_column_slice(&s[0..6]);
     let zf2 = Vec6::from_column_slice(&s[6..12]);
-    let yf: &[f64; REG_LEN] = s[YF..TH].try_into().expect("Yf holds REG_LEN numbers");
+    let yf: Rows<V> = rows::rows_of(s[YF..TH].try_into().expect("Yf holds REG_LEN numbers"));
     let theta_hat = Vec8::from_column_slice(&s[TH..]);
     let b = b_vec(ctx, g, &zf1, &zf2);
-    let inner = regressor_inner(ctx, g, &b);
+    let inner: Rows<V> = regressor_inner(ctx, g, &b);
     let c = (g.k_z + g.k_d) * zf2 + g.k_p * zf1;
-    let (yf_zf2, yf_b, yf_c) = yf.tr_mul_vec3(&zf2, &b, &c);
+    let [yf_zf2, yf_b, yf_c] = rows::tr_mul(&yf, [&zf2, &b, &c]);
     let theta_est = theta_hat + g.delta * yf_zf2;
-    let y_zf2 = inner.regressor_update(&ctx.kin.p, yf, g.k_z, &zf2, &mut deriv[YF..TH]);
-    let wrench = -(inner.mul_vec(&theta_est)) - g.delta * ctx.kin.r.tr_mul_vec(&yf.mul_vec(&yf_b));
+    let y = rows::p_tr_mul(&ctx.kin.p, &inner);
+    let mut dyf = y;
+    for n in 0..9 {
+        dyf[n] -= yf[n] * g.k_z;
+    }
+    rows::store(&dyf, (&mut deriv[YF..TH]).try_into().expect("dYf holds REG_LEN numbers"));
+    let [y_zf2] = rows::tr_mul(&y, [&zf2]);
+    let (inner_th, yf_yfb) = rows::mul_vec2(&inner, &theta_est, &yf, &yf_b);
+    let wrench = -inner_th - g.delta * ctx.kin.r.tr_mul_vec(&yf_yfb);
     for i in 0..6 {
         deriv[i] = ctx.z1[i] - g.k_z * zf1[i];
         deriv[6 + i] = ctx.z2[i] - g.k_z * zf2[i];
@@ -209,7 +222,7 @@ pub fn evaluate(ctx: &TrackingContext, g: &AdaptiveGains, st: &AdaptiveState) ->
     let mut s = [0.0; STATE_LEN];
     st.write(&mut s);
     let mut deriv = [0.0; STATE_LEN];
-    let (wrench, theta_est) = evaluate_into(ctx, g, &s, &mut deriv);
+    let (wrench, theta_est) = evaluate_into::<F4>(ctx, g, &s, &mut deriv);
     AdaptiveOutput {
         wrench,
         theta_est,

@@ -4,9 +4,10 @@
 pub mod adaptive;
 pub mod pid;
 pub mod regressor;
+pub mod rows;
 pub mod tracking;
 
 pub use adaptive::{AdaptiveGains, AdaptiveOutput, AdaptiveState};
 pub use pid::{PidGains, PidMode};
-pub use regressor::{Reg, RegRows};
+pub use regressor::Reg;
 pub use tracking::TrackingContext;

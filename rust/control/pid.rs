@@ -7,7 +7,6 @@
 //! * [`PidMode::Acceleration`]: computed torque with the nominal parameter vector
 //!   `thetahat(0)`: `tau = H u_pid + C1 z2 + C2`, body wrench `R^T tau` (default).
 
-use crate::control::regressor::RegRows;
 use crate::control::tracking::TrackingContext;
 use crate::error::{check_finite, SimError};
 use crate::{Mat6, Vec6, Vec8};

@@ -12,8 +12,9 @@
 use crate::control::adaptive::{self, AdaptiveGains, STATE_LEN};
 use crate::control::TrackingContext;
 use crate::reference::XRef;
+use crate::simd::F4;
 #[cfg(target_arch = "x86_64")]
-use crate::simd::cpu_has_avx2;
+use crate::simd::{cpu_has_avx2, Avx4};
 use crate::{Vec6, Vec8};
 
 /// One instruction-set build of the right-hand side's two large parts.
@@ -45,7 +46,7 @@ fn evaluate_baseline(
     s: &[f64; STATE_LEN],
     deriv: &mut [f64; STATE_LEN],
 ) -> (Vec6, Vec8) {
-    adaptive::evaluate_into(ctx, g, s, deriv)
+    adaptive::evaluate_into::<F4>(ctx, g, s, deriv)
 }
 
 impl Build for Baseline {
@@ -80,7 +81,7 @@ fn evaluate_avx2(
     s: &[f64; STATE_LEN],
     deriv: &mut [f64; STATE_LEN],
 ) -> (Vec6, Vec8) {
-    adaptive::evaluate_into(ctx, g, s, deriv)
+    adaptive::evaluate_into::<Avx4>(ctx, g, s, deriv)
 }
 
 impl Build for Avx2 {

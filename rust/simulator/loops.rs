@@ -19,6 +19,7 @@ use crate::control::regressor::{Reg, REG_LEN};
 use crate::control::TrackingContext;
 use crate::error::SimError;
 use crate::reference::{Desired, XRef};
+use crate::simd::F4;
 use crate::simulator::build::{Baseline, Build};
 use crate::simulator::plant::{Command, Plant};
 use crate::{Mat6, Vec6, Vec8};
@@ -169,7 +170,7 @@ impl ClosedLoop<ADAPTIVE_N> for AdaptiveLoop {
         let ctx = self.context::<Baseline>(&x, &y, &d.xref());
         let mut deriv = [0.0; STATE_LEN];
         let (wrench, theta_est) =
-            adaptive::evaluate_into(&ctx, &self.gains, controller_part(s), &mut deriv);
+            adaptive::evaluate_into::<F4>(&ctx, &self.gains, controller_part(s), &mut deriv);
         let u = self
             .plant
             .actuator_vector(&y, &Command::Wrench(wrench), t_s)?;

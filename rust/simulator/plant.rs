@@ -6,7 +6,7 @@
 //! propeller data are identical ("matched"), that is exactly `F` and the solve is skipped in the
 //! hot loop (u is still computed for the record).
 
-use crate::control::{Reg, RegRows};
+use crate::control::Reg;
 use crate::dynamics::{aero_forces, input_matrix, mass_matrix, AirData};
 use crate::error::SimError;
 use crate::params::AirshipParams;
