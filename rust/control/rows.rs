@@ -163,6 +163,17 @@ fn products<V: Lane4>(m: &Rows<V>, th: &Vec8) -> [V; 6] {
     ]
 }
 
+/// `m th`: the six lane sums as one [`Lane4::sum4`] and two [`crate::simd::F4::sum`]-like
+/// halves of a second (same association as [`Reg::mul_vec`]).
+#[inline(always)]
+pub fn mul_vec<V: Lane4>(m: &Rows<V>, th: &Vec8) -> Vec6 {
+    let p = products(m, th);
+    let z = V::zero();
+    let s0 = V::sum4([p[0], p[1], p[2], p[3]]).to_array();
+    let s1 = V::sum4([p[4], p[5], z, z]).to_array();
+    Vec6::new(s0[0], s0[1], s0[2], s0[3], s1[0], s1[1])
+}
+
 /// `(m1 th1, m2 th2)`, the twelve lane sums taken four at a time.
 #[inline(always)]
 pub fn mul_vec2<V: Lane4>(m1: &Rows<V>, th1: &Vec8, m2: &Rows<V>, th2: &Vec8) -> (Vec6, Vec6) {
@@ -207,6 +218,7 @@ mod tests {
         let (p1, p2) = mul_vec2(&m, &th, &y_rows, &th2);
         assert_eq!(p1, reg_of(&m).mul_vec(&th));
         assert_eq!(p2, reg_of(&y_rows).mul_vec(&th2));
+        assert_eq!(mul_vec(&m, &th2), reg_of(&m).mul_vec(&th2));
         let [u1, u2] = tr_mul(&m, [&a, &v]);
         assert!((u1 - want.transpose() * a).norm() < 1e-12);
         assert!((u2 - want.transpose() * v).norm() < 1e-12);

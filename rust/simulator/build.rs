@@ -9,23 +9,29 @@
 //! back to the baseline copies instead of faulting. Same operations in the same order in both
 //! builds: bit-identical results (`tests/simd_builds.rs`).
 
-use crate::control::adaptive::{self, AdaptiveGains, STATE_LEN};
+use nalgebra::SVector;
+
 use crate::control::TrackingContext;
+use crate::error::SimError;
 use crate::reference::XRef;
 use crate::simd::F4;
 #[cfg(target_arch = "x86_64")]
 use crate::simd::{cpu_has_avx2, Avx4};
-use crate::{Vec6, Vec8};
+use crate::simulator::loops::{AdaptiveLoop, ADAPTIVE_N};
+use crate::Vec6;
 
-/// One instruction-set build of the right-hand side's two large parts.
+/// One instruction-set build of the right-hand side's large parts.
 pub trait Build {
+    /// The tracking context (the PID loop's large part).
     fn context(x: &Vec6, y: &Vec6, d: &XRef, g_m_s2: f64, munk: bool) -> TrackingContext;
-    fn evaluate(
-        ctx: &TrackingContext,
-        g: &AdaptiveGains,
-        s: &[f64; STATE_LEN],
-        deriv: &mut [f64; STATE_LEN],
-    ) -> (Vec6, Vec8);
+    /// The adaptive loop's whole right-hand side.
+    fn adaptive_rhs(
+        lp: &AdaptiveLoop,
+        t_s: f64,
+        s: &SVector<f64, ADAPTIVE_N>,
+        d: &XRef,
+        ds: &mut SVector<f64, ADAPTIVE_N>,
+    ) -> Result<(), SimError>;
 }
 
 /// The baseline x86-64 (SSE2) build, also the only one on other architectures.
@@ -40,13 +46,14 @@ fn context_baseline(x: &Vec6, y: &Vec6, d: &XRef, g_m_s2: f64, munk: bool) -> Tr
 }
 
 #[inline(never)]
-fn evaluate_baseline(
-    ctx: &TrackingContext,
-    g: &AdaptiveGains,
-    s: &[f64; STATE_LEN],
-    deriv: &mut [f64; STATE_LEN],
-) -> (Vec6, Vec8) {
-    adaptive::evaluate_into::<F4>(ctx, g, s, deriv)
+fn adaptive_rhs_baseline(
+    lp: &AdaptiveLoop,
+    t_s: f64,
+    s: &SVector<f64, ADAPTIVE_N>,
+    d: &XRef,
+    ds: &mut SVector<f64, ADAPTIVE_N>,
+) -> Result<(), SimError> {
+    lp.rhs_with::<F4>(t_s, s, d, ds)
 }
 
 impl Build for Baseline {
@@ -55,13 +62,14 @@ impl Build for Baseline {
         context_baseline(x, y, d, g_m_s2, munk)
     }
     #[inline(always)]
-    fn evaluate(
-        ctx: &TrackingContext,
-        g: &AdaptiveGains,
-        s: &[f64; STATE_LEN],
-        deriv: &mut [f64; STATE_LEN],
-    ) -> (Vec6, Vec8) {
-        evaluate_baseline(ctx, g, s, deriv)
+    fn adaptive_rhs(
+        lp: &AdaptiveLoop,
+        t_s: f64,
+        s: &SVector<f64, ADAPTIVE_N>,
+        d: &XRef,
+        ds: &mut SVector<f64, ADAPTIVE_N>,
+    ) -> Result<(), SimError> {
+        adaptive_rhs_baseline(lp, t_s, s, d, ds)
     }
 }
 
@@ -75,13 +83,14 @@ fn context_avx2(x: &Vec6, y: &Vec6, d: &XRef, g_m_s2: f64, munk: bool) -> Tracki
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 #[inline(never)]
-fn evaluate_avx2(
-    ctx: &TrackingContext,
-    g: &AdaptiveGains,
-    s: &[f64; STATE_LEN],
-    deriv: &mut [f64; STATE_LEN],
-) -> (Vec6, Vec8) {
-    adaptive::evaluate_into::<Avx4>(ctx, g, s, deriv)
+fn adaptive_rhs_avx2(
+    lp: &AdaptiveLoop,
+    t_s: f64,
+    s: &SVector<f64, ADAPTIVE_N>,
+    d: &XRef,
+    ds: &mut SVector<f64, ADAPTIVE_N>,
+) -> Result<(), SimError> {
+    lp.rhs_with::<Avx4>(t_s, s, d, ds)
 }
 
 impl Build for Avx2 {
@@ -95,17 +104,18 @@ impl Build for Avx2 {
         context_baseline(x, y, d, g_m_s2, munk)
     }
     #[inline(always)]
-    fn evaluate(
-        ctx: &TrackingContext,
-        g: &AdaptiveGains,
-        s: &[f64; STATE_LEN],
-        deriv: &mut [f64; STATE_LEN],
-    ) -> (Vec6, Vec8) {
+    fn adaptive_rhs(
+        lp: &AdaptiveLoop,
+        t_s: f64,
+        s: &SVector<f64, ADAPTIVE_N>,
+        d: &XRef,
+        ds: &mut SVector<f64, ADAPTIVE_N>,
+    ) -> Result<(), SimError> {
         #[cfg(target_arch = "x86_64")]
         if cpu_has_avx2() {
             // SAFETY: the CPU has AVX2 (checked just above).
-            return unsafe { evaluate_avx2(ctx, g, s, deriv) };
+            return unsafe { adaptive_rhs_avx2(lp, t_s, s, d, ds) };
         }
-        evaluate_baseline(ctx, g, s, deriv)
+        adaptive_rhs_baseline(lp, t_s, s, d, ds)
     }
 }

@@ -19,7 +19,7 @@ use crate::control::regressor::{Reg, REG_LEN};
 use crate::control::TrackingContext;
 use crate::error::SimError;
 use crate::reference::{Desired, XRef};
-use crate::simd::F4;
+use crate::simd::{Lane4, F4};
 use crate::simulator::build::{Baseline, Build};
 use crate::simulator::plant::{Command, Plant};
 use crate::{Mat6, Vec6, Vec8};
@@ -115,8 +115,34 @@ pub struct AdaptiveLoop {
 
 impl AdaptiveLoop {
     #[inline(always)]
-    fn context<B: Build>(&self, x: &Vec6, y: &Vec6, d: &XRef) -> TrackingContext {
-        B::context(x, y, d, self.plant.prm.g_m_s2, self.plant.munk)
+    fn context(&self, x: &Vec6, y: &Vec6, d: &XRef) -> TrackingContext {
+        TrackingContext::new(x, y, d, self.plant.prm.g_m_s2, self.plant.munk)
+    }
+
+    /// The whole right-hand side (context, controller, plant) with the controller's row
+    /// products on lanes `V`; each instruction-set build has one out-of-line copy of it
+    /// ([`Build::adaptive_rhs`]).
+    #[inline(always)]
+    pub(crate) fn rhs_with<V: Lane4>(
+        &self,
+        t_s: f64,
+        s: &SVector<f64, ADAPTIVE_N>,
+        d: &XRef,
+        ds: &mut SVector<f64, ADAPTIVE_N>,
+    ) -> Result<(), SimError> {
+        let (x, y) = plant_states(s);
+        let ctx = self.context(&x, &y, d);
+        let (wrench, _) = adaptive::evaluate_into::<V>(
+            &ctx,
+            &self.gains,
+            controller_part(s),
+            controller_part_mut(ds),
+        );
+        let wrench = self
+            .plant
+            .applied_wrench(&y, &Command::Wrench(wrench), t_s)?;
+        write_plant_derivs(ds, &ctx.xdot, &self.plant.ydot_with::<V>(&ctx.t_reg, &wrench));
+        Ok(())
     }
 }
 
@@ -126,7 +152,7 @@ impl ClosedLoop<ADAPTIVE_N> for AdaptiveLoop {
     }
 
     fn initial_state(&self, x0: &Vec6, y0: &Vec6, d0: &XRef) -> SVector<f64, ADAPTIVE_N> {
-        let ctx = self.context::<Baseline>(x0, y0, d0);
+        let ctx = self.context(x0, y0, d0);
         let (zf1, zf2) = self.gains.initial_filters(&ctx.z1, &ctx.z2);
         let mut s = SVector::<f64, ADAPTIVE_N>::zeros();
         s.fixed_rows_mut::<6>(0).copy_from(x0);
@@ -145,19 +171,7 @@ impl ClosedLoop<ADAPTIVE_N> for AdaptiveLoop {
         d: &XRef,
         ds: &mut SVector<f64, ADAPTIVE_N>,
     ) -> Result<(), SimError> {
-        let (x, y) = plant_states(s);
-        let ctx = self.context::<B>(&x, &y, d);
-        let (wrench, _) = B::evaluate(
-            &ctx,
-            &self.gains,
-            controller_part(s),
-            controller_part_mut(ds),
-        );
-        let wrench = self
-            .plant
-            .applied_wrench(&y, &Command::Wrench(wrench), t_s)?;
-        write_plant_derivs(ds, &ctx.xdot, &self.plant.ydot(&ctx.t_reg, &wrench));
-        Ok(())
+        B::adaptive_rhs(self, t_s, s, d, ds)
     }
 
     fn outputs(
@@ -167,7 +181,7 @@ impl ClosedLoop<ADAPTIVE_N> for AdaptiveLoop {
         d: &Desired,
     ) -> Result<Outputs, SimError> {
         let (x, y) = plant_states(s);
-        let ctx = self.context::<Baseline>(&x, &y, &d.xref());
+        let ctx = self.context(&x, &y, &d.xref());
         let mut deriv = [0.0; STATE_LEN];
         let (wrench, theta_est) =
             adaptive::evaluate_into::<F4>(&ctx, &self.gains, controller_part(s), &mut deriv);
