@@ -246,7 +246,9 @@ mod avx {
         }
         #[inline(always)]
         fn from_array(a: [f64; 4]) -> Self {
-            Avx4::load(&a)
+            // SAFETY: see the module documentation. (Built in registers: a store of scalars
+            // reloaded as one vector would stall on store forwarding.)
+            Avx4(unsafe { _mm256_setr_pd(a[0], a[1], a[2], a[3]) })
         }
         #[inline(always)]
         fn to_array(self) -> [f64; 4] {

@@ -220,9 +220,21 @@ fn check_state<const N: usize, L: ClosedLoop<N>>(
     d: &XRef,
     lim: &Limits,
 ) -> Result<(), SimError> {
-    // inf * 0 and NaN * 0 are NaN: one vectorizable pass, the search only on failure.
+    // inf * 0 and NaN * 0 are NaN, so a sum of `v * 0` is NaN iff some `v` is not finite, in
+    // any order: eight independent accumulators (two vector registers) instead of one chain
+    // of N dependent additions; the search only on failure.
     let sl = s.as_slice();
-    if !sl.iter().fold(0.0, |acc, v| acc + v * 0.0).is_finite() {
+    let mut acc = [0.0f64; 8];
+    let chunks = sl.chunks_exact(8);
+    for v in chunks.remainder() {
+        acc[0] += v * 0.0;
+    }
+    for c in chunks {
+        for j in 0..8 {
+            acc[j] += c[j] * 0.0;
+        }
+    }
+    if !acc.iter().sum::<f64>().is_finite() {
         let i = sl.iter().position(|v| !v.is_finite()).unwrap_or(0);
         return Err(SimError::NonFinite {
             t_s,
