@@ -148,7 +148,7 @@ impl AdaptiveOutput {
 /// `pb = P b` and `a = P (k_d z2 + k_p z1 + Rdot y - xddot_c - Rdot P b)`, the two vectors
 /// the factored regressor applies `L(.)` to.
 #[inline(always)]
-fn l_arguments(ctx: &TrackingContext, g: &AdaptiveGains, b: &Vec6) -> (Vec6, Vec6) {
+fn l_arguments<V>(ctx: &TrackingContext<V>, g: &AdaptiveGains, b: &Vec6) -> (Vec6, Vec6) {
     let p = &ctx.kin.p;
     let pb = p.mul_vec(b);
     let a = p.mul_vec(
@@ -159,9 +159,9 @@ fn l_arguments(ctx: &TrackingContext, g: &AdaptiveGains, b: &Vec6) -> (Vec6, Vec
 
 /// `R^T Y = T + L(a) - (P Rdot)^T L(P b)` (the bracket of the factored regressor) as rows.
 #[inline(always)]
-fn regressor_inner<V: Lane4>(ctx: &TrackingContext, g: &AdaptiveGains, b: &Vec6) -> Rows<V> {
+fn regressor_inner<V: Lane4>(ctx: &TrackingContext<V>, g: &AdaptiveGains, b: &Vec6) -> Rows<V> {
     let (a, pb) = l_arguments(ctx, g, b);
-    rows::inner(&ctx.t_reg, &ctx.p_rdot, &a, &pb)
+    rows::inner(&ctx.t_rows, &ctx.p_rdot, &a, &pb)
 }
 
 /// The regressor `Y` at the given context and `b`.
@@ -171,7 +171,7 @@ pub fn regressor(ctx: &TrackingContext, g: &AdaptiveGains, b: &Vec6) -> Reg {
 
 /// `b = (k_d - k_z) zf2 + k_p zf1 + z2`.
 #[inline(always)]
-pub fn b_vec(ctx: &TrackingContext, g: &AdaptiveGains, zf1: &Vec6, zf2: &Vec6) -> Vec6 {
+pub fn b_vec<V>(ctx: &TrackingContext<V>, g: &AdaptiveGains, zf1: &Vec6, zf2: &Vec6) -> Vec6 {
     (g.k_d - g.k_z) * zf2 + g.k_p * zf1 + ctx.z2
 }
 
@@ -184,7 +184,7 @@ pub fn b_vec(ctx: &TrackingContext, g: &AdaptiveGains, zf1: &Vec6, zf2: &Vec6) -
 /// four-lane rows of [`rows`].
 #[inline(always)]
 pub fn evaluate_into<V: Lane4>(
-    ctx: &TrackingContext,
+    ctx: &TrackingContext<V>,
     g: &AdaptiveGains,
     s: &[f64; STATE_LEN],
     deriv: &mut [f64; STATE_LEN],

@@ -7,6 +7,7 @@
 //! * [`PidMode::Acceleration`]: computed torque with the nominal parameter vector
 //!   `thetahat(0)`: `tau = H u_pid + C1 z2 + C2`, body wrench `R^T tau` (default).
 
+use crate::control::rows;
 use crate::control::tracking::TrackingContext;
 use crate::error::{check_finite, SimError};
 use crate::{Mat6, Vec6, Vec8};
@@ -93,7 +94,7 @@ impl PidGains {
 #[inline(always)]
 pub fn computed_torque(ctx: &TrackingContext, m: &Mat6, theta: &Vec8, accel: &Vec6) -> Vec6 {
     let p = &ctx.kin.p;
-    p.tr_mul_vec(&(m * (p.mul_vec(accel) - ctx.w()) - ctx.t_reg.mul_vec(theta)))
+    p.tr_mul_vec(&(m * (p.mul_vec(accel) - ctx.w()) - rows::mul_vec(&ctx.t_rows, theta)))
 }
 
 #[cfg(test)]
@@ -133,7 +134,7 @@ mod tests {
         let x = Vec6::new(0.05, 0.1, -0.2, -300.0, 0.0, -19800.0);
         let y = Vec6::new(0.01, -0.02, 0.03, 5.0, 0.3, -0.4);
         let ctx = TrackingContext::new(&x, &y, &d.xref(), prm.g_m_s2, false);
-        let n12 = ctx.t_reg.mul_vec(&th);
+        let n12 = rows::mul_vec(&ctx.t_rows, &th);
         let dn = dense::build(&x, &y, &d, &m, &n12);
         let a = Vec6::new(0.1, -0.2, 0.3, 1.0, -2.0, 3.0);
         let want = dn.h * a + dn.c1 * ctx.z2 + dn.c2;

@@ -7,7 +7,6 @@
 //! bottom block: 36 numbers instead of 48, row-major so that the inner loops run over
 //! contiguous columns.
 
-use crate::kinematics::Trig;
 use crate::simd::F4;
 use crate::{Mat68, Vec6, Vec8};
 
@@ -29,55 +28,6 @@ impl Reg {
         top: [[0.0; 8]; 3],
         bot: [[0.0; 4]; 3],
     };
-
-    /// `T(gamma, y)` of spec 3.4 (`N1 + N2 = T theta`), optionally with the Munk moment.
-    #[inline(always)]
-    pub fn coriolis(trig: &Trig, y: &Vec6, g_m_s2: f64, munk: bool) -> Reg {
-        let (p, q, r, u, v, w) = (y[0], y[1], y[2], y[3], y[4], y[5]);
-        let gcs = g_m_s2 * trig.cth * trig.sphi;
-        let gcc = g_m_s2 * trig.cth * trig.cphi;
-        let gs = g_m_s2 * trig.sth;
-        let (muw, muv) = if munk { (u * w, u * v) } else { (0.0, 0.0) };
-        Reg {
-            top: [
-                [
-                    0.0,
-                    q * r,
-                    -q * r,
-                    p * q,
-                    0.0,
-                    0.0,
-                    0.0,
-                    u * r - w * p - gcs,
-                ],
-                [
-                    -p * r,
-                    0.0,
-                    p * r,
-                    r * r - p * p,
-                    -muw,
-                    muw,
-                    v * p - u * q - gcc,
-                    v * r - w * q - gs,
-                ],
-                [
-                    p * q,
-                    -p * q,
-                    0.0,
-                    -q * r,
-                    muv,
-                    -muv,
-                    w * p - u * r + gcs,
-                    0.0,
-                ],
-            ],
-            bot: [
-                [0.0, v * r - w * q, q * q + r * r, -p * r],
-                [-u * r, w * p, -p * q, -q * r],
-                [u * q, -v * p, -p * r, p * p + q * q],
-            ],
-        }
-    }
 
     /// Read from / write to a flat slice of [`REG_LEN`] numbers (top row-major, then bottom).
     #[inline(always)]
@@ -135,20 +85,18 @@ impl Reg {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::dynamics::coriolis_gravity;
-    use crate::Vec3;
 
     #[test]
-    fn compact_forms_equal_dense_ones() {
-        let trig = Trig::new(&Vec3::new(0.2, -0.3, 1.1));
-        let y = Vec6::new(0.1, -0.2, 0.3, 5.0, -1.0, 2.0);
-        for munk in [false, true] {
-            assert_eq!(
-                Reg::coriolis(&trig, &y, 9.81, munk).to_mat68(),
-                coriolis_gravity(&trig, &y, 9.81, munk)
-            );
+    fn flat_layout_round_trip_and_product() {
+        let mut m = Reg::ZERO;
+        for i in 0..3 {
+            for j in 0..8 {
+                m.top[i][j] = (1 + i * 8 + j) as f64 * 0.37;
+            }
+            for j in 0..4 {
+                m.bot[i][j] = -((i * 4 + j) as f64) * 1.3;
+            }
         }
-        let m = Reg::coriolis(&trig, &y, 9.81, true);
         let th = Vec8::from_fn(|i, _| 1.0 + i as f64);
         assert!((m.mul_vec(&th) - m.to_mat68() * th).norm() < 1e-12);
         let mut buf = [0.0; REG_LEN];

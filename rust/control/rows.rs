@@ -18,7 +18,7 @@
 //! terms and `1 * x` factors changes nothing but the sign of an exact zero.
 
 use crate::control::regressor::{Reg, REG_LEN};
-use crate::kinematics::Blk;
+use crate::kinematics::{Blk, Trig};
 use crate::simd::Lane4;
 use crate::{Vec6, Vec8};
 
@@ -62,6 +62,29 @@ pub fn store<V: Lane4>(r: &Rows<V>, s: &mut [f64; REG_LEN]) {
     }
 }
 
+/// `T(gamma, y)` of spec 3.4 (`N1 + N2 = T theta`), optionally with the Munk moment, built
+/// directly as rows (in registers: no scalar stores reloaded as vectors).
+#[inline(always)]
+pub fn coriolis<V: Lane4>(trig: &Trig, y: &Vec6, g_m_s2: f64, munk: bool) -> Rows<V> {
+    let (p, q, r, u, v, w) = (y[0], y[1], y[2], y[3], y[4], y[5]);
+    let gcs = g_m_s2 * trig.cth * trig.sphi;
+    let gcc = g_m_s2 * trig.cth * trig.cphi;
+    let gs = g_m_s2 * trig.sth;
+    let (muw, muv) = if munk { (u * w, u * v) } else { (0.0, 0.0) };
+    let f = V::from_array;
+    [
+        f([0.0, q * r, -q * r, p * q]),
+        f([0.0, 0.0, 0.0, u * r - w * p - gcs]),
+        f([-p * r, 0.0, p * r, r * r - p * p]),
+        f([-muw, muw, v * p - u * q - gcc, v * r - w * q - gs]),
+        f([p * q, -p * q, 0.0, -q * r]),
+        f([muv, -muv, w * p - u * r + gcs, 0.0]),
+        f([0.0, v * r - w * q, q * q + r * r, -p * r]),
+        f([-u * r, w * p, -p * q, -q * r]),
+        f([u * q, -v * p, -p * r, p * p + q * q]),
+    ]
+}
+
 /// The rows of `L(v)` (spec 3.3, `M v = L(v) theta`).
 #[inline(always)]
 fn l_rows<V: Lane4>(v: &Vec6) -> Rows<V> {
@@ -83,11 +106,10 @@ fn l_rows<V: Lane4>(v: &Vec6) -> Rows<V> {
 /// `T + L(a) - Q^T L(v)` for `Q = P Rdot` (zero first angular column, `S(omega)` as linear
 /// block): the bracket of the factored regressor, `R^T Y`.
 #[inline(always)]
-pub fn inner<V: Lane4>(t: &Reg, q: &Blk, a: &Vec6, v: &Vec6) -> Rows<V> {
-    let t: Rows<V> = reg_rows(t);
+pub fn inner<V: Lane4>(t: &Rows<V>, q: &Blk, a: &Vec6, v: &Vec6) -> Rows<V> {
     let la: Rows<V> = l_rows(a);
     let lv: Rows<V> = l_rows(v);
-    let mut out = t;
+    let mut out = *t;
     for n in 0..9 {
         out[n] += la[n];
     }
@@ -190,8 +212,8 @@ pub fn mul_vec2<V: Lane4>(m1: &Rows<V>, th1: &Vec8, m2: &Rows<V>, th2: &Vec8) ->
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::dynamics::l_mat;
-    use crate::kinematics::{Kinematics, Trig};
+    use crate::dynamics::{coriolis_gravity, l_mat};
+    use crate::kinematics::Kinematics;
     use crate::simd::F4;
     use crate::Vec3;
 
@@ -201,13 +223,20 @@ mod tests {
         let v = Vec6::new(0.3, 0.7, -1.1, 2.0, -0.5, 0.9);
         let trig = Trig::new(&Vec3::new(0.2, -0.3, 1.1));
         let y = Vec6::new(0.1, -0.2, 0.3, 5.0, -1.0, 2.0);
-        let t = Reg::coriolis(&trig, &y, 9.81, true);
+        for munk in [false, true] {
+            assert_eq!(
+                reg_of(&coriolis::<F4>(&trig, &y, 9.81, munk)).to_mat68(),
+                coriolis_gravity(&trig, &y, 9.81, munk)
+            );
+        }
+        let t_rows: Rows<F4> = coriolis(&trig, &y, 9.81, true);
+        let t = reg_of(&t_rows);
         let k = Kinematics::new(&Vec3::new(0.3, 0.2, -1.0), &Vec3::new(0.1, 0.2, 0.3));
         let q_a = k.p.a * k.rdot.a;
         let q_g = crate::kinematics::skew(&Vec3::new(0.1, 0.2, 0.3));
         let q = Blk::new(q_a, q_g);
         assert_eq!(reg_of(&l_rows::<F4>(&a)).to_mat68(), l_mat(&a));
-        let m: Rows<F4> = inner(&t, &q, &a, &v);
+        let m: Rows<F4> = inner(&t_rows, &q, &a, &v);
         let want = t.to_mat68() + l_mat(&a) - q.to_mat6().transpose() * l_mat(&v);
         assert!((reg_of(&m).to_mat68() - want).abs().max() < 1e-13);
         let y_rows = p_tr_mul(&k.p, &m);

@@ -8,7 +8,8 @@
 //! 6-vector `w = P (Rdot y - xddot_c)`, `xddot_c = Rdot_c y_c + R_c ydot_c`, for which
 //! `-C1 z2 - C2 = P^T M w + P^T T theta` (derivation in `docs/derivations.md`).
 
-use crate::control::regressor::Reg;
+use crate::control::rows::{self, Rows};
+use crate::simd::{Lane4, F4};
 use crate::kinematics::{skew, Blk, Kinematics};
 use crate::reference::XRef;
 use crate::{Mat3, Vec3, Vec6};
@@ -17,13 +18,15 @@ use crate::{Mat3, Vec3, Vec6};
 /// state, `T(gamma, y)`, the tracking errors and `Rdot y - xddot_c` (the vector `w` of the
 /// module documentation is [`TrackingContext::w`], computed on demand: only the PID's
 /// computed-torque mode needs it).
+///
+/// `V` is the lane type of `T`'s rows (the instruction-set build's, see [`crate::simd::Lane4`]).
 #[derive(Debug, Clone, Copy)]
-pub struct TrackingContext {
+pub struct TrackingContext<V = F4> {
     pub kin: Kinematics,
     /// `P Rdot` (block diagonal).
     pub p_rdot: Blk,
-    /// `T(gamma, y)` with `N1 + N2 = T theta`.
-    pub t_reg: Reg,
+    /// `T(gamma, y)` with `N1 + N2 = T theta`, as rows.
+    pub t_rows: Rows<V>,
     /// `xdot = R y` (the kinematics, spec (1)).
     pub xdot: Vec6,
     pub z1: Vec6,
@@ -33,12 +36,21 @@ pub struct TrackingContext {
 }
 
 impl TrackingContext {
+    /// The context with `T` on the portable lanes.
     #[inline(always)]
     pub fn new(x: &Vec6, y: &Vec6, d: &XRef, g_m_s2: f64, munk: bool) -> Self {
+        Self::on_lanes(x, y, d, g_m_s2, munk)
+    }
+}
+
+impl<V: Lane4> TrackingContext<V> {
+    /// The context with `T` on lanes `V`.
+    #[inline(always)]
+    pub fn on_lanes(x: &Vec6, y: &Vec6, d: &XRef, g_m_s2: f64, munk: bool) -> Self {
         let gamma = Vec3::new(x[0], x[1], x[2]);
         let omega = Vec3::new(y[0], y[1], y[2]);
         let kin = Kinematics::new(&gamma, &omega);
-        let t_reg = Reg::coriolis(&kin.trig, y, g_m_s2, munk);
+        let t_rows = rows::coriolis(&kin.trig, y, g_m_s2, munk);
         let z1 = x - d.x_c;
         let xdot = kin.r.mul_vec(y);
         let z2 = xdot - d.xdot_c;
@@ -46,7 +58,7 @@ impl TrackingContext {
         TrackingContext {
             kin,
             p_rdot: Blk::new(p_rdot_gamma(&kin), skew(&omega)),
-            t_reg,
+            t_rows,
             xdot,
             z1,
             z2,

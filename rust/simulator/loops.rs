@@ -131,7 +131,7 @@ impl AdaptiveLoop {
         ds: &mut SVector<f64, ADAPTIVE_N>,
     ) -> Result<(), SimError> {
         let (x, y) = plant_states(s);
-        let ctx = self.context(&x, &y, d);
+        let ctx = TrackingContext::<V>::on_lanes(&x, &y, d, self.plant.prm.g_m_s2, self.plant.munk);
         let (wrench, _) = adaptive::evaluate_into::<V>(
             &ctx,
             &self.gains,
@@ -141,7 +141,7 @@ impl AdaptiveLoop {
         let wrench = self
             .plant
             .applied_wrench(&y, &Command::Wrench(wrench), t_s)?;
-        write_plant_derivs(ds, &ctx.xdot, &self.plant.ydot_with::<V>(&ctx.t_reg, &wrench));
+        write_plant_derivs(ds, &ctx.xdot, &self.plant.ydot(&ctx.t_rows, &wrench));
         Ok(())
     }
 }
@@ -281,7 +281,7 @@ impl ClosedLoop<PID_N> for PidLoop {
         let (_, y) = plant_states(s);
         let (ctx, _, cmd) = self.command::<B>(s, d);
         let wrench = self.plant.applied_wrench(&y, &cmd, t_s)?;
-        write_plant_derivs(ds, &ctx.xdot, &self.plant.ydot(&ctx.t_reg, &wrench));
+        write_plant_derivs(ds, &ctx.xdot, &self.plant.ydot(&ctx.t_rows, &wrench));
         ds.fixed_rows_mut::<6>(12).copy_from(&ctx.z1);
         Ok(())
     }

@@ -6,8 +6,8 @@
 //! propeller data are identical ("matched"), that is exactly `F` and the solve is skipped in the
 //! hot loop (u is still computed for the record).
 
-use crate::control::{rows, Reg};
-use crate::simd::{Lane4, F4};
+use crate::control::rows::{self, Rows};
+use crate::simd::Lane4;
 use crate::dynamics::{aero_forces, input_matrix, mass_matrix, AirData};
 use crate::error::SimError;
 use crate::params::AirshipParams;
@@ -143,15 +143,10 @@ impl Plant {
 
     /// `ydot = M^-1 (T theta + wrench)`.
     #[inline(always)]
-    pub fn ydot(&self, t_reg: &Reg, wrench: &Vec6) -> Vec6 {
-        self.ydot_with::<F4>(t_reg, wrench)
+    pub fn ydot<V: Lane4>(&self, t_rows: &Rows<V>, wrench: &Vec6) -> Vec6 {
+        self.m_inv * (rows::mul_vec(t_rows, &self.theta) + wrench)
     }
 
-    /// [`Plant::ydot`] with `T theta` on lanes `V` (the same value for every `V`).
-    #[inline(always)]
-    pub fn ydot_with<V: Lane4>(&self, t_reg: &Reg, wrench: &Vec6) -> Vec6 {
-        self.m_inv * (rows::mul_vec::<V>(&rows::reg_rows(t_reg), &self.theta) + wrench)
-    }
 }
 
 #[cfg(test)]
