@@ -14,9 +14,14 @@ use nalgebra::SVector;
 use crate::control::TrackingContext;
 use crate::error::SimError;
 use crate::reference::XRef;
-use crate::simd::F4;
 #[cfg(target_arch = "x86_64")]
 use crate::simd::{cpu_has_avx2, Avx4};
+
+/// The baseline build's lanes: two SSE2 registers on x86-64, the portable type elsewhere.
+#[cfg(target_arch = "x86_64")]
+type BaseLanes = crate::simd::Sse4;
+#[cfg(not(target_arch = "x86_64"))]
+type BaseLanes = crate::simd::F4;
 use crate::simulator::loops::{AdaptiveLoop, ADAPTIVE_N};
 use crate::Vec6;
 
@@ -53,7 +58,7 @@ fn adaptive_rhs_baseline(
     d: &XRef,
     ds: &mut SVector<f64, ADAPTIVE_N>,
 ) -> Result<(), SimError> {
-    lp.rhs_with::<F4>(t_s, s, d, ds)
+    lp.rhs_with::<BaseLanes>(t_s, s, d, ds)
 }
 
 impl Build for Baseline {
