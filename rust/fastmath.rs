@@ -11,7 +11,7 @@
 use std::f64::consts::{FRAC_2_PI, FRAC_PI_2, FRAC_PI_4, PI};
 use std::ops::{Add, Mul, Sub};
 
-use crate::simd::F4;
+use crate::simd::{Lane4, F4};
 
 // pi/2 = P1 + P2 + P3, P1 and P2 with trailing zero bits so that k * P1, k * P2 are exact.
 const P1: f64 = 1.570_796_251_296_997_070_31;
@@ -49,7 +49,7 @@ trait Lane:
 {
 }
 impl Lane for f64 {}
-impl Lane for F4 {}
+impl<V: Lane4> Lane for V {}
 
 /// `(k, sin r, cos r)` with `x = k pi/2 + r`, `|r| <= pi/4` (for `|x| < 1e5`).
 #[inline(always)]
@@ -91,16 +91,27 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
 /// calls (the same operations per lane).
 #[inline(always)]
 pub fn sin_cos3(x: [f64; 3]) -> [(f64, f64); 3] {
+    sin_cos3_on::<F4>(x)
+}
+
+/// [`sin_cos3`] on lanes `V`, the quadrant chosen by lanewise selects (the same values as
+/// [`quadrant`]'s).
+#[inline(always)]
+pub fn sin_cos3_on<V: Lane4>(x: [f64; 3]) -> [(f64, f64); 3] {
     if !(x[0].abs() < 1.0e5 && x[1].abs() < 1.0e5 && x[2].abs() < 1.0e5) {
         return [sin_cos(x[0]), sin_cos(x[1]), sin_cos(x[2])];
     }
-    let (k, s, c) = kernel(F4([x[0], x[1], x[2], 0.0]));
-    // Written out: `array::map` is not always inlined, and the AVX2 build needs it inlined.
-    [
-        quadrant(k.0[0], s.0[0], c.0[0]),
-        quadrant(k.0[1], s.0[1], c.0[1]),
-        quadrant(k.0[2], s.0[2], c.0[2]),
-    ]
+    let (k, s, c) = kernel(V::from_array([x[0], x[1], x[2], 0.0]));
+    // m = k mod 4 in {0, 1, 2, 3}: floor(k / 4) = round((k - 1.5) / 4) for integer k (never a
+    // tie), all exact for |k| < 2^51.
+    let m = k - ((((k - 1.5) * 0.25 + ROUND_MAGIC) - ROUND_MAGIC) * 4.0);
+    let (ns, nc) = (s * -1.0, c * -1.0);
+    let (m0, m1, m2) = (V::splat(0.0), V::splat(1.0), V::splat(2.0));
+    // 0 => (s, c), 1 => (c, -s), 2 => (-s, -c), 3 => (-c, s).
+    let sin = m.eq_select(m0, s, m.eq_select(m1, c, m.eq_select(m2, ns, nc)));
+    let cos = m.eq_select(m0, c, m.eq_select(m1, ns, m.eq_select(m2, nc, s)));
+    let (sn, cs) = (sin.to_array(), cos.to_array());
+    [(sn[0], cs[0]), (sn[1], cs[1]), (sn[2], cs[2])]
 }
 
 // Cephes `atan` (Moshier): atan(z) = z + z * z^2 P(z^2) / Q(z^2) on |z| <= 0.66 (Q monic); the
@@ -272,16 +283,40 @@ mod tests {
             let x = -4.0e4 + i as f64 * 0.812_345;
             (x, -0.37 * x, 1e-3 * x)
         });
-        for (a, b, c) in triples.chain([(0.3, -1.2, 7.5), (1e4, -3.0, 0.0), (-0.0, 2e5, f64::NAN)])
-        {
-            let got = sin_cos3([a, b, c]);
-            for (g, x) in got.iter().zip([a, b, c]) {
-                let want = sin_cos(x);
-                assert!(g.0.to_bits() == want.0.to_bits() && g.1.to_bits() == want.1.to_bits());
+        let specials = [
+            (0.3, -1.2, 7.5),
+            (1e4, -3.0, 0.0),
+            (-0.0, 1.0, -2.5),
+            (-0.0, 2e5, f64::NAN),
+        ];
+        for (a, b, c) in triples.chain(specials) {
+            let mut all = vec![sin_cos3([a, b, c])];
+            #[cfg(target_arch = "x86_64")]
+            {
+                all.push(sin_cos3_on::<crate::simd::Sse4>([a, b, c]));
+                if crate::simd::cpu_has_avx2() {
+                    // SAFETY: the CPU has AVX2.
+                    all.push(unsafe { sin_cos3_avx2([a, b, c]) });
+                }
+            }
+            for got in all {
+                for (g, x) in got.iter().zip([a, b, c]) {
+                    let want = sin_cos(x);
+                    assert!(
+                        g.0.to_bits() == want.0.to_bits() && g.1.to_bits() == want.1.to_bits(),
+                        "{x}: {g:?} vs {want:?}"
+                    );
+                }
             }
         }
         assert!(sin_cos(f64::NAN).0.is_nan() && sin_cos(f64::INFINITY).1.is_nan());
         assert_eq!(sin_cos(0.0), (0.0, 1.0));
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn sin_cos3_avx2(x: [f64; 3]) -> [(f64, f64); 3] {
+        sin_cos3_on::<crate::simd::Avx4>(x)
     }
 
     /// Distance in units in the last place (0 for equal values, including `0 == -0`).

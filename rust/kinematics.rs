@@ -11,6 +11,7 @@
 //! All matrices here are block diagonal; [`Blk`] stores the two 3x3 blocks and applies them
 //! without forming the 6x6 matrix.
 
+use crate::simd::{Lane4, F4};
 use crate::{Mat3, Mat6, Vec3, Vec6};
 
 /// Skew-symmetric matrix with `S(a) b = a x b`.
@@ -47,8 +48,14 @@ pub struct Trig {
 impl Trig {
     #[inline(always)]
     pub fn new(gamma: &Vec3) -> Self {
+        Self::on_lanes::<F4>(gamma)
+    }
+
+    /// The same values, computed on lanes `V` (see [`crate::simd::Lane4`]).
+    #[inline(always)]
+    pub fn on_lanes<V: Lane4>(gamma: &Vec3) -> Self {
         let [(sphi, cphi), (sth, cth), (spsi, cpsi)] =
-            crate::fastmath::sin_cos3([gamma.x, gamma.y, gamma.z]);
+            crate::fastmath::sin_cos3_on::<V>([gamma.x, gamma.y, gamma.z]);
         Trig {
             sphi,
             cphi,
@@ -189,7 +196,13 @@ impl Kinematics {
     /// Kinematic matrices at attitude `gamma` (rad) and body angular rate `omega` (rad/s).
     #[inline(always)]
     pub fn new(gamma: &Vec3, omega: &Vec3) -> Self {
-        let trig = Trig::new(gamma);
+        Self::on_lanes::<F4>(gamma, omega)
+    }
+
+    /// The same values, with the trigonometry on lanes `V`.
+    #[inline(always)]
+    pub fn on_lanes<V: Lane4>(gamma: &Vec3, omega: &Vec3) -> Self {
+        let trig = Trig::on_lanes::<V>(gamma);
         let r_gamma = trig.r_gamma();
         let r_g = trig.r_g();
         let gammadot = r_gamma * omega;

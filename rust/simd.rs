@@ -121,6 +121,8 @@ pub trait Lane4:
     + Sub<Output = Self>
     + Mul<Output = Self>
     + Mul<f64, Output = Self>
+    + Add<f64, Output = Self>
+    + Sub<f64, Output = Self>
     + AddAssign
     + SubAssign
 {
@@ -134,6 +136,8 @@ pub trait Lane4:
     fn to_array(self) -> [f64; 4];
     /// Lane `i` of the result is `(v_i0 + v_i1) + (v_i2 + v_i3)`.
     fn sum4(v: [Self; 4]) -> Self;
+    /// Lanewise `if self == other { then } else { otherwise }` (IEEE equality).
+    fn eq_select(self, other: Self, then: Self, otherwise: Self) -> Self;
 }
 
 impl Lane4 for F4 {
@@ -164,6 +168,16 @@ impl Lane4 for F4 {
     #[inline(always)]
     fn sum4(v: [Self; 4]) -> Self {
         F4::sum4(v)
+    }
+    #[inline(always)]
+    fn eq_select(self, other: Self, then: Self, otherwise: Self) -> Self {
+        let mut out = otherwise;
+        for i in 0..4 {
+            if self.0[i] == other.0[i] {
+                out.0[i] = then.0[i];
+            }
+        }
+        out
     }
 }
 
@@ -200,13 +214,9 @@ mod sse {
     binop!(Sub, sub, _mm_sub_pd);
     binop!(Mul, mul, _mm_mul_pd);
 
-    impl Mul<f64> for Sse4 {
-        type Output = Sse4;
-        #[inline(always)]
-        fn mul(self, o: f64) -> Sse4 {
-            self * Sse4::splat(o)
-        }
-    }
+    super::avx::scalar_op!(Sse4, Mul, mul, *);
+    super::avx::scalar_op!(Sse4, Add, add, +);
+    super::avx::scalar_op!(Sse4, Sub, sub, -);
     impl AddAssign for Sse4 {
         #[inline(always)]
         fn add_assign(&mut self, o: Sse4) {
@@ -273,6 +283,18 @@ mod sse {
             };
             Sse4(half(v[0], v[1]), half(v[2], v[3]))
         }
+        #[inline(always)]
+        fn eq_select(self, other: Self, then: Self, otherwise: Self) -> Self {
+            // SAFETY: SSE2 is part of the x86-64 baseline (no blendv before SSE4.1).
+            let pick = |a: __m128d, b: __m128d, t: __m128d, f: __m128d| unsafe {
+                let mask = _mm_cmpeq_pd(a, b);
+                _mm_or_pd(_mm_and_pd(mask, t), _mm_andnot_pd(mask, f))
+            };
+            Sse4(
+                pick(self.0, other.0, then.0, otherwise.0),
+                pick(self.1, other.1, then.1, otherwise.1),
+            )
+        }
     }
 }
 
@@ -307,13 +329,21 @@ mod avx {
     binop!(Sub, sub, _mm256_sub_pd);
     binop!(Mul, mul, _mm256_mul_pd);
 
-    impl Mul<f64> for Avx4 {
-        type Output = Avx4;
-        #[inline(always)]
-        fn mul(self, o: f64) -> Avx4 {
-            self * Avx4::splat(o)
-        }
+    macro_rules! scalar_op {
+        ($ty:ident, $tr:ident, $f:ident, $op:tt) => {
+            impl $tr<f64> for $ty {
+                type Output = $ty;
+                #[inline(always)]
+                fn $f(self, o: f64) -> $ty {
+                    self $op $ty::splat(o)
+                }
+            }
+        };
     }
+    pub(super) use scalar_op;
+    scalar_op!(Avx4, Mul, mul, *);
+    scalar_op!(Avx4, Add, add, +);
+    scalar_op!(Avx4, Sub, sub, -);
     impl AddAssign for Avx4 {
         #[inline(always)]
         fn add_assign(&mut self, o: Avx4) {
@@ -374,6 +404,14 @@ mod avx {
                 Avx4(_mm256_add_pd(lo, hi))
             }
         }
+        #[inline(always)]
+        fn eq_select(self, other: Self, then: Self, otherwise: Self) -> Self {
+            // SAFETY: see the module documentation.
+            unsafe {
+                let mask = _mm256_cmp_pd::<_CMP_EQ_OQ>(self.0, other.0);
+                Avx4(_mm256_blendv_pd(otherwise.0, then.0, mask))
+            }
+        }
     }
 }
 
@@ -430,6 +468,11 @@ mod tests {
         assert_eq!(bits(V::sum4(l).to_array()), bits(F4::sum4(p).0));
         assert_eq!(bits(V::splat(2.5).to_array()), bits([2.5; 4]));
         assert_eq!(bits(V::zero().to_array()), bits([0.0; 4]));
+        assert_eq!(bits((l[0] + 0.7).to_array()), bits((p[0] + 0.7).0));
+        assert_eq!(bits((l[1] - 0.7).to_array()), bits((p[1] - 0.7).0));
+        let k = V::from_array([1.0, 2.0, 1.0, -0.0]);
+        let sel = k.eq_select(V::from_array([1.0, 1.0, 3.0, 0.0]), l[0], l[1]);
+        assert_eq!(bits(sel.to_array()), bits([vs[0][0], vs[1][1], vs[1][2], vs[0][3]]));
     }
 
     #[test]

@@ -49,7 +49,7 @@ impl<V: Lane4> TrackingContext<V> {
     pub fn on_lanes(x: &Vec6, y: &Vec6, d: &XRef, g_m_s2: f64, munk: bool) -> Self {
         let gamma = Vec3::new(x[0], x[1], x[2]);
         let omega = Vec3::new(y[0], y[1], y[2]);
-        let kin = Kinematics::new(&gamma, &omega);
+        let kin = Kinematics::on_lanes::<V>(&gamma, &omega);
         let t_rows = rows::coriolis(&kin.trig, y, g_m_s2, munk);
         let z1 = x - d.x_c;
         let xdot = kin.r.mul_vec(y);
