@@ -190,6 +190,8 @@ pub struct Kinematics {
     pub r: Blk,
     pub p: Blk,
     pub rdot: Blk,
+    /// The body angular rate the matrices were built for (rad/s).
+    pub omega: Vec3,
 }
 
 impl Kinematics {
@@ -215,7 +217,17 @@ impl Kinematics {
             r: Blk::new(r_gamma, r_g),
             p: Blk::new(trig.r_gamma_inv(), r_g.transpose()),
             rdot,
+            omega: *omega,
         }
+    }
+
+    /// `Rdot v`, its linear half as `R_g (omega x v_lin)` (15 multiplications instead of the 18
+    /// of forming `R_g S(omega)` plus the 9 of applying it; equal to `rdot.mul_vec(v)` to
+    /// round-off).
+    #[inline(always)]
+    pub fn rdot_mul(&self, v: &Vec6) -> Vec6 {
+        let (ang, lin) = halves(v);
+        join(&(self.rdot.a * ang), &(self.r.g * self.omega.cross(&lin)))
     }
 }
 
@@ -262,6 +274,15 @@ mod tests {
         let fd = (-r_at(2.0 * h) + 8.0 * r_at(h) - 8.0 * r_at(-h) + r_at(-2.0 * h)) / (12.0 * h);
         let err = (fd - k.rdot.to_mat6()).abs().max();
         assert!(err < 1e-10, "Rdot vs 5-point FD: {err:e}");
+    }
+
+    #[test]
+    fn rdot_mul_equals_matrix_product() {
+        let (g, w) = sample();
+        let k = Kinematics::new(&g, &w);
+        let v = Vec6::new(0.3, -1.2, 0.7, 12.0, -3.0, 0.5);
+        let want = k.rdot.to_mat6() * v;
+        assert!((k.rdot_mul(&v) - want).amax() <= 1e-15 * want.amax());
     }
 
     #[test]

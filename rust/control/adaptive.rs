@@ -145,14 +145,14 @@ impl AdaptiveOutput {
     }
 }
 
-/// `pb = P b` and `a = P (k_d z2 + k_p z1 + Rdot y - xddot_c - Rdot P b)`, the two vectors
-/// the factored regressor applies `L(.)` to.
+/// `pb = P b` and `a = P (k_d z2 + k_p z1 + Rdot (y - P b) - xddot_c)`, the two vectors
+/// the factored regressor applies `L(.)` to (one `Rdot` product for `Rdot y - Rdot P b`).
 #[inline(always)]
 fn l_arguments<V>(ctx: &TrackingContext<V>, g: &AdaptiveGains, b: &Vec6) -> (Vec6, Vec6) {
     let p = &ctx.kin.p;
     let pb = p.mul_vec(b);
     let a = p.mul_vec(
-        &(g.k_d * ctx.z2 + g.k_p * ctx.z1 + ctx.rdy_minus_xddc - ctx.kin.rdot.mul_vec(&pb)),
+        &(g.k_d * ctx.z2 + g.k_p * ctx.z1 + (ctx.kin.rdot_mul(&(ctx.y - pb)) - ctx.xddot_c)),
     );
     (a, pb)
 }

@@ -15,7 +15,7 @@ use crate::reference::XRef;
 use crate::{Mat3, Vec3, Vec6};
 
 /// Per-evaluation context shared by the controller and the plant: kinematics at the current
-/// state, `T(gamma, y)`, the tracking errors and `Rdot y - xddot_c` (the vector `w` of the
+/// state, `T(gamma, y)`, the tracking errors, `y` and `xddot_c` (the vector `w` of the
 /// module documentation is [`TrackingContext::w`], computed on demand: only the PID's
 /// computed-torque mode needs it).
 ///
@@ -31,8 +31,10 @@ pub struct TrackingContext<V = F4> {
     pub xdot: Vec6,
     pub z1: Vec6,
     pub z2: Vec6,
-    /// `Rdot y - xddot_c` (so that `w = P` times this).
-    pub rdy_minus_xddc: Vec6,
+    /// The body velocity `y` of the context.
+    pub y: Vec6,
+    /// The reference's `xddot_c` (`w = P (Rdot y - xddot_c)`).
+    pub xddot_c: Vec6,
 }
 
 impl TrackingContext {
@@ -54,7 +56,6 @@ impl<V: Lane4> TrackingContext<V> {
         let z1 = x - d.x_c;
         let xdot = kin.r.mul_vec(y);
         let z2 = xdot - d.xdot_c;
-        let rdy_minus_xddc = kin.rdot.mul_vec(y) - d.xddot_c;
         TrackingContext {
             kin,
             p_rdot: Blk::new(p_rdot_gamma(&kin), skew(&omega)),
@@ -62,14 +63,15 @@ impl<V: Lane4> TrackingContext<V> {
             xdot,
             z1,
             z2,
-            rdy_minus_xddc,
+            y: *y,
+            xddot_c: d.xddot_c,
         }
     }
 
     /// `w = P (Rdot y - xddot_c)` (see the module documentation).
     #[inline(always)]
     pub fn w(&self) -> Vec6 {
-        self.kin.p.mul_vec(&self.rdy_minus_xddc)
+        self.kin.p.mul_vec(&(self.kin.rdot_mul(&self.y) - self.xddot_c))
     }
 }
 
