@@ -227,7 +227,41 @@ impl Kinematics {
     #[inline(always)]
     pub fn rdot_mul(&self, v: &Vec6) -> Vec6 {
         let (ang, lin) = halves(v);
-        join(&(self.rdot.a * ang), &(self.r.g * self.omega.cross(&lin)))
+        // The first column of Rdot_gamma is zero.
+        let d = &self.rdot.a;
+        let top = Vec3::new(
+            d[(0, 1)] * ang.y + d[(0, 2)] * ang.z,
+            d[(1, 1)] * ang.y + d[(1, 2)] * ang.z,
+            d[(2, 1)] * ang.y + d[(2, 2)] * ang.z,
+        );
+        join(&top, &(self.r.g * self.omega.cross(&lin)))
+    }
+
+    /// `P v` (the angular block `R_gamma^-1 = [[1, 0, -s_th], [0, c_phi, s_phi c_th], [0, -s_phi,
+    /// c_phi c_th]]` applied by its nonzeros).
+    #[inline(always)]
+    pub fn p_mul(&self, v: &Vec6) -> Vec6 {
+        let (ang, lin) = halves(v);
+        let a = &self.p.a;
+        let top = Vec3::new(
+            ang.x + a[(0, 2)] * ang.z,
+            a[(1, 1)] * ang.y + a[(1, 2)] * ang.z,
+            a[(2, 1)] * ang.y + a[(2, 2)] * ang.z,
+        );
+        join(&top, &(self.p.g * lin))
+    }
+
+    /// `R^T v` (the first column of `R_gamma` is `e_1`).
+    #[inline(always)]
+    pub fn r_tr_mul(&self, v: &Vec6) -> Vec6 {
+        let (ang, lin) = halves(v);
+        let a = &self.r.a;
+        let top = Vec3::new(
+            ang.x,
+            a[(0, 1)] * ang.x + a[(1, 1)] * ang.y + a[(2, 1)] * ang.z,
+            a[(0, 2)] * ang.x + a[(1, 2)] * ang.y + a[(2, 2)] * ang.z,
+        );
+        join(&top, &self.r.g.tr_mul(&lin))
     }
 }
 
@@ -277,12 +311,16 @@ mod tests {
     }
 
     #[test]
-    fn rdot_mul_equals_matrix_product() {
+    fn structured_products_equal_matrix_products() {
         let (g, w) = sample();
         let k = Kinematics::new(&g, &w);
         let v = Vec6::new(0.3, -1.2, 0.7, 12.0, -3.0, 0.5);
         let want = k.rdot.to_mat6() * v;
         assert!((k.rdot_mul(&v) - want).amax() <= 1e-15 * want.amax());
+        let want = k.p.to_mat6() * v;
+        assert!((k.p_mul(&v) - want).amax() <= 1e-15 * want.amax());
+        let want = k.r.to_mat6().transpose() * v;
+        assert!((k.r_tr_mul(&v) - want).amax() <= 1e-15 * want.amax());
     }
 
     #[test]

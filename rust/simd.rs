@@ -472,7 +472,10 @@ mod tests {
         assert_eq!(bits((l[1] - 0.7).to_array()), bits((p[1] - 0.7).0));
         let k = V::from_array([1.0, 2.0, 1.0, -0.0]);
         let sel = k.eq_select(V::from_array([1.0, 1.0, 3.0, 0.0]), l[0], l[1]);
-        assert_eq!(bits(sel.to_array()), bits([vs[0][0], vs[1][1], vs[1][2], vs[0][3]]));
+        assert_eq!(
+            bits(sel.to_array()),
+            bits([vs[0][0], vs[1][1], vs[1][2], vs[0][3]])
+        );
     }
 
     #[test]

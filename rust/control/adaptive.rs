@@ -15,9 +15,9 @@
 
 use crate::control::regressor::{Reg, REG_LEN};
 use crate::control::rows::{self, Rows};
-use crate::simd::{Lane4, F4};
 use crate::control::tracking::TrackingContext;
 use crate::error::{check_positive, SimError};
+use crate::simd::{Lane4, F4};
 use crate::{Vec6, Vec8};
 
 /// Gains of the adaptive controller.
@@ -149,11 +149,10 @@ impl AdaptiveOutput {
 /// the factored regressor applies `L(.)` to (one `Rdot` product for `Rdot y - Rdot P b`).
 #[inline(always)]
 fn l_arguments<V>(ctx: &TrackingContext<V>, g: &AdaptiveGains, b: &Vec6) -> (Vec6, Vec6) {
-    let p = &ctx.kin.p;
-    let pb = p.mul_vec(b);
-    let a = p.mul_vec(
-        &(g.k_d * ctx.z2 + g.k_p * ctx.z1 + (ctx.kin.rdot_mul(&(ctx.y - pb)) - ctx.xddot_c)),
-    );
+    let kin = &ctx.kin;
+    let pb = kin.p_mul(b);
+    let a =
+        kin.p_mul(&(g.k_d * ctx.z2 + g.k_p * ctx.z1 + (kin.rdot_mul(&(ctx.y - pb)) - ctx.xddot_c)));
     (a, pb)
 }
 
@@ -166,7 +165,10 @@ fn regressor_inner<V: Lane4>(ctx: &TrackingContext<V>, g: &AdaptiveGains, b: &Ve
 
 /// The regressor `Y` at the given context and `b`.
 pub fn regressor(ctx: &TrackingContext, g: &AdaptiveGains, b: &Vec6) -> Reg {
-    rows::reg_of(&rows::p_tr_mul(&ctx.kin.p, &regressor_inner::<F4>(ctx, g, b)))
+    rows::reg_of(&rows::p_tr_mul(
+        &ctx.kin.p,
+        &regressor_inner::<F4>(ctx, g, b),
+    ))
 }
 
 /// `b = (k_d - k_z) zf2 + k_p zf1 + z2`.
@@ -203,10 +205,15 @@ pub fn evaluate_into<V: Lane4>(
     for n in 0..9 {
         dyf[n] -= yf[n] * g.k_z;
     }
-    rows::store(&dyf, (&mut deriv[YF..TH]).try_into().expect("dYf holds REG_LEN numbers"));
+    rows::store(
+        &dyf,
+        (&mut deriv[YF..TH])
+            .try_into()
+            .expect("dYf holds REG_LEN numbers"),
+    );
     let [y_zf2] = rows::tr_mul(&y, [&zf2]);
     let (inner_th, yf_yfb) = rows::mul_vec2(&inner, &theta_est, &yf, &yf_b);
-    let wrench = -inner_th - g.delta * ctx.kin.r.tr_mul_vec(&yf_yfb);
+    let wrench = -inner_th - g.delta * ctx.kin.r_tr_mul(&yf_yfb);
     for i in 0..6 {
         deriv[i] = ctx.z1[i] - g.k_z * zf1[i];
         deriv[6 + i] = ctx.z2[i] - g.k_z * zf2[i];

@@ -9,9 +9,9 @@
 //! `-C1 z2 - C2 = P^T M w + P^T T theta` (derivation in `docs/derivations.md`).
 
 use crate::control::rows::{self, Rows};
-use crate::simd::{Lane4, F4};
 use crate::kinematics::{skew, Blk, Kinematics};
 use crate::reference::XRef;
+use crate::simd::{Lane4, F4};
 use crate::{Mat3, Vec3, Vec6};
 
 /// Per-evaluation context shared by the controller and the plant: kinematics at the current
@@ -71,7 +71,9 @@ impl<V: Lane4> TrackingContext<V> {
     /// `w = P (Rdot y - xddot_c)` (see the module documentation).
     #[inline(always)]
     pub fn w(&self) -> Vec6 {
-        self.kin.p.mul_vec(&(self.kin.rdot_mul(&self.y) - self.xddot_c))
+        self.kin
+            .p
+            .mul_vec(&(self.kin.rdot_mul(&self.y) - self.xddot_c))
     }
 }
 

@@ -7,11 +7,11 @@
 //! hot loop (u is still computed for the record).
 
 use crate::control::rows::{self, Rows};
-use crate::simd::Lane4;
 use crate::dynamics::{aero_forces, input_matrix, mass_matrix, AirData};
 use crate::error::SimError;
 use crate::params::AirshipParams;
-use crate::{Mat6, Vec6, Vec8};
+use crate::simd::Lane4;
+use crate::{Mat3, Mat6, Vec3, Vec6, Vec8};
 
 /// What the controller asks of the actuators.
 #[derive(Debug, Clone, Copy)]
@@ -22,13 +22,19 @@ pub enum Command {
     Actuator(Vec6),
 }
 
+/// The two index sets on which the mass matrix is block diagonal.
+const M_BLOCKS: [[usize; 3]; 2] = [[0, 2, 4], [1, 3, 5]];
+
 #[derive(Debug, Clone)]
 pub struct Plant {
     pub prm: AirshipParams,
     pub model: AirshipParams,
     /// True parameter vector theta of the plant.
     pub theta: Vec8,
-    pub m_inv: Mat6,
+    /// `M^-1` as its two 3x3 blocks: `M` couples only (p, r, v) = y[0, 2, 4] among themselves
+    /// and (q, u, w) = y[1, 3, 5] among themselves (the sparsity of `L(a)`), and so does its
+    /// inverse (18 multiply-adds instead of 36 per stage).
+    m_inv_blocks: [Mat3; 2],
     /// Plant and model share aerodynamics and propeller geometry.
     pub matched: bool,
     /// `B_model(Q = 1)^-1` and `B_plant(Q = 1)`: B depends on Q only through its last two
@@ -58,9 +64,13 @@ impl Plant {
         prm.validate("plant")?;
         model.validate("model")?;
         let theta = prm.theta();
-        let m_inv = mass_matrix(&theta)
-            .try_inverse()
-            .ok_or_else(|| SimError::config("plant", "theta", "mass matrix is singular"))?;
+        let m = mass_matrix(&theta);
+        let block_inv = |idx: [usize; 3]| {
+            Mat3::from_fn(|i, j| m[(idx[i], idx[j])])
+                .try_inverse()
+                .ok_or_else(|| SimError::config("plant", "theta", "mass matrix is singular"))
+        };
+        let m_inv_blocks = [block_inv(M_BLOCKS[0])?, block_inv(M_BLOCKS[1])?];
         let b1_inv_model = input_matrix(&model, 1.0).try_inverse().ok_or_else(|| {
             SimError::config(
                 "model",
@@ -72,7 +82,7 @@ impl Plant {
             prm,
             model,
             theta,
-            m_inv,
+            m_inv_blocks,
             matched: aero_matched(&prm, &model),
             munk,
             b1_inv_model,
@@ -144,14 +154,56 @@ impl Plant {
     /// `ydot = M^-1 (T theta + wrench)`.
     #[inline(always)]
     pub fn ydot<V: Lane4>(&self, t_rows: &Rows<V>, wrench: &Vec6) -> Vec6 {
-        self.m_inv * (rows::mul_vec(t_rows, &self.theta) + wrench)
+        let f = rows::mul_vec(t_rows, &self.theta) + wrench;
+        let mut out = Vec6::zeros();
+        for (blk, idx) in self.m_inv_blocks.iter().zip(M_BLOCKS) {
+            let o = blk * Vec3::new(f[idx[0]], f[idx[1]], f[idx[2]]);
+            for k in 0..3 {
+                out[idx[k]] = o[k];
+            }
+        }
+        out
     }
 
+    /// `M^-1` (dense, from its blocks).
+    pub fn m_inv(&self) -> Mat6 {
+        let mut m = Mat6::zeros();
+        for (blk, idx) in self.m_inv_blocks.iter().zip(M_BLOCKS) {
+            for i in 0..3 {
+                for j in 0..3 {
+                    m[(idx[i], idx[j])] = blk[(i, j)];
+                }
+            }
+        }
+        m
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The block inverse equals the dense inverse of M (whose other entries are exact zeros),
+    /// and `ydot` equals the dense `M^-1 (T theta + wrench)`.
+    #[test]
+    fn block_inverse_equals_dense_inverse() {
+        let prm = AirshipParams::default();
+        let plant = Plant::new(prm, prm, true).unwrap();
+        let m = mass_matrix(&plant.theta);
+        for (i, j) in (0..6).flat_map(|i| (0..6).map(move |j| (i, j))) {
+            if (i % 2) != (j % 2) {
+                assert_eq!(m[(i, j)], 0.0, "M[{i}, {j}]");
+            }
+        }
+        let dense = m.try_inverse().unwrap();
+        assert!((plant.m_inv() - dense).amax() <= 1e-15 * dense.amax());
+        let trig = crate::kinematics::Trig::new(&Vec3::new(0.1, -0.2, 0.3));
+        let y = Vec6::new(0.01, -0.02, 0.03, 5.0, 0.3, -0.2);
+        let t = rows::coriolis::<crate::simd::F4>(&trig, &y, prm.g_m_s2, true);
+        let w = Vec6::new(1e5, -2e5, 3e4, 4e3, -5e3, 6e3);
+        let want = dense * (rows::reg_of(&t).to_mat68() * plant.theta + w);
+        assert!((plant.ydot(&t, &w) - want).amax() <= 1e-14 * want.amax());
+    }
 
     /// The factorization-free `B(Q)^-1 = diag(1, 1, 1, 1, 1/Q, 1/Q) B(1)^-1` and
     /// `B(Q) = B(1) diag(1, 1, 1, 1, Q, Q)` equal a direct solve with `B(Q)`.
