@@ -14,7 +14,7 @@ use std::ops::{Add, Mul, Sub};
 use crate::simd::F4;
 
 pub mod atan;
-pub use atan::{atan2, hypot, round};
+pub use atan::{atan2, atan2_4, hypot, round};
 
 // pi/2 = P1 + P2 + P3, P1 and P2 with trailing zero bits so that k * P1, k * P2 are exact.
 const P1: f64 = 1.570_796_251_296_997_070_31;

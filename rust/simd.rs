@@ -8,6 +8,7 @@
 //! reassociation except where a function says so ([`F4::sum`]).
 
 use std::ops::{Add, AddAssign, Mul, MulAssign, Sub, SubAssign};
+use std::ops::{Div, DivAssign};
 use std::sync::atomic::{AtomicBool, Ordering};
 
 static BASELINE_ONLY: AtomicBool = AtomicBool::new(false);
@@ -109,6 +110,7 @@ macro_rules! lanewise {
 lanewise!(Add, add, +, AddAssign, add_assign);
 lanewise!(Sub, sub, -, SubAssign, sub_assign);
 lanewise!(Mul, mul, *, MulAssign, mul_assign);
+lanewise!(Div, div, /, DivAssign, div_assign);
 
 /// Four `f64` lanes: the operations the controller's row products need, implemented by the
 /// portable [`F4`] (what the baseline build and other architectures use) and, on x86-64, by
@@ -282,6 +284,7 @@ mod tests {
             assert_eq!((a - b).0[i], a.0[i] - b.0[i]);
             assert_eq!((a * b).0[i], a.0[i] * b.0[i]);
             assert_eq!((a * 0.3).0[i], a.0[i] * 0.3);
+            assert_eq!((a / b).0[i], a.0[i] / b.0[i]);
         }
         let mut c = a;
         c += b;

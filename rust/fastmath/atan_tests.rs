@@ -219,3 +219,109 @@ fn round_matches_std() {
         check(x);
     }
 }
+
+/// `f64::from_bits(v.to_bits() + k)` for a signed step `k` (the next doubles of the same sign).
+fn step_ulps(v: f64, k: i64) -> f64 {
+    f64::from_bits((v.to_bits() as i64 + k) as u64)
+}
+
+/// `(y, x)` inputs for the lane tests: every octant and sign, zeros of both signs, ratios at
+/// and around the branch points (0.66, 1, tan(3 pi/8)), tiny, huge, subnormal, infinite and
+/// NaN components.
+fn lane_inputs() -> Vec<(f64, f64)> {
+    let mut rng = Rng(4);
+    let mut v = Vec::new();
+    for _ in 0..200_000 {
+        let a = (2.0 * rng.next() - 1.0) * PI;
+        let r = 10f64.powf(20.0 * rng.next() - 10.0);
+        v.push((r * a.sin(), r * a.cos()));
+    }
+    for _ in 0..200_000 {
+        let y = rng.sign() * (1.0 + rng.next()) * 2f64.powi((1300.0 * rng.next()) as i32 - 650);
+        let x = rng.sign() * (1.0 + rng.next()) * 2f64.powi((1300.0 * rng.next()) as i32 - 650);
+        v.push((y, x));
+    }
+    for r0 in [0.66, 1.0, TAN_3PI_8, 1e-8, 1e8] {
+        for _ in 0..5_000 {
+            let x = rng.sign() * 10f64.powf(10.0 * rng.next() - 5.0);
+            // |y| = fl(r0 |x|) and its neighbours: both sides of each branch test.
+            let y0 = r0 * x.abs();
+            for k in -3..=3 {
+                let y = rng.sign() * step_ulps(y0, k);
+                v.push((y, x));
+                v.push((x, y));
+            }
+        }
+    }
+    let specials = [
+        0.0,
+        -0.0,
+        5e-324,
+        -5e-324,
+        1e-310,
+        1e-300,
+        -1e-300,
+        1e-150,
+        0.66,
+        -1.0,
+        TAN_3PI_8,
+        3.0,
+        1e150,
+        -1e300,
+        9.9e299,
+        f64::MAX,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::NAN,
+    ];
+    for &y in &specials {
+        for &x in &specials {
+            v.push((y, x));
+        }
+    }
+    v
+}
+
+#[test]
+fn atan2_lanes_bit_identical_to_atan2() {
+    let inputs = lane_inputs();
+    // The generic kernel on f64, for in-range inputs.
+    let mut in_range = 0;
+    for &(y, x) in &inputs {
+        if (ATAN2_MIN..ATAN2_MAX).contains(&(x.abs() + y.abs())) {
+            let (got, want) = (atan2_kernel(y, x), atan2(y, x));
+            assert_eq!(got.to_bits(), want.to_bits(), "kernel atan2({y:e}, {x:e})");
+            in_range += 1;
+        }
+    }
+    assert!(in_range > inputs.len() * 9 / 10);
+    // Four lanes: consecutive inputs (mostly all in range), and each input in every lane
+    // position next to in-range ones (so one out-of-range lane takes the scalar path).
+    let check = |y: [f64; 4], x: [f64; 4]| {
+        let got = atan2_4(y, x);
+        for i in 0..4 {
+            let want = atan2(y[i], x[i]);
+            assert!(
+                same(got[i], want),
+                "lane {i}: atan2({:e}, {:e}) = {:e}, scalar {want:e}",
+                y[i],
+                x[i],
+                got[i]
+            );
+        }
+    };
+    for c in inputs.chunks_exact(4) {
+        check(
+            [c[0].0, c[1].0, c[2].0, c[3].0],
+            [c[0].1, c[1].1, c[2].1, c[3].1],
+        );
+    }
+    for (n, &(y, x)) in inputs.iter().enumerate().step_by(7) {
+        let lane = n % 4;
+        let mut ys = [0.3, -2.0, 1e-3, 0.0];
+        let mut xs = [1.0, 0.5, -7.0, 1.0];
+        ys[lane] = y;
+        xs[lane] = x;
+        check(ys, xs);
+    }
+}

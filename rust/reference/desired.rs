@@ -180,26 +180,12 @@ impl ReferenceGenerator {
         let ps = p + z * z1;
         let qs = q + z1 * z1 + z * z2;
 
-        // psi = atan2(e_t2, e_t1), theta = atan2(-e_t3, hypot(e_t1, e_t2)); the positive factor
-        // 1/|zd| cancels inside atan2.
-        let mut psi = atan2_jet(
-            fastmath::atan2(y, x),
-            Jet2::new(y, y1, y2),
-            Jet2::new(x, x1, x2),
-            h2,
-            p,
-        );
         let h1 = p / hspeed;
         let h = Jet2::new(hspeed, h1, (q - h1 * h1) / hspeed);
-        let theta = atan2_jet(
-            fastmath::atan2(-z, hspeed),
-            Jet2::new(-z, -z1, -z2),
-            h,
-            h2 + z * z,
-            ps,
-        );
-        let phi = match self.mode {
-            AttitudeMode::Level => Jet2::constant(0.0),
+        // phi = atan2(r32, r33) from the jets n3, r33 below; in level mode phi = 0, which the
+        // lane computes exactly from (0, 1): atan2 = +0, derivatives +0.
+        let (n3, r33, sigma) = match self.mode {
+            AttitudeMode::Level => (Jet2::constant(0.0), Jet2::constant(1.0), 1.0),
             AttitudeMode::Frenet => {
                 let c0 = d[1].cross(&d[2]);
                 let eb3 = frenet_eb3(t_s, &c0, speed)?;
@@ -220,18 +206,24 @@ impl ReferenceGenerator {
                 let c3 = Jet2::new(c0.z, x * y2 - y * x2, x1 * y2 - y1 * x2 + (x * y3 - y * x3));
                 let s1 = ps / speed;
                 let s = Jet2::new(speed, s1, (qs - s1 * s1) / speed);
-                let r33 = s * c3;
-                // The derivatives of atan2 are even in (y, x) -> (-y, -x): sigma only enters
-                // the value.
-                atan2_jet(
-                    fastmath::atan2(n3.v * self.sigma, r33.v * self.sigma),
-                    n3,
-                    r33,
-                    n3.v * n3.v + r33.v * r33.v,
-                    n3.v * n3.d1 + r33.v * r33.d1,
-                )
+                (n3, s * c3, self.sigma)
             }
         };
+        // psi = atan2(e_t2, e_t1), theta = atan2(-e_t3, hypot(e_t1, e_t2)) (the positive factor
+        // 1/|zd| cancels inside atan2), phi as above; the derivatives of atan2 are even in
+        // (y, x) -> (-y, -x), so sigma only enters the value. One four-lane atan2, bit-identical
+        // to three scalar ones.
+        let [v_psi, v_theta, v_phi, _] =
+            fastmath::atan2_4([y, -z, n3.v * sigma, 0.0], [x, hspeed, r33.v * sigma, 1.0]);
+        let mut psi = atan2_jet(v_psi, Jet2::new(y, y1, y2), Jet2::new(x, x1, x2), h2, p);
+        let theta = atan2_jet(v_theta, Jet2::new(-z, -z1, -z2), h, h2 + z * z, ps);
+        let phi = atan2_jet(
+            v_phi,
+            n3,
+            r33,
+            n3.v * n3.v + r33.v * r33.v,
+            n3.v * n3.d1 + r33.v * r33.d1,
+        );
         psi.v += TAU * fastmath::round((psi_hint_rad - psi.v) / TAU);
 
         Ok(XRef {
@@ -364,3 +356,7 @@ fn flip(t_s: f64, e_b3: f64, sigma: f64) -> SimError {
 #[cfg(test)]
 #[path = "desired_tests.rs"]
 mod tests;
+
+#[cfg(test)]
+#[path = "desired_scalar.rs"]
+mod scalar;
