@@ -4,9 +4,9 @@
 //! trigonometry of the hot loop, where it is about 3x cheaper than glibc's `sincos`.
 //!
 //! Also for the hot loop (the reference attitude), in [`atan`]: [`atan2`] (Cephes `atan`
-//! reduction and rational approximation, within 2 ulp of libm), [`hypot`] (the plain formula
-//! for moderate inputs) and [`round`] (no libcall); each falls back to libm, or is exact,
-//! outside its fast range (see their docs).
+//! reduction and rational approximation, within 2 ulp of libm; four at once, bit-identical,
+//! in [`atan4`]), [`hypot`] (the plain formula for moderate inputs) and [`round`] (no
+//! libcall); each falls back to libm, or is exact, outside its fast range (see their docs).
 
 use std::f64::consts::FRAC_2_PI;
 use std::ops::{Add, Mul, Sub};
@@ -14,7 +14,9 @@ use std::ops::{Add, Mul, Sub};
 use crate::simd::F4;
 
 pub mod atan;
-pub use atan::{atan2, atan2_4, hypot, round};
+pub mod atan4;
+pub use atan::{atan2, hypot, round};
+pub use atan4::atan2_4;
 
 // pi/2 = P1 + P2 + P3, P1 and P2 with trailing zero bits so that k * P1, k * P2 are exact.
 const P1: f64 = 1.570_796_251_296_997_070_31;

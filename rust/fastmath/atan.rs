@@ -3,28 +3,22 @@
 //!
 //! * [`atan2`]: the Cephes `atan` reduction and rational approximation, within 2 ulp of libm
 //!   on its fast range `1e-300 <= |x| + |y| < 1e300`, libm's result (a cold call) outside.
-//! * [`atan2_4`]: four [`atan2`] at once on the lanes of [`F4`], branch-free (masks instead
-//!   of the branches), each lane bit-identical to [`atan2`] (scalar calls for all lanes when
-//!   one is outside the fast range).
+//! * [`super::atan4::atan2_4`]: four `atan2` at once, branch-free, bit-identical per lane.
 //! * [`hypot`]: `sqrt(x^2 + y^2)` for moderate inputs (within 1 ulp of libm), libm outside.
 //! * [`round`]: `f64::round` exactly, without the `round` libcall of baseline x86-64.
 
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
-use std::ops::Div;
-
-use super::Lane;
-use crate::simd::F4;
 
 // Cephes `atan` (Moshier): atan(z) = z + z * z^2 P(z^2) / Q(z^2) on |z| <= 0.66 (Q monic); the
 // coefficients written with the shortest digits that give the same doubles.
-const ATAN_P: [f64; 5] = [
+pub(super) const ATAN_P: [f64; 5] = [
     -8.750_608_600_031_904e-1,
     -1.615_753_718_733_365_2e1,
     -7.500_855_792_314_705e1,
     -1.228_866_684_490_136_1e2,
     -6.485_021_904_942_025e1,
 ];
-const ATAN_Q: [f64; 5] = [
+pub(super) const ATAN_Q: [f64; 5] = [
     2.485_846_490_142_306_2e1,
     1.650_270_098_316_988_5e2,
     4.328_810_604_912_902_7e2,
@@ -32,18 +26,18 @@ const ATAN_Q: [f64; 5] = [
     1.945_506_571_482_614e2,
 ];
 /// tan(3 pi / 8) = 1 + sqrt(2).
-const TAN_3PI_8: f64 = 2.414213562373095;
+pub(super) const TAN_3PI_8: f64 = 2.414213562373095;
 // Multiples of pi as `HI + LO` (HI the nearest double, LO the rest, the Cephes "MOREBITS").
 const PI_LO: f64 = 1.2246467991473532e-16;
 const FRAC_PI_2_LO: f64 = 6.123233995736766e-17;
-const FRAC_PI_4_LO: f64 = 3.061616997868383e-17;
+pub(super) const FRAC_PI_4_LO: f64 = 3.061616997868383e-17;
 const FRAC_3PI_4_HI: f64 = 2.356194490192345;
 const FRAC_3PI_4_LO: f64 = 9.184850993605148e-17;
 /// `atan2`'s fast path: `ATAN2_MIN <= |x| + |y| < ATAN2_MAX` (the upper bound so that
 /// `TAN_3PI_8 |x|` cannot overflow, the lower one so that the branch tests `r > tan(3 pi/8)`,
 /// `r <= 0.66` are not distorted by subnormal rounding of `TAN_3PI_8 |x|`, `0.66 |x|`).
-const ATAN2_MAX: f64 = 1.0e300;
-const ATAN2_MIN: f64 = 1.0e-300;
+pub(super) const ATAN2_MAX: f64 = 1.0e300;
+pub(super) const ATAN2_MIN: f64 = 1.0e-300;
 
 /// Four-quadrant `atan2(y, x)` in `[-pi, pi]` without a libm call, for the reference
 /// attitude of the hot loop (about 60 instructions inlined, against about 120 for glibc's).
@@ -103,165 +97,6 @@ pub fn atan2(y: f64, x: f64) -> f64 {
 #[inline(never)]
 fn atan2_libm(y: f64, x: f64) -> f64 {
     y.atan2(x)
-}
-
-/// `atan2` on four lanes: lane `i` is bit-identical to `atan2(y[i], x[i])`, for every input.
-///
-/// When all four `|x| + |y|` are in `atan2`'s fast range, every lane runs `atan2`'s fast
-/// path with its branches replaced by masks (see [`atan2_kernel`]); otherwise (a cold branch)
-/// the four scalar calls. Unused lanes should hold an in-range pair such as `(0, 1)`.
-#[inline(always)]
-pub fn atan2_4(y: [f64; 4], x: [f64; 4]) -> [f64; 4] {
-    let (yv, xv) = (F4(y), F4(x));
-    let sum = (xv.abs_lanes() + yv.abs_lanes()).0;
-    let mut ok = true;
-    for s in sum {
-        ok &= (s >= ATAN2_MIN) & (s < ATAN2_MAX);
-    }
-    if !ok {
-        return atan2_4_scalar(y, x);
-    }
-    atan2_kernel(yv, xv).0
-}
-
-#[cold]
-#[inline(never)]
-fn atan2_4_scalar(y: [f64; 4], x: [f64; 4]) -> [f64; 4] {
-    [
-        atan2(y[0], x[0]),
-        atan2(y[1], x[1]),
-        atan2(y[2], x[2]),
-        atan2(y[3], x[3]),
-    ]
-}
-
-/// What [`atan2_kernel`] needs beyond [`Lane`]: division and bitwise operations on the IEEE
-/// representation (masks are all-ones or all-zero bit patterns).
-trait AtanLane: Lane + Div<Output = Self> {
-    fn splat(v: f64) -> Self;
-    /// All ones where `self > o`, else zero.
-    fn gt_mask(self, o: Self) -> Self;
-    fn and(self, o: Self) -> Self;
-    /// `!self & o`.
-    fn andnot(self, o: Self) -> Self;
-    fn or(self, o: Self) -> Self;
-    fn xor(self, o: Self) -> Self;
-}
-
-const SIGN: u64 = 1 << 63;
-
-impl AtanLane for f64 {
-    #[inline(always)]
-    fn splat(v: f64) -> Self {
-        v
-    }
-    #[inline(always)]
-    fn gt_mask(self, o: Self) -> Self {
-        f64::from_bits(((self > o) as u64).wrapping_neg())
-    }
-    #[inline(always)]
-    fn and(self, o: Self) -> Self {
-        f64::from_bits(self.to_bits() & o.to_bits())
-    }
-    #[inline(always)]
-    fn andnot(self, o: Self) -> Self {
-        f64::from_bits(!self.to_bits() & o.to_bits())
-    }
-    #[inline(always)]
-    fn or(self, o: Self) -> Self {
-        f64::from_bits(self.to_bits() | o.to_bits())
-    }
-    #[inline(always)]
-    fn xor(self, o: Self) -> Self {
-        f64::from_bits(self.to_bits() ^ o.to_bits())
-    }
-}
-
-/// Lanewise `f(a_i, b_i)` on the bits, written out (no closures: see `simd`).
-macro_rules! bitwise4 {
-    ($a:expr, $b:expr, |$u:ident, $v:ident| $e:expr) => {{
-        let (a, b) = ($a.0, $b.0);
-        let mut r = [0.0; 4];
-        for i in 0..4 {
-            let ($u, $v) = (a[i].to_bits(), b[i].to_bits());
-            r[i] = f64::from_bits($e);
-        }
-        F4(r)
-    }};
-}
-
-impl AtanLane for F4 {
-    #[inline(always)]
-    fn splat(v: f64) -> Self {
-        F4::splat(v)
-    }
-    #[inline(always)]
-    fn gt_mask(self, o: Self) -> Self {
-        let (a, b) = (self.0, o.0);
-        let mut r = [0.0; 4];
-        for i in 0..4 {
-            r[i] = f64::from_bits(((a[i] > b[i]) as u64).wrapping_neg());
-        }
-        F4(r)
-    }
-    #[inline(always)]
-    fn and(self, o: Self) -> Self {
-        bitwise4!(self, o, |u, v| u & v)
-    }
-    #[inline(always)]
-    fn andnot(self, o: Self) -> Self {
-        bitwise4!(self, o, |u, v| !u & v)
-    }
-    #[inline(always)]
-    fn or(self, o: Self) -> Self {
-        bitwise4!(self, o, |u, v| u | v)
-    }
-    #[inline(always)]
-    fn xor(self, o: Self) -> Self {
-        bitwise4!(self, o, |u, v| u ^ v)
-    }
-}
-
-impl F4 {
-    /// Lanewise `|x|`.
-    #[inline(always)]
-    fn abs_lanes(self) -> F4 {
-        F4::splat(f64::from_bits(!SIGN)).and(self)
-    }
-}
-
-/// `atan2`'s fast path without branches, for `(y, x)` in its fast range (not checked), with
-/// the same IEEE operations per lane, hence the same bits:
-///
-/// * the masks `big = |y| > tan(3 pi/8) |x|` and `mid = |y| > 0.66 |x|` (`big` implies `mid`;
-///   in range, `!(|y| <= 0.66 |x|)` is `mid`) pick the ratio `z = num / den` with
-///   `num = (|y| & !big) - (|x| & mid)`, `den = (|y| & mid) + (|x| & !big)`: `-|x| / |y|`,
-///   `(|y| - |x|) / (|x| + |y|)` or `|y| / |x|` (the same roundings; `-|x|` comes out as
-///   `0 - |x|`, which differs only for `|x| = 0`, in the sign of a zero `z` that the result
-///   does not see: `pi/2 + (+-0 + (+-0 + lo)) = pi/2`);
-/// * the offsets are `k pi/4` with `k = 2, 1, 0` (big, mid, small) and `4 - k` for negative
-///   `x`: `k (pi/4)_hi`, `k (pi/4)_lo` are exact and equal `atan2`'s two-double constants;
-/// * `z` is negated for negative `x` by flipping its sign bit, and `y`'s sign is copied
-///   onto the result by bit operations.
-#[inline(always)]
-fn atan2_kernel<T: AtanLane>(y: T, x: T) -> T {
-    let sign = T::splat(f64::from_bits(SIGN));
-    let (ax, ay) = (sign.andnot(x), sign.andnot(y));
-    let big = ay.gt_mask(ax * TAN_3PI_8);
-    let mid = ay.gt_mask(ax * 0.66);
-    let num = big.andnot(ay) - mid.and(ax);
-    let den = mid.and(ay) + big.andnot(ax);
-    let sx = sign.and(x);
-    let z = (num / den).xor(sx);
-    let one = T::splat(1.0);
-    let k = ((mid.and(one) + big.and(one)) - 2.0).xor(sx) + 2.0;
-    let (hi, lo) = (k * FRAC_PI_4, k * FRAC_PI_4_LO);
-    let zz = z * z;
-    let p = (((zz * ATAN_P[0] + ATAN_P[1]) * zz + ATAN_P[2]) * zz + ATAN_P[3]) * zz + ATAN_P[4];
-    let q =
-        ((((zz + ATAN_Q[0]) * zz + ATAN_Q[1]) * zz + ATAN_Q[2]) * zz + ATAN_Q[3]) * zz + ATAN_Q[4];
-    let a = hi + (z + (z * (zz * p / q) + lo));
-    sign.andnot(a).or(sign.and(y))
 }
 
 /// [`hypot`]'s fast path: `x^2 + y^2` (as computed) in `[HYPOT_MIN_SQ, f64::MAX]`.

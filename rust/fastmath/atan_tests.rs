@@ -1,6 +1,8 @@
 //! Tests of [`super`]: `atan2`, `hypot` and `round` against libm / std.
 
 use super::*;
+use crate::fastmath::atan4::{atan2_4, atan2_kernel, AtanLane};
+use crate::simd::F4;
 
 /// Distance in units in the last place (0 for equal values, including `0 == -0`).
 fn ulps(a: f64, b: f64) -> u64 {
@@ -311,10 +313,19 @@ fn atan2_lanes_bit_identical_to_atan2() {
         }
     };
     for c in inputs.chunks_exact(4) {
-        check(
+        let (y, x) = (
             [c[0].0, c[1].0, c[2].0, c[3].0],
             [c[0].1, c[1].1, c[2].1, c[3].1],
         );
+        check(y, x);
+        // The portable F4 kernel (the fallback off x86-64) on in-range lanes.
+        let in_range = (0..4).all(|i| (ATAN2_MIN..ATAN2_MAX).contains(&(x[i].abs() + y[i].abs())));
+        if in_range {
+            let got = atan2_kernel(F4(y), F4(x)).to_array();
+            for i in 0..4 {
+                assert_eq!(got[i].to_bits(), atan2(y[i], x[i]).to_bits(), "F4 lane {i}");
+            }
+        }
     }
     for (n, &(y, x)) in inputs.iter().enumerate().step_by(7) {
         let lane = n % 4;
