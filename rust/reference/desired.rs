@@ -28,6 +28,7 @@
 use super::jet::Jet2;
 use super::trajectory::{Derivs, Trajectory};
 use crate::kinematics::{skew, Blk, Trig};
+use crate::simd::F4;
 use crate::{fastmath, SimError, Vec3, Vec6};
 use std::f64::consts::TAU;
 use std::sync::Arc;
@@ -189,7 +190,8 @@ impl ReferenceGenerator {
             AttitudeMode::Frenet => {
                 let c0 = d[1].cross(&d[2]);
                 let eb3 = frenet_eb3(t_s, &c0, speed)?;
-                if eb3.signum() != self.sigma {
+                // sgn(e_b3) != sigma (e_b3 is not NaN here, sigma is +-1).
+                if eb3.is_sign_negative() != self.sigma.is_sign_negative() {
                     return Err(flip(t_s, eb3, self.sigma));
                 }
                 // r32 = sigma e_n3 = sigma (c x zd)_3 / (|c| |zd|), r33 = sigma e_b3
@@ -215,6 +217,9 @@ impl ReferenceGenerator {
         // to three scalar ones.
         let [v_psi, v_theta, v_phi, _] =
             fastmath::atan2_4([y, -z, n3.v * sigma, 0.0], [x, hspeed, r33.v * sigma, 1.0]);
+        // The jets of atan2(y, x), given m = x^2 + y^2 > 0 and pm = (x^2 + y^2)' / 2:
+        // atan2' = (x y' - y x') / m, atan2'' = ((x y'' - y x'') - 2 pm atan2') / m (the x' y'
+        // terms cancel); on four lanes (psi, theta, phi, unused).
         let mut psi = atan2_jet(v_psi, Jet2::new(y, y1, y2), Jet2::new(x, x1, x2), h2, p);
         let theta = atan2_jet(v_theta, Jet2::new(-z, -z1, -z2), h, h2 + z * z, ps);
         let phi = atan2_jet(
@@ -269,13 +274,15 @@ impl ReferenceGenerator {
 /// All 15 trajectory numbers must be finite.
 #[inline]
 fn check_derivs(t_s: f64, d: &Derivs) -> Result<(), SimError> {
-    // The sum is finite if all are (NaN or infinite otherwise); a finite sum is the fast path,
-    // the rest (including an overflowing sum of finite numbers) is sorted out off line.
-    let mut sum = 0.0;
-    for v in &d.d {
-        sum += v.x + v.y + v.z;
-    }
-    if sum.is_finite() {
+    // The sum is finite if all are (NaN or infinite otherwise, whatever the association); a
+    // finite sum is the fast path, the rest (including an overflowing sum of finite numbers)
+    // is sorted out off line. Summed on four lanes.
+    let v = &d.d;
+    let sum = F4([v[0].x, v[0].y, v[0].z, v[1].x])
+        + F4([v[1].y, v[1].z, v[2].x, v[2].y])
+        + F4([v[2].z, v[3].x, v[3].y, v[3].z])
+        + F4([v[4].x, v[4].y, v[4].z, 0.0]);
+    if sum.sum().is_finite() {
         Ok(())
     } else {
         first_non_finite(t_s, d)
@@ -321,9 +328,6 @@ fn frenet_eb3(t_s: f64, c: &Vec3, speed: f64) -> Result<f64, SimError> {
     Ok(eb3)
 }
 
-/// The jet of `atan2(y, x)` given its value `v`, `m = x^2 + y^2 > 0` and `p = (x^2 + y^2)' / 2`:
-/// `atan2' = (x y' - y x') / m`, `atan2'' = ((x y'' - y x'') - 2 p atan2') / m` (the `x' y'`
-/// terms cancel).
 #[inline]
 fn atan2_jet(v: f64, y: Jet2, x: Jet2, m: f64, p: f64) -> Jet2 {
     let d1 = (x.v * y.d1 - y.v * x.d1) / m;

@@ -17,7 +17,7 @@ pub(super) fn eval_x_scalar(
         ));
     }
     let derivs = gen.traj.eval(t_s);
-    check_derivs(t_s, &derivs)?;
+    check_derivs_scalar(t_s, &derivs)?;
     let d = &derivs.d;
     let speed = check_speed(t_s, &d[1])?;
     let hspeed = fastmath::hypot(d[1].x, d[1].y);
@@ -99,6 +99,25 @@ pub(super) fn eval_x_scalar(
         xdot_c: Vec6::new(phi.d1, theta.d1, psi.d1, d[1].x, d[1].y, d[1].z),
         xddot_c: Vec6::new(phi.d2, theta.d2, psi.d2, d[2].x, d[2].y, d[2].z),
     })
+}
+
+/// The former `check_derivs` (one scalar sum).
+fn check_derivs_scalar(t_s: f64, d: &Derivs) -> Result<(), SimError> {
+    let mut sum = 0.0;
+    for v in &d.d {
+        sum += v.x + v.y + v.z;
+    }
+    if sum.is_finite() {
+        Ok(())
+    } else {
+        first_non_finite(t_s, d)
+    }
+}
+
+/// The former `atan2_jet`.
+fn atan2_jet(v: f64, y: Jet2, x: Jet2, m: f64, p: f64) -> Jet2 {
+    let d1 = (x.v * y.d1 - y.v * x.d1) / m;
+    Jet2::new(v, d1, ((x.v * y.d2 - y.v * x.d2) - 2.0 * d1 * p) / m)
 }
 
 #[cfg(test)]
