@@ -17,6 +17,8 @@ pub mod atan;
 pub mod atan4;
 pub use atan::{atan2, hypot, round};
 pub use atan4::atan2_4;
+#[cfg(target_arch = "x86_64")]
+pub use atan4::atan2_4_avx2;
 
 // pi/2 = P1 + P2 + P3, P1 and P2 with trailing zero bits so that k * P1, k * P2 are exact.
 const P1: f64 = 1.570_796_251_296_997_070_31;

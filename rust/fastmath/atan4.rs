@@ -288,3 +288,107 @@ pub(super) mod sse {
         bitop!(xor, _mm_xor_pd);
     }
 }
+
+/// [`atan2_4`] on one AVX register, for code compiled with AVX2 (the same bits).
+///
+/// # Safety
+/// The CPU must have AVX2 (call it from `#[target_feature(enable = "avx2")]` code).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline]
+pub unsafe fn atan2_4_avx2(y: [f64; 4], x: [f64; 4]) -> [f64; 4] {
+    let (yv, xv) = (avx::Pd256::from_array(y), avx::Pd256::from_array(x));
+    let sign = avx::Pd256::splat(f64::from_bits(SIGN));
+    let sum = sign.andnot(xv) + sign.andnot(yv);
+    if !sum.all_in(ATAN2_MIN, ATAN2_MAX) {
+        return atan2_4_scalar(y, x);
+    }
+    atan2_kernel(yv, xv).to_array()
+}
+
+#[cfg(target_arch = "x86_64")]
+pub(super) mod avx {
+    //! [`Pd256`]: four lanes in one AVX register. Soundness: only [`super::atan2_4_avx2`]
+    //! (AVX2 code, entered after a run-time check) creates one.
+
+    use super::{AtanLane, Lane};
+    use std::arch::x86_64::*;
+    use std::ops::{Add, Div, Mul, Sub};
+
+    #[derive(Clone, Copy)]
+    pub struct Pd256(__m256d);
+
+    macro_rules! op {
+        ($tr:ident, $f:ident, $intr:ident) => {
+            impl $tr for Pd256 {
+                type Output = Pd256;
+                #[inline(always)]
+                fn $f(self, o: Pd256) -> Pd256 {
+                    // SAFETY: see the module documentation (AVX is available).
+                    unsafe { Pd256($intr(self.0, o.0)) }
+                }
+            }
+            impl $tr<f64> for Pd256 {
+                type Output = Pd256;
+                #[inline(always)]
+                fn $f(self, o: f64) -> Pd256 {
+                    self.$f(Pd256::splat(o))
+                }
+            }
+        };
+    }
+    op!(Add, add, _mm256_add_pd);
+    op!(Sub, sub, _mm256_sub_pd);
+    op!(Mul, mul, _mm256_mul_pd);
+    op!(Div, div, _mm256_div_pd);
+
+    impl Lane for Pd256 {}
+
+    macro_rules! bitop {
+        ($f:ident, $intr:ident) => {
+            #[inline(always)]
+            fn $f(self, o: Pd256) -> Pd256 {
+                // SAFETY: see the module documentation.
+                unsafe { Pd256($intr(self.0, o.0)) }
+            }
+        };
+    }
+
+    impl AtanLane for Pd256 {
+        #[inline(always)]
+        fn splat(v: f64) -> Self {
+            // SAFETY: see the module documentation.
+            unsafe { Pd256(_mm256_set1_pd(v)) }
+        }
+        #[inline(always)]
+        fn from_array(a: [f64; 4]) -> Self {
+            // SAFETY: `a` holds four f64 (unaligned load); AVX as above.
+            unsafe { Pd256(_mm256_loadu_pd(a.as_ptr())) }
+        }
+        #[inline(always)]
+        fn to_array(self) -> [f64; 4] {
+            let mut a = [0.0; 4];
+            // SAFETY: `a` holds four f64 (unaligned store); AVX as above.
+            unsafe { _mm256_storeu_pd(a.as_mut_ptr(), self.0) };
+            a
+        }
+        #[inline(always)]
+        fn all_in(self, lo: f64, hi: f64) -> bool {
+            // SAFETY: see the module documentation.
+            unsafe {
+                let ge = _mm256_cmp_pd::<_CMP_GE_OQ>(self.0, _mm256_set1_pd(lo));
+                let lt = _mm256_cmp_pd::<_CMP_LT_OQ>(self.0, _mm256_set1_pd(hi));
+                _mm256_movemask_pd(_mm256_and_pd(ge, lt)) == 15
+            }
+        }
+        #[inline(always)]
+        fn gt_mask(self, o: Pd256) -> Pd256 {
+            // SAFETY: see the module documentation.
+            unsafe { Pd256(_mm256_cmp_pd::<_CMP_GT_OQ>(self.0, o.0)) }
+        }
+        bitop!(and, _mm256_and_pd);
+        bitop!(andnot, _mm256_andnot_pd);
+        bitop!(or, _mm256_or_pd);
+        bitop!(xor, _mm256_xor_pd);
+    }
+}

@@ -149,7 +149,29 @@ impl ReferenceGenerator {
     /// speed < [`MIN_SPEED_M_S`], horizontal speed < [`MIN_HORIZONTAL_SPEED_M_S`] (pitch
     /// +-pi/2) and, in Frenet mode, curvature < [`MIN_CURVATURE_1_M`] or
     /// `|e_b3| <` [`MIN_ABS_EB3`]; `FrenetFlip` when `sgn(e_b3) != sigma`.
+    ///
+    /// Runs an AVX2 build of the same code where [`crate::simd::avx2_enabled`] (three-operand
+    /// instructions, far fewer register copies; no FMA, so the same bits).
     pub fn eval_x(&self, t_s: f64, psi_hint_rad: f64) -> Result<XRef, SimError> {
+        #[cfg(target_arch = "x86_64")]
+        if crate::simd::avx2_enabled() {
+            // SAFETY: the CPU has AVX2 (checked at run time).
+            return unsafe { self.eval_x_avx2(t_s, psi_hint_rad) };
+        }
+        self.eval_x_body::<Sse2>(t_s, psi_hint_rad)
+    }
+
+    /// [`Self::eval_x`] compiled with AVX2. Safety: the CPU must have AVX2.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    unsafe fn eval_x_avx2(&self, t_s: f64, psi_hint_rad: f64) -> Result<XRef, SimError> {
+        self.eval_x_body::<Avx2>(t_s, psi_hint_rad)
+    }
+
+    /// The body of [`Self::eval_x`], with the four-lane atan2 of `A` (no closures here: they
+    /// would not get the AVX2 build's target features).
+    #[inline(always)]
+    fn eval_x_body<A: Atan4>(&self, t_s: f64, psi_hint_rad: f64) -> Result<XRef, SimError> {
         if !psi_hint_rad.is_finite() {
             return Err(non_finite(
                 t_s,
@@ -216,7 +238,7 @@ impl ReferenceGenerator {
         // (y, x) -> (-y, -x), so sigma only enters the value. One four-lane atan2, bit-identical
         // to three scalar ones.
         let [v_psi, v_theta, v_phi, _] =
-            fastmath::atan2_4([y, -z, n3.v * sigma, 0.0], [x, hspeed, r33.v * sigma, 1.0]);
+            A::atan2_4([y, -z, n3.v * sigma, 0.0], [x, hspeed, r33.v * sigma, 1.0]);
         // The jets of atan2(y, x), given m = x^2 + y^2 > 0 and pm = (x^2 + y^2)' / 2:
         // atan2' = (x y' - y x') / m, atan2'' = ((x y'' - y x'') - 2 pm atan2') / m (the x' y'
         // terms cancel); on four lanes (psi, theta, phi, unused).
@@ -268,6 +290,32 @@ impl ReferenceGenerator {
             xdot_c: xr.xdot_c,
             xddot_c: xr.xddot_c,
         })
+    }
+}
+
+/// The four-lane atan2 for [`ReferenceGenerator::eval_x_body`]: [`fastmath::atan2_4`] (SSE2)
+/// or [`fastmath::atan2_4_avx2`] (the same bits).
+trait Atan4 {
+    fn atan2_4(y: [f64; 4], x: [f64; 4]) -> [f64; 4];
+}
+
+struct Sse2;
+impl Atan4 for Sse2 {
+    #[inline(always)]
+    fn atan2_4(y: [f64; 4], x: [f64; 4]) -> [f64; 4] {
+        fastmath::atan2_4(y, x)
+    }
+}
+
+/// Only used by `eval_x_avx2` (AVX2 code, entered after a run-time check).
+#[cfg(target_arch = "x86_64")]
+struct Avx2;
+#[cfg(target_arch = "x86_64")]
+impl Atan4 for Avx2 {
+    #[inline(always)]
+    fn atan2_4(y: [f64; 4], x: [f64; 4]) -> [f64; 4] {
+        // SAFETY: only called from `eval_x_avx2`, which runs where the CPU has AVX2.
+        unsafe { fastmath::atan2_4_avx2(y, x) }
     }
 }
 
