@@ -299,8 +299,23 @@ fn atan2_lanes_bit_identical_to_atan2() {
     assert!(in_range > inputs.len() * 9 / 10);
     // Four lanes: consecutive inputs (mostly all in range), and each input in every lane
     // position next to in-range ones (so one out-of-range lane takes the scalar path).
+    #[cfg(target_arch = "x86_64")]
+    let avx2 = crate::simd::cpu_has_avx2();
     let check = |y: [f64; 4], x: [f64; 4]| {
         let got = atan2_4(y, x);
+        #[cfg(target_arch = "x86_64")]
+        if avx2 {
+            // SAFETY: the CPU has AVX2.
+            let got_avx = unsafe { crate::fastmath::atan2_4_avx2(y, x) };
+            for i in 0..4 {
+                assert!(
+                    same(got_avx[i], got[i]),
+                    "AVX2 lane {i}: atan2({:e}, {:e})",
+                    y[i],
+                    x[i]
+                );
+            }
+        }
         for i in 0..4 {
             let want = atan2(y[i], x[i]);
             assert!(

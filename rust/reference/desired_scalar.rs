@@ -142,17 +142,32 @@ mod tests {
         for i in 0..=n {
             let t = t_end * i as f64 / n as f64;
             let hint = [0.0, 3.0, -2.5, 40.0, -1e3][i % 5];
-            let (new, old) = (gen.eval_x(t, hint), eval_x_scalar(&gen, t, hint));
-            match (new, old) {
-                (Ok(a), Ok(b)) => {
-                    for (va, vb) in [(a.x_c, b.x_c), (a.xdot_c, b.xdot_c), (a.xddot_c, b.xddot_c)] {
-                        for k in 0..6 {
-                            assert_eq!(va[k].to_bits(), vb[k].to_bits(), "{mode:?} t = {t} [{k}]");
+            let old = eval_x_scalar(&gen, t, hint);
+            // eval_x (whichever build it picks) and both builds explicitly.
+            let mut builds = vec![gen.eval_x(t, hint), gen.eval_x_body::<Sse2>(t, hint)];
+            #[cfg(target_arch = "x86_64")]
+            if crate::simd::cpu_has_avx2() {
+                // SAFETY: the CPU has AVX2.
+                builds.push(unsafe { gen.eval_x_avx2(t, hint) });
+            }
+            for new in builds {
+                match (new, &old) {
+                    (Ok(a), Ok(b)) => {
+                        for (va, vb) in
+                            [(a.x_c, b.x_c), (a.xdot_c, b.xdot_c), (a.xddot_c, b.xddot_c)]
+                        {
+                            for k in 0..6 {
+                                assert_eq!(
+                                    va[k].to_bits(),
+                                    vb[k].to_bits(),
+                                    "{mode:?} t = {t} [{k}]"
+                                );
+                            }
                         }
+                        compared += 1;
                     }
-                    compared += 1;
+                    (a, b) => assert_eq!(format!("{a:?}"), format!("{b:?}"), "t = {t}"),
                 }
-                (a, b) => assert_eq!(format!("{a:?}"), format!("{b:?}"), "t = {t}"),
             }
         }
         assert!(compared > n / 2, "{compared} of {n} compared");
