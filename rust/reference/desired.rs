@@ -242,15 +242,20 @@ impl ReferenceGenerator {
         // The jets of atan2(y, x), given m = x^2 + y^2 > 0 and pm = (x^2 + y^2)' / 2:
         // atan2' = (x y' - y x') / m, atan2'' = ((x y'' - y x'') - 2 pm atan2') / m (the x' y'
         // terms cancel); on four lanes (psi, theta, phi, unused).
-        let mut psi = atan2_jet(v_psi, Jet2::new(y, y1, y2), Jet2::new(x, x1, x2), h2, p);
-        let theta = atan2_jet(v_theta, Jet2::new(-z, -z1, -z2), h, h2 + z * z, ps);
-        let phi = atan2_jet(
-            v_phi,
-            n3,
-            r33,
-            n3.v * n3.v + r33.v * r33.v,
-            n3.v * n3.d1 + r33.v * r33.d1,
-        );
+        // The jets of atan2(y, x), given m = x^2 + y^2 > 0 and pm = (x^2 + y^2)' / 2:
+        // atan2' = (x y' - y x') / m, atan2'' = ((x y'' - y x'') - 2 pm atan2') / m (the x' y'
+        // terms cancel); on four lanes (psi, theta, phi, unused).
+        let yv = F4([y, -z, n3.v, 0.0]);
+        let xv = F4([x, hspeed, r33.v, 1.0]);
+        let m = F4([h2, h2 + z * z, n3.v * n3.v + r33.v * r33.v, 1.0]);
+        let pm = F4([p, ps, n3.v * n3.d1 + r33.v * r33.d1, 0.0]);
+        let d1 = (xv * F4([y1, -z1, n3.d1, 0.0]) - yv * F4([x1, h.d1, r33.d1, 0.0])) / m;
+        let xy2 = xv * F4([y2, -z2, n3.d2, 0.0]) - yv * F4([x2, h.d2, r33.d2, 0.0]);
+        let d2 = (xy2 - d1 * 2.0 * pm) / m;
+        let (d1, d2) = (d1.0, d2.0);
+        let mut psi = Jet2::new(v_psi, d1[0], d2[0]);
+        let theta = Jet2::new(v_theta, d1[1], d2[1]);
+        let phi = Jet2::new(v_phi, d1[2], d2[2]);
         psi.v += TAU * fastmath::round((psi_hint_rad - psi.v) / TAU);
 
         Ok(XRef {
@@ -374,12 +379,6 @@ fn frenet_eb3(t_s: f64, c: &Vec3, speed: f64) -> Result<f64, SimError> {
         return Err(degenerate(t_s, "e_b3", eb3));
     }
     Ok(eb3)
-}
-
-#[inline]
-fn atan2_jet(v: f64, y: Jet2, x: Jet2, m: f64, p: f64) -> Jet2 {
-    let d1 = (x.v * y.d1 - y.v * x.d1) / m;
-    Jet2::new(v, d1, ((x.v * y.d2 - y.v * x.d2) - 2.0 * d1 * p) / m)
 }
 
 // The error constructors, out of line (they allocate; keeps the hot path short).
