@@ -16,8 +16,9 @@
 //! `y_c = [omega_c; v_c]`, `ydot_c = [omegadot_c; vdot_c]`, `R_c = R(gamma_c)`,
 //! `Rdot_c = d/dt R(gamma_c(t))`. `gamma_c(t)` is evaluated on second-order jets
 //! ([`super::jet`]) of `zd, zdd` and their derivatives (written out in `eval_x` so that the
-//! three atan2 share their sums), so `gammadot_c`, `gammaddot_c` and everything derived from
-//! them are exact (no finite differences):
+//! three atan2 share their sums; the three atan2 values and their jets are computed on four
+//! lanes, bit-identical to three scalar [`fastmath::atan2`] and jets), so `gammadot_c`,
+//! `gammaddot_c` and everything derived from them are exact (no finite differences):
 //!
 //! ```text
 //! omega_c    = R_gamma^-1 gammadot_c
