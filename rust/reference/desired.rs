@@ -159,6 +159,13 @@ impl ReferenceGenerator {
             // SAFETY: the CPU has AVX2 (checked at run time).
             return unsafe { self.eval_x_avx2(t_s, psi_hint_rad) };
         }
+        self.eval_x_sse2(t_s, psi_hint_rad)
+    }
+
+    /// [`Self::eval_x`] in the baseline build (out of line, so that `eval_x` itself is only
+    /// the dispatch).
+    #[inline(never)]
+    fn eval_x_sse2(&self, t_s: f64, psi_hint_rad: f64) -> Result<XRef, SimError> {
         self.eval_x_body::<Sse2>(t_s, psi_hint_rad)
     }
 
