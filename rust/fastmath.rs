@@ -90,8 +90,19 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
     if !(x.abs() < 1.0e5) {
         return x.sin_cos();
     }
-    let (k, s, c) = kernel(x);
-    quadrant(k, s, c)
+    let (_, s, c) = kernel(x);
+    // The quadrant from the bits of the rounding sum `x 2/pi + 1.5 2^52` (the same expression
+    // as in the kernel, computed once): its mantissa is `2^51 + k`, so its low two bits are
+    // `k mod 4`. Then `quadrant` on integer bit operations: no float-to-int conversion and no
+    // masks built from flags.
+    let u = (x * FRAC_2_PI + ROUND_MAGIC).to_bits();
+    let (sb, cb) = (s.to_bits(), c.to_bits());
+    let swap = (sb ^ cb) & (u & 1).wrapping_neg(); // all of s ^ c for odd k
+    let (s1, c1) = (sb ^ swap, cb ^ swap);
+    (
+        f64::from_bits(s1 ^ ((u & 2) << 62)),
+        f64::from_bits(c1 ^ ((u.wrapping_add(1) & 2) << 62)),
+    )
 }
 
 /// `(sin, cos)` of three angles at once, on four lanes: bit-identical to three [`sin_cos`]
@@ -141,6 +152,13 @@ mod tests {
             check(x);
         }
         assert!(worst <= 4.5e-16, "worst absolute error {worst:e}");
+        // The bit-operation quadrant of `sin_cos` against `quadrant` (used by `sin_cos3`).
+        for i in -2_000_000..=2_000_000 {
+            let x = i as f64 * 0.049_999_7;
+            let (k, s, c) = kernel(x);
+            let (want, got) = (quadrant(k, s, c), sin_cos(x));
+            assert!(got.0.to_bits() == want.0.to_bits() && got.1.to_bits() == want.1.to_bits());
+        }
         let triples = (0..100_000).map(|i| {
             let x = -4.0e4 + i as f64 * 0.812_345;
             (x, -0.37 * x, 1e-3 * x)
