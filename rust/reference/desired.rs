@@ -16,8 +16,9 @@
 //! `y_c = [omega_c; v_c]`, `ydot_c = [omegadot_c; vdot_c]`, `R_c = R(gamma_c)`,
 //! `Rdot_c = d/dt R(gamma_c(t))`. `gamma_c(t)` is evaluated on second-order jets
 //! ([`super::jet`]) of `zd, zdd` and their derivatives (written out in `eval_x` so that the
-//! three atan2 share their sums), so `gammadot_c`, `gammaddot_c` and everything derived from
-//! them are exact (no finite differences):
+//! three atan2 share their sums; the three atan2 values and their jets are computed on four
+//! lanes, bit-identical to three scalar [`fastmath::atan2`] and jets), so `gammadot_c`,
+//! `gammaddot_c` and everything derived from them are exact (no finite differences):
 //!
 //! ```text
 //! omega_c    = R_gamma^-1 gammadot_c
@@ -28,6 +29,7 @@
 use super::jet::Jet2;
 use super::trajectory::{Derivs, Trajectory};
 use crate::kinematics::{skew, Blk, Trig};
+use crate::simd::F4;
 use crate::{fastmath, SimError, Vec3, Vec6};
 use std::f64::consts::TAU;
 use std::sync::Arc;
@@ -148,7 +150,36 @@ impl ReferenceGenerator {
     /// speed < [`MIN_SPEED_M_S`], horizontal speed < [`MIN_HORIZONTAL_SPEED_M_S`] (pitch
     /// +-pi/2) and, in Frenet mode, curvature < [`MIN_CURVATURE_1_M`] or
     /// `|e_b3| <` [`MIN_ABS_EB3`]; `FrenetFlip` when `sgn(e_b3) != sigma`.
+    ///
+    /// Runs an AVX2 build of the same code where [`crate::simd::avx2_enabled`] (three-operand
+    /// instructions, far fewer register copies; no FMA, so the same bits).
     pub fn eval_x(&self, t_s: f64, psi_hint_rad: f64) -> Result<XRef, SimError> {
+        #[cfg(target_arch = "x86_64")]
+        if crate::simd::avx2_enabled() {
+            // SAFETY: the CPU has AVX2 (checked at run time).
+            return unsafe { self.eval_x_avx2(t_s, psi_hint_rad) };
+        }
+        self.eval_x_sse2(t_s, psi_hint_rad)
+    }
+
+    /// [`Self::eval_x`] in the baseline build (out of line, so that `eval_x` itself is only
+    /// the dispatch).
+    #[inline(never)]
+    fn eval_x_sse2(&self, t_s: f64, psi_hint_rad: f64) -> Result<XRef, SimError> {
+        self.eval_x_body::<Sse2>(t_s, psi_hint_rad)
+    }
+
+    /// [`Self::eval_x`] compiled with AVX2. Safety: the CPU must have AVX2.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    unsafe fn eval_x_avx2(&self, t_s: f64, psi_hint_rad: f64) -> Result<XRef, SimError> {
+        self.eval_x_body::<Avx2>(t_s, psi_hint_rad)
+    }
+
+    /// The body of [`Self::eval_x`], with the four-lane atan2 of `A` (no closures here: they
+    /// would not get the AVX2 build's target features).
+    #[inline(always)]
+    fn eval_x_body<A: Atan4>(&self, t_s: f64, psi_hint_rad: f64) -> Result<XRef, SimError> {
         if !psi_hint_rad.is_finite() {
             return Err(non_finite(
                 t_s,
@@ -180,30 +211,17 @@ impl ReferenceGenerator {
         let ps = p + z * z1;
         let qs = q + z1 * z1 + z * z2;
 
-        // psi = atan2(e_t2, e_t1), theta = atan2(-e_t3, hypot(e_t1, e_t2)); the positive factor
-        // 1/|zd| cancels inside atan2.
-        let mut psi = atan2_jet(
-            fastmath::atan2(y, x),
-            Jet2::new(y, y1, y2),
-            Jet2::new(x, x1, x2),
-            h2,
-            p,
-        );
         let h1 = p / hspeed;
         let h = Jet2::new(hspeed, h1, (q - h1 * h1) / hspeed);
-        let theta = atan2_jet(
-            fastmath::atan2(-z, hspeed),
-            Jet2::new(-z, -z1, -z2),
-            h,
-            h2 + z * z,
-            ps,
-        );
-        let phi = match self.mode {
-            AttitudeMode::Level => Jet2::constant(0.0),
+        // phi = atan2(r32, r33) from the jets n3, r33 below; in level mode phi = 0, which the
+        // lane computes exactly from (0, 1): atan2 = +0, derivatives +0.
+        let (n3, r33, sigma) = match self.mode {
+            AttitudeMode::Level => (Jet2::constant(0.0), Jet2::constant(1.0), 1.0),
             AttitudeMode::Frenet => {
                 let c0 = d[1].cross(&d[2]);
                 let eb3 = frenet_eb3(t_s, &c0, speed)?;
-                if eb3.signum() != self.sigma {
+                // sgn(e_b3) != sigma (e_b3 is not NaN here, sigma is +-1).
+                if eb3.is_sign_negative() != self.sigma.is_sign_negative() {
                     return Err(flip(t_s, eb3, self.sigma));
                 }
                 // r32 = sigma e_n3 = sigma (c x zd)_3 / (|c| |zd|), r33 = sigma e_b3
@@ -220,18 +238,32 @@ impl ReferenceGenerator {
                 let c3 = Jet2::new(c0.z, x * y2 - y * x2, x1 * y2 - y1 * x2 + (x * y3 - y * x3));
                 let s1 = ps / speed;
                 let s = Jet2::new(speed, s1, (qs - s1 * s1) / speed);
-                let r33 = s * c3;
-                // The derivatives of atan2 are even in (y, x) -> (-y, -x): sigma only enters
-                // the value.
-                atan2_jet(
-                    fastmath::atan2(n3.v * self.sigma, r33.v * self.sigma),
-                    n3,
-                    r33,
-                    n3.v * n3.v + r33.v * r33.v,
-                    n3.v * n3.d1 + r33.v * r33.d1,
-                )
+                (n3, s * c3, self.sigma)
             }
         };
+        // psi = atan2(e_t2, e_t1), theta = atan2(-e_t3, hypot(e_t1, e_t2)) (the positive factor
+        // 1/|zd| cancels inside atan2), phi as above; the derivatives of atan2 are even in
+        // (y, x) -> (-y, -x), so sigma only enters the value. One four-lane atan2, bit-identical
+        // to three scalar ones.
+        let [v_psi, v_theta, v_phi, _] =
+            A::atan2_4([y, -z, n3.v * sigma, 0.0], [x, hspeed, r33.v * sigma, 1.0]);
+        // The jets of atan2(y, x), given m = x^2 + y^2 > 0 and pm = (x^2 + y^2)' / 2:
+        // atan2' = (x y' - y x') / m, atan2'' = ((x y'' - y x'') - 2 pm atan2') / m (the x' y'
+        // terms cancel); on four lanes (psi, theta, phi, unused).
+        // The jets of atan2(y, x), given m = x^2 + y^2 > 0 and pm = (x^2 + y^2)' / 2:
+        // atan2' = (x y' - y x') / m, atan2'' = ((x y'' - y x'') - 2 pm atan2') / m (the x' y'
+        // terms cancel); on four lanes (psi, theta, phi, unused).
+        let yv = F4([y, -z, n3.v, 0.0]);
+        let xv = F4([x, hspeed, r33.v, 1.0]);
+        let m = F4([h2, h2 + z * z, n3.v * n3.v + r33.v * r33.v, 1.0]);
+        let pm = F4([p, ps, n3.v * n3.d1 + r33.v * r33.d1, 0.0]);
+        let d1 = (xv * F4([y1, -z1, n3.d1, 0.0]) - yv * F4([x1, h.d1, r33.d1, 0.0])) / m;
+        let xy2 = xv * F4([y2, -z2, n3.d2, 0.0]) - yv * F4([x2, h.d2, r33.d2, 0.0]);
+        let d2 = (xy2 - d1 * 2.0 * pm) / m;
+        let (d1, d2) = (d1.0, d2.0);
+        let mut psi = Jet2::new(v_psi, d1[0], d2[0]);
+        let theta = Jet2::new(v_theta, d1[1], d2[1]);
+        let phi = Jet2::new(v_phi, d1[2], d2[2]);
         psi.v += TAU * fastmath::round((psi_hint_rad - psi.v) / TAU);
 
         Ok(XRef {
@@ -274,16 +306,44 @@ impl ReferenceGenerator {
     }
 }
 
+/// The four-lane atan2 for [`ReferenceGenerator::eval_x_body`]: [`fastmath::atan2_4`] (SSE2)
+/// or [`fastmath::atan2_4_avx2`] (the same bits).
+trait Atan4 {
+    fn atan2_4(y: [f64; 4], x: [f64; 4]) -> [f64; 4];
+}
+
+struct Sse2;
+impl Atan4 for Sse2 {
+    #[inline(always)]
+    fn atan2_4(y: [f64; 4], x: [f64; 4]) -> [f64; 4] {
+        fastmath::atan2_4(y, x)
+    }
+}
+
+/// Only used by `eval_x_avx2` (AVX2 code, entered after a run-time check).
+#[cfg(target_arch = "x86_64")]
+struct Avx2;
+#[cfg(target_arch = "x86_64")]
+impl Atan4 for Avx2 {
+    #[inline(always)]
+    fn atan2_4(y: [f64; 4], x: [f64; 4]) -> [f64; 4] {
+        // SAFETY: only called from `eval_x_avx2`, which runs where the CPU has AVX2.
+        unsafe { fastmath::atan2_4_avx2(y, x) }
+    }
+}
+
 /// All 15 trajectory numbers must be finite.
 #[inline]
 fn check_derivs(t_s: f64, d: &Derivs) -> Result<(), SimError> {
-    // The sum is finite if all are (NaN or infinite otherwise); a finite sum is the fast path,
-    // the rest (including an overflowing sum of finite numbers) is sorted out off line.
-    let mut sum = 0.0;
-    for v in &d.d {
-        sum += v.x + v.y + v.z;
-    }
-    if sum.is_finite() {
+    // The sum is finite if all are (NaN or infinite otherwise, whatever the association); a
+    // finite sum is the fast path, the rest (including an overflowing sum of finite numbers)
+    // is sorted out off line. Summed on four lanes.
+    let v = &d.d;
+    let sum = F4([v[0].x, v[0].y, v[0].z, v[1].x])
+        + F4([v[1].y, v[1].z, v[2].x, v[2].y])
+        + F4([v[2].z, v[3].x, v[3].y, v[3].z])
+        + F4([v[4].x, v[4].y, v[4].z, 0.0]);
+    if sum.sum().is_finite() {
         Ok(())
     } else {
         first_non_finite(t_s, d)
@@ -329,15 +389,6 @@ fn frenet_eb3(t_s: f64, c: &Vec3, speed: f64) -> Result<f64, SimError> {
     Ok(eb3)
 }
 
-/// The jet of `atan2(y, x)` given its value `v`, `m = x^2 + y^2 > 0` and `p = (x^2 + y^2)' / 2`:
-/// `atan2' = (x y' - y x') / m`, `atan2'' = ((x y'' - y x'') - 2 p atan2') / m` (the `x' y'`
-/// terms cancel).
-#[inline]
-fn atan2_jet(v: f64, y: Jet2, x: Jet2, m: f64, p: f64) -> Jet2 {
-    let d1 = (x.v * y.d1 - y.v * x.d1) / m;
-    Jet2::new(v, d1, ((x.v * y.d2 - y.v * x.d2) - 2.0 * d1 * p) / m)
-}
-
 // The error constructors, out of line (they allocate; keeps the hot path short).
 #[cold]
 #[inline(never)]
@@ -364,3 +415,7 @@ fn flip(t_s: f64, e_b3: f64, sigma: f64) -> SimError {
 #[cfg(test)]
 #[path = "desired_tests.rs"]
 mod tests;
+
+#[cfg(test)]
+#[path = "desired_scalar.rs"]
+mod scalar;
