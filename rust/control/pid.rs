@@ -8,6 +8,7 @@
 //!   `thetahat(0)`: `tau = H u_pid + C1 z2 + C2`, body wrench `R^T tau` (default).
 
 use crate::control::rows;
+use crate::simd::Lane4;
 use crate::control::tracking::TrackingContext;
 use crate::error::{check_finite, SimError};
 use crate::{Mat6, Vec6, Vec8};
@@ -92,7 +93,12 @@ impl PidGains {
 /// Computed torque `tau = H a + C1 z2 + C2 = P^T (M (P a - w) - T theta)` for the desired
 /// error acceleration `a`, with the model mass matrix `m` of parameters `theta`.
 #[inline(always)]
-pub fn computed_torque(ctx: &TrackingContext, m: &Mat6, theta: &Vec8, accel: &Vec6) -> Vec6 {
+pub fn computed_torque<V: Lane4>(
+    ctx: &TrackingContext<V>,
+    m: &Mat6,
+    theta: &Vec8,
+    accel: &Vec6,
+) -> Vec6 {
     let p = &ctx.kin.p;
     p.tr_mul_vec(&(m * (p.mul_vec(accel) - ctx.w()) - rows::mul_vec(&ctx.t_rows, theta)))
 }

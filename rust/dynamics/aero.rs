@@ -29,7 +29,7 @@ pub struct AirData {
 /// `(sin, cos)` of `atan2(y, x)` (`(0, 1)` for `x = y = 0`).
 #[inline(always)]
 fn atan2_sin_cos(y: f64, x: f64) -> (f64, f64) {
-    let r = x.hypot(y);
+    let r = crate::fastmath::hypot(x, y);
     if r > 0.0 {
         (y / r, x / r)
     } else {

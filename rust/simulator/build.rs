@@ -1,17 +1,18 @@
 //! The two instruction-set builds of the hot loop.
 //!
 //! The step loop is compiled twice from the same source: for the baseline x86-64 instruction
-//! set and for AVX2 (see `steps_avx2` in the parent module). Inlining the whole right-hand
-//! side into the step loop measured slower than keeping its two large parts, the tracking
-//! context and the controller, as functions of their own, so [`Build`] gives each build its
-//! own out-of-line copy of those two. The AVX2 copies are only entered after a run-time check
-//! (a cached flag read, a few instructions), so using [`Avx2`] on a CPU without AVX2 falls
-//! back to the baseline copies instead of faulting. Same operations in the same order in both
-//! builds: bit-identical results (`tests/simd_builds.rs`).
+//! set and for AVX2 (see `steps_avx2` in the parent module). Each closed loop's right-hand
+//! side (tracking context, controller, plant) is one out-of-line function per build, with the
+//! build's four-lane type ([`crate::simd::Sse4`] / [`crate::simd::Avx4`], `F4` elsewhere) for
+//! the row products: the step loop stays small, the right-hand side keeps its values in
+//! registers (inlining it into the step loop measured slower; splitting it into context and
+//! controller copied a 1 kB context per stage). The AVX2 copies are only entered after a
+//! run-time check (a cached flag read, a few instructions), so using [`Avx2`] on a CPU without
+//! AVX2 falls back to the baseline copies instead of faulting. Same operations in the same
+//! order in both builds: bit-identical results (`tests/simd_builds.rs`).
 
 use nalgebra::SVector;
 
-use crate::control::TrackingContext;
 use crate::error::SimError;
 use crate::reference::XRef;
 #[cfg(target_arch = "x86_64")]
@@ -22,13 +23,18 @@ use crate::simd::{cpu_has_avx2, Avx4};
 type BaseLanes = crate::simd::Sse4;
 #[cfg(not(target_arch = "x86_64"))]
 type BaseLanes = crate::simd::F4;
-use crate::simulator::loops::{AdaptiveLoop, ADAPTIVE_N};
-use crate::Vec6;
+use crate::simulator::loops::{AdaptiveLoop, PidLoop, ADAPTIVE_N, PID_N};
 
 /// One instruction-set build of the right-hand side's large parts.
 pub trait Build {
-    /// The tracking context (the PID loop's large part).
-    fn context(x: &Vec6, y: &Vec6, d: &XRef, g_m_s2: f64, munk: bool) -> TrackingContext;
+    /// The PID loop's whole right-hand side.
+    fn pid_rhs(
+        lp: &PidLoop,
+        t_s: f64,
+        s: &SVector<f64, PID_N>,
+        d: &XRef,
+        ds: &mut SVector<f64, PID_N>,
+    ) -> Result<(), SimError>;
     /// The adaptive loop's whole right-hand side.
     fn adaptive_rhs(
         lp: &AdaptiveLoop,
@@ -46,8 +52,14 @@ pub struct Baseline;
 pub struct Avx2;
 
 #[inline(never)]
-fn context_baseline(x: &Vec6, y: &Vec6, d: &XRef, g_m_s2: f64, munk: bool) -> TrackingContext {
-    TrackingContext::new(x, y, d, g_m_s2, munk)
+fn pid_rhs_baseline(
+    lp: &PidLoop,
+    t_s: f64,
+    s: &SVector<f64, PID_N>,
+    d: &XRef,
+    ds: &mut SVector<f64, PID_N>,
+) -> Result<(), SimError> {
+    lp.rhs_with::<BaseLanes>(t_s, s, d, ds)
 }
 
 #[inline(never)]
@@ -63,8 +75,14 @@ fn adaptive_rhs_baseline(
 
 impl Build for Baseline {
     #[inline(always)]
-    fn context(x: &Vec6, y: &Vec6, d: &XRef, g_m_s2: f64, munk: bool) -> TrackingContext {
-        context_baseline(x, y, d, g_m_s2, munk)
+    fn pid_rhs(
+        lp: &PidLoop,
+        t_s: f64,
+        s: &SVector<f64, PID_N>,
+        d: &XRef,
+        ds: &mut SVector<f64, PID_N>,
+    ) -> Result<(), SimError> {
+        pid_rhs_baseline(lp, t_s, s, d, ds)
     }
     #[inline(always)]
     fn adaptive_rhs(
@@ -81,8 +99,14 @@ impl Build for Baseline {
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 #[inline(never)]
-fn context_avx2(x: &Vec6, y: &Vec6, d: &XRef, g_m_s2: f64, munk: bool) -> TrackingContext {
-    TrackingContext::new(x, y, d, g_m_s2, munk)
+fn pid_rhs_avx2(
+    lp: &PidLoop,
+    t_s: f64,
+    s: &SVector<f64, PID_N>,
+    d: &XRef,
+    ds: &mut SVector<f64, PID_N>,
+) -> Result<(), SimError> {
+    lp.rhs_with::<Avx4>(t_s, s, d, ds)
 }
 
 #[cfg(target_arch = "x86_64")]
@@ -100,13 +124,19 @@ fn adaptive_rhs_avx2(
 
 impl Build for Avx2 {
     #[inline(always)]
-    fn context(x: &Vec6, y: &Vec6, d: &XRef, g_m_s2: f64, munk: bool) -> TrackingContext {
+    fn pid_rhs(
+        lp: &PidLoop,
+        t_s: f64,
+        s: &SVector<f64, PID_N>,
+        d: &XRef,
+        ds: &mut SVector<f64, PID_N>,
+    ) -> Result<(), SimError> {
         #[cfg(target_arch = "x86_64")]
         if cpu_has_avx2() {
             // SAFETY: the CPU has AVX2 (checked just above).
-            return unsafe { context_avx2(x, y, d, g_m_s2, munk) };
+            return unsafe { pid_rhs_avx2(lp, t_s, s, d, ds) };
         }
-        context_baseline(x, y, d, g_m_s2, munk)
+        pid_rhs_baseline(lp, t_s, s, d, ds)
     }
     #[inline(always)]
     fn adaptive_rhs(

@@ -20,7 +20,7 @@ use crate::control::TrackingContext;
 use crate::error::SimError;
 use crate::reference::{Desired, XRef};
 use crate::simd::{Lane4, F4};
-use crate::simulator::build::{Baseline, Build};
+use crate::simulator::build::Build;
 use crate::simulator::plant::{Command, Plant};
 use crate::{Mat6, Vec6, Vec8};
 
@@ -237,13 +237,13 @@ pub struct PidLoop {
 
 impl PidLoop {
     #[inline(always)]
-    fn command<B: Build>(
+    fn command<V: Lane4>(
         &self,
         s: &SVector<f64, PID_N>,
         d: &XRef,
-    ) -> (TrackingContext, Vec6, Command) {
+    ) -> (TrackingContext<V>, Vec6, Command) {
         let (x, y) = plant_states(s);
-        let ctx = B::context(&x, &y, d, self.plant.prm.g_m_s2, self.plant.munk);
+        let ctx = TrackingContext::<V>::on_lanes(&x, &y, d, self.plant.prm.g_m_s2, self.plant.munk);
         let z1_int: Vec6 = s.fixed_rows::<6>(12).into_owned();
         let u_pid = self.gains.output(&ctx.z1, &z1_int, &ctx.z2);
         let cmd = match self.gains.mode {
@@ -278,17 +278,12 @@ impl ClosedLoop<PID_N> for PidLoop {
         d: &XRef,
         ds: &mut SVector<f64, PID_N>,
     ) -> Result<(), SimError> {
-        let (_, y) = plant_states(s);
-        let (ctx, _, cmd) = self.command::<B>(s, d);
-        let wrench = self.plant.applied_wrench(&y, &cmd, t_s)?;
-        write_plant_derivs(ds, &ctx.xdot, &self.plant.ydot(&ctx.t_rows, &wrench));
-        ds.fixed_rows_mut::<6>(12).copy_from(&ctx.z1);
-        Ok(())
+        B::pid_rhs(self, t_s, s, d, ds)
     }
 
     fn outputs(&self, t_s: f64, s: &SVector<f64, PID_N>, d: &Desired) -> Result<Outputs, SimError> {
         let (_, y) = plant_states(s);
-        let (ctx, u_pid, cmd) = self.command::<Baseline>(s, &d.xref());
+        let (ctx, u_pid, cmd) = self.command::<F4>(s, &d.xref());
         let u = self.plant.actuator_vector(&y, &cmd, t_s)?;
         Ok(Outputs {
             z1: ctx.z1,
@@ -301,5 +296,25 @@ impl ClosedLoop<PID_N> for PidLoop {
 
     fn state_label(&self, i: usize) -> String {
         plant_label(i).unwrap_or_else(|| format!("int_z1[{}]", i - 12))
+    }
+}
+
+impl PidLoop {
+    /// The whole right-hand side with the context on lanes `V` (one out-of-line copy per
+    /// build, [`Build::pid_rhs`]).
+    #[inline(always)]
+    pub(crate) fn rhs_with<V: Lane4>(
+        &self,
+        t_s: f64,
+        s: &SVector<f64, PID_N>,
+        d: &XRef,
+        ds: &mut SVector<f64, PID_N>,
+    ) -> Result<(), SimError> {
+        let (_, y) = plant_states(s);
+        let (ctx, _, cmd) = self.command::<V>(s, d);
+        let wrench = self.plant.applied_wrench(&y, &cmd, t_s)?;
+        write_plant_derivs(ds, &ctx.xdot, &self.plant.ydot(&ctx.t_rows, &wrench));
+        ds.fixed_rows_mut::<6>(12).copy_from(&ctx.z1);
+        Ok(())
     }
 }
