@@ -193,26 +193,26 @@ pub fn evaluate_into<V: Lane4>(
 ) -> (Vec6, Vec8) {
     let zf1 = Vec6::from_column_slice(&s[0..6]);
     let zf2 = Vec6::from_column_slice(&s[6..12]);
-    let yf: Rows<V> = rows::rows_of(s[YF..TH].try_into().expect("Yf holds REG_LEN numbers"));
+    let yf_flat: &[f64; REG_LEN] = s[YF..TH].try_into().expect("Yf holds REG_LEN numbers");
     let theta_hat = Vec8::from_column_slice(&s[TH..]);
     let b = b_vec(ctx, g, &zf1, &zf2);
-    let inner: Rows<V> = regressor_inner(ctx, g, &b);
     let c = (g.k_z + g.k_d) * zf2 + g.k_p * zf1;
+    // The products of Yf first, then those of the bracket and of Y, each set of rows dying
+    // as soon as it is used (fewer rows live at once: fewer register spills).
+    let yf: Rows<V> = rows::rows_of(yf_flat);
     let [yf_zf2, yf_b, yf_c] = rows::tr_mul(&yf, [&zf2, &b, &c]);
+    let yf_yfb = rows::mul_vec(&yf, &yf_b);
     let theta_est = theta_hat + g.delta * yf_zf2;
+    let inner: Rows<V> = regressor_inner(ctx, g, &b);
+    let inner_th = rows::mul_vec(&inner, &theta_est);
     let y = rows::p_tr_mul(&ctx.kin.p, &inner);
-    let mut dyf = y;
+    let dyf: &mut [f64; REG_LEN] = (&mut deriv[YF..TH])
+        .try_into()
+        .expect("dYf holds REG_LEN numbers");
     for n in 0..9 {
-        dyf[n] -= yf[n] * g.k_z;
+        (y[n] - V::load(&yf_flat[4 * n..]) * g.k_z).store(&mut dyf[4 * n..]);
     }
-    rows::store(
-        &dyf,
-        (&mut deriv[YF..TH])
-            .try_into()
-            .expect("dYf holds REG_LEN numbers"),
-    );
     let [y_zf2] = rows::tr_mul(&y, [&zf2]);
-    let (inner_th, yf_yfb) = rows::mul_vec2(&inner, &theta_est, &yf, &yf_b);
     let wrench = -inner_th - g.delta * ctx.kin.r_tr_mul(&yf_yfb);
     for i in 0..6 {
         deriv[i] = ctx.z1[i] - g.k_z * zf1[i];

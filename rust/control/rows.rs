@@ -196,19 +196,6 @@ pub fn mul_vec<V: Lane4>(m: &Rows<V>, th: &Vec8) -> Vec6 {
     Vec6::new(s0[0], s0[1], s0[2], s0[3], s1[0], s1[1])
 }
 
-/// `(m1 th1, m2 th2)`, the twelve lane sums taken four at a time.
-#[inline(always)]
-pub fn mul_vec2<V: Lane4>(m1: &Rows<V>, th1: &Vec8, m2: &Rows<V>, th2: &Vec8) -> (Vec6, Vec6) {
-    let (p, q) = (products(m1, th1), products(m2, th2));
-    let s0 = V::sum4([p[0], p[1], p[2], p[3]]).to_array();
-    let s1 = V::sum4([p[4], p[5], q[0], q[1]]).to_array();
-    let s2 = V::sum4([q[2], q[3], q[4], q[5]]).to_array();
-    (
-        Vec6::new(s0[0], s0[1], s0[2], s0[3], s1[0], s1[1]),
-        Vec6::new(s1[2], s1[3], s2[0], s2[1], s2[2], s2[3]),
-    )
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -244,10 +231,8 @@ mod tests {
         assert!((reg_of(&y_rows).to_mat68() - want_y).abs().max() < 1e-13);
         let th = Vec8::from_fn(|i, _| 1.0 + i as f64);
         let th2 = Vec8::from_fn(|i, _| 0.5 - i as f64);
-        let (p1, p2) = mul_vec2(&m, &th, &y_rows, &th2);
-        assert_eq!(p1, reg_of(&m).mul_vec(&th));
-        assert_eq!(p2, reg_of(&y_rows).mul_vec(&th2));
-        assert_eq!(mul_vec(&m, &th2), reg_of(&m).mul_vec(&th2));
+        assert_eq!(mul_vec(&m, &th), reg_of(&m).mul_vec(&th));
+        assert_eq!(mul_vec(&y_rows, &th2), reg_of(&y_rows).mul_vec(&th2));
         let [u1, u2] = tr_mul(&m, [&a, &v]);
         assert!((u1 - want.transpose() * a).norm() < 1e-12);
         assert!((u2 - want.transpose() * v).norm() < 1e-12);
