@@ -432,15 +432,19 @@ fn run_loop<const N: usize, L: ClosedLoop<N>>(
         }
     };
     let chunk = chunk.max(1);
+    // Counters instead of `k % every` and `k % chunk` (two integer divisions per step).
+    let (mut next_record, mut next_hook) = (0, chunk.min(n));
     let res = integrate(l, refgen, scn, cfg.dt_s, n, &mut |k, t, s, xr| {
-        if k % every == 0 {
+        if k == next_record {
+            next_record += every;
             // The full desired state (body rates, R_c) only where it is recorded.
             let d = refgen.eval(t, xr.x_c[2])?;
             let out = l.outputs(t, s, &d)?;
             check_outputs(t, &out, &d)?;
             rec.push(t, s.as_slice(), &d, &out);
         }
-        if k > 0 && (k % chunk == 0 || k == n) {
+        if k == next_hook && k > 0 {
+            next_hook = (next_hook + chunk).min(n);
             hook(k, n)?;
         }
         Ok(())
