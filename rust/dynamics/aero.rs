@@ -31,7 +31,9 @@ pub struct AirData {
 fn atan2_sin_cos(y: f64, x: f64) -> (f64, f64) {
     let r = crate::fastmath::hypot(x, y);
     if r > 0.0 {
-        (y / r, x / r)
+        // One division (the reciprocal) instead of two: within an ulp or so of y / r, x / r.
+        let inv = 1.0 / r;
+        (y * inv, x * inv)
     } else {
         (0.0, 1.0)
     }

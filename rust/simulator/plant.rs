@@ -22,6 +22,15 @@ pub enum Command {
     Actuator(Vec6),
 }
 
+#[cold]
+fn singular_input(t_s: f64, q: f64, speed_m_s: f64) -> SimError {
+    SimError::SingularInput {
+        t_s,
+        matrix: "B".into(),
+        detail: format!("dynamic pressure Q = {q:e} Pa at airspeed {speed_m_s:e} m/s"),
+    }
+}
+
 /// The two index sets on which the mass matrix is block diagonal.
 const M_BLOCKS: [[usize; 3]; 2] = [[0, 2, 4], [1, 3, 5]];
 
@@ -42,6 +51,11 @@ pub struct Plant {
     /// B(1)^-1` needs no factorization in the hot loop.
     b1_inv_model: Mat6,
     b1_plant: Mat6,
+    /// `B_plant(Q_p) B_model(Q_m)^-1 = B_plant(1) diag(1, 1, 1, 1, r, r) B_model(1)^-1` with
+    /// `r = Q_p / Q_m = rho_plant / rho_model` (both feel the same airspeed): the wrench a
+    /// model-based command produces on the plant is `N3_plant + K (F - N3_model)`, one constant
+    /// matrix and no division in the hot loop.
+    k_cmd: Mat6,
     pub munk: bool,
 }
 
@@ -78,7 +92,11 @@ impl Plant {
                 "B is singular for these propeller positions and control-surface coefficients (C_m4 + x_p C_z4 or C_n4 sin(xi) + C_y4 (x_p sin(xi) - y_p cos(xi)) is zero)",
             )
         })?;
+        let b1_plant = input_matrix(&prm, 1.0);
+        let r = prm.rho_kg_m3 / model.rho_kg_m3;
+        let scale = Mat6::from_diagonal(&Vec6::new(1.0, 1.0, 1.0, 1.0, r, r));
         Ok(Plant {
+            k_cmd: b1_plant * scale * b1_inv_model,
             prm,
             model,
             theta,
@@ -86,24 +104,24 @@ impl Plant {
             matched: aero_matched(&prm, &model),
             munk,
             b1_inv_model,
-            b1_plant: input_matrix(&prm, 1.0),
+            b1_plant,
         })
+    }
+
+    /// B is singular without dynamic pressure (the control surfaces do nothing).
+    #[inline(always)]
+    fn check_dynamic_pressure(&self, ad: &AirData, t_s: f64) -> Result<f64, SimError> {
+        let q = ad.q_pa(self.model.rho_kg_m3);
+        if !(q > 0.0) {
+            return Err(singular_input(t_s, q, ad.speed_m_s));
+        }
+        Ok(q)
     }
 
     /// `u = B_model^-1 (F - N3_model)`.
     #[inline(always)]
     fn u_for_wrench_at(&self, ad: &AirData, wrench: &Vec6, t_s: f64) -> Result<Vec6, SimError> {
-        let q = ad.q_pa(self.model.rho_kg_m3);
-        if !(q > 0.0) {
-            return Err(SimError::SingularInput {
-                t_s,
-                matrix: "B".into(),
-                detail: format!(
-                    "dynamic pressure Q = {q:e} Pa at airspeed {:e} m/s",
-                    ad.speed_m_s
-                ),
-            });
-        }
+        let q = self.check_dynamic_pressure(ad, t_s)?;
         let mut u = self.b1_inv_model * (wrench - aero_forces(&self.model, ad));
         u[4] /= q;
         u[5] /= q;
@@ -136,7 +154,8 @@ impl Plant {
             Command::Wrench(f) if self.matched => Ok(*f),
             Command::Wrench(f) => {
                 let ad = AirData::new(y);
-                Ok(self.wrench_of_u_at(&ad, &self.u_for_wrench_at(&ad, f, t_s)?))
+                self.check_dynamic_pressure(&ad, t_s)?;
+                Ok(aero_forces(&self.prm, &ad) + self.k_cmd * (f - aero_forces(&self.model, &ad)))
             }
             Command::Actuator(u) => Ok(self.wrench_of_u(y, u)),
         }
@@ -231,7 +250,18 @@ mod tests {
             let want_w = aero_forces(&prm, &ad) + bp * got;
             assert!((plant.wrench_of_u(&y, &got) - want_w).norm() <= 1e-12 * want_w.norm());
         }
+        for speed in [0.5, 5.0, 30.0] {
+            let y = Vec6::new(0.01, -0.02, 0.03, speed, 0.4, -0.2);
+            let f = Vec6::new(1e5, -2e6, 3e5, 4e4, -5e3, 6e4);
+            let two_step = plant.wrench_of_u(&y, &plant.u_for_wrench(&y, &f, 0.0).unwrap());
+            let got = plant.applied_wrench(&y, &Command::Wrench(f), 0.0).unwrap();
+            assert!((got - two_step).amax() <= 1e-9 * two_step.amax(), "{got} vs {two_step}");
+        }
         let still = Vec6::zeros();
+        assert!(matches!(
+            plant.applied_wrench(&still, &Command::Wrench(Vec6::zeros()), 1.5),
+            Err(SimError::SingularInput { .. })
+        ));
         assert!(matches!(
             plant.u_for_wrench(&still, &Vec6::zeros(), 1.5),
             Err(SimError::SingularInput { .. })
