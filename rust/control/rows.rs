@@ -185,8 +185,8 @@ fn products<V: Lane4>(m: &Rows<V>, th: &Vec8) -> [V; 6] {
     ]
 }
 
-/// `m th`: the six lane sums as one [`Lane4::sum4`] and two [`crate::simd::F4::sum`]-like
-/// halves of a second (same association as [`Reg::mul_vec`]).
+/// `m th`: the six lane sums, four by one [`Lane4::sum4`] and two by a second one (the same
+/// association as [`Reg::mul_vec`]).
 #[inline(always)]
 pub fn mul_vec<V: Lane4>(m: &Rows<V>, th: &Vec8) -> Vec6 {
     let p = products(m, th);
