@@ -1,0 +1,115 @@
+//! [`Avx4`]: four lanes in one AVX register.
+//!
+//! Soundness: its methods execute AVX instructions, so an `Avx4` must only be used where the
+//! CPU has AVX2. The crate uses it only as the lane type of the `#[target_feature(enable =
+//! "avx2")]` copies of the hot loop (`crate::simulator::build`, the reference's AVX2 build),
+//! which are entered only after a run-time check of the CPU (`crate::simd::cpu_has_avx2`),
+//! and in tests behind the same check.
+
+use super::Lane4;
+use std::arch::x86_64::*;
+use std::ops::{Add, AddAssign, Mul, Sub, SubAssign};
+
+#[derive(Clone, Copy)]
+pub struct Avx4(__m256d);
+
+macro_rules! binop {
+    ($tr:ident, $f:ident, $intr:ident) => {
+        impl $tr for Avx4 {
+            type Output = Avx4;
+            #[inline(always)]
+            fn $f(self, o: Avx4) -> Avx4 {
+                // SAFETY: see the module documentation (AVX is available).
+                Avx4(unsafe { $intr(self.0, o.0) })
+            }
+        }
+    };
+}
+binop!(Add, add, _mm256_add_pd);
+binop!(Sub, sub, _mm256_sub_pd);
+binop!(Mul, mul, _mm256_mul_pd);
+
+macro_rules! scalar_op {
+    ($ty:ident, $tr:ident, $f:ident, $op:tt) => {
+        impl $tr<f64> for $ty {
+            type Output = $ty;
+            #[inline(always)]
+            fn $f(self, o: f64) -> $ty {
+                self $op $ty::splat(o)
+            }
+        }
+    };
+}
+pub(super) use scalar_op;
+scalar_op!(Avx4, Mul, mul, *);
+scalar_op!(Avx4, Add, add, +);
+scalar_op!(Avx4, Sub, sub, -);
+impl AddAssign for Avx4 {
+    #[inline(always)]
+    fn add_assign(&mut self, o: Avx4) {
+        *self = *self + o;
+    }
+}
+impl SubAssign for Avx4 {
+    #[inline(always)]
+    fn sub_assign(&mut self, o: Avx4) {
+        *self = *self - o;
+    }
+}
+
+impl Lane4 for Avx4 {
+    #[inline(always)]
+    fn zero() -> Self {
+        // SAFETY: see the module documentation.
+        Avx4(unsafe { _mm256_setzero_pd() })
+    }
+    #[inline(always)]
+    fn splat(v: f64) -> Self {
+        // SAFETY: see the module documentation.
+        Avx4(unsafe { _mm256_set1_pd(v) })
+    }
+    #[inline(always)]
+    fn load(s: &[f64]) -> Self {
+        let s: &[f64; 4] = s[..4].try_into().expect("four lanes");
+        // SAFETY: `s` holds four f64 (unaligned load); AVX as above.
+        Avx4(unsafe { _mm256_loadu_pd(s.as_ptr()) })
+    }
+    #[inline(always)]
+    fn store(self, s: &mut [f64]) {
+        let s: &mut [f64; 4] = (&mut s[..4]).try_into().expect("four lanes");
+        // SAFETY: `s` holds four f64 (unaligned store); AVX as above.
+        unsafe { _mm256_storeu_pd(s.as_mut_ptr(), self.0) }
+    }
+    #[inline(always)]
+    fn from_array(a: [f64; 4]) -> Self {
+        // SAFETY: see the module documentation. (Built in registers: a store of scalars
+        // reloaded as one vector would stall on store forwarding.)
+        Avx4(unsafe { _mm256_setr_pd(a[0], a[1], a[2], a[3]) })
+    }
+    #[inline(always)]
+    fn to_array(self) -> [f64; 4] {
+        let mut a = [0.0; 4];
+        self.store(&mut a);
+        a
+    }
+    #[inline(always)]
+    fn sum4(v: [Self; 4]) -> Self {
+        // SAFETY: see the module documentation.
+        unsafe {
+            // [a0+a1, b0+b1, a2+a3, b2+b3] and the same of c, d.
+            let ab = _mm256_hadd_pd(v[0].0, v[1].0);
+            let cd = _mm256_hadd_pd(v[2].0, v[3].0);
+            let lo = _mm256_permute2f128_pd::<0x20>(ab, cd);
+            let hi = _mm256_permute2f128_pd::<0x31>(ab, cd);
+            Avx4(_mm256_add_pd(lo, hi))
+        }
+    }
+    #[inline(always)]
+    fn eq_select(self, other: Self, then: Self, otherwise: Self) -> Self {
+        // SAFETY: see the module documentation.
+        unsafe {
+            let mask = _mm256_cmp_pd::<_CMP_EQ_OQ>(self.0, other.0);
+            Avx4(_mm256_blendv_pd(otherwise.0, then.0, mask))
+        }
+    }
+}
