@@ -15,6 +15,8 @@ use crate::simd::{Lane4, F4};
 
 pub mod atan;
 pub mod atan4;
+#[cfg(target_arch = "x86_64")]
+pub mod pair;
 pub use atan::{atan2, hypot, round};
 pub use atan4::atan2_4;
 #[cfg(target_arch = "x86_64")]

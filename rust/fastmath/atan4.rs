@@ -306,6 +306,26 @@ pub unsafe fn atan2_4_avx2(y: [f64; 4], x: [f64; 4]) -> [f64; 4] {
     atan2_kernel(yv, xv).to_array()
 }
 
+/// [`atan2_4_avx2`] on a register (for [`super::pair::atan2_2x2_avx2`]).
+///
+/// # Safety
+/// The CPU must have AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline]
+pub(super) unsafe fn atan2_m256_avx2(
+    y: std::arch::x86_64::__m256d,
+    x: std::arch::x86_64::__m256d,
+) -> std::arch::x86_64::__m256d {
+    let (yv, xv) = (avx::Pd256(y), avx::Pd256(x));
+    let sign = avx::Pd256::splat(f64::from_bits(SIGN));
+    let sum = sign.andnot(xv) + sign.andnot(yv);
+    if !sum.all_in(ATAN2_MIN, ATAN2_MAX) {
+        return avx::Pd256::from_array(atan2_4_scalar(yv.to_array(), xv.to_array())).0;
+    }
+    atan2_kernel(yv, xv).0
+}
+
 #[cfg(target_arch = "x86_64")]
 pub(super) mod avx {
     //! [`Pd256`]: four lanes in one AVX register. Soundness: only [`super::atan2_4_avx2`]
@@ -316,7 +336,7 @@ pub(super) mod avx {
     use std::ops::{Add, Div, Mul, Sub};
 
     #[derive(Clone, Copy)]
-    pub struct Pd256(__m256d);
+    pub struct Pd256(pub(in crate::fastmath) __m256d);
 
     macro_rules! op {
         ($tr:ident, $f:ident, $intr:ident) => {

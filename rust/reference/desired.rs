@@ -412,6 +412,9 @@ fn flip(t_s: f64, e_b3: f64, sigma: f64) -> SimError {
     SimError::FrenetFlip { t_s, e_b3, sigma }
 }
 
+#[path = "desired_pair.rs"]
+mod pair;
+
 #[cfg(test)]
 #[path = "desired_tests.rs"]
 mod tests;

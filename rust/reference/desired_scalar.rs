@@ -171,6 +171,75 @@ mod tests {
             }
         }
         assert!(compared > n / 2, "{compared} of {n} compared");
+        // eval_x2 on pairs of these times (forwards, backwards, an RK4 half step, the same
+        // time twice), so that either or both may be errors.
+        let mut pairs_ok = 0;
+        for i in 0..=n {
+            let t = t_end * i as f64 / n as f64;
+            let t1 = t_end * (i + 1) as f64 / n as f64;
+            let hint = [0.0, 3.0, -2.5, 40.0, -1e3][i % 5];
+            for (ta, tb) in [(t, t1), (t1, t), (t, t + 0.5 * (t1 - t)), (t, t)] {
+                pairs_ok += check_pair(&gen, ta, tb, hint) as usize;
+            }
+        }
+        assert!(pairs_ok > 2 * n, "{pairs_ok} of {} pairs compared", 4 * n);
+        for (ta, tb, hint) in [
+            (f64::NAN, 1.0, 0.0),
+            (1.0, f64::NAN, 0.0),
+            (1.0, 2.0, f64::NAN),
+            (1.0, f64::INFINITY, 0.0),
+            (1.0e9, 2.0, 0.0),
+            (3.0, -1.0e7, 0.0),
+            (0.5, 1.0, 1.0e12),
+        ] {
+            check_pair(&gen, ta, tb, hint);
+        }
+    }
+
+    /// `eval_x2` (the dispatch, both builds and the sequential path) against two scalar-code
+    /// `eval_x`: the same bits in all 36 outputs, or the same (first) error. Whether both
+    /// were `Ok`.
+    fn check_pair(gen: &ReferenceGenerator, ta: f64, tb: f64, hint: f64) -> bool {
+        let want =
+            eval_x_scalar(gen, ta, hint).and_then(|a| Ok((a, eval_x_scalar(gen, tb, hint)?)));
+        let mut builds = vec![
+            gen.eval_x2(ta, tb, hint),
+            gen.eval_x2_sequential(ta, tb, hint),
+        ];
+        #[cfg(target_arch = "x86_64")]
+        {
+            builds.push(gen.eval_x2_sse2(ta, tb, hint));
+            if crate::simd::cpu_has_avx2() {
+                // SAFETY: the CPU has AVX2.
+                builds.push(unsafe { gen.eval_x2_avx2(ta, tb, hint) });
+            }
+        }
+        for got in builds {
+            match (got, &want) {
+                (Ok(a), Ok(b)) => {
+                    for (xa, xb) in [(a.0, b.0), (a.1, b.1)] {
+                        let va = [xa.x_c, xa.xdot_c, xa.xddot_c];
+                        let vb = [xb.x_c, xb.xdot_c, xb.xddot_c];
+                        for j in 0..3 {
+                            for k in 0..6 {
+                                assert_eq!(
+                                    va[j][k].to_bits(),
+                                    vb[j][k].to_bits(),
+                                    "{:?} ({ta}, {tb}) hint {hint}: [{j}][{k}]",
+                                    gen.mode
+                                );
+                            }
+                        }
+                    }
+                }
+                (a, b) => assert_eq!(
+                    format!("{a:?}"),
+                    format!("{b:?}"),
+                    "({ta}, {tb}) hint {hint}"
+                ),
+            }
+        }
+        want.is_ok()
     }
 
     #[test]

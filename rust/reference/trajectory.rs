@@ -19,6 +19,14 @@ pub struct Derivs {
 pub trait Trajectory: Send + Sync + std::fmt::Debug {
     /// `zeta_c(t)` and its 1st..4th derivatives at time `t_s` (s).
     fn eval(&self, t_s: f64) -> Derivs;
+
+    /// [`Trajectory::eval`] at two times: `[eval(t_s[0]), eval(t_s[1])]`, bit for bit (an
+    /// override may compute both on two SIMD lanes, but with each lane's IEEE operations those
+    /// of `eval`).
+    #[inline]
+    fn eval2(&self, t_s: [f64; 2]) -> [Derivs; 2] {
+        [self.eval(t_s[0]), self.eval(t_s[1])]
+    }
 }
 
 /// Helix around a vertical axis:
@@ -120,6 +128,35 @@ impl Trajectory for Helix {
                 Vec3::new(rw4 * s, rw4 * c, 0.0),
             ],
         }
+    }
+
+    /// Both times on two SSE2 lanes ([`crate::fastmath::pair::sin_cos2`]), the operations of
+    /// `eval` per lane.
+    #[cfg(target_arch = "x86_64")]
+    #[inline]
+    fn eval2(&self, t_s: [f64; 2]) -> [Derivs; 2] {
+        use crate::fastmath::pair::{sin_cos2, Pd2};
+        let (r, w) = (self.radius_m, self.rate_rad_s);
+        let t = Pd2::new(t_s[0], t_s[1]);
+        let (s, c) = sin_cos2(w * t + self.phase_rad);
+        let (rw, rw2) = (r * w, r * w * w);
+        let (rw3, rw4) = (rw2 * w, rw2 * w * w);
+        let cm = &self.center_m;
+        let rows = [
+            [cm.x + r * s, cm.y + r * c, cm.z - self.climb_m_s * t],
+            [rw * c, -rw * s, Pd2::splat(-self.climb_m_s)],
+            [-rw2 * s, -rw2 * c, Pd2::splat(0.0)],
+            [-rw3 * c, rw3 * s, Pd2::splat(0.0)],
+            [rw4 * s, rw4 * c, Pd2::splat(0.0)],
+        ];
+        let mut out = [Derivs {
+            d: [Vec3::zeros(); 5],
+        }; 2];
+        for (k, row) in rows.iter().enumerate() {
+            out[0].d[k] = Vec3::new(row[0].lo(), row[1].lo(), row[2].lo());
+            out[1].d[k] = Vec3::new(row[0].hi(), row[1].hi(), row[2].hi());
+        }
+        out
     }
 }
 
@@ -225,6 +262,68 @@ mod tests {
                 assert!(err < 1e-9, "t = {t}, order {}: rel err {err:e}", order + 1);
             }
         }
+    }
+
+    /// `eval2` against two `eval` calls, bit for bit, on time pairs over `[-t_end, t_end]`
+    /// and special times (libm range of `sin_cos`, NaN, infinities).
+    fn check_eval2(traj: &dyn Trajectory, t_end: f64) {
+        let mut times: Vec<f64> = (0..=2000)
+            .map(|i| t_end * (i as f64 / 1000.0 - 1.0))
+            .collect();
+        times.extend([
+            0.0,
+            -0.0,
+            1e7,
+            -3e8,
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+        ]);
+        for (i, &ta) in times.iter().enumerate() {
+            let n = times.len();
+            for tb in [times[(i + 1) % n], times[(i * 7 + 3) % n], ta + 5e-4, ta] {
+                let got = traj.eval2([ta, tb]);
+                for (g, t) in got.iter().zip([ta, tb]) {
+                    let want = traj.eval(t);
+                    for k in 0..5 {
+                        for j in 0..3 {
+                            assert_eq!(
+                                g.d[k][j].to_bits(),
+                                want.d[k][j].to_bits(),
+                                "{traj:?} t = {t} d[{k}][{j}]"
+                            );
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn eval2_is_two_evals() {
+        check_eval2(&Helix::paper(), 5000.0);
+        let h = Helix::new(320.0, -0.03, -1.5, Vec3::new(10.0, -20.0, -18000.0), 0.7).unwrap();
+        check_eval2(&h, 5000.0);
+        // w t + ph beyond the fast range 1e5 of sin_cos (and back inside).
+        check_eval2(
+            &Helix::new(50.0, 40.0, 0.0, Vec3::zeros(), -2.0).unwrap(),
+            4000.0,
+        );
+        let l = Line::new(Vec3::new(1.0, 2.0, -3.0), Vec3::new(4.0, -1.0, 0.5)).unwrap();
+        check_eval2(&l, 100.0);
+        let term = |axis, amplitude_m, omega_rad_s, phase_rad| crate::reference::Term {
+            axis,
+            amplitude_m,
+            omega_rad_s,
+            phase_rad,
+        };
+        let f = crate::reference::Fourier::new(
+            Vec3::new(0.0, 0.0, -20000.0),
+            Vec3::new(0.0, 0.0, -3.0),
+            vec![term(0, 300.0, 0.02, 0.0), term(1, 40.0, 0.045, 1.9)],
+        )
+        .unwrap();
+        check_eval2(&f, 300.0);
     }
 
     #[test]

@@ -362,8 +362,8 @@ fn steps<const N: usize, L: ClosedLoop<N>, B: Build>(
         let t_next = (k + 1) as f64 * dt;
         let psi = d.x_c[2];
         let c0 = (t, d);
-        let c_half = (t + 0.5 * dt, refgen.eval_x(t + 0.5 * dt, psi)?);
-        let c1 = (t_next, refgen.eval_x(t_next, psi)?);
+        let (x_half, x1) = refgen.eval_x2(t + 0.5 * dt, t_next, psi)?;
+        let (c_half, c1) = ((t + 0.5 * dt, x_half), (t_next, x1));
         rk4_step(&f, &mut s, dt, &c0, &c_half, &c1, &mut work)?;
         d = c1.1;
         check_state(l, t_next, &s, &d, lim)?;
