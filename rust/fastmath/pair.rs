@@ -41,6 +41,13 @@ impl Pd2 {
         // SAFETY: SSE2 is part of x86-64.
         Pd2(unsafe { _mm_set1_pd(v) })
     }
+    /// Lanes `s[0..2]`.
+    #[inline(always)]
+    pub fn load(s: &[f64]) -> Pd2 {
+        let s: &[f64; 2] = s[..2].try_into().expect("two lanes");
+        // SAFETY: `s` holds two f64 (unaligned load); SSE2 is part of x86-64.
+        Pd2(unsafe { _mm_loadu_pd(s.as_ptr()) })
+    }
     #[inline(always)]
     pub fn lo(self) -> f64 {
         // SAFETY: SSE2 is part of x86-64.

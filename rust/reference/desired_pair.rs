@@ -186,18 +186,21 @@ fn pair(da: &[Vec3; 5], db: &[Vec3; 5], k: usize, i: usize) -> Pd2 {
 }
 
 /// Whether all 30 trajectory numbers are finite (as `check_derivs`; an overflowing sum of
-/// finite numbers says no, which only sends the call to the slow path).
+/// finite numbers says no, which only sends the call to the slow path). Summed as the 30
+/// contiguous numbers they are, on two lanes.
+#[cfg(target_arch = "x86_64")]
 #[inline(always)]
 fn all_finite(dd: &[Derivs; 2]) -> bool {
-    let mut sum = F4::ZERO;
-    for d in dd {
-        let v = &d.d;
-        sum += F4([v[0].x, v[0].y, v[0].z, v[1].x])
-            + F4([v[1].y, v[1].z, v[2].x, v[2].y])
-            + F4([v[2].z, v[3].x, v[3].y, v[3].z])
-            + F4([v[4].x, v[4].y, v[4].z, 0.0]);
+    const _: () = assert!(std::mem::size_of::<[Derivs; 2]>() == 30 * 8);
+    // SAFETY: `Derivs` is `[Vec3; 5]` and `Vec3` is nalgebra's `#[repr(C)]` `Matrix` around a
+    // `#[repr(transparent)]` `ArrayStorage<f64, 3, 1>` (plus a zero-sized marker): 15
+    // contiguous f64 each, no padding (the size is asserted above).
+    let v: &[f64; 30] = unsafe { &*(dd as *const [Derivs; 2] as *const [f64; 30]) };
+    let mut sum = Pd2::load(&v[0..2]);
+    for i in 1..15 {
+        sum = sum + Pd2::load(&v[2 * i..2 * i + 2]);
     }
-    sum.sum().is_finite()
+    (sum.lo() + sum.hi()).is_finite()
 }
 
 /// The `XRef` of lane `lane` (0 = lo, 1 = hi), `d` its trajectory.
