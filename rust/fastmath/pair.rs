@@ -294,3 +294,57 @@ pub unsafe fn atan2_2x2_avx2(y0: Pd2, x0: Pd2, y1: Pd2, x1: Pd2) -> (Pd2, Pd2) {
         Pd2(_mm256_extractf128_pd::<1>(r)),
     )
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every two-lane function against its scalar one, bit for bit, on ordinary values and on
+    /// the inputs that take the slow paths (NaN, infinities, zeros, huge and tiny values).
+    #[test]
+    fn lanes_equal_scalar_functions() {
+        let mut xs: Vec<f64> = (-2000..=2000).map(|i| i as f64 * 0.0137).collect();
+        xs.extend([
+            0.0, -0.0, 0.5, -0.5, 2.5, -2.5, 1e-310, 1e5, -3e5, 2e9, 1e300, 5e15,
+        ]);
+        xs.extend([
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::MAX,
+            f64::MIN_POSITIVE,
+        ]);
+        let n = xs.len();
+        let same = |a: Pd2, b: (f64, f64), what: &str| {
+            assert_eq!(a.lo().to_bits(), b.0.to_bits(), "{what} lo");
+            assert_eq!(a.hi().to_bits(), b.1.to_bits(), "{what} hi");
+        };
+        for i in 0..n {
+            let (a, b) = (xs[i], xs[(i * 13 + 5) % n]);
+            let v = Pd2::new(a, b);
+            let (s, c) = sin_cos2(v);
+            let ((sa, ca), (sb, cb)) = (sin_cos(a), sin_cos(b));
+            same(s, (sa, sb), &format!("sin ({a}, {b})"));
+            same(c, (ca, cb), &format!("cos ({a}, {b})"));
+            same(
+                round2(v),
+                (round(a), round(b)),
+                &format!("round ({a}, {b})"),
+            );
+            let (y, x) = (xs[(i * 7 + 1) % n], xs[(i * 3 + 2) % n]);
+            let w = Pd2::new(y, x);
+            let want = (atan2(a, y), atan2(b, x));
+            same(
+                atan2_2(v, w),
+                want,
+                &format!("atan2 ({a}, {b}) / ({y}, {x})"),
+            );
+            if crate::simd::cpu_has_avx2() {
+                // SAFETY: the CPU has AVX2.
+                let (r0, r1) = unsafe { atan2_2x2_avx2(v, w, w, v) };
+                same(r0, want, "atan2_2x2_avx2 first pair");
+                same(r1, (atan2(y, a), atan2(x, b)), "atan2_2x2_avx2 second pair");
+            }
+        }
+    }
+}

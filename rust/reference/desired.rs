@@ -20,6 +20,9 @@
 //! lanes, bit-identical to three scalar [`fastmath::atan2`] and jets), so `gammadot_c`,
 //! `gammaddot_c` and everything derived from them are exact (no finite differences):
 //!
+//! [`ReferenceGenerator::eval_x2`] (in `desired_pair.rs`) gives `eval_x` at two times at once
+//! (the two new stages of an RK4 step), on two SIMD lanes, bit-identical to two calls.
+//!
 //! ```text
 //! omega_c    = R_gamma^-1 gammadot_c
 //! omegadot_c = R_gamma^-1 [gammaddot_c - Rdot_gamma(gamma_c; phidot_c, thetadot_c) omega_c]

@@ -6,7 +6,7 @@
 //! velocities in m/s. 6-vectors use the crate order (angular part first).
 //!
 //! * [`trajectory`]: the position trajectory `zeta_c(t)` and its 1st..4th derivatives
-//!   ([`Helix`], [`Line`], or any [`Trajectory`]); [`fourier`]: a line plus sinusoids per axis.
+//!   ([`Helix`], [`Line`], or any [`Trajectory`]; `eval2` gives two times at once); [`fourier`]: a line plus sinusoids per axis.
 //! * [`jet`]: a 2nd-order truncated Taylor jet used to differentiate `gamma_c(t)` exactly.
 //! * [`desired`]: [`ReferenceGenerator`], producing [`Desired`] (`x_c`, `y_c`, `ydot_c`, `R_c`,
 //!   `Rdot_c`) in Frenet or level attitude mode.
