@@ -48,7 +48,7 @@ fn pid_scenario() -> Scenario {
 }
 
 /// RK4 step of the closed loop from `t` with the reference `d` at `t`, exactly as the simulator
-/// does it: the reference is evaluated at `t + dt/2` and `t + dt` (psi_c on the branch nearest
+/// does it: the reference is evaluated at `t + dt/2` and `t + dt` in one call (psi_c on the branch nearest
 /// psi_c(t)); returns the new state and the reference at `t + dt`. Inlined into
 /// [`step_avx2`] (the simulator's AVX2 build) and, for the baseline figure, called as is.
 #[inline(always)]
@@ -63,8 +63,9 @@ fn step<const N: usize, L: ClosedLoop<N>, B: Build>(
     let f = LoopRhs::<L, B>::new(l);
     let psi = d.x_c[2];
     let c0 = (t, *d);
-    let c_half = (t + 0.5 * DT, refgen.eval_x(t + 0.5 * DT, psi).unwrap());
-    let c1 = (t + DT, refgen.eval_x(t + DT, psi).unwrap());
+    let (half, full) = refgen.eval_x2(t + 0.5 * DT, t + DT, psi).unwrap();
+    let c_half = (t + 0.5 * DT, half);
+    let c1 = (t + DT, full);
     rk4_step(&f, s, DT, &c0, &c_half, &c1, work).unwrap();
     c1.1
 }
