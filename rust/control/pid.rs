@@ -8,9 +8,9 @@
 //!   `thetahat(0)`: `tau = H u_pid + C1 z2 + C2`, body wrench `R^T tau` (default).
 
 use crate::control::rows;
-use crate::simd::Lane4;
 use crate::control::tracking::TrackingContext;
 use crate::error::{check_finite, SimError};
+use crate::simd::Lane4;
 use crate::{Mat6, Vec6, Vec8};
 
 /// How the PID output drives the airship.

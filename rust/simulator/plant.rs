@@ -255,7 +255,10 @@ mod tests {
             let f = Vec6::new(1e5, -2e6, 3e5, 4e4, -5e3, 6e4);
             let two_step = plant.wrench_of_u(&y, &plant.u_for_wrench(&y, &f, 0.0).unwrap());
             let got = plant.applied_wrench(&y, &Command::Wrench(f), 0.0).unwrap();
-            assert!((got - two_step).amax() <= 1e-9 * two_step.amax(), "{got} vs {two_step}");
+            assert!(
+                (got - two_step).amax() <= 1e-9 * two_step.amax(),
+                "{got} vs {two_step}"
+            );
         }
         let still = Vec6::zeros();
         assert!(matches!(
