@@ -1,0 +1,112 @@
+//! The run-time checks of the step loop: after every step the state (finite, Euler
+//! singularity, airspeed, divergence bounds against the reference), and every recorded
+//! sample (finite outputs and reference). Each failure is a [`SimError`] saying when and which
+//! state.
+
+use nalgebra::SVector;
+
+use crate::error::SimError;
+use crate::reference::{Desired, XRef};
+use crate::scenario::Limits;
+use crate::simulator::loops::{ClosedLoop, Outputs};
+
+/// Checks after every step: finite states, Euler singularity, airspeed, divergence bounds.
+#[inline(always)]
+pub(super) fn check_state<const N: usize, L: ClosedLoop<N>>(
+    l: &L,
+    t_s: f64,
+    s: &SVector<f64, N>,
+    d: &XRef,
+    lim: &Limits,
+) -> Result<(), SimError> {
+    // inf * 0 and NaN * 0 are NaN, so a sum of `v * 0` is NaN iff some `v` is not finite, in
+    // any order: eight independent accumulators (two vector registers) instead of one chain
+    // of N dependent additions; the search only on failure.
+    let sl = s.as_slice();
+    let mut acc = [0.0f64; 8];
+    let chunks = sl.chunks_exact(8);
+    for v in chunks.remainder() {
+        acc[0] += v * 0.0;
+    }
+    for c in chunks {
+        for j in 0..8 {
+            acc[j] += c[j] * 0.0;
+        }
+    }
+    if !acc.iter().sum::<f64>().is_finite() {
+        let i = sl.iter().position(|v| !v.is_finite()).unwrap_or(0);
+        return Err(SimError::NonFinite {
+            t_s,
+            state: l.state_label(i),
+            value: s[i],
+        });
+    }
+    if s[1].abs() >= lim.max_pitch_rad {
+        return Err(SimError::EulerSingularity {
+            t_s,
+            theta_rad: s[1],
+            limit_rad: lim.max_pitch_rad,
+        });
+    }
+    let speed = (s[9] * s[9] + s[10] * s[10] + s[11] * s[11]).sqrt();
+    if speed < lim.min_airspeed_m_s {
+        return Err(SimError::AirspeedTooLow {
+            t_s,
+            speed_m_s: speed,
+            min_m_s: lim.min_airspeed_m_s,
+        });
+    }
+    if speed > lim.max_speed_m_s {
+        return Err(SimError::Diverged {
+            t_s,
+            state: "airspeed |[u, v, w]| (m/s)".into(),
+            value: speed,
+            limit: lim.max_speed_m_s,
+        });
+    }
+    for i in 6..9 {
+        if s[i].abs() > lim.max_rate_rad_s {
+            return Err(SimError::Diverged {
+                t_s,
+                state: l.state_label(i),
+                value: s[i],
+                limit: lim.max_rate_rad_s,
+            });
+        }
+    }
+    for i in 3..6 {
+        let e = s[i] - d.x_c[i];
+        if e.abs() > lim.max_position_error_m {
+            return Err(SimError::Diverged {
+                t_s,
+                state: format!("position error z1[{i}] ({})", l.state_label(i)),
+                value: e,
+                limit: lim.max_position_error_m,
+            });
+        }
+    }
+    Ok(())
+}
+
+/// No NaN or infinity may be recorded: the outputs and the reference of a sample must be finite.
+pub(super) fn check_outputs(t_s: f64, o: &Outputs, d: &Desired) -> Result<(), SimError> {
+    let signals: [(&str, &[f64]); 7] = [
+        ("u", o.u.as_slice()),
+        ("tau", o.raw.as_slice()),
+        ("z1", o.z1.as_slice()),
+        ("z2", o.z2.as_slice()),
+        ("theta_est", o.theta_est.as_slice()),
+        ("x_ref", d.x_c.as_slice()),
+        ("y_ref", d.y_c.as_slice()),
+    ];
+    for (name, v) in signals {
+        if let Some(i) = v.iter().position(|x| !x.is_finite()) {
+            return Err(SimError::NonFinite {
+                t_s,
+                state: format!("recorded {name}[{i}]"),
+                value: v[i],
+            });
+        }
+    }
+    Ok(())
+}
