@@ -17,31 +17,23 @@ use crate::error::SimError;
 use crate::reference::XRef;
 #[cfg(target_arch = "x86_64")]
 use crate::simd::{cpu_has_avx2, Avx4};
+use crate::simulator::loops::ClosedLoop;
 
 /// The baseline build's lanes: two SSE2 registers on x86-64, the portable type elsewhere.
 #[cfg(target_arch = "x86_64")]
 type BaseLanes = crate::simd::Sse4;
 #[cfg(not(target_arch = "x86_64"))]
 type BaseLanes = crate::simd::F4;
-use crate::simulator::loops::{AdaptiveLoop, PidLoop, ADAPTIVE_N, PID_N};
 
-/// One instruction-set build of the right-hand side's large parts.
+/// One instruction-set build of a closed loop's right-hand side.
 pub trait Build {
-    /// The PID loop's whole right-hand side.
-    fn pid_rhs(
-        lp: &PidLoop,
+    /// `lp`'s right-hand side ([`ClosedLoop::rhs_with`]) in this build's out-of-line copy.
+    fn rhs<const N: usize, L: ClosedLoop<N>>(
+        lp: &L,
         t_s: f64,
-        s: &SVector<f64, PID_N>,
+        s: &SVector<f64, N>,
         d: &XRef,
-        ds: &mut SVector<f64, PID_N>,
-    ) -> Result<(), SimError>;
-    /// The adaptive loop's whole right-hand side.
-    fn adaptive_rhs(
-        lp: &AdaptiveLoop,
-        t_s: f64,
-        s: &SVector<f64, ADAPTIVE_N>,
-        d: &XRef,
-        ds: &mut SVector<f64, ADAPTIVE_N>,
+        ds: &mut SVector<f64, N>,
     ) -> Result<(), SimError>;
 }
 
@@ -52,105 +44,56 @@ pub struct Baseline;
 pub struct Avx2;
 
 #[inline(never)]
-fn pid_rhs_baseline(
-    lp: &PidLoop,
+fn rhs_baseline<const N: usize, L: ClosedLoop<N>>(
+    lp: &L,
     t_s: f64,
-    s: &SVector<f64, PID_N>,
+    s: &SVector<f64, N>,
     d: &XRef,
-    ds: &mut SVector<f64, PID_N>,
-) -> Result<(), SimError> {
-    lp.rhs_with::<BaseLanes>(t_s, s, d, ds)
-}
-
-#[inline(never)]
-fn adaptive_rhs_baseline(
-    lp: &AdaptiveLoop,
-    t_s: f64,
-    s: &SVector<f64, ADAPTIVE_N>,
-    d: &XRef,
-    ds: &mut SVector<f64, ADAPTIVE_N>,
+    ds: &mut SVector<f64, N>,
 ) -> Result<(), SimError> {
     lp.rhs_with::<BaseLanes>(t_s, s, d, ds)
 }
 
 impl Build for Baseline {
     #[inline(always)]
-    fn pid_rhs(
-        lp: &PidLoop,
+    fn rhs<const N: usize, L: ClosedLoop<N>>(
+        lp: &L,
         t_s: f64,
-        s: &SVector<f64, PID_N>,
+        s: &SVector<f64, N>,
         d: &XRef,
-        ds: &mut SVector<f64, PID_N>,
+        ds: &mut SVector<f64, N>,
     ) -> Result<(), SimError> {
-        pid_rhs_baseline(lp, t_s, s, d, ds)
-    }
-    #[inline(always)]
-    fn adaptive_rhs(
-        lp: &AdaptiveLoop,
-        t_s: f64,
-        s: &SVector<f64, ADAPTIVE_N>,
-        d: &XRef,
-        ds: &mut SVector<f64, ADAPTIVE_N>,
-    ) -> Result<(), SimError> {
-        adaptive_rhs_baseline(lp, t_s, s, d, ds)
+        rhs_baseline(lp, t_s, s, d, ds)
     }
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 #[inline(never)]
-fn pid_rhs_avx2(
-    lp: &PidLoop,
+fn rhs_avx2<const N: usize, L: ClosedLoop<N>>(
+    lp: &L,
     t_s: f64,
-    s: &SVector<f64, PID_N>,
+    s: &SVector<f64, N>,
     d: &XRef,
-    ds: &mut SVector<f64, PID_N>,
-) -> Result<(), SimError> {
-    lp.rhs_with::<Avx4>(t_s, s, d, ds)
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-#[inline(never)]
-fn adaptive_rhs_avx2(
-    lp: &AdaptiveLoop,
-    t_s: f64,
-    s: &SVector<f64, ADAPTIVE_N>,
-    d: &XRef,
-    ds: &mut SVector<f64, ADAPTIVE_N>,
+    ds: &mut SVector<f64, N>,
 ) -> Result<(), SimError> {
     lp.rhs_with::<Avx4>(t_s, s, d, ds)
 }
 
 impl Build for Avx2 {
     #[inline(always)]
-    fn pid_rhs(
-        lp: &PidLoop,
+    fn rhs<const N: usize, L: ClosedLoop<N>>(
+        lp: &L,
         t_s: f64,
-        s: &SVector<f64, PID_N>,
+        s: &SVector<f64, N>,
         d: &XRef,
-        ds: &mut SVector<f64, PID_N>,
+        ds: &mut SVector<f64, N>,
     ) -> Result<(), SimError> {
         #[cfg(target_arch = "x86_64")]
         if cpu_has_avx2() {
             // SAFETY: the CPU has AVX2 (checked just above).
-            return unsafe { pid_rhs_avx2(lp, t_s, s, d, ds) };
+            return unsafe { rhs_avx2(lp, t_s, s, d, ds) };
         }
-        pid_rhs_baseline(lp, t_s, s, d, ds)
-    }
-    #[inline(always)]
-    fn adaptive_rhs(
-        lp: &AdaptiveLoop,
-        t_s: f64,
-        s: &SVector<f64, ADAPTIVE_N>,
-        d: &XRef,
-        ds: &mut SVector<f64, ADAPTIVE_N>,
-    ) -> Result<(), SimError> {
-        #[cfg(target_arch = "x86_64")]
-        if cpu_has_avx2() {
-            // SAFETY: the CPU has AVX2 (checked just above).
-            return unsafe { adaptive_rhs_avx2(lp, t_s, s, d, ds) };
-        }
-        adaptive_rhs_baseline(lp, t_s, s, d, ds)
+        rhs_baseline(lp, t_s, s, d, ds)
     }
 }

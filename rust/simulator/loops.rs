@@ -52,14 +52,28 @@ pub trait ClosedLoop<const N: usize>: Sync {
     fn plant(&self) -> &Plant;
     fn initial_state(&self, x0: &Vec6, y0: &Vec6, d0: &XRef) -> SVector<f64, N>;
     /// Write the time derivative of state `s` at `t_s` (reference `d`) into `ds`, with the
-    /// instruction-set build `B` of its large parts.
-    fn rhs<B: Build>(
+    /// four-lane arithmetic on lanes `V` (inlined into each build's copy, [`Build::rhs`]).
+    fn rhs_with<V: Lane4>(
         &self,
         t_s: f64,
         s: &SVector<f64, N>,
         d: &XRef,
         ds: &mut SVector<f64, N>,
     ) -> Result<(), SimError>;
+    /// [`ClosedLoop::rhs_with`] in the instruction-set build `B` (its out-of-line copy).
+    #[inline(always)]
+    fn rhs<B: Build>(
+        &self,
+        t_s: f64,
+        s: &SVector<f64, N>,
+        d: &XRef,
+        ds: &mut SVector<f64, N>,
+    ) -> Result<(), SimError>
+    where
+        Self: Sized,
+    {
+        B::rhs(self, t_s, s, d, ds)
+    }
     fn outputs(&self, t_s: f64, s: &SVector<f64, N>, d: &Desired) -> Result<Outputs, SimError>;
     /// Label of integrated state `i`.
     fn state_label(&self, i: usize) -> String;
@@ -118,32 +132,6 @@ impl AdaptiveLoop {
     fn context(&self, x: &Vec6, y: &Vec6, d: &XRef) -> TrackingContext {
         TrackingContext::new(x, y, d, self.plant.prm.g_m_s2, self.plant.munk)
     }
-
-    /// The whole right-hand side (context, controller, plant) with the controller's row
-    /// products on lanes `V`; each instruction-set build has one out-of-line copy of it
-    /// ([`Build::adaptive_rhs`]).
-    #[inline(always)]
-    pub(crate) fn rhs_with<V: Lane4>(
-        &self,
-        t_s: f64,
-        s: &SVector<f64, ADAPTIVE_N>,
-        d: &XRef,
-        ds: &mut SVector<f64, ADAPTIVE_N>,
-    ) -> Result<(), SimError> {
-        let (x, y) = plant_states(s);
-        let ctx = TrackingContext::<V>::on_lanes(&x, &y, d, self.plant.prm.g_m_s2, self.plant.munk);
-        let (wrench, _) = adaptive::evaluate_into::<V>(
-            &ctx,
-            &self.gains,
-            controller_part(s),
-            controller_part_mut(ds),
-        );
-        let wrench = self
-            .plant
-            .applied_wrench(&y, &Command::Wrench(wrench), t_s)?;
-        write_plant_derivs(ds, &ctx.xdot, &self.plant.ydot(&ctx.t_rows, &wrench));
-        Ok(())
-    }
 }
 
 impl ClosedLoop<ADAPTIVE_N> for AdaptiveLoop {
@@ -163,15 +151,28 @@ impl ClosedLoop<ADAPTIVE_N> for AdaptiveLoop {
         s
     }
 
+    /// Context, controller and plant in one function.
     #[inline(always)]
-    fn rhs<B: Build>(
+    fn rhs_with<V: Lane4>(
         &self,
         t_s: f64,
         s: &SVector<f64, ADAPTIVE_N>,
         d: &XRef,
         ds: &mut SVector<f64, ADAPTIVE_N>,
     ) -> Result<(), SimError> {
-        B::adaptive_rhs(self, t_s, s, d, ds)
+        let (x, y) = plant_states(s);
+        let ctx = TrackingContext::<V>::on_lanes(&x, &y, d, self.plant.prm.g_m_s2, self.plant.munk);
+        let (wrench, _) = adaptive::evaluate_into::<V>(
+            &ctx,
+            &self.gains,
+            controller_part(s),
+            controller_part_mut(ds),
+        );
+        let wrench = self
+            .plant
+            .applied_wrench(&y, &Command::Wrench(wrench), t_s)?;
+        write_plant_derivs(ds, &ctx.xdot, &self.plant.ydot(&ctx.t_rows, &wrench));
+        Ok(())
     }
 
     fn outputs(
@@ -270,15 +271,21 @@ impl ClosedLoop<PID_N> for PidLoop {
         s
     }
 
+    /// Context, PID law and plant in one function.
     #[inline(always)]
-    fn rhs<B: Build>(
+    fn rhs_with<V: Lane4>(
         &self,
         t_s: f64,
         s: &SVector<f64, PID_N>,
         d: &XRef,
         ds: &mut SVector<f64, PID_N>,
     ) -> Result<(), SimError> {
-        B::pid_rhs(self, t_s, s, d, ds)
+        let (_, y) = plant_states(s);
+        let (ctx, _, cmd) = self.command::<V>(s, d);
+        let wrench = self.plant.applied_wrench(&y, &cmd, t_s)?;
+        write_plant_derivs(ds, &ctx.xdot, &self.plant.ydot(&ctx.t_rows, &wrench));
+        ds.fixed_rows_mut::<6>(12).copy_from(&ctx.z1);
+        Ok(())
     }
 
     fn outputs(&self, t_s: f64, s: &SVector<f64, PID_N>, d: &Desired) -> Result<Outputs, SimError> {
@@ -296,25 +303,5 @@ impl ClosedLoop<PID_N> for PidLoop {
 
     fn state_label(&self, i: usize) -> String {
         plant_label(i).unwrap_or_else(|| format!("int_z1[{}]", i - 12))
-    }
-}
-
-impl PidLoop {
-    /// The whole right-hand side with the context on lanes `V` (one out-of-line copy per
-    /// build, [`Build::pid_rhs`]).
-    #[inline(always)]
-    pub(crate) fn rhs_with<V: Lane4>(
-        &self,
-        t_s: f64,
-        s: &SVector<f64, PID_N>,
-        d: &XRef,
-        ds: &mut SVector<f64, PID_N>,
-    ) -> Result<(), SimError> {
-        let (_, y) = plant_states(s);
-        let (ctx, _, cmd) = self.command::<V>(s, d);
-        let wrench = self.plant.applied_wrench(&y, &cmd, t_s)?;
-        write_plant_derivs(ds, &ctx.xdot, &self.plant.ydot(&ctx.t_rows, &wrench));
-        ds.fixed_rows_mut::<6>(12).copy_from(&ctx.z1);
-        Ok(())
     }
 }
