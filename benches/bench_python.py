@@ -110,14 +110,17 @@ def main() -> None:
     fig["rust_1s_run_ms"] = sim._core.time_run(1.0, dt, 100, rep * 4) * 1e3
 
     # Batch scaling: the paper scenario repeated (controller model = plant, the wrench is applied
-    # directly) and Monte-Carlo samples (plant air density differs from the model's, so B is
-    # solved in every stage).
+    # directly) and Monte-Carlo samples (plant mass, inertia and air density drawn around the
+    # model's, so both N3 are evaluated in every stage). 1-thread and all-core batches
+    # alternate, best of 3 each, so that a drift of the VM's speed hits both alike.
     horizon = 5.0 if args.quick else 20.0
     n_runs = 16 if args.quick else 32
     for label, scns in (("paper", [st.paper_scenario("A")] * n_runs),
                         ("monte_carlo", st.monte_carlo(st.paper_scenario("A"), n=n_runs, seed=0))):
-        t1 = best_of(lambda: st.run_batch(scns, t_final_s=horizon, record_every=1000, threads=1), max(1, rep // 2))
-        tn = best_of(lambda: st.run_batch(scns, t_final_s=horizon, record_every=1000), max(1, rep // 2))
+        t1 = tn = float("inf")
+        for _ in range(max(1, rep // 2) + 1):
+            t1 = min(t1, best_of(lambda: st.run_batch(scns, t_final_s=horizon, record_every=1000, threads=1), 1))
+            tn = min(tn, best_of(lambda: st.run_batch(scns, t_final_s=horizon, record_every=1000), 1))
         fig[f"batch_{label}_runs_per_s_1_thread"] = len(scns) / t1
         fig[f"batch_{label}_runs_per_s_all_cores"] = len(scns) / tn
         fig[f"batch_{label}_speedup"] = t1 / tn
