@@ -184,7 +184,7 @@ impl Lane4 for F4 {
 }
 
 #[cfg(target_arch = "x86_64")]
-pub use avx::Avx4;
+pub(crate) use avx::Avx4;
 #[cfg(target_arch = "x86_64")]
 pub use sse::Sse4;
 

@@ -4,7 +4,8 @@
 //! CPU has AVX2. The crate uses it only as the lane type of the `#[target_feature(enable =
 //! "avx2")]` copies of the hot loop (`crate::simulator::build`, the reference's AVX2 build),
 //! which are entered only after a run-time check of the CPU (`crate::simd::cpu_has_avx2`),
-//! and in tests behind the same check.
+//! and in tests behind the same check. The type is not exported from the crate, so no safe
+//! code outside it can create one on a CPU without AVX.
 
 use super::Lane4;
 use std::arch::x86_64::*;
