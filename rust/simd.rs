@@ -188,6 +188,49 @@ pub(crate) use avx::Avx4;
 #[cfg(target_arch = "x86_64")]
 pub use sse::Sse4;
 
+/// The operations of a register lane type that follow from its `+ - *` and `splat`: with a
+/// scalar on the right, and `+=`, `-=`.
+#[cfg(target_arch = "x86_64")]
+macro_rules! derived_ops {
+    ($ty:ident) => {
+        impl std::ops::Mul<f64> for $ty {
+            type Output = $ty;
+            #[inline(always)]
+            fn mul(self, o: f64) -> $ty {
+                self * <$ty as $crate::simd::Lane4>::splat(o)
+            }
+        }
+        impl std::ops::Add<f64> for $ty {
+            type Output = $ty;
+            #[inline(always)]
+            fn add(self, o: f64) -> $ty {
+                self + <$ty as $crate::simd::Lane4>::splat(o)
+            }
+        }
+        impl std::ops::Sub<f64> for $ty {
+            type Output = $ty;
+            #[inline(always)]
+            fn sub(self, o: f64) -> $ty {
+                self - <$ty as $crate::simd::Lane4>::splat(o)
+            }
+        }
+        impl std::ops::AddAssign for $ty {
+            #[inline(always)]
+            fn add_assign(&mut self, o: $ty) {
+                *self = *self + o;
+            }
+        }
+        impl std::ops::SubAssign for $ty {
+            #[inline(always)]
+            fn sub_assign(&mut self, o: $ty) {
+                *self = *self - o;
+            }
+        }
+    };
+}
+#[cfg(target_arch = "x86_64")]
+use derived_ops;
+
 #[cfg(target_arch = "x86_64")]
 mod sse;
 

@@ -9,7 +9,7 @@
 
 use super::Lane4;
 use std::arch::x86_64::*;
-use std::ops::{Add, AddAssign, Mul, Sub, SubAssign};
+use std::ops::{Add, Mul, Sub};
 
 #[derive(Clone, Copy)]
 pub struct Avx4(__m256d);
@@ -30,33 +30,7 @@ binop!(Add, add, _mm256_add_pd);
 binop!(Sub, sub, _mm256_sub_pd);
 binop!(Mul, mul, _mm256_mul_pd);
 
-macro_rules! scalar_op {
-    ($ty:ident, $tr:ident, $f:ident, $op:tt) => {
-        impl $tr<f64> for $ty {
-            type Output = $ty;
-            #[inline(always)]
-            fn $f(self, o: f64) -> $ty {
-                self $op $ty::splat(o)
-            }
-        }
-    };
-}
-pub(super) use scalar_op;
-scalar_op!(Avx4, Mul, mul, *);
-scalar_op!(Avx4, Add, add, +);
-scalar_op!(Avx4, Sub, sub, -);
-impl AddAssign for Avx4 {
-    #[inline(always)]
-    fn add_assign(&mut self, o: Avx4) {
-        *self = *self + o;
-    }
-}
-impl SubAssign for Avx4 {
-    #[inline(always)]
-    fn sub_assign(&mut self, o: Avx4) {
-        *self = *self - o;
-    }
-}
+super::derived_ops!(Avx4);
 
 impl Lane4 for Avx4 {
     #[inline(always)]

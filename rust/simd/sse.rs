@@ -4,7 +4,7 @@
 
 use super::Lane4;
 use std::arch::x86_64::*;
-use std::ops::{Add, AddAssign, Mul, Sub, SubAssign};
+use std::ops::{Add, Mul, Sub};
 
 #[derive(Clone, Copy)]
 pub struct Sse4(__m128d, __m128d);
@@ -25,21 +25,7 @@ binop!(Add, add, _mm_add_pd);
 binop!(Sub, sub, _mm_sub_pd);
 binop!(Mul, mul, _mm_mul_pd);
 
-super::avx::scalar_op!(Sse4, Mul, mul, *);
-super::avx::scalar_op!(Sse4, Add, add, +);
-super::avx::scalar_op!(Sse4, Sub, sub, -);
-impl AddAssign for Sse4 {
-    #[inline(always)]
-    fn add_assign(&mut self, o: Sse4) {
-        *self = *self + o;
-    }
-}
-impl SubAssign for Sse4 {
-    #[inline(always)]
-    fn sub_assign(&mut self, o: Sse4) {
-        *self = *self - o;
-    }
-}
+super::derived_ops!(Sse4);
 
 /// `[a0 + a1, b0 + b1]`.
 #[inline(always)]
