@@ -112,11 +112,11 @@ lanewise!(Sub, sub, -, SubAssign, sub_assign);
 lanewise!(Mul, mul, *, MulAssign, mul_assign);
 lanewise!(Div, div, /, DivAssign, div_assign);
 
-/// Four `f64` lanes: the operations the controller's row products need, implemented by the
-/// portable [`F4`] (what the baseline build and other architectures use) and, on x86-64, by
-/// [`Avx4`] (AVX registers, for the AVX2 build). Every operation is lanewise IEEE arithmetic
-/// or, for [`Lane4::sum4`], the same fixed association in both: the two give bit-identical
-/// results.
+/// Four `f64` lanes: the operations the hot loop's row products need, implemented by the
+/// portable [`F4`] (other architectures), and on x86-64 by [`Sse4`] (two SSE2 registers, the
+/// baseline build) and `Avx4` (one AVX register, the AVX2 build; crate-private). Every
+/// operation is lanewise IEEE arithmetic or, for [`Lane4::sum4`], the same fixed association
+/// in all: they give bit-identical results.
 pub trait Lane4:
     Copy
     + Add<Output = Self>

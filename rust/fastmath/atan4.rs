@@ -1,7 +1,7 @@
 //! [`atan2_4`]: four [`atan2`] at once, branch-free, each lane bit-identical to [`atan2`].
 //!
 //! The kernel is `atan2`'s fast path with its branches replaced by lane masks, generic over
-//! [`AtanLane`]: on x86-64 it runs on two SSE2 registers ([`sse::Pd4`]; the portable
+//! `AtanLane`: on x86-64 it runs on two SSE2 registers (`sse::Pd4`; the portable
 //! [`F4`], whose compares and selects LLVM turns into scalar branches, is the fallback
 //! elsewhere), and on `f64` for the tests. Every lane performs the same IEEE operations as
 //! `atan2` in the same order (no FMA, no reassociation), so the results are the same bits:

@@ -3,10 +3,10 @@
 //! The step loop is compiled twice from the same source: for the baseline x86-64 instruction
 //! set and for AVX2 (see `steps_avx2` in the parent module). Each closed loop's right-hand
 //! side (tracking context, controller, plant) is one out-of-line function per build, with the
-//! build's four-lane type ([`crate::simd::Sse4`] / [`crate::simd::Avx4`], `F4` elsewhere) for
-//! the row products: the step loop stays small, the right-hand side keeps its values in
-//! registers (inlining it into the step loop measured slower; splitting it into context and
-//! controller copied a 1 kB context per stage). The AVX2 copies are only entered after a
+//! build's four-lane type (`Sse4` / `Avx4`, `F4` elsewhere) for the row products: the step
+//! loop stays small, the right-hand side keeps its values in registers (inlining it into the
+//! step loop measured slower; splitting it into context and controller copied a 1 kB context
+//! per stage). The AVX2 copies are only entered after a
 //! run-time check (a cached flag read, a few instructions), so using [`Avx2`] on a CPU without
 //! AVX2 falls back to the baseline copies instead of faulting. Same operations in the same
 //! order in both builds: bit-identical results (`tests/simd_builds.rs`).

@@ -8,8 +8,10 @@
 //!   `Yf` 24..72 (column-major 6x8: entry (i, j) at 24 + 6 j + i), `thetahat` 72..80;
 //! * PID: `x` 0..6, `y` 6..12, `int z1 dt` 12..18.
 //!
-//! Per right-hand-side evaluation the kinematics, `T(gamma, y)`, the tracking errors and `w`
-//! are computed once ([`TrackingContext`]) and shared by controller and plant.
+//! Per right-hand-side evaluation the kinematics, `T(gamma, y)` and the tracking errors are
+//! computed once ([`TrackingContext`]) and shared by controller and plant, all in one function
+//! ([`ClosedLoop::rhs_with`]) of which each instruction-set build has its own out-of-line copy
+//! ([`crate::simulator::build`]).
 
 use nalgebra::SVector;
 
