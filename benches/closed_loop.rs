@@ -22,16 +22,25 @@ use std::time::{Duration, Instant};
 use criterion::{criterion_group, criterion_main, Criterion, SamplingMode, Throughput};
 use nalgebra::SVector;
 
-use stratotrack::control::{AdaptiveGains, PidGains, PidMode};
-use stratotrack::dynamics::mass_matrix;
+use stratotrack::control::{
+    AdaptiveController, AdaptiveGains, PidController, PidGains, PidMode,
+};
 use stratotrack::integrator::{rk4_step, Rk4Work};
 use stratotrack::reference::{ReferenceGenerator, XRef};
 use stratotrack::scenario::{ControllerConfig, Scenario};
 use stratotrack::simd::avx2_enabled;
 use stratotrack::simulator::build::{Avx2, Baseline, Build};
 use stratotrack::simulator::{
-    AdaptiveLoop, ClosedLoop, LoopRhs, PidLoop, Plant, RunConfig, Simulator, ADAPTIVE_N, PID_N,
+    AdaptiveLoop, ClosedLoop, Ideal, Loop, LoopRhs, PidLoop, Plant, RunConfig, Simulator,
+    StageCtx, StillAir, ADAPTIVE_N, PID_N,
 };
+
+/// The stage context of a still-air loop.
+type Ctx = StageCtx<()>;
+
+fn ctx(t_s: f64, xref: XRef) -> Ctx {
+    StageCtx { t_s, xref, env: () }
+}
 
 const DT: f64 = 1e-3;
 const T_STATE: f64 = 5.0;
@@ -52,7 +61,7 @@ fn pid_scenario() -> Scenario {
 /// psi_c(t)); returns the new state and the reference at `t + dt`. Inlined into
 /// [`step_avx2`] (the simulator's AVX2 build) and, for the baseline figure, called as is.
 #[inline(always)]
-fn step<const N: usize, L: ClosedLoop<N>, B: Build>(
+fn step<const N: usize, L: ClosedLoop<N, Env = StillAir>, B: Build>(
     l: &L,
     refgen: &ReferenceGenerator,
     t: f64,
@@ -62,18 +71,18 @@ fn step<const N: usize, L: ClosedLoop<N>, B: Build>(
 ) -> XRef {
     let f = LoopRhs::<L, B>::new(l);
     let psi = d.x_c[2];
-    let c0 = (t, *d);
+    let c0 = ctx(t, *d);
     let (half, full) = refgen.eval_x2(t + 0.5 * DT, t + DT, psi).unwrap();
-    let c_half = (t + 0.5 * DT, half);
-    let c1 = (t + DT, full);
+    let c_half = ctx(t + 0.5 * DT, half);
+    let c1 = ctx(t + DT, full);
     rk4_step(&f, s, DT, &c0, &c_half, &c1, work).unwrap();
-    c1.1
+    c1.xref
 }
 
 /// [`step`] compiled for AVX2, as `Simulator::run` does where the CPU has it.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-fn step_avx2<const N: usize, L: ClosedLoop<N>>(
+fn step_avx2<const N: usize, L: ClosedLoop<N, Env = StillAir>>(
     l: &L,
     refgen: &ReferenceGenerator,
     t: f64,
@@ -87,18 +96,18 @@ fn step_avx2<const N: usize, L: ClosedLoop<N>>(
 /// One right-hand side compiled for AVX2.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-fn rhs_avx2<const N: usize, L: ClosedLoop<N>>(
+fn rhs_avx2<const N: usize, L: ClosedLoop<N, Env = StillAir>>(
     l: &L,
     s: &SVector<f64, N>,
     d: &XRef,
     ds: &mut SVector<f64, N>,
 ) {
-    l.rhs::<Avx2>(T_STATE, s, d, ds).unwrap();
+    l.rhs::<Avx2>(&ctx(T_STATE, *d), s, ds).unwrap();
 }
 
 /// The build the simulator runs: [`step_avx2`] where the CPU has AVX2, [`step`] otherwise.
 #[inline(always)]
-fn step_dispatch<const N: usize, L: ClosedLoop<N>>(
+fn step_dispatch<const N: usize, L: ClosedLoop<N, Env = StillAir>>(
     l: &L,
     refgen: &ReferenceGenerator,
     t: f64,
@@ -117,7 +126,7 @@ fn step_dispatch<const N: usize, L: ClosedLoop<N>>(
 /// The integrated closed-loop state and the reference at `T_STATE` of the paper run, obtained
 /// through the `ClosedLoop` trait (so the bench does not depend on the internal state layout)
 /// and checked against the simulator's own trajectory.
-fn paper_state<const N: usize, L: ClosedLoop<N>>(
+fn paper_state<const N: usize, L: ClosedLoop<N, Env = StillAir>>(
     l: &L,
     scn: &Scenario,
 ) -> (SVector<f64, N>, XRef, ReferenceGenerator) {
@@ -125,7 +134,7 @@ fn paper_state<const N: usize, L: ClosedLoop<N>>(
     let refgen = sim.reference().clone();
     let (x0, y0) = (scn.initial.x(), scn.initial.y());
     let mut d = refgen.eval_x(0.0, x0[2]).unwrap();
-    let mut s = l.initial_state(&x0, &y0, &d);
+    let mut s = l.initial_state(&x0, &y0, &ctx(0.0, d)).unwrap();
     let n = (T_STATE / DT).round() as usize;
     let mut work = Rk4Work::default();
     for k in 0..n {
@@ -148,7 +157,7 @@ fn paper_state<const N: usize, L: ClosedLoop<N>>(
     (s, d, refgen)
 }
 
-fn bench_loop<const N: usize, L: ClosedLoop<N>>(
+fn bench_loop<const N: usize, L: ClosedLoop<N, Env = StillAir>>(
     c: &mut Criterion,
     name: &str,
     l: &L,
@@ -171,7 +180,7 @@ fn bench_loop<const N: usize, L: ClosedLoop<N>>(
                 black_box(&ds);
                 return;
             }
-            l.rhs::<Baseline>(black_box(T_STATE), black_box(&s), black_box(&d), &mut ds)
+            l.rhs::<Baseline>(black_box(&ctx(T_STATE, d)), black_box(&s), &mut ds)
                 .unwrap();
             black_box(&ds);
         })
@@ -242,11 +251,13 @@ fn benches(c: &mut Criterion) {
         unreachable!()
     };
     let plant = Plant::new(scn.plant, scn.model, scn.munk).unwrap();
-    let l = AdaptiveLoop {
+    let theta_hat0 = scn.theta_hat0;
+    let l: AdaptiveLoop = Loop::new(
         plant,
-        gains,
-        theta_hat0: scn.theta_hat0,
-    };
+        AdaptiveController { gains, theta_hat0 },
+        Ideal,
+        StillAir,
+    );
     bench_loop::<ADAPTIVE_N, _>(c, "adaptive_A", &l, scn);
 
     let scn = pid_scenario();
@@ -254,12 +265,12 @@ fn benches(c: &mut Criterion) {
         unreachable!()
     };
     let plant = Plant::new(scn.plant, scn.model, scn.munk).unwrap();
-    let l = PidLoop {
+    let l: PidLoop = Loop::new(
         plant,
-        gains,
-        theta_nom: scn.theta_hat0,
-        m_nom: mass_matrix(&scn.theta_hat0),
-    };
+        PidController::new(gains, scn.theta_hat0),
+        Ideal,
+        StillAir,
+    );
     bench_loop::<PID_N, _>(c, "pid_acceleration", &l, scn);
 }
 

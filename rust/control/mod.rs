@@ -1,13 +1,16 @@
-//! Controllers: the non-certainty-equivalence adaptive controller of spec section 6 and the PID
-//! baseline of spec section 7, both built on the tracking-error context of spec section 5.
+//! Controllers (each a [`Controller`], see [`controller`]): the non-certainty-equivalence
+//! adaptive controller of docs/model.md section 6, the PID baseline of section 7 and the open
+//! loop, all built on the tracking-error context of section 5.
 
 pub mod adaptive;
+pub mod controller;
+pub mod open_loop;
 pub mod pid;
-pub mod regressor;
 pub mod rows;
 pub mod tracking;
 
-pub use adaptive::{AdaptiveGains, AdaptiveOutput, AdaptiveState};
-pub use pid::{PidGains, PidMode};
-pub use regressor::Reg;
+pub use adaptive::{AdaptiveController, AdaptiveGains, AdaptiveOutput, AdaptiveState};
+pub use controller::{Command, ControlOutputs, Controller};
+pub use open_loop::OpenLoop;
+pub use pid::{PidController, PidGains, PidMode};
 pub use tracking::TrackingContext;

@@ -7,8 +7,9 @@
 //! * [`PidMode::Acceleration`]: computed torque with the nominal parameter vector
 //!   `thetahat(0)`: `tau = H u_pid + C1 z2 + C2`, body wrench `R^T tau` (default).
 
-use crate::control::rows;
+use crate::control::controller::{Command, ControlOutputs, Controller};
 use crate::control::tracking::TrackingContext;
+use crate::dynamics::rows;
 use crate::error::{check_finite, SimError};
 use crate::simd::Lane4;
 use crate::{Mat6, Vec6, Vec8};
@@ -101,6 +102,67 @@ pub fn computed_torque<V: Lane4>(
 ) -> Vec6 {
     let p = &ctx.kin.p;
     p.tr_mul_vec(&(m * (p.mul_vec(accel) - ctx.w()) - rows::mul_vec(&ctx.t_rows, theta)))
+}
+
+/// The PID baseline as a closed-loop [`Controller`]: its gains and, for the acceleration
+/// mode, the nominal parameters `thetahat(0)` and their mass matrix. State: `int z1 dt` (6).
+#[derive(Debug, Clone)]
+pub struct PidController {
+    pub gains: PidGains,
+    pub theta_nom: Vec8,
+    pub m_nom: Mat6,
+}
+
+impl PidController {
+    pub fn new(gains: PidGains, theta_nom: Vec8) -> Self {
+        PidController {
+            gains,
+            theta_nom,
+            m_nom: crate::dynamics::mass_matrix(&theta_nom),
+        }
+    }
+
+    #[inline(always)]
+    fn command<V: Lane4>(&self, ctx: &TrackingContext<V>, s: &[f64]) -> (Vec6, Command) {
+        let z1_int = Vec6::from_column_slice(&s[..6]);
+        let u_pid = self.gains.output(&ctx.z1, &z1_int, &ctx.z2);
+        let cmd = match self.gains.mode {
+            PidMode::Actuator => Command::Actuator(u_pid),
+            PidMode::Force => Command::Wrench(ctx.kin.r.tr_mul_vec(&u_pid)),
+            PidMode::Acceleration => {
+                let tau = computed_torque(ctx, &self.m_nom, &self.theta_nom, &u_pid);
+                Command::Wrench(ctx.kin.r.tr_mul_vec(&tau))
+            }
+        };
+        (u_pid, cmd)
+    }
+}
+
+impl Controller for PidController {
+    const N: usize = 6;
+
+    fn initial_state(&self, _ctx: &TrackingContext, s: &mut [f64]) {
+        s.fill(0.0);
+    }
+
+    #[inline(always)]
+    fn evaluate<V: Lane4>(&self, ctx: &TrackingContext<V>, s: &[f64], ds: &mut [f64]) -> Command {
+        ds[..6].copy_from_slice(ctx.z1.as_slice());
+        self.command(ctx, s).1
+    }
+
+    fn outputs(&self, ctx: &TrackingContext, s: &[f64]) -> ControlOutputs {
+        let (u_pid, command) = self.command(ctx, s);
+        ControlOutputs {
+            command,
+            raw: u_pid,
+            theta_est: self.theta_nom,
+        }
+    }
+
+    fn state_label(&self, i: usize) -> String {
+        format!("int_z1[{i}]")
+    }
 }
 
 #[cfg(test)]

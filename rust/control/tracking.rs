@@ -8,16 +8,17 @@
 //! 6-vector `w = P (Rdot y - xddot_c)`, `xddot_c = Rdot_c y_c + R_c ydot_c`, for which
 //! `-C1 z2 - C2 = P^T M w + P^T T theta` (derivation in `docs/derivations.md`).
 
-use crate::control::rows::{self, Rows};
+use crate::dynamics::rows::Rows;
+use crate::dynamics::PlantTerms;
 use crate::kinematics::{skew, Blk, Kinematics};
 use crate::reference::XRef;
 use crate::simd::{Lane4, F4};
-use crate::{Mat3, Vec3, Vec6};
+use crate::{Mat3, Vec6};
 
-/// Per-evaluation context shared by the controller and the plant: kinematics at the current
-/// state, `T(gamma, y)`, the tracking errors, `y` and `xddot_c` (the vector `w` of the
-/// module documentation is [`TrackingContext::w`], computed on demand: only the PID's
-/// computed-torque mode needs it).
+/// Per-evaluation context of the controllers: the plant's terms ([`PlantTerms`]: kinematics
+/// and `T(gamma, y)`, which the plant reuses), the tracking errors, `y` and `xddot_c` (the
+/// vector `w` of the module documentation is [`TrackingContext::w`], computed on demand: only
+/// the PID's computed-torque mode needs it).
 ///
 /// `V` is the lane type of `T`'s rows (the instruction-set build's, see [`crate::simd::Lane4`]).
 #[derive(Debug, Clone, Copy)]
@@ -49,16 +50,19 @@ impl<V: Lane4> TrackingContext<V> {
     /// The context with `T` on lanes `V`.
     #[inline(always)]
     pub fn on_lanes(x: &Vec6, y: &Vec6, d: &XRef, g_m_s2: f64, munk: bool) -> Self {
-        let gamma = Vec3::new(x[0], x[1], x[2]);
-        let omega = Vec3::new(y[0], y[1], y[2]);
-        let kin = Kinematics::on_lanes::<V>(&gamma, &omega);
-        let t_rows = rows::coriolis(&kin.trig, y, g_m_s2, munk);
+        Self::from_terms(PlantTerms::new(x, y, g_m_s2, munk), x, y, d)
+    }
+
+    /// The context from the plant's terms at the same `x`, `y`.
+    #[inline(always)]
+    pub fn from_terms(terms: PlantTerms<V>, x: &Vec6, y: &Vec6, d: &XRef) -> Self {
+        let PlantTerms { kin, t_rows } = terms;
         let z1 = x - d.x_c;
         let xdot = kin.r.mul_vec(y);
         let z2 = xdot - d.xdot_c;
         TrackingContext {
             kin,
-            p_rdot: Blk::new(p_rdot_gamma(&kin), skew(&omega)),
+            p_rdot: Blk::new(p_rdot_gamma(&kin), skew(&kin.omega)),
             t_rows,
             xdot,
             z1,
@@ -101,7 +105,7 @@ pub(crate) mod dense {
     //! Direct (dense, unoptimized) H, Hdot, C1, C2 of spec section 5 for the identity tests.
     use super::*;
     use crate::reference::Desired;
-    use crate::Mat6;
+    use crate::{Mat6, Vec3};
 
     pub struct Dense {
         pub h: Mat6,
@@ -129,6 +133,7 @@ pub(crate) mod dense {
 mod tests {
     use super::*;
     use crate::reference::{AttitudeMode, Helix, ReferenceGenerator, Trajectory};
+    use crate::Vec3;
     use std::sync::Arc;
 
     /// The structured `R_gamma^-1 Rdot_gamma` equals the dense product.

@@ -14,7 +14,8 @@
 use nalgebra::SVector;
 
 use crate::error::SimError;
-use crate::reference::XRef;
+use crate::simulator::environment::Environment;
+use crate::simulator::loops::StageCtx;
 #[cfg(target_arch = "x86_64")]
 use crate::simd::{cpu_has_avx2, Avx4};
 use crate::simulator::loops::ClosedLoop;
@@ -25,14 +26,17 @@ type BaseLanes = crate::simd::Sse4;
 #[cfg(not(target_arch = "x86_64"))]
 type BaseLanes = crate::simd::F4;
 
+/// The stage context of loop `L`.
+pub type Ctx<L, const N: usize> =
+    StageCtx<<<L as ClosedLoop<N>>::Env as Environment>::Stage>;
+
 /// One instruction-set build of a closed loop's right-hand side.
 pub trait Build {
     /// `lp`'s right-hand side ([`ClosedLoop::rhs_with`]) in this build's out-of-line copy.
     fn rhs<const N: usize, L: ClosedLoop<N>>(
         lp: &L,
-        t_s: f64,
+        c: &Ctx<L, N>,
         s: &SVector<f64, N>,
-        d: &XRef,
         ds: &mut SVector<f64, N>,
     ) -> Result<(), SimError>;
 }
@@ -46,24 +50,22 @@ pub struct Avx2;
 #[inline(never)]
 fn rhs_baseline<const N: usize, L: ClosedLoop<N>>(
     lp: &L,
-    t_s: f64,
+    c: &Ctx<L, N>,
     s: &SVector<f64, N>,
-    d: &XRef,
     ds: &mut SVector<f64, N>,
 ) -> Result<(), SimError> {
-    lp.rhs_with::<BaseLanes>(t_s, s, d, ds)
+    lp.rhs_with::<BaseLanes>(c, s, ds)
 }
 
 impl Build for Baseline {
     #[inline(always)]
     fn rhs<const N: usize, L: ClosedLoop<N>>(
         lp: &L,
-        t_s: f64,
+        c: &Ctx<L, N>,
         s: &SVector<f64, N>,
-        d: &XRef,
         ds: &mut SVector<f64, N>,
     ) -> Result<(), SimError> {
-        rhs_baseline(lp, t_s, s, d, ds)
+        rhs_baseline(lp, c, s, ds)
     }
 }
 
@@ -72,28 +74,26 @@ impl Build for Baseline {
 #[inline(never)]
 fn rhs_avx2<const N: usize, L: ClosedLoop<N>>(
     lp: &L,
-    t_s: f64,
+    c: &Ctx<L, N>,
     s: &SVector<f64, N>,
-    d: &XRef,
     ds: &mut SVector<f64, N>,
 ) -> Result<(), SimError> {
-    lp.rhs_with::<Avx4>(t_s, s, d, ds)
+    lp.rhs_with::<Avx4>(c, s, ds)
 }
 
 impl Build for Avx2 {
     #[inline(always)]
     fn rhs<const N: usize, L: ClosedLoop<N>>(
         lp: &L,
-        t_s: f64,
+        c: &Ctx<L, N>,
         s: &SVector<f64, N>,
-        d: &XRef,
         ds: &mut SVector<f64, N>,
     ) -> Result<(), SimError> {
         #[cfg(target_arch = "x86_64")]
         if cpu_has_avx2() {
             // SAFETY: the CPU has AVX2 (checked just above).
-            return unsafe { rhs_avx2(lp, t_s, s, d, ds) };
+            return unsafe { rhs_avx2(lp, c, s, ds) };
         }
-        rhs_baseline(lp, t_s, s, d, ds)
+        rhs_baseline(lp, c, s, ds)
     }
 }

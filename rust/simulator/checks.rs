@@ -8,6 +8,7 @@ use nalgebra::SVector;
 use crate::error::SimError;
 use crate::reference::{Desired, XRef};
 use crate::scenario::Limits;
+use crate::simulator::layout::{OMEGA, THETA, UPSILON, ZETA};
 use crate::simulator::loops::{ClosedLoop, Outputs};
 
 /// Checks after every step: finite states, Euler singularity, airspeed, divergence bounds.
@@ -41,14 +42,15 @@ pub(super) fn check_state<const N: usize, L: ClosedLoop<N>>(
             value: s[i],
         });
     }
-    if s[1].abs() >= lim.max_pitch_rad {
+    if s[THETA].abs() >= lim.max_pitch_rad {
         return Err(SimError::EulerSingularity {
             t_s,
-            theta_rad: s[1],
+            theta_rad: s[THETA],
             limit_rad: lim.max_pitch_rad,
         });
     }
-    let speed = (s[9] * s[9] + s[10] * s[10] + s[11] * s[11]).sqrt();
+    let (u, v, w) = (s[UPSILON], s[UPSILON + 1], s[UPSILON + 2]);
+    let speed = (u * u + v * v + w * w).sqrt();
     if speed < lim.min_airspeed_m_s {
         return Err(SimError::AirspeedTooLow {
             t_s,
@@ -64,7 +66,7 @@ pub(super) fn check_state<const N: usize, L: ClosedLoop<N>>(
             limit: lim.max_speed_m_s,
         });
     }
-    for i in 6..9 {
+    for i in OMEGA..OMEGA + 3 {
         if s[i].abs() > lim.max_rate_rad_s {
             return Err(SimError::Diverged {
                 t_s,
@@ -74,7 +76,7 @@ pub(super) fn check_state<const N: usize, L: ClosedLoop<N>>(
             });
         }
     }
-    for i in 3..6 {
+    for i in ZETA..ZETA + 3 {
         let e = s[i] - d.x_c[i];
         if e.abs() > lim.max_position_error_m {
             return Err(SimError::Diverged {
@@ -90,8 +92,9 @@ pub(super) fn check_state<const N: usize, L: ClosedLoop<N>>(
 
 /// No NaN or infinity may be recorded: the outputs and the reference of a sample must be finite.
 pub(super) fn check_outputs(t_s: f64, o: &Outputs, d: &Desired) -> Result<(), SimError> {
-    let signals: [(&str, &[f64]); 7] = [
+    let signals: [(&str, &[f64]); 8] = [
         ("u", o.u.as_slice()),
+        ("u_cmd", o.u_cmd.as_slice()),
         ("tau", o.raw.as_slice()),
         ("z1", o.z1.as_slice()),
         ("z2", o.z2.as_slice()),

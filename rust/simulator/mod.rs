@@ -8,10 +8,12 @@
 //!
 //! A failing run keeps what it recorded so far ([`RunResult::error`] says why it stopped).
 
+pub mod actuation;
 pub mod build;
 mod checks;
+pub mod environment;
+pub mod layout;
 pub mod loops;
-pub mod plant;
 mod record;
 
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
@@ -19,16 +21,19 @@ use std::sync::Arc;
 
 use nalgebra::SVector;
 
-pub use loops::{AdaptiveLoop, ClosedLoop, Outputs, PidLoop, ADAPTIVE_FULL_N, ADAPTIVE_N, PID_N};
-pub use plant::Plant;
+pub use crate::dynamics::Plant;
+pub use actuation::{Actuation, Ideal};
+pub use environment::{Environment, StillAir};
+pub use loops::{ClosedLoop, Loop, Outputs, StageCtx};
 pub use record::Record;
 
+use crate::control::{AdaptiveController, Controller, OpenLoop, PidController};
 use crate::error::SimError;
 use crate::integrator::{rk4_step, Rhs, Rk4Work};
 use crate::reference::{ReferenceGenerator, XRef};
 use crate::scenario::{ControllerConfig, Limits, Scenario};
 use crate::Vec6;
-use build::{Avx2, Baseline, Build};
+use build::{Avx2, Baseline, Build, Ctx};
 use checks::{check_outputs, check_state};
 use std::marker::PhantomData;
 
@@ -113,10 +118,43 @@ pub struct RunResult {
 /// (used for Ctrl-C and progress bars).
 pub type Hook<'a> = &'a mut dyn FnMut(usize, usize) -> Result<(), SimError>;
 
+/// States of the closed loop of controller `C` with ideal actuators.
+const fn ideal_n<C: Controller>() -> usize {
+    layout::n_states(C::N, Ideal::N)
+}
+
+/// States integrated by the adaptive loop (ideal actuators).
+pub const ADAPTIVE_N: usize = ideal_n::<AdaptiveController>();
+/// States of the adaptive loop in the documented layout (with the zero block of Yf).
+pub const ADAPTIVE_FULL_N: usize = layout::PLANT_N + AdaptiveController::FULL_N;
+/// States of the PID loop (ideal actuators).
+pub const PID_N: usize = ideal_n::<PidController>();
+
+/// A loop with ideal actuators in still air (the paper's).
+pub type IdealLoop<const N: usize, C> = Loop<N, C, Ideal, StillAir>;
+/// The paper's adaptive loop.
+pub type AdaptiveLoop = IdealLoop<ADAPTIVE_N, AdaptiveController>;
+/// The paper's PID loop.
+pub type PidLoop = IdealLoop<PID_N, PidController>;
+
+/// Every closed loop the simulator can run: one variant per combination of controller,
+/// actuation and environment (each a monomorphized, fully inlined right-hand side).
 #[derive(Debug, Clone)]
 enum LoopKind {
     Adaptive(AdaptiveLoop),
     Pid(PidLoop),
+    Open(IdealLoop<{ ideal_n::<OpenLoop>() }, OpenLoop>),
+}
+
+/// `$body` with `$l` bound to the loop of every variant.
+macro_rules! with_loop {
+    ($kind:expr, $l:ident => $body:expr) => {
+        match $kind {
+            LoopKind::Adaptive($l) => $body,
+            LoopKind::Pid($l) => $body,
+            LoopKind::Open($l) => $body,
+        }
+    };
 }
 
 /// A validated scenario, ready to run any number of times (runs do not mutate it).
@@ -133,18 +171,29 @@ impl Simulator {
         let refgen =
             ReferenceGenerator::new(Arc::clone(&scenario.trajectory), scenario.attitude_mode)?;
         let plant = Plant::new(scenario.plant, scenario.model, scenario.munk)?;
+        let theta_hat0 = scenario.theta_hat0;
         let kind = match scenario.controller {
-            ControllerConfig::Adaptive(gains) => LoopKind::Adaptive(AdaptiveLoop {
+            ControllerConfig::Adaptive(gains) => LoopKind::Adaptive(Loop::new(
                 plant,
-                gains,
-                theta_hat0: scenario.theta_hat0,
-            }),
-            ControllerConfig::Pid(gains) => LoopKind::Pid(PidLoop {
+                AdaptiveController { gains, theta_hat0 },
+                Ideal,
+                StillAir,
+            )),
+            ControllerConfig::Pid(gains) => LoopKind::Pid(Loop::new(
                 plant,
-                gains,
-                theta_nom: scenario.theta_hat0,
-                m_nom: crate::dynamics::mass_matrix(&scenario.theta_hat0),
-            }),
+                PidController::new(gains, theta_hat0),
+                Ideal,
+                StillAir,
+            )),
+            ControllerConfig::OpenLoop { u_trim } => LoopKind::Open(Loop::new(
+                plant,
+                OpenLoop {
+                    u_trim,
+                    theta_nom: theta_hat0,
+                },
+                Ideal,
+                StillAir,
+            )),
         };
         Ok(Simulator {
             scenario,
@@ -161,11 +210,15 @@ impl Simulator {
         &self.refgen
     }
 
-    /// Number of closed-loop states in the spec's layout (80 adaptive, 18 PID).
+    /// Number of closed-loop states in the documented layout (80 adaptive, 18 PID, 12 open loop,
+    /// plus the actuators' states).
     pub fn n_states(&self) -> usize {
-        match self.kind {
+        fn full<const N: usize, L: ClosedLoop<N>>(_: &L) -> usize {
+            N
+        }
+        match &self.kind {
             LoopKind::Adaptive(_) => ADAPTIVE_FULL_N,
-            LoopKind::Pid(_) => PID_N,
+            k => with_loop!(k, l => full(l)),
         }
     }
 
@@ -180,14 +233,7 @@ impl Simulator {
                 }
             }
         };
-        match &self.kind {
-            LoopKind::Adaptive(l) => {
-                run_loop(l, &self.refgen, &self.scenario, cfg, n_steps, chunk, hook)
-            }
-            LoopKind::Pid(l) => {
-                run_loop(l, &self.refgen, &self.scenario, cfg, n_steps, chunk, hook)
-            }
-        }
+        with_loop!(&self.kind, l => run_loop(l, &self.refgen, &self.scenario, cfg, n_steps, chunk, hook))
     }
 
     /// Run to the end (no hook).
@@ -201,14 +247,7 @@ impl Simulator {
         let n = cfg.n_steps()?;
         let mut out = Vec::with_capacity(n + 1);
         let mut push = |s: Vec<f64>| out.push(s);
-        match &self.kind {
-            LoopKind::Adaptive(l) => {
-                states_loop(l, &self.refgen, &self.scenario, cfg.dt_s, n, &mut push)?
-            }
-            LoopKind::Pid(l) => {
-                states_loop(l, &self.refgen, &self.scenario, cfg.dt_s, n, &mut push)?
-            }
-        }
+        with_loop!(&self.kind, l => states_loop(l, &self.refgen, &self.scenario, cfg.dt_s, n, &mut push))?;
         Ok(out)
     }
 }
@@ -224,16 +263,20 @@ fn integrate<const N: usize, L: ClosedLoop<N>>(
     on_step: &mut OnStep<N>,
 ) -> Result<(), SimError> {
     let (x0, y0): (Vec6, Vec6) = (scn.initial.x(), scn.initial.y());
-    let d = refgen.eval_x(0.0, x0[2])?;
-    let s = l.initial_state(&x0, &y0, &d);
-    check_state(l, 0.0, &s, &d, &scn.limits)?;
-    on_step(0, 0.0, &s, &d)?;
+    let c0 = StageCtx {
+        t_s: 0.0,
+        xref: refgen.eval_x(0.0, x0[2])?,
+        env: l.environment().stage_at(0.0),
+    };
+    let s = l.initial_state(&x0, &y0, &c0)?;
+    check_state(l, 0.0, &s, &c0.xref, &scn.limits)?;
+    on_step(0, 0.0, &s, &c0.xref)?;
     #[cfg(target_arch = "x86_64")]
     if crate::simd::avx2_enabled() {
         // SAFETY: the CPU has AVX2 (checked at run time by `avx2_enabled`).
-        return unsafe { steps_avx2(l, refgen, &scn.limits, dt, n, s, d, on_step) };
+        return unsafe { steps_avx2(l, refgen, &scn.limits, dt, n, s, c0, on_step) };
     }
-    steps::<N, L, Baseline>(l, refgen, &scn.limits, dt, n, s, d, on_step)
+    steps::<N, L, Baseline>(l, refgen, &scn.limits, dt, n, s, c0, on_step)
 }
 
 type OnStep<'a, const N: usize> =
@@ -253,22 +296,33 @@ fn steps<const N: usize, L: ClosedLoop<N>, B: Build>(
     dt: f64,
     n: usize,
     mut s: SVector<f64, N>,
-    mut d: XRef,
+    mut c0: Ctx<L, N>,
     on_step: &mut OnStep<N>,
 ) -> Result<(), SimError> {
     let f = LoopRhs::<L, B>::new(l);
     let mut work = Rk4Work::default();
+    let env = l.environment();
+    let mut stepper = env.stepper(dt);
     for k in 0..n {
         let t = k as f64 * dt;
         let t_next = (k + 1) as f64 * dt;
-        let psi = d.x_c[2];
-        let c0 = (t, d);
-        let (x_half, x1) = refgen.eval_x2(t + 0.5 * dt, t_next, psi)?;
-        let (c_half, c1) = ((t + 0.5 * dt, x_half), (t_next, x1));
+        let t_half = t + 0.5 * dt;
+        let (x_half, x1) = refgen.eval_x2(t_half, t_next, c0.xref.x_c[2])?;
+        let (e_half, e1) = env.advance(&mut stepper, k);
+        let c_half = StageCtx {
+            t_s: t_half,
+            xref: x_half,
+            env: e_half,
+        };
+        let c1 = StageCtx {
+            t_s: t_next,
+            xref: x1,
+            env: e1,
+        };
         rk4_step(&f, &mut s, dt, &c0, &c_half, &c1, &mut work)?;
-        d = c1.1;
-        check_state(l, t_next, &s, &d, lim)?;
-        on_step(k + 1, t_next, &s, &d)?;
+        check_state(l, t_next, &s, &c1.xref, lim)?;
+        on_step(k + 1, t_next, &s, &c1.xref)?;
+        c0 = c1;
     }
     Ok(())
 }
@@ -284,16 +338,11 @@ impl<'a, L, B> LoopRhs<'a, L, B> {
 }
 
 impl<const N: usize, L: ClosedLoop<N>, B: Build> Rhs<N> for LoopRhs<'_, L, B> {
-    type Ctx = (f64, XRef);
+    type Ctx = Ctx<L, N>;
     type Error = SimError;
     #[inline(always)]
-    fn eval(
-        &self,
-        c: &(f64, XRef),
-        x: &SVector<f64, N>,
-        ds: &mut SVector<f64, N>,
-    ) -> Result<(), SimError> {
-        self.0.rhs::<B>(c.0, x, &c.1, ds)
+    fn eval(&self, c: &Ctx<L, N>, x: &SVector<f64, N>, ds: &mut SVector<f64, N>) -> Result<(), SimError> {
+        self.0.rhs::<B>(c, x, ds)
     }
 }
 
@@ -307,10 +356,10 @@ fn steps_avx2<const N: usize, L: ClosedLoop<N>>(
     dt: f64,
     n: usize,
     s: SVector<f64, N>,
-    d: XRef,
+    c0: Ctx<L, N>,
     on_step: &mut OnStep<N>,
 ) -> Result<(), SimError> {
-    steps::<N, L, Avx2>(l, refgen, lim, dt, n, s, d, on_step)
+    steps::<N, L, Avx2>(l, refgen, lim, dt, n, s, c0, on_step)
 }
 
 fn run_loop<const N: usize, L: ClosedLoop<N>>(

@@ -49,7 +49,7 @@ impl Reg {
     }
 
     /// `self theta` (each row's dot product summed in two halves of four lanes, pairwise; the
-    /// same association as [`crate::control::rows::mul_vec`]).
+    /// same association as [`crate::dynamics::rows::mul_vec`]).
     #[inline(always)]
     pub fn mul_vec(&self, th: &Vec8) -> Vec6 {
         let t0 = F4::load(&th.as_slice()[0..4]);

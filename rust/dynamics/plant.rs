@@ -1,26 +1,18 @@
-//! The plant (true airship) and the actuation path between controller and plant.
+//! The plant (true airship): `ydot = M^-1 (T theta + wrench)` (docs/model.md section 3), and the
+//! conversions between a body wrench and the input vector `u` that the actuation models use.
 //!
-//! The controller commands a body wrench `F = N3 + B u` (N m, N, body frame) computed with its
-//! *model* parameters; the actuator vector is `u = B_model^-1 (F - N3_model)`. The plant
-//! then feels `N3_plant + B_plant u`. When the plant's and the model's aerodynamic and
-//! propeller data are identical ("matched"), that is exactly `F` and the solve is skipped in the
-//! hot loop (u is still computed for the record).
+//! A model-based controller commands a body wrench `F = N3 + B u` (N m, N, body frame)
+//! computed with its *model* parameters; the input vector is `u = B_model^-1 (F - N3_model)`.
+//! The plant then feels `N3_plant + B_plant u`. When the plant's and the model's aerodynamic
+//! and propeller data are identical ("matched"), that is exactly `F`, and the ideal actuation
+//! skips the solve in the hot loop (u is still computed for the record).
 
-use crate::control::rows::{self, Rows};
+use crate::dynamics::rows::{self, Rows};
 use crate::dynamics::{aero_forces, input_matrix, mass_matrix, AirData};
 use crate::error::SimError;
 use crate::params::AirshipParams;
 use crate::simd::Lane4;
 use crate::{Mat3, Mat6, Vec3, Vec6, Vec8};
-
-/// What the controller asks of the actuators.
-#[derive(Debug, Clone, Copy)]
-pub enum Command {
-    /// A body wrench `N3 + B u` to be realised.
-    Wrench(Vec6),
-    /// The actuator vector u itself.
-    Actuator(Vec6),
-}
 
 #[cold]
 fn singular_input(t_s: f64, q: f64, speed_m_s: f64) -> SimError {
@@ -110,7 +102,7 @@ impl Plant {
 
     /// B is singular without dynamic pressure (the control surfaces do nothing).
     #[inline(always)]
-    fn check_dynamic_pressure(&self, ad: &AirData, t_s: f64) -> Result<f64, SimError> {
+    pub fn check_dynamic_pressure(&self, ad: &AirData, t_s: f64) -> Result<f64, SimError> {
         let q = ad.q_pa(self.model.rho_kg_m3);
         if !(q > 0.0) {
             return Err(singular_input(t_s, q, ad.speed_m_s));
@@ -120,7 +112,7 @@ impl Plant {
 
     /// `u = B_model^-1 (F - N3_model)`.
     #[inline(always)]
-    fn u_for_wrench_at(&self, ad: &AirData, wrench: &Vec6, t_s: f64) -> Result<Vec6, SimError> {
+    pub fn u_for_wrench_at(&self, ad: &AirData, wrench: &Vec6, t_s: f64) -> Result<Vec6, SimError> {
         let q = self.check_dynamic_pressure(ad, t_s)?;
         let mut u = self.b1_inv_model * (wrench - aero_forces(&self.model, ad));
         u[4] /= q;
@@ -130,7 +122,7 @@ impl Plant {
 
     /// `N3_plant + B_plant u`.
     #[inline(always)]
-    fn wrench_of_u_at(&self, ad: &AirData, u: &Vec6) -> Vec6 {
+    pub fn wrench_of_u_at(&self, ad: &AirData, u: &Vec6) -> Vec6 {
         let q = ad.q_pa(self.prm.rho_kg_m3);
         let scaled = Vec6::new(u[0], u[1], u[2], u[3], q * u[4], q * u[5]);
         aero_forces(&self.prm, ad) + self.b1_plant * scaled
@@ -146,28 +138,21 @@ impl Plant {
         self.wrench_of_u_at(&AirData::new(y), u)
     }
 
-    /// The wrench the plant actually feels for a command (the air data are computed once and
-    /// shared by the model's and the plant's N3 and B).
+    /// The wrench the plant feels for a model-based wrench command `F` at air data `ad`:
+    /// `N3_plant + B_plant B_model^-1 (F - N3_model) = N3_plant + K (F - N3_model)` (one
+    /// constant matrix, no solve; `F` itself when [`Plant::matched`]).
     #[inline(always)]
-    pub fn applied_wrench(&self, y: &Vec6, cmd: &Command, t_s: f64) -> Result<Vec6, SimError> {
-        match cmd {
-            Command::Wrench(f) if self.matched => Ok(*f),
-            Command::Wrench(f) => {
-                let ad = AirData::new(y);
-                self.check_dynamic_pressure(&ad, t_s)?;
-                Ok(aero_forces(&self.prm, &ad) + self.k_cmd * (f - aero_forces(&self.model, &ad)))
-            }
-            Command::Actuator(u) => Ok(self.wrench_of_u(y, u)),
+    pub fn wrench_of_model_command(
+        &self,
+        ad: &AirData,
+        f: &Vec6,
+        t_s: f64,
+    ) -> Result<Vec6, SimError> {
+        if self.matched {
+            return Ok(*f);
         }
-    }
-
-    /// The actuator vector of a command (for the record).
-    #[inline(always)]
-    pub fn actuator_vector(&self, y: &Vec6, cmd: &Command, t_s: f64) -> Result<Vec6, SimError> {
-        match cmd {
-            Command::Wrench(f) => self.u_for_wrench(y, f, t_s),
-            Command::Actuator(u) => Ok(*u),
-        }
+        self.check_dynamic_pressure(ad, t_s)?;
+        Ok(aero_forces(&self.prm, ad) + self.k_cmd * (f - aero_forces(&self.model, ad)))
     }
 
     /// `ydot = M^-1 (T theta + wrench)`.
@@ -254,7 +239,9 @@ mod tests {
             let y = Vec6::new(0.01, -0.02, 0.03, speed, 0.4, -0.2);
             let f = Vec6::new(1e5, -2e6, 3e5, 4e4, -5e3, 6e4);
             let two_step = plant.wrench_of_u(&y, &plant.u_for_wrench(&y, &f, 0.0).unwrap());
-            let got = plant.applied_wrench(&y, &Command::Wrench(f), 0.0).unwrap();
+            let got = plant
+                .wrench_of_model_command(&AirData::new(&y), &f, 0.0)
+                .unwrap();
             assert!(
                 (got - two_step).amax() <= 1e-9 * two_step.amax(),
                 "{got} vs {two_step}"
@@ -262,7 +249,7 @@ mod tests {
         }
         let still = Vec6::zeros();
         assert!(matches!(
-            plant.applied_wrench(&still, &Command::Wrench(Vec6::zeros()), 1.5),
+            plant.wrench_of_model_command(&AirData::new(&still), &Vec6::zeros(), 1.5),
             Err(SimError::SingularInput { .. })
         ));
         assert!(matches!(

@@ -1,0 +1,107 @@
+//! The environment seam: the air the airship moves in.
+//!
+//! Still air ([`StillAir`], the paper's) leaves the plant of docs/model.md section 3 as it is: the
+//! integrated body velocity is the airspeed vector and the ground-relative one alike. With wind
+//! (docs/model.md section 11) the plant integrates the air-relative velocity `y_r`; the
+//! controller sees the ground-relative `y = [omega; v_r + R_g^T w]`, aerodynamics and `B` see
+//! `y_r`, and the plant's equation gains the wind's terms.
+//!
+//! An environment splits its work in two: the part that depends on time only is evaluated once
+//! per stage time by the step loop (like the reference: [`Environment::Stage`], advanced step by
+//! step with [`Environment::advance`], so that a turbulence realisation can rotate phasors
+//! instead of calling sin/cos), and the part that depends on the state is evaluated in the
+//! right-hand side ([`Environment::ground_velocity`], [`Environment::plant_ydot`]).
+//!
+//! Adding an environment model: a new file with a type implementing [`Environment`] and one line
+//! in the simulator's dispatch (`rust/simulator/mod.rs`).
+
+use std::fmt::Debug;
+
+use crate::dynamics::rows::Rows;
+use crate::dynamics::Plant;
+use crate::kinematics::Kinematics;
+use crate::simd::Lane4;
+use crate::Vec6;
+
+/// An environment model (see the module documentation).
+pub trait Environment: Debug + Clone + Send + Sync {
+    /// What the step loop evaluates once per stage time.
+    type Stage: Copy + Debug + Send + Sync;
+    /// Per-run state of the fixed-step evaluation.
+    type Stepper;
+    /// What [`Environment::ground_velocity`] passes on to [`Environment::plant_ydot`].
+    type Local: Copy;
+
+    /// The stage at any time (exact; for the start of a run, records and variable steps).
+    fn stage_at(&self, t_s: f64) -> Self::Stage;
+
+    /// The fixed-step evaluator of a run with step `dt_s` starting at t = 0.
+    fn stepper(&self, dt_s: f64) -> Self::Stepper;
+
+    /// The stages at `t_k + dt/2` and `t_k + dt` of step `k` (called for k = 0, 1, 2, ...).
+    fn advance(&self, st: &mut Self::Stepper, k: usize) -> (Self::Stage, Self::Stage);
+
+    /// The ground-relative body velocity at plant state `x`, air-relative body velocity
+    /// `y_air` and kinematics `kin` (of `x` and `y_air`'s `omega`).
+    fn ground_velocity(
+        &self,
+        stage: &Self::Stage,
+        x: &Vec6,
+        y_air: &Vec6,
+        kin: &Kinematics,
+    ) -> (Vec6, Self::Local);
+
+    /// `d y_air / dt` for the body wrench `wrench` (N3 + B u at the air data of `y_air`);
+    /// `t_rows` is `T(gamma, y)` at the ground-relative `y` (the controller's), `xdot` the
+    /// kinematics `R y`.
+    #[allow(clippy::too_many_arguments)]
+    fn plant_ydot<V: Lane4>(
+        &self,
+        plant: &Plant,
+        local: &Self::Local,
+        kin: &Kinematics,
+        t_rows: &Rows<V>,
+        y_air: &Vec6,
+        xdot: &Vec6,
+        wrench: &Vec6,
+    ) -> Vec6;
+}
+
+/// Still air: no wind.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct StillAir;
+
+impl Environment for StillAir {
+    type Stage = ();
+    type Stepper = ();
+    type Local = ();
+
+    #[inline(always)]
+    fn stage_at(&self, _t_s: f64) {}
+
+    fn stepper(&self, _dt_s: f64) {}
+
+    #[inline(always)]
+    fn advance(&self, _st: &mut (), _k: usize) -> ((), ()) {
+        ((), ())
+    }
+
+    #[inline(always)]
+    fn ground_velocity(&self, _: &(), _x: &Vec6, y_air: &Vec6, _kin: &Kinematics) -> (Vec6, ()) {
+        (*y_air, ())
+    }
+
+    #[inline(always)]
+    fn plant_ydot<V: Lane4>(
+        &self,
+        plant: &Plant,
+        _local: &(),
+        _kin: &Kinematics,
+        t_rows: &Rows<V>,
+        _y_air: &Vec6,
+        _xdot: &Vec6,
+        wrench: &Vec6,
+    ) -> Vec6 {
+        plant.ydot(t_rows, wrench)
+    }
+}
