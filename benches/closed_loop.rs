@@ -22,17 +22,15 @@ use std::time::{Duration, Instant};
 use criterion::{criterion_group, criterion_main, Criterion, SamplingMode, Throughput};
 use nalgebra::SVector;
 
-use stratotrack::control::{
-    AdaptiveController, AdaptiveGains, PidController, PidGains, PidMode,
-};
+use stratotrack::control::{AdaptiveController, AdaptiveGains, PidController, PidGains, PidMode};
 use stratotrack::integrator::{rk4_step, Rk4Work};
 use stratotrack::reference::{ReferenceGenerator, XRef};
 use stratotrack::scenario::{ControllerConfig, Scenario};
 use stratotrack::simd::avx2_enabled;
 use stratotrack::simulator::build::{Avx2, Baseline, Build};
 use stratotrack::simulator::{
-    AdaptiveLoop, ClosedLoop, Ideal, Loop, LoopRhs, PidLoop, Plant, RunConfig, Simulator,
-    StageCtx, StillAir, ADAPTIVE_N, PID_N,
+    AdaptiveLoop, ClosedLoop, Ideal, Loop, LoopRhs, PidLoop, Plant, RunConfig, Simulator, StageCtx,
+    StillAir, ADAPTIVE_N, PID_N,
 };
 
 /// The stage context of a still-air loop.

@@ -15,7 +15,9 @@ pub enum ControllerConfig {
     Adaptive(AdaptiveGains),
     Pid(PidGains),
     /// The input vector held at `u_trim` (docs/model.md section 3.6; zero: the passive airship).
-    OpenLoop { u_trim: Vec6 },
+    OpenLoop {
+        u_trim: Vec6,
+    },
 }
 
 /// Initial plant state (spec order: attitude, position, body rates, body velocity).

@@ -311,12 +311,14 @@ impl Controller for AdaptiveController {
 
 #[inline(always)]
 fn state_ref(s: &[f64]) -> &[f64; STATE_LEN] {
-    s.try_into().expect("the adaptive controller has STATE_LEN states")
+    s.try_into()
+        .expect("the adaptive controller has STATE_LEN states")
 }
 
 #[inline(always)]
 fn state_mut(s: &mut [f64]) -> &mut [f64; STATE_LEN] {
-    s.try_into().expect("the adaptive controller has STATE_LEN states")
+    s.try_into()
+        .expect("the adaptive controller has STATE_LEN states")
 }
 
 #[cfg(test)]

@@ -91,9 +91,8 @@ fn regressor_identity_at_random_states() {
                 let dense_y = regressor(&ctx, &g, &b).to_mat68();
                 assert!(dense_y.fixed_view::<3, 4>(3, 0).iter().all(|v| *v == 0.0));
                 let dn = dense::build(&x, &y, &d, &m, &n12);
-                let rhs = dn.h * (g.k_d * ctx.z2 + g.k_p * ctx.z1) + dn.hdot * b
-                    - dn.c1 * ctx.z2
-                    - dn.c2;
+                let rhs =
+                    dn.h * (g.k_d * ctx.z2 + g.k_p * ctx.z1) + dn.hdot * b - dn.c1 * ctx.z2 - dn.c2;
                 // Scale: the largest single term, so cancellation does not hide errors.
                 let scale = (dn.h * (g.k_d * ctx.z2 + g.k_p * ctx.z1))
                     .norm()
@@ -160,8 +159,7 @@ fn evaluate_matches_spec_formulas() {
         assert!((out.theta_est - est).norm() <= 1e-14 * est.norm());
         assert!((out.deriv.theta_hat - dth).norm() <= 1e-12 * dth.norm().max(1e-30));
         assert!(
-            (out.deriv.yf.to_mat68() - (ym - g.k_z * yfm)).abs().max()
-                <= 1e-12 * ym.abs().max()
+            (out.deriv.yf.to_mat68() - (ym - g.k_z * yfm)).abs().max() <= 1e-12 * ym.abs().max()
         );
     }
 }

@@ -87,7 +87,13 @@ pub struct Ideal;
 impl Actuation for Ideal {
     const N: usize = 0;
 
-    fn initial_state(&self, _: &Plant, _: &Command, _: &Vec6, _: &mut [f64]) -> Result<(), SimError> {
+    fn initial_state(
+        &self,
+        _: &Plant,
+        _: &Command,
+        _: &Vec6,
+        _: &mut [f64],
+    ) -> Result<(), SimError> {
         Ok(())
     }
 

@@ -14,11 +14,11 @@
 use nalgebra::SVector;
 
 use crate::error::SimError;
-use crate::simulator::environment::Environment;
-use crate::simulator::loops::StageCtx;
 #[cfg(target_arch = "x86_64")]
 use crate::simd::{cpu_has_avx2, Avx4};
+use crate::simulator::environment::Environment;
 use crate::simulator::loops::ClosedLoop;
+use crate::simulator::loops::StageCtx;
 
 /// The baseline build's lanes: two SSE2 registers on x86-64, the portable type elsewhere.
 #[cfg(target_arch = "x86_64")]
@@ -27,8 +27,7 @@ type BaseLanes = crate::simd::Sse4;
 type BaseLanes = crate::simd::F4;
 
 /// The stage context of loop `L`.
-pub type Ctx<L, const N: usize> =
-    StageCtx<<<L as ClosedLoop<N>>::Env as Environment>::Stage>;
+pub type Ctx<L, const N: usize> = StageCtx<<<L as ClosedLoop<N>>::Env as Environment>::Stage>;
 
 /// One instruction-set build of a closed loop's right-hand side.
 pub trait Build {

@@ -106,7 +106,12 @@ impl<const N: usize, C: Controller, A: Actuation, E: Environment> Loop<N, C, A, 
     const ACT: usize = layout::actuation(C::N);
 
     pub fn new(plant: Plant, controller: C, actuation: A, env: E) -> Self {
-        const { assert!(N == layout::n_states(C::N, A::N), "N must be 12 + C::N + A::N") };
+        const {
+            assert!(
+                N == layout::n_states(C::N, A::N),
+                "N must be 12 + C::N + A::N"
+            )
+        };
         Loop {
             plant,
             controller,
@@ -227,9 +232,13 @@ impl<const N: usize, C: Controller, A: Actuation, E: Environment> ClosedLoop<N>
         let env = self.env.stage_at(t_s);
         let (ctx, y_air, _) = self.context::<F4>(s, &d.xref(), &env);
         let o = self.controller.outputs(&ctx, Self::ctrl(s.as_slice()));
-        let inputs =
-            self.actuation
-                .inputs(&self.plant, &o.command, &y_air, Self::act(s.as_slice()), t_s)?;
+        let inputs = self.actuation.inputs(
+            &self.plant,
+            &o.command,
+            &y_air,
+            Self::act(s.as_slice()),
+            t_s,
+        )?;
         Ok(Outputs {
             z1: ctx.z1,
             z2: ctx.z2,

@@ -341,7 +341,12 @@ impl<const N: usize, L: ClosedLoop<N>, B: Build> Rhs<N> for LoopRhs<'_, L, B> {
     type Ctx = Ctx<L, N>;
     type Error = SimError;
     #[inline(always)]
-    fn eval(&self, c: &Ctx<L, N>, x: &SVector<f64, N>, ds: &mut SVector<f64, N>) -> Result<(), SimError> {
+    fn eval(
+        &self,
+        c: &Ctx<L, N>,
+        x: &SVector<f64, N>,
+        ds: &mut SVector<f64, N>,
+    ) -> Result<(), SimError> {
         self.0.rhs::<B>(c, x, ds)
     }
 }
