@@ -47,6 +47,9 @@ fn record_dict<'py>(py: Python<'py>, r: Record) -> PyResult<Bound<'py, PyDict>> 
     d.set_item("theta_est", array2(py, r.theta_est, n, 8)?)?;
     d.set_item("u", array2(py, r.u, n, 6)?)?;
     d.set_item("raw", array2(py, r.raw, n, 6)?)?;
+    d.set_item("u_cmd", array2(py, r.u_cmd, n, 6)?)?;
+    d.set_item("wind", array2(py, r.wind, n, 3)?)?;
+    d.set_item("air", array2(py, r.air, n, 3)?)?;
     Ok(d)
 }
 

@@ -92,13 +92,16 @@ pub(super) fn check_state<const N: usize, L: ClosedLoop<N>>(
 
 /// No NaN or infinity may be recorded: the outputs and the reference of a sample must be finite.
 pub(super) fn check_outputs(t_s: f64, o: &Outputs, d: &Desired) -> Result<(), SimError> {
-    let signals: [(&str, &[f64]); 8] = [
+    let air = [o.airspeed_m_s, o.alpha_rad, o.beta_rad];
+    let signals: [(&str, &[f64]); 10] = [
         ("u", o.u.as_slice()),
         ("u_cmd", o.u_cmd.as_slice()),
         ("tau", o.raw.as_slice()),
         ("z1", o.z1.as_slice()),
         ("z2", o.z2.as_slice()),
         ("theta_est", o.theta_est.as_slice()),
+        ("wind", o.wind_m_s.as_slice()),
+        ("air", &air),
         ("x_ref", d.x_c.as_slice()),
         ("y_ref", d.y_c.as_slice()),
     ];

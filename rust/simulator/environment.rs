@@ -21,7 +21,7 @@ use crate::dynamics::rows::Rows;
 use crate::dynamics::Plant;
 use crate::kinematics::Kinematics;
 use crate::simd::Lane4;
-use crate::Vec6;
+use crate::{Vec3, Vec6};
 
 /// An environment model (see the module documentation).
 pub trait Environment: Debug + Clone + Send + Sync {
@@ -50,6 +50,11 @@ pub trait Environment: Debug + Clone + Send + Sync {
         y_air: &Vec6,
         kin: &Kinematics,
     ) -> (Vec6, Self::Local);
+
+    /// The wind at stage `stage` and plant state `x` (NED, m/s; for the record).
+    fn wind_m_s(&self, _stage: &Self::Stage, _x: &Vec6) -> Vec3 {
+        Vec3::zeros()
+    }
 
     /// `d y_air / dt` for the body wrench `wrench` (N3 + B u at the air data of `y_air`);
     /// `t_rows` is `T(gamma, y)` at the ground-relative `y` (the controller's), `xdot` the

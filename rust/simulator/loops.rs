@@ -17,7 +17,7 @@
 use nalgebra::SVector;
 
 use crate::control::{Controller, TrackingContext};
-use crate::dynamics::{Plant, PlantTerms};
+use crate::dynamics::{AirData, Plant, PlantTerms};
 use crate::error::SimError;
 use crate::kinematics::Kinematics;
 use crate::reference::{Desired, XRef};
@@ -40,6 +40,12 @@ pub struct Outputs {
     /// The controller's own output ([`crate::control::ControlOutputs::raw`]).
     pub raw: Vec6,
     pub theta_est: Vec8,
+    /// Wind at the airship (NED, m/s; zero in still air).
+    pub wind_m_s: Vec3,
+    /// Air data of the air-relative velocity: airspeed (m/s), angle of attack and sideslip (rad).
+    pub airspeed_m_s: f64,
+    pub alpha_rad: f64,
+    pub beta_rad: f64,
 }
 
 /// The context of one right-hand-side evaluation: the stage time, the reference and the
@@ -239,6 +245,7 @@ impl<const N: usize, C: Controller, A: Actuation, E: Environment> ClosedLoop<N>
             Self::act(s.as_slice()),
             t_s,
         )?;
+        let ad = AirData::new(&y_air);
         Ok(Outputs {
             z1: ctx.z1,
             z2: ctx.z2,
@@ -246,6 +253,10 @@ impl<const N: usize, C: Controller, A: Actuation, E: Environment> ClosedLoop<N>
             u_cmd: inputs.u_cmd,
             raw: o.raw,
             theta_est: o.theta_est,
+            wind_m_s: self.env.wind_m_s(&env, &s.fixed_rows::<6>(X).into_owned()),
+            airspeed_m_s: ad.speed_m_s,
+            alpha_rad: ad.alpha_rad(),
+            beta_rad: ad.beta_rad(),
         })
     }
 

@@ -15,6 +15,7 @@ pub mod environment;
 pub mod layout;
 pub mod loops;
 mod record;
+pub mod wind;
 
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::Arc;
@@ -26,6 +27,7 @@ pub use actuation::{Actuation, Ideal};
 pub use environment::{Environment, StillAir};
 pub use loops::{ClosedLoop, Loop, Outputs, StageCtx};
 pub use record::Record;
+use wind::{AnyWindTime, Wind};
 
 use crate::control::{AdaptiveController, Controller, OpenLoop, PidController};
 use crate::error::SimError;
@@ -37,7 +39,7 @@ use build::{Avx2, Baseline, Build, Ctx};
 use checks::{check_outputs, check_state};
 use std::marker::PhantomData;
 
-/// Most samples one run may record (each sample holds 80 numbers): about 6.4 GB.
+/// Most samples one run may record (each sample holds 75 numbers): about 6 GB.
 pub const MAX_RECORDS: usize = 10_000_000;
 /// Most steps one run may take.
 pub const MAX_STEPS: u64 = 100_000_000_000;
@@ -138,13 +140,21 @@ pub type AdaptiveLoop = IdealLoop<ADAPTIVE_N, AdaptiveController>;
 pub type PidLoop = IdealLoop<PID_N, PidController>;
 
 /// Every closed loop the simulator can run: one variant per combination of controller,
-/// actuation and environment (each a monomorphized, fully inlined right-hand side).
+/// actuation and environment (each a monomorphized, fully inlined right-hand side). Matched once
+/// per run, so the variants' sizes do not matter.
 #[derive(Debug, Clone)]
+#[allow(clippy::large_enum_variant)]
 enum LoopKind {
     Adaptive(AdaptiveLoop),
     Pid(PidLoop),
     Open(IdealLoop<{ ideal_n::<OpenLoop>() }, OpenLoop>),
+    AdaptiveWind(WindLoop<ADAPTIVE_N, AdaptiveController>),
+    PidWind(WindLoop<PID_N, PidController>),
+    OpenWind(WindLoop<{ ideal_n::<OpenLoop>() }, OpenLoop>),
 }
+
+/// A loop with ideal actuators in wind.
+type WindLoop<const N: usize, C> = Loop<N, C, Ideal, Wind<AnyWindTime>>;
 
 /// `$body` with `$l` bound to the loop of every variant.
 macro_rules! with_loop {
@@ -153,8 +163,43 @@ macro_rules! with_loop {
             LoopKind::Adaptive($l) => $body,
             LoopKind::Pid($l) => $body,
             LoopKind::Open($l) => $body,
+            LoopKind::AdaptiveWind($l) => $body,
+            LoopKind::PidWind($l) => $body,
+            LoopKind::OpenWind($l) => $body,
         }
     };
+}
+
+/// The closed loop of a validated scenario.
+fn loop_kind(scn: &Scenario, plant: Plant) -> LoopKind {
+    /// The variant `$still` or `$wind` for controller `$c`.
+    macro_rules! pick {
+        ($c:expr, $still:ident, $wind:ident) => {
+            match &scn.wind {
+                None => LoopKind::$still(Loop::new(plant, $c, Ideal, StillAir)),
+                Some(w) => LoopKind::$wind(Loop::new(plant, $c, Ideal, w.clone())),
+            }
+        };
+    }
+    let theta_hat0 = scn.theta_hat0;
+    match scn.controller {
+        ControllerConfig::Adaptive(gains) => pick!(
+            AdaptiveController { gains, theta_hat0 },
+            Adaptive,
+            AdaptiveWind
+        ),
+        ControllerConfig::Pid(gains) => {
+            pick!(PidController::new(gains, theta_hat0), Pid, PidWind)
+        }
+        ControllerConfig::OpenLoop { u_trim } => pick!(
+            OpenLoop {
+                u_trim,
+                theta_nom: theta_hat0,
+            },
+            Open,
+            OpenWind
+        ),
+    }
 }
 
 /// A validated scenario, ready to run any number of times (runs do not mutate it).
@@ -171,30 +216,7 @@ impl Simulator {
         let refgen =
             ReferenceGenerator::new(Arc::clone(&scenario.trajectory), scenario.attitude_mode)?;
         let plant = Plant::new(scenario.plant, scenario.model, scenario.munk)?;
-        let theta_hat0 = scenario.theta_hat0;
-        let kind = match scenario.controller {
-            ControllerConfig::Adaptive(gains) => LoopKind::Adaptive(Loop::new(
-                plant,
-                AdaptiveController { gains, theta_hat0 },
-                Ideal,
-                StillAir,
-            )),
-            ControllerConfig::Pid(gains) => LoopKind::Pid(Loop::new(
-                plant,
-                PidController::new(gains, theta_hat0),
-                Ideal,
-                StillAir,
-            )),
-            ControllerConfig::OpenLoop { u_trim } => LoopKind::Open(Loop::new(
-                plant,
-                OpenLoop {
-                    u_trim,
-                    theta_nom: theta_hat0,
-                },
-                Ideal,
-                StillAir,
-            )),
-        };
+        let kind = loop_kind(&scenario, plant);
         Ok(Simulator {
             scenario,
             refgen,

@@ -20,9 +20,14 @@ pub struct Record {
     pub z2: Vec<f64>,
     /// thetahat + kappa (width 8).
     pub theta_est: Vec<f64>,
-    /// Actuator vector u and raw controller output (width 6 each).
+    /// Applied and commanded input vectors u, u_cmd and the controller's own output (width 6).
     pub u: Vec<f64>,
+    pub u_cmd: Vec<f64>,
     pub raw: Vec<f64>,
+    /// Wind at the airship (NED, m/s; width 3).
+    pub wind: Vec<f64>,
+    /// Airspeed (m/s), angle of attack and sideslip (rad) of the air-relative velocity (width 3).
+    pub air: Vec<f64>,
 }
 
 fn try_vec(n: usize) -> Result<Vec<f64>, SimError> {
@@ -51,7 +56,10 @@ impl Record {
             z2: try_vec(6 * n)?,
             theta_est: try_vec(8 * n)?,
             u: try_vec(6 * n)?,
+            u_cmd: try_vec(6 * n)?,
             raw: try_vec(6 * n)?,
+            wind: try_vec(3 * n)?,
+            air: try_vec(3 * n)?,
         })
     }
 
@@ -66,6 +74,10 @@ impl Record {
         self.z2.extend_from_slice(o.z2.as_slice());
         self.theta_est.extend_from_slice(o.theta_est.as_slice());
         self.u.extend_from_slice(o.u.as_slice());
+        self.u_cmd.extend_from_slice(o.u_cmd.as_slice());
         self.raw.extend_from_slice(o.raw.as_slice());
+        self.wind.extend_from_slice(o.wind_m_s.as_slice());
+        self.air
+            .extend_from_slice(&[o.airspeed_m_s, o.alpha_rad, o.beta_rad]);
     }
 }
