@@ -9,9 +9,6 @@
 //! The physics modules are free of pyo3; the Python binding lives in `python/` behind the
 //! `python` feature.
 
-// `!(x >= lo)` is used on purpose: unlike `x < lo` it is also true for NaN.
-#![allow(clippy::neg_cmp_op_on_partial_ord)]
-
 pub mod control;
 pub mod dynamics;
 pub mod error;

@@ -189,12 +189,16 @@ mod tests {
 
     #[test]
     fn validation_names_parameter() {
-        let mut p = AirshipParams::default();
-        p.y_p_m = 0.0;
+        let p = AirshipParams {
+            y_p_m: 0.0,
+            ..AirshipParams::default()
+        };
         let e = p.validate("plant").unwrap_err().to_string();
         assert!(e.contains("plant.y_p_m") && e.contains("singular"), "{e}");
-        let mut p = AirshipParams::default();
-        p.rho_kg_m3 = f64::NAN;
+        let p = AirshipParams {
+            rho_kg_m3: f64::NAN,
+            ..AirshipParams::default()
+        };
         assert!(p
             .validate("model")
             .unwrap_err()
