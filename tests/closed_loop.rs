@@ -151,6 +151,7 @@ fn b_equals_minus_hinv_yf_zy_along_uncertain_run() {
 /// * the non-matched path (model y_p = 3 (1 + 1e-15), which forces the plant to realise the
 ///   wrench through `u = B_model^-1 (F - N3_model)` and `N3_plant + B_plant u`): states equal to
 ///   the y_p = 10 run to 4.8e-14 block-relative (bound 1e-12).
+///
 /// Also: the round trip `N3 + B (B^-1 (F - N3)) == F` at a state of the run, for both y_p.
 #[test]
 fn states_do_not_depend_on_input_matrix_but_u_does() {
@@ -196,8 +197,10 @@ fn states_do_not_depend_on_input_matrix_but_u_does() {
     let y = Vec6::from_column_slice(&st[6..12]);
     let f = Vec6::new(1.0e5, -2.0e6, 3.0e5, 4.0e3, -5.0e3, 6.0e3);
     for yp in [10.0, 3.0] {
-        let mut prm = AirshipParams::default();
-        prm.y_p_m = yp;
+        let prm = AirshipParams {
+            y_p_m: yp,
+            ..AirshipParams::default()
+        };
         let plant = Plant::new(prm, prm, false).unwrap();
         let u = plant.u_for_wrench(&y, &f, 1.0).unwrap();
         let back = plant.wrench_of_u(&y, &u);
