@@ -12,8 +12,10 @@
 // `!(x >= lo)` is used on purpose: unlike `x < lo` it is also true for NaN.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+pub mod actuators;
 pub mod control;
 pub mod dynamics;
+pub mod environment;
 pub mod error;
 pub mod fastmath;
 pub mod integrator;

@@ -1,0 +1,532 @@
+//! Tests of the actuator model: pass-through, the lag's exponential to RK4 accuracy, exact
+//! rate limiting, angle wrapping, nearer-bound clamping, near-zero-thrust weighting, flags and
+//! validation.
+
+use std::f64::consts::PI;
+
+use nalgebra::SVector;
+
+use super::*;
+use crate::error::SimError;
+use crate::integrator::{rk4_step, Rhs, Rk4Work};
+use crate::Vec6;
+
+type V6 = SVector<f64, 6>;
+
+fn lag(tau: f64) -> ChannelDynamics {
+    ChannelDynamics {
+        lag_s: Some(tau),
+        rate: None,
+    }
+}
+
+fn lag_rate(tau: f64, r: f64) -> ChannelDynamics {
+    ChannelDynamics {
+        lag_s: Some(tau),
+        rate: Some(r),
+    }
+}
+
+/// Every limit set, none lagged.
+fn limited() -> ActuatorConfig {
+    ActuatorConfig {
+        thrust_max_n: Some(5000.0),
+        vectoring: VectoringRange::Arc {
+            min_rad: -1.0,
+            max_rad: 2.0,
+        },
+        rudder_max_rad: Some(0.4),
+        elevator_max_rad: Some(0.3),
+        ..ActuatorConfig::default()
+    }
+}
+
+fn u_of(f1: f64, f2: f64, mu1: f64, mu2: f64, dr: f64, de: f64) -> Vec6 {
+    input_of(&Vec6::new(f1, f2, mu1, mu2, dr, de))
+}
+
+fn bits(v: &Vec6) -> [u64; 6] {
+    std::array::from_fn(|j| v[j].to_bits())
+}
+
+/// Lag states integrated with a fixed command: the right-hand side is `lag_derivs`.
+struct LagRhs<'a> {
+    act: &'a Actuators,
+    u_cmd: Vec6,
+}
+
+impl Rhs<6> for LagRhs<'_> {
+    type Ctx = ();
+    type Error = ();
+    fn eval(&self, _: &(), x: &V6, out: &mut V6) -> Result<(), ()> {
+        let mut d = [0.0; 6];
+        self.act.lag_derivs(&self.u_cmd, &(*x).into(), &mut d);
+        *out = V6::from(d);
+        Ok(())
+    }
+}
+
+fn integrate(act: &Actuators, u_cmd: Vec6, x0: [f64; 6], h: f64, n: usize) -> Vec<[f64; 6]> {
+    let f = LagRhs { act, u_cmd };
+    let mut x = V6::from(x0);
+    let mut w = Rk4Work::default();
+    let mut out = vec![x0];
+    for _ in 0..n {
+        rk4_step(&f, &mut x, h, &(), &(), &(), &mut w).unwrap();
+        out.push(x.into());
+    }
+    out
+}
+
+#[test]
+fn limits_never_reached_pass_the_command_bit_for_bit() {
+    let act = Actuators::new(limited()).unwrap();
+    assert!(!act.any_lagged() && !act.is_ideal());
+    let junk = [1e9, -3.0, 7.0, 1e-300, -5.0, 2.0];
+    for k in 0..200 {
+        let x = k as f64;
+        let u = u_of(
+            4999.0 * (0.37 * x).sin().abs(),
+            1.0 + 3000.0 * (0.11 * x).cos().abs(),
+            -0.99 + 2.98 * (0.5 + 0.5 * (1.3 * x).sin()),
+            -0.99 + 2.98 * (0.5 + 0.5 * (0.7 * x).cos()),
+            0.399 * (0.3 * x).sin(),
+            -0.299 * (0.9 * x).cos(),
+        );
+        let (applied, flags) = act.applied_u(&u, &junk);
+        assert_eq!(bits(&applied), bits(&u), "case {k}");
+        assert_eq!(flags, Flags::default(), "case {k}");
+        let mut d = [1.0; 6];
+        let (applied2, flags2) = act.eval(&u, &junk, &mut d);
+        assert_eq!(bits(&applied2), bits(&u));
+        assert_eq!(flags2, Flags::default());
+        assert_eq!(d, [0.0; 6], "channels without lag have derivative 0");
+    }
+    let ideal = Actuators::new(ActuatorConfig::default()).unwrap();
+    assert!(ideal.is_ideal());
+    let u = Vec6::new(3.6e8, -1e4, 2.0, -7.0, 1e4, 27.0);
+    assert_eq!(bits(&ideal.applied_u(&u, &junk).0), bits(&u));
+}
+
+#[test]
+fn clipping_each_component() {
+    let act = Actuators::new(limited()).unwrap();
+    // Thrust only: scaled to F_max along the commanded direction.
+    let u = u_of(8000.0, 100.0, 0.5, 0.0, 0.0, 0.0);
+    let (a, fl) = act.applied_u(&u, &[0.0; 6]);
+    assert!(fl.at_position_limit(F1) && !fl.at_position_limit(F2));
+    assert_eq!(fl.position, 1 << F1);
+    assert!((a[0].hypot(a[2]) - 5000.0).abs() < 1e-9);
+    assert!((a[2].atan2(a[0]) - 0.5).abs() < 1e-14);
+    assert_eq!(bits(&Vec6::new(a[1], a[3], a[4], a[5], 0.0, 0.0))[..4], {
+        let b = bits(&u);
+        [b[1], b[3], b[4], b[5]]
+    });
+    // Angle outside the arc [-1, 2]: to the nearer bound, thrust kept.
+    let u = u_of(300.0, 200.0, -1.5, 2.9, 0.0, 0.0);
+    let (a, fl) = act.applied_u(&u, &[0.0; 6]);
+    assert_eq!(fl.position, (1 << MU1) | (1 << MU2));
+    let want = u_of(300.0, 200.0, -1.0, 2.0, 0.0, 0.0);
+    assert!((a - want).norm() < 1e-12, "{a} vs {want}");
+    // Both: F_max along the bound.
+    let u = u_of(9000.0, 0.0, -2.0, 0.0, 0.0, 0.0);
+    let (a, fl) = act.applied_u(&u, &[0.0; 6]);
+    assert_eq!(fl.position, (1 << F1) | (1 << MU1));
+    assert!((a - u_of(5000.0, 0.0, -1.0, 0.0, 0.0, 0.0)).norm() < 1e-9);
+    // Surfaces.
+    let u = Vec6::new(0.0, 0.0, 0.0, 0.0, -0.7, 0.31);
+    let (a, fl) = act.applied_u(&u, &[0.0; 6]);
+    assert_eq!(fl.position, (1 << RUDDER) | (1 << ELEVATOR));
+    assert_eq!((a[4], a[5]), (-0.4, 0.3));
+    let (sat, fl2) = act.saturated(&u_of(9000.0, 10.0, -2.0, 2.9, -0.7, 0.31));
+    assert_eq!(fl2.position, 0b11_1101);
+    assert!((sat - Vec6::new(5000.0, 10.0, -1.0, 2.0, -0.4, 0.3)).norm() < 1e-9);
+}
+
+/// The lagged channel `j` driven by a constant command follows `c + (a0 - c) exp(-t/tau)`,
+/// with RK4's global error `~ (t/tau) (h/tau)^4 / 120 |a0 - c|` and order 4.
+fn check_exponential(cfg: ActuatorConfig, j: usize, u_cmd: Vec6, a0: f64, c: f64, tau: f64) {
+    let act = Actuators::new(cfg).unwrap();
+    assert!(act.lagged(j) && act.any_lagged());
+    let mut x0 = act.initial_state(&u_cmd);
+    x0[j] = a0;
+    let t_end = 3.0 * tau;
+    let mut errs = Vec::new();
+    for n in [30usize, 60, 120] {
+        let h = t_end / n as f64;
+        let xs = integrate(&act, u_cmd, x0, h, n);
+        let mut worst: f64 = 0.0;
+        for (k, x) in xs.iter().enumerate() {
+            let t = k as f64 * h;
+            let want = c + (a0 - c) * (-t / tau).exp();
+            worst = worst.max((x[j] - want).abs());
+        }
+        let bound = 3.0 * (h / tau).powi(4) / 120.0 * (a0 - c).abs();
+        assert!(
+            worst <= bound,
+            "channel {j}, h {h}: error {worst:e} > {bound:e}"
+        );
+        errs.push(worst);
+    }
+    for w in errs.windows(2) {
+        let order = (w[0] / w[1]).log2();
+        assert!(
+            (order - 4.0).abs() < 0.2,
+            "channel {j}: order {order} ({errs:?})"
+        );
+    }
+}
+
+#[test]
+fn lagged_channels_follow_the_exponential() {
+    let tau = 0.8;
+    let cfg = ActuatorConfig {
+        thrust: lag(tau),
+        vectoring_dynamics: lag(tau),
+        rudder: lag(tau),
+        elevator: lag(tau),
+        ..ActuatorConfig::default()
+    };
+    // Thrust 1000 N at mu 0.3; the vectoring angle far above F_eps (weight 1).
+    let u = u_of(1000.0, 2500.0, 0.3, -2.0, 0.1, -0.2);
+    check_exponential(cfg, F1, u, 200.0, 1000.0, tau);
+    check_exponential(cfg, F2, u, 4000.0, 2500.0, tau);
+    check_exponential(cfg, MU1, u, -0.5, 0.3, tau);
+    check_exponential(cfg, MU2, u, -1.0, -2.0, tau);
+    check_exponential(cfg, RUDDER, u, -0.3, 0.1, tau);
+    check_exponential(cfg, ELEVATOR, u, 0.5, -0.2, tau);
+    // Lag towards the saturated command.
+    let sat = ActuatorConfig {
+        rudder_max_rad: Some(0.05),
+        ..cfg
+    };
+    check_exponential(sat, RUDDER, u, -0.3, 0.05, tau);
+}
+
+#[test]
+fn lagged_channels_drive_the_applied_input() {
+    let cfg = ActuatorConfig {
+        thrust: lag(1.0),
+        vectoring_dynamics: lag(1.0),
+        rudder: lag(1.0),
+        ..ActuatorConfig::default()
+    };
+    let act = Actuators::new(cfg).unwrap();
+    let u = u_of(1000.0, 2500.0, 0.3, -2.0, 0.1, -0.2);
+    let state = [800.0, 2600.0, 0.2, -2.1, 0.05, 99.0];
+    let (a, _) = act.applied_u(&u, &state);
+    let want = u_of(800.0, 2600.0, 0.2, -2.1, 0.05, -0.2);
+    assert!((a - want).norm() < 1e-12, "{a} vs {want}");
+    assert_eq!(
+        a[5].to_bits(),
+        u[5].to_bits(),
+        "the unlagged elevator passes"
+    );
+    // Only the thrust lagged: the commanded direction.
+    let only_f = Actuators::new(ActuatorConfig {
+        thrust: lag(1.0),
+        ..ActuatorConfig::default()
+    })
+    .unwrap();
+    let (a, _) = only_f.applied_u(&u, &state);
+    assert!((a - u_of(800.0, 2600.0, 0.3, -2.0, 0.1, -0.2)).norm() < 1e-12);
+    let a_rec = act.applied_actuators(&u, &state);
+    assert!((a_rec - Vec6::new(800.0, 2600.0, 0.2, -2.1, 0.05, -0.2)).norm() < 1e-15);
+    let c = act.commanded(&u);
+    assert!((c - Vec6::new(1000.0, 2500.0, 0.3, -2.0, 0.1, -0.2)).norm() < 1e-12);
+}
+
+#[test]
+fn rate_limited_channel_moves_at_exactly_its_rate() {
+    let (tau, r) = (0.5, 0.2);
+    let act = Actuators::new(ActuatorConfig {
+        rudder: lag_rate(tau, r),
+        thrust: lag_rate(2.0, 300.0),
+        ..ActuatorConfig::default()
+    })
+    .unwrap();
+    let u = u_of(1000.0, 0.0, 0.0, 0.0, 0.4, 0.0);
+    let x0 = [0.0, 0.0, 0.0, 0.0, -0.4, 0.0];
+    let h = 0.01;
+    // Rudder: the raw rate (0.4 - a)/0.5 exceeds 0.2 while a < 0.3, i.e. for t < 3.5 s;
+    // thrust: (1000 - F)/2 > 300 while F < 400, i.e. for t < 4/3 s.
+    let xs = integrate(&act, u, x0, h, 500);
+    for (k, x) in xs.iter().enumerate() {
+        let t = k as f64 * h;
+        if t <= 3.49 {
+            assert!((x[4] - (-0.4 + r * t)).abs() < 1e-13, "rudder at t = {t}");
+            let mut d = [0.0; 6];
+            let fl = act.lag_derivs(&u, x, &mut d);
+            assert!(fl.rate_limited(RUDDER) && d[4] == r);
+        }
+        if t <= 1.33 {
+            assert!((x[0] - 300.0 * t).abs() < 1e-9, "thrust at t = {t}");
+        }
+    }
+    // Afterwards the plain lag: monotone approach, no overshoot, flag off.
+    let last = xs.last().unwrap();
+    assert!(last[4] > 0.3 && last[4] < 0.4);
+    let mut d = [0.0; 6];
+    let fl = act.lag_derivs(&u, last, &mut d);
+    assert!(!fl.rate_limited(RUDDER) && !fl.rate_limited(F1) && fl.rate == 0);
+    assert!((d[4] - (0.4 - last[4]) / tau).abs() < 1e-15);
+    // Negative direction too.
+    let fl = act.lag_derivs(&-u, &[1000.0, 0.0, 0.0, 0.0, 0.4, 0.0], &mut d);
+    assert_eq!(d[4], -r);
+    assert!(fl.rate_limited(RUDDER));
+}
+
+#[test]
+fn vectoring_lag_wraps_the_angle_difference() {
+    let act = Actuators::new(ActuatorConfig {
+        vectoring_dynamics: lag(1.0),
+        ..ActuatorConfig::default()
+    })
+    .unwrap();
+    // Commanded pi - 0.1, state -pi + 0.1: the short way is through pi, -0.2 rad.
+    let u = u_of(1000.0, 1000.0, PI - 0.1, -(PI - 0.1), 0.0, 0.0);
+    let mut d = [0.0; 6];
+    act.lag_derivs(
+        &u,
+        &[0.0, 0.0, -PI + 0.1, PI - 0.1 + 4.0 * PI, 0.0, 0.0],
+        &mut d,
+    );
+    assert!((d[MU1] + 0.2).abs() < 1e-12, "{}", d[MU1]);
+    assert!((d[MU2] - 0.2).abs() < 1e-12, "{}", d[MU2]);
+    // With a limited arc the difference is plain (the state stays in the arc).
+    let arc = Actuators::new(ActuatorConfig {
+        vectoring: VectoringRange::Arc {
+            min_rad: -PI,
+            max_rad: PI,
+        },
+        vectoring_dynamics: lag(1.0),
+        ..ActuatorConfig::default()
+    })
+    .unwrap();
+    arc.lag_derivs(&u, &[0.0, 0.0, -PI + 0.1, 0.0, 0.0, 0.0], &mut d);
+    assert!((d[MU1] - (2.0 * PI - 0.2)).abs() < 1e-12, "{}", d[MU1]);
+    // Lag towards the nearer bound of a narrow arc.
+    let narrow = Actuators::new(ActuatorConfig {
+        vectoring: VectoringRange::Arc {
+            min_rad: -0.5,
+            max_rad: 0.5,
+        },
+        vectoring_dynamics: lag(2.0),
+        ..ActuatorConfig::default()
+    })
+    .unwrap();
+    let fl = narrow.lag_derivs(
+        &u_of(1000.0, 1000.0, 2.0, -3.0, 0.0, 0.0),
+        &[0.0; 6],
+        &mut d,
+    );
+    assert_eq!((d[MU1], d[MU2]), (0.25, -0.25));
+    assert_eq!(fl.position, (1 << MU1) | (1 << MU2));
+}
+
+#[test]
+fn near_zero_thrust_weights_the_vectoring_lag() {
+    let cfg = ActuatorConfig {
+        thrust_max_n: Some(1000.0),
+        vectoring_dynamics: lag(0.5),
+        ..ActuatorConfig::default()
+    };
+    let act = Actuators::new(cfg).unwrap();
+    assert_eq!(act.f_eps_n(), 10.0);
+    let mut d = [0.0; 6];
+    // F_cmd = 2.5 N = F_eps / 4: a quarter of the unweighted rate (1.0 - 0.0) / 0.5 = 2.
+    act.lag_derivs(&u_of(2.5, 20.0, 1.0, 1.0, 0.0, 0.0), &[0.0; 6], &mut d);
+    assert!((d[MU1] - 0.5).abs() < 1e-12, "{}", d[MU1]);
+    assert!((d[MU2] - 2.0).abs() < 1e-12, "above F_eps: weight 1");
+    act.lag_derivs(&Vec6::zeros(), &[0.0, 0.0, 1.0, -1.0, 0.0, 0.0], &mut d);
+    assert_eq!((d[MU1], d[MU2]), (0.0, 0.0), "no thrust, no slew");
+    let free = Actuators::new(ActuatorConfig {
+        thrust_max_n: None,
+        ..cfg
+    })
+    .unwrap();
+    assert_eq!(free.f_eps_n(), 100.0);
+    free.lag_derivs(&u_of(25.0, 100.0, 1.0, 1.0, 0.0, 0.0), &[0.0; 6], &mut d);
+    assert!((d[MU1] - 0.5).abs() < 1e-12 && (d[MU2] - 2.0).abs() < 1e-12);
+}
+
+#[test]
+fn initial_state_is_the_saturated_first_command() {
+    let act = Actuators::new(ActuatorConfig {
+        thrust: lag(1.0),
+        rudder: lag(1.0),
+        ..limited()
+    })
+    .unwrap();
+    let u = u_of(9000.0, 10.0, 0.5, 2.5, -3.0, 0.1);
+    let x0 = act.initial_state(&u);
+    assert!((Vec6::from(x0) - Vec6::new(5000.0, 10.0, 0.5, 2.0, -0.4, 0.1)).norm() < 1e-9);
+    let mut d = [0.0; 6];
+    act.lag_derivs(&u, &x0, &mut d);
+    assert_eq!(d, [0.0; 6], "settled: nothing moves");
+}
+
+fn config_error(cfg: ActuatorConfig) -> (String, String) {
+    match Actuators::new(cfg) {
+        Err(SimError::Config { param, reason, .. }) => (param, reason),
+        other => panic!("expected a configuration error, got {other:?}"),
+    }
+}
+
+#[test]
+fn validation_names_the_parameter() {
+    let d = ActuatorConfig::default();
+    let cases: Vec<(ActuatorConfig, &str)> = vec![
+        (
+            ActuatorConfig {
+                thrust_max_n: Some(-1.0),
+                ..d
+            },
+            "actuators.thrust_max_n",
+        ),
+        (
+            ActuatorConfig {
+                thrust_max_n: Some(f64::NAN),
+                ..d
+            },
+            "actuators.thrust_max_n",
+        ),
+        (
+            ActuatorConfig {
+                thrust_max_n: Some(f64::INFINITY),
+                ..d
+            },
+            "actuators.thrust_max_n",
+        ),
+        (
+            ActuatorConfig {
+                rudder_max_rad: Some(0.0),
+                ..d
+            },
+            "actuators.rudder_max_rad",
+        ),
+        (
+            ActuatorConfig {
+                elevator_max_rad: Some(-0.1),
+                ..d
+            },
+            "actuators.elevator_max_rad",
+        ),
+        (
+            ActuatorConfig {
+                thrust: lag(0.0),
+                ..d
+            },
+            "actuators.thrust_lag_s",
+        ),
+        (
+            ActuatorConfig {
+                rudder: lag(f64::NAN),
+                ..d
+            },
+            "actuators.rudder_lag_s",
+        ),
+        (
+            ActuatorConfig {
+                elevator: lag(-1.0),
+                ..d
+            },
+            "actuators.elevator_lag_s",
+        ),
+        (
+            ActuatorConfig {
+                vectoring_dynamics: lag_rate(1.0, 0.0),
+                ..d
+            },
+            "actuators.vectoring_rate_rad_s",
+        ),
+        (
+            ActuatorConfig {
+                thrust: lag_rate(1.0, f64::NAN),
+                ..d
+            },
+            "actuators.thrust_rate_n_s",
+        ),
+        (
+            ActuatorConfig {
+                rudder: ChannelDynamics {
+                    lag_s: None,
+                    rate: Some(1.0),
+                },
+                ..d
+            },
+            "actuators.rudder_rate_rad_s",
+        ),
+        (
+            ActuatorConfig {
+                vectoring: VectoringRange::Arc {
+                    min_rad: 1.0,
+                    max_rad: 0.0,
+                },
+                ..d
+            },
+            "actuators.vectoring_range_rad",
+        ),
+        (
+            ActuatorConfig {
+                vectoring: VectoringRange::Arc {
+                    min_rad: -4.0,
+                    max_rad: 4.0,
+                },
+                ..d
+            },
+            "actuators.vectoring_range_rad",
+        ),
+        (
+            ActuatorConfig {
+                vectoring: VectoringRange::Arc {
+                    min_rad: 5.0,
+                    max_rad: 7.0,
+                },
+                ..d
+            },
+            "actuators.vectoring_range_rad",
+        ),
+        (
+            ActuatorConfig {
+                vectoring: VectoringRange::Arc {
+                    min_rad: f64::NAN,
+                    max_rad: 1.0,
+                },
+                ..d
+            },
+            "actuators.vectoring_range_rad",
+        ),
+    ];
+    for (cfg, name) in cases {
+        let (param, reason) = config_error(cfg);
+        assert_eq!(param, name, "{reason}");
+    }
+    let (_, reason) = config_error(ActuatorConfig {
+        rudder: ChannelDynamics {
+            lag_s: None,
+            rate: Some(1.0),
+        },
+        ..d
+    });
+    assert!(reason.contains("needs a lag"), "{reason}");
+    assert_eq!(
+        AdaptWhenSaturated::parse("freeze").unwrap(),
+        AdaptWhenSaturated::Freeze
+    );
+    assert!(matches!(
+        AdaptWhenSaturated::parse("stop"),
+        Err(SimError::Config { param, .. }) if param == "actuators.adapt_when_saturated"
+    ));
+    // Valid edge cases.
+    for arc in [(-PI, PI), (0.3, 0.3), (-2.0 * PI, 0.0)] {
+        let cfg = ActuatorConfig {
+            vectoring: VectoringRange::Arc {
+                min_rad: arc.0,
+                max_rad: arc.1,
+            },
+            ..d
+        };
+        assert!(Actuators::new(cfg).is_ok(), "{arc:?}");
+    }
+}

@@ -1,0 +1,1 @@
+//! Wind (docs/model.md section 11).
