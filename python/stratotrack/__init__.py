@@ -40,6 +40,7 @@ from .scenario import (
     paper_scenario,
 )
 from .simulator import DEFAULT_DT_S, Simulator
+from .realism import ADAPT_MODES, Actuators, Dryden, Wind, WindSinusoids
 from .batch import DEFAULT_SPREAD, monte_carlo, run_batch
 
 __all__ = [
@@ -61,6 +62,11 @@ __all__ = [
     "PidGains",
     "InitialState",
     "Limits",
+    "Actuators",
+    "ADAPT_MODES",
+    "Wind",
+    "Dryden",
+    "WindSinusoids",
     "PAPER_THETA_HAT0",
     "PID_MODES",
     "THETA_LABELS",

@@ -9,12 +9,15 @@
 
 mod config;
 mod errors;
+mod realism;
 mod simulator;
 
 use pyo3::prelude::*;
 
 #[pymodule]
 mod _core {
+    #[pymodule_export]
+    use super::realism::{check_actuators, dryden_sinusoids, wind_eval};
     #[pymodule_export]
     use super::simulator::{run_batch, PySimulator};
 
