@@ -231,11 +231,15 @@ class WindSinusoids:
     def __post_init__(self) -> None:
         p = "wind.turbulence.terms"
         if isinstance(self.terms, (str, bytes)):
-            raise _err(p, self.terms, "must be a sequence of (axis, amplitude_m_s, omega_rad_s, phase_rad)")
+            raise _err(
+                p, self.terms, "must be a sequence of (axis, amplitude_m_s, omega_rad_s, phase_rad)"
+            )
         try:
             items = list(self.terms)
         except TypeError:
-            raise _err(p, self.terms, "must be a sequence of (axis, amplitude_m_s, omega_rad_s, phase_rad)") from None
+            raise _err(
+                p, self.terms, "must be a sequence of (axis, amplitude_m_s, omega_rad_s, phase_rad)"
+            ) from None
         if len(items) > MAX_WIND_SINUSOIDS:
             raise _err(p, len(items), f"at most {MAX_WIND_SINUSOIDS} terms")
         out = []
@@ -246,9 +250,13 @@ class WindSinusoids:
             try:
                 parts = list(t)
             except TypeError:
-                raise _err(name, t, "must be (axis, amplitude_m_s, omega_rad_s, phase_rad)") from None
+                raise _err(
+                    name, t, "must be (axis, amplitude_m_s, omega_rad_s, phase_rad)"
+                ) from None
             if len(parts) != 4:
-                raise _err(name, t, "must have 4 entries: (axis, amplitude_m_s, omega_rad_s, phase_rad)")
+                raise _err(
+                    name, t, "must have 4 entries: (axis, amplitude_m_s, omega_rad_s, phase_rad)"
+                )
             axis = parts[0]
             if isinstance(axis, bool) or axis not in (0, 1, 2):
                 raise _err(f"{name}.axis", axis, "must be 0 (north), 1 (east) or 2 (down)")
@@ -400,4 +408,4 @@ class Wind:
             raise _err("t_s", t_s, "must be finite numbers")
         zeta = (0.0, 0.0, -self.h_ref_m) if zeta_m is None else _vec("zeta_m", zeta_m, 3)
         zd = _vec("zetadot_m_s", zetadot_m_s, 3)
-        return _core.wind_eval(self.to_config(), t.tolist(), list(zeta), list(zd))  # type: ignore[no-any-return]
+        return _core.wind_eval(self.to_config(), t.tolist(), list(zeta), list(zd))

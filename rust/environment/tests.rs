@@ -44,14 +44,9 @@ fn dryden_amplitudes_give_sigma_squared_exactly() {
         let cfg = dryden(seed);
         let set = cfg.realise(&mean());
         assert_eq!(set.terms().len(), 3 * 64);
-        let var = set.variance();
-        for a in 0..3 {
+        for (a, var) in set.variance().iter().enumerate() {
             let s2 = cfg.sigma_m_s[a].powi(2);
-            assert!(
-                (var[a] - s2).abs() <= 1e-14 * s2,
-                "axis {a}: {} vs {s2}",
-                var[a]
-            );
+            assert!((var - s2).abs() <= 1e-14 * s2, "axis {a}: {var} vs {s2}");
         }
     }
 }
@@ -64,7 +59,7 @@ fn dryden_amplitudes_follow_the_spectrum() {
     let set = cfg.realise(&mean());
     for a in 0..3 {
         let terms = axis_terms(&set, a);
-        let mut seen = vec![false; 64];
+        let mut seen = [false; 64];
         let mut ratios = Vec::new();
         for t in &terms {
             let (k, e0, e1) = bin(&cfg, a, t.omega_rad_s);

@@ -293,6 +293,9 @@ pub fn dryden_sinusoids(wind_config: &Bound<'_, PyDict>) -> PyResult<Vec<(usize,
     })
 }
 
+/// Two (n, 3) arrays.
+type ArrayPair<'py> = (Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<f64>>);
+
 /// The wind `w(t, zeta)` and its rate along the path `wdot` (each an (n, 3) array, NED) at
 /// the times `t_s` for the position `zeta_m` and ground velocity `zetadot_m_s`, exactly
 /// evaluated.
@@ -302,7 +305,7 @@ pub fn wind_eval<'py>(
     t_s: Vec<f64>,
     zeta_m: [f64; 3],
     zetadot_m_s: [f64; 3],
-) -> PyResult<(Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<f64>>)> {
+) -> PyResult<ArrayPair<'py>> {
     let py = wind_config.py();
     let w = guarded(py, || wind(wind_config))?;
     let (z, zd) = (Vec3::from(zeta_m), Vec3::from(zetadot_m_s));

@@ -5,7 +5,6 @@ import math
 
 import numpy as np
 import pytest
-
 import stratotrack as st
 from stratotrack import _core
 from stratotrack.errors import ConfigurationError
@@ -95,9 +94,7 @@ def test_core_rejects_wrong_types():
 def dryden_wind(seed=7, mean=(3.0, 4.0, 0.0)):
     return st.Wind(
         mean_m_s=mean,
-        turbulence=st.Dryden(
-            sigma_m_s=(0.9, 1.3, 0.5), length_m=533.0, v_ref_m_s=10.0, seed=seed
-        ),
+        turbulence=st.Dryden(sigma_m_s=(0.9, 1.3, 0.5), length_m=533.0, v_ref_m_s=10.0, seed=seed),
     )
 
 
@@ -191,13 +188,46 @@ def test_wind_validation_names_the_parameter(make, param):
 @pytest.mark.parametrize(
     "turbulence, param",
     [
-        ({"kind": "dryden", "sigma_m_s": [-1.0, 0.9, 0.9], "length_m": [533.0] * 3, "v_ref_m_s": 10.0,
-          "seed": 0, "n_per_axis": 64, "band_v_per_l": [0.01, 100.0]}, "wind.turbulence.sigma_m_s[0]"),
-        ({"kind": "dryden", "sigma_m_s": [0.9] * 3, "length_m": [533.0, -1.0, 533.0], "v_ref_m_s": 10.0,
-          "seed": 0, "n_per_axis": 64, "band_v_per_l": [0.01, 100.0]}, "wind.turbulence.length_m[1]"),
-        ({"kind": "dryden", "sigma_m_s": [0.9] * 3, "length_m": [533.0] * 3, "v_ref_m_s": 10.0,
-          "seed": -3, "n_per_axis": 64, "band_v_per_l": [0.01, 100.0]}, "wind.turbulence.seed"),
-        ({"kind": "sinusoids", "terms": [[0, 1.0, "fast", 0.0]]}, "wind.turbulence.terms[0].omega_rad_s"),
+        (
+            {
+                "kind": "dryden",
+                "sigma_m_s": [-1.0, 0.9, 0.9],
+                "length_m": [533.0] * 3,
+                "v_ref_m_s": 10.0,
+                "seed": 0,
+                "n_per_axis": 64,
+                "band_v_per_l": [0.01, 100.0],
+            },
+            "wind.turbulence.sigma_m_s[0]",
+        ),
+        (
+            {
+                "kind": "dryden",
+                "sigma_m_s": [0.9] * 3,
+                "length_m": [533.0, -1.0, 533.0],
+                "v_ref_m_s": 10.0,
+                "seed": 0,
+                "n_per_axis": 64,
+                "band_v_per_l": [0.01, 100.0],
+            },
+            "wind.turbulence.length_m[1]",
+        ),
+        (
+            {
+                "kind": "dryden",
+                "sigma_m_s": [0.9] * 3,
+                "length_m": [533.0] * 3,
+                "v_ref_m_s": 10.0,
+                "seed": -3,
+                "n_per_axis": 64,
+                "band_v_per_l": [0.01, 100.0],
+            },
+            "wind.turbulence.seed",
+        ),
+        (
+            {"kind": "sinusoids", "terms": [[0, 1.0, "fast", 0.0]]},
+            "wind.turbulence.terms[0].omega_rad_s",
+        ),
         ({"kind": "gusty"}, "wind.turbulence.kind"),
     ],
 )
