@@ -9,8 +9,10 @@
 //! The physics modules are free of pyo3; the Python binding lives in `python/` behind the
 //! `python` feature.
 
+pub mod actuators;
 pub mod control;
 pub mod dynamics;
+pub mod environment;
 pub mod error;
 pub mod fastmath;
 pub mod integrator;
