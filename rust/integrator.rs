@@ -41,6 +41,49 @@ pub trait Rhs<const N: usize> {
     ) -> Result<(), Self::Error>;
 }
 
+/// A right-hand side that also reports something about its evaluation (for the closed loop:
+/// which actuators are at a limit). [`rk4_step_info`] returns what the first stage (at the
+/// start of the step) reported.
+pub trait RhsInfo<const N: usize>: Rhs<N> {
+    type Info;
+    fn eval_info(
+        &self,
+        ctx: &Self::Ctx,
+        x: &SVector<f64, N>,
+        out: &mut SVector<f64, N>,
+    ) -> Result<Self::Info, Self::Error>;
+}
+
+/// A right-hand side reporting nothing.
+struct NoInfo<'a, F>(&'a F);
+
+impl<const N: usize, F: Rhs<N>> Rhs<N> for NoInfo<'_, F> {
+    type Ctx = F::Ctx;
+    type Error = F::Error;
+    #[inline(always)]
+    fn eval(
+        &self,
+        c: &F::Ctx,
+        x: &SVector<f64, N>,
+        out: &mut SVector<f64, N>,
+    ) -> Result<(), F::Error> {
+        self.0.eval(c, x, out)
+    }
+}
+
+impl<const N: usize, F: Rhs<N>> RhsInfo<N> for NoInfo<'_, F> {
+    type Info = ();
+    #[inline(always)]
+    fn eval_info(
+        &self,
+        c: &F::Ctx,
+        x: &SVector<f64, N>,
+        out: &mut SVector<f64, N>,
+    ) -> Result<(), F::Error> {
+        self.0.eval(c, x, out)
+    }
+}
+
 /// One RK4 step of `x' = f(ctx, x)` with contexts at `t`, `t + h/2` and `t + h`. `x` is
 /// advanced in place, and only when all four stages succeeded (on an error it keeps the
 /// state at `t`).
@@ -58,10 +101,24 @@ pub fn rk4_step<const N: usize, F: Rhs<N>>(
     c1: &F::Ctx,
     w: &mut Rk4Work<N>,
 ) -> Result<(), F::Error> {
+    rk4_step_info(&NoInfo(f), x, h, c0, c_half, c1, w)
+}
+
+/// [`rk4_step`], returning what the first stage's evaluation reported.
+#[inline(always)]
+pub fn rk4_step_info<const N: usize, F: RhsInfo<N>>(
+    f: &F,
+    x: &mut SVector<f64, N>,
+    h: f64,
+    c0: &F::Ctx,
+    c_half: &F::Ctx,
+    c1: &F::Ctx,
+    w: &mut Rk4Work<N>,
+) -> Result<F::Info, F::Error> {
     let hh = 0.5 * h;
     let [k1, k2, k3, k4] = &mut w.k;
     let stage = &mut w.stage;
-    f.eval(c0, x, k1)?;
+    let info = f.eval_info(c0, x, k1)?;
     axpy_into(stage, x, hh, k1);
     f.eval(c_half, stage, k2)?;
     axpy_into(stage, x, hh, k2);
@@ -72,7 +129,7 @@ pub fn rk4_step<const N: usize, F: Rhs<N>>(
     for i in 0..N {
         x[i] += (k1[i] + (k2[i] + k3[i]) * 2.0 + k4[i]) * h6;
     }
-    Ok(())
+    Ok(info)
 }
 
 /// `out = x + k a` (the stage state).

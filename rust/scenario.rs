@@ -3,11 +3,12 @@
 
 use std::sync::Arc;
 
+use crate::actuators::Actuators;
 use crate::control::{AdaptiveGains, PidGains};
+use crate::environment::Wind;
 use crate::error::{check_finite, check_positive, SimError};
 use crate::params::AirshipParams;
 use crate::reference::{AttitudeMode, Helix, Trajectory};
-use crate::simulator::wind::{AnyWindTime, Wind};
 use crate::{Vec3, Vec6, Vec8};
 
 /// Which controller closes the loop.
@@ -109,8 +110,10 @@ pub struct Scenario {
     /// Add the Munk moment to T (plant and regressor alike).
     pub munk: bool,
     pub limits: Limits,
+    /// Physical actuators (docs/model.md section 10); `None`: ideal (the paper).
+    pub actuators: Option<Actuators>,
     /// Wind (docs/model.md section 11); `None`: still air (the paper).
-    pub wind: Option<Wind<AnyWindTime>>,
+    pub wind: Option<Wind>,
 }
 
 /// The paper's initial estimate thetahat(0).
@@ -129,6 +132,7 @@ impl Scenario {
             theta_hat0: Vec8::from(PAPER_THETA_HAT0),
             munk: false,
             limits: Limits::default(),
+            actuators: None,
             wind: None,
         }
     }
@@ -189,9 +193,6 @@ impl Scenario {
             {
                 return Err(SimError::config("theta_hat0", "nominal", "the nominal mass matrix M(theta_hat0) must be positive definite for the PID acceleration mode"));
             }
-        }
-        if let Some(w) = &self.wind {
-            w.validate()?;
         }
         self.limits.validate()
     }

@@ -292,6 +292,7 @@ pub fn scenario(d: &Bound<'_, PyDict>) -> Result<Scenario, SimError> {
         theta_hat0: Vec8::from(arr_at::<8>(d, "theta_hat0", "")?),
         munk: bool_at(d, "munk", "")?,
         limits,
+        actuators: None,
         wind: None,
     };
     scn.validate()?;

@@ -12,25 +12,30 @@
 
 use std::fmt::Debug;
 
+pub use crate::actuators::Flags;
 use crate::control::Command;
 use crate::dynamics::Plant;
 use crate::error::SimError;
 use crate::Vec6;
 
-/// The wrench of one evaluation and whether an actuator is at a limit.
+/// The wrench of one evaluation and which actuators are at a limit.
 #[derive(Debug, Clone, Copy)]
 pub struct Actuated {
     /// Body wrench `N3 + B u` on the plant (N m, N).
     pub wrench: Vec6,
-    /// Some channel is at a position or rate limit (for `adapt_when_saturated = "freeze"`).
-    pub saturated: bool,
+    /// Channels at a position or rate limit (any: `adapt_when_saturated = "freeze"` holds the
+    /// estimate; at the first stage of a step they are counted for the record).
+    pub flags: Flags,
 }
 
-/// Commanded and applied input vectors of one evaluation (for the record).
+/// Commanded and applied input vectors and physical actuators of one evaluation (for the
+/// record): `a = [F_1, F_2, mu_1, mu_2, delta_R, delta_E]` (N, rad).
 #[derive(Debug, Clone, Copy)]
 pub struct Inputs {
     pub u_cmd: Vec6,
     pub u: Vec6,
+    pub a_cmd: Vec6,
+    pub a: Vec6,
 }
 
 /// An actuation model (see the module documentation).
@@ -84,6 +89,21 @@ pub trait Actuation: Debug + Clone + Send + Sync {
 #[derive(Debug, Clone, Copy, Default)]
 pub struct Ideal;
 
+impl Ideal {
+    /// The wrench of a command realised exactly (also the physical actuators' wrench when no
+    /// channel is lagged or clipped, so that limits that are never reached change nothing).
+    #[inline(always)]
+    pub fn wrench(plant: &Plant, cmd: &Command, y_air: &Vec6, t_s: f64) -> Result<Vec6, SimError> {
+        Ok(match cmd {
+            Command::Wrench(f) if plant.matched => *f,
+            Command::Wrench(f) => {
+                plant.wrench_of_model_command(&crate::dynamics::AirData::new(y_air), f, t_s)?
+            }
+            Command::Actuator(u) => plant.wrench_of_u(y_air, u),
+        })
+    }
+}
+
 impl Actuation for Ideal {
     const N: usize = 0;
 
@@ -107,16 +127,10 @@ impl Actuation for Ideal {
         _ds: &mut [f64],
         t_s: f64,
     ) -> Result<Actuated, SimError> {
-        let wrench = match cmd {
-            Command::Wrench(f) if plant.matched => *f,
-            Command::Wrench(f) => {
-                plant.wrench_of_model_command(&crate::dynamics::AirData::new(y_air), f, t_s)?
-            }
-            Command::Actuator(u) => plant.wrench_of_u(y_air, u),
-        };
+        let wrench = Ideal::wrench(plant, cmd, y_air, t_s)?;
         Ok(Actuated {
             wrench,
-            saturated: false,
+            flags: Flags::default(),
         })
     }
 
@@ -132,6 +146,12 @@ impl Actuation for Ideal {
             Command::Wrench(f) => plant.u_for_wrench(y_air, f, t_s)?,
             Command::Actuator(u) => *u,
         };
-        Ok(Inputs { u_cmd: u, u })
+        let a = crate::dynamics::actuators(&u);
+        Ok(Inputs {
+            u_cmd: u,
+            u,
+            a_cmd: a,
+            a,
+        })
     }
 }

@@ -16,6 +16,7 @@ use nalgebra::SVector;
 use crate::error::SimError;
 #[cfg(target_arch = "x86_64")]
 use crate::simd::{cpu_has_avx2, Avx4};
+use crate::simulator::actuation::Flags;
 use crate::simulator::environment::Environment;
 use crate::simulator::loops::ClosedLoop;
 use crate::simulator::loops::StageCtx;
@@ -37,7 +38,7 @@ pub trait Build {
         c: &Ctx<L, N>,
         s: &SVector<f64, N>,
         ds: &mut SVector<f64, N>,
-    ) -> Result<(), SimError>;
+    ) -> Result<Flags, SimError>;
 }
 
 /// The baseline x86-64 (SSE2) build, also the only one on other architectures.
@@ -52,7 +53,7 @@ fn rhs_baseline<const N: usize, L: ClosedLoop<N>>(
     c: &Ctx<L, N>,
     s: &SVector<f64, N>,
     ds: &mut SVector<f64, N>,
-) -> Result<(), SimError> {
+) -> Result<Flags, SimError> {
     lp.rhs_with::<BaseLanes>(c, s, ds)
 }
 
@@ -63,7 +64,7 @@ impl Build for Baseline {
         c: &Ctx<L, N>,
         s: &SVector<f64, N>,
         ds: &mut SVector<f64, N>,
-    ) -> Result<(), SimError> {
+    ) -> Result<Flags, SimError> {
         rhs_baseline(lp, c, s, ds)
     }
 }
@@ -76,7 +77,7 @@ fn rhs_avx2<const N: usize, L: ClosedLoop<N>>(
     c: &Ctx<L, N>,
     s: &SVector<f64, N>,
     ds: &mut SVector<f64, N>,
-) -> Result<(), SimError> {
+) -> Result<Flags, SimError> {
     lp.rhs_with::<Avx4>(c, s, ds)
 }
 
@@ -87,7 +88,7 @@ impl Build for Avx2 {
         c: &Ctx<L, N>,
         s: &SVector<f64, N>,
         ds: &mut SVector<f64, N>,
-    ) -> Result<(), SimError> {
+    ) -> Result<Flags, SimError> {
         #[cfg(target_arch = "x86_64")]
         if cpu_has_avx2() {
             // SAFETY: the CPU has AVX2 (checked just above).

@@ -19,6 +19,7 @@ use std::fmt::Debug;
 
 use crate::dynamics::rows::Rows;
 use crate::dynamics::Plant;
+use crate::error::SimError;
 use crate::kinematics::Kinematics;
 use crate::simd::Lane4;
 use crate::{Vec3, Vec6};
@@ -36,7 +37,7 @@ pub trait Environment: Debug + Clone + Send + Sync {
     fn stage_at(&self, t_s: f64) -> Self::Stage;
 
     /// The fixed-step evaluator of a run with step `dt_s` starting at t = 0.
-    fn stepper(&self, dt_s: f64) -> Self::Stepper;
+    fn stepper(&self, dt_s: f64) -> Result<Self::Stepper, SimError>;
 
     /// The stages at `t_k + dt/2` and `t_k + dt` of step `k` (called for k = 0, 1, 2, ...).
     fn advance(&self, st: &mut Self::Stepper, k: usize) -> (Self::Stage, Self::Stage);
@@ -84,7 +85,9 @@ impl Environment for StillAir {
     #[inline(always)]
     fn stage_at(&self, _t_s: f64) {}
 
-    fn stepper(&self, _dt_s: f64) {}
+    fn stepper(&self, _dt_s: f64) -> Result<(), SimError> {
+        Ok(())
+    }
 
     #[inline(always)]
     fn advance(&self, _st: &mut (), _k: usize) -> ((), ()) {

@@ -22,7 +22,7 @@ use crate::error::SimError;
 use crate::kinematics::Kinematics;
 use crate::reference::{Desired, XRef};
 use crate::simd::{Lane4, F4};
-use crate::simulator::actuation::Actuation;
+use crate::simulator::actuation::{Actuation, Flags};
 use crate::simulator::build::Build;
 use crate::simulator::environment::Environment;
 use crate::simulator::layout::{self, CONTROLLER, PLANT_N, X, Y};
@@ -40,6 +40,9 @@ pub struct Outputs {
     /// The controller's own output ([`crate::control::ControlOutputs::raw`]).
     pub raw: Vec6,
     pub theta_est: Vec8,
+    /// Commanded and applied physical actuators `[F_1, F_2, mu_1, mu_2, delta_R, delta_E]`.
+    pub a_cmd: Vec6,
+    pub a: Vec6,
     /// Wind at the airship (NED, m/s; zero in still air).
     pub wind_m_s: Vec3,
     /// Air data of the air-relative velocity: airspeed (m/s), angle of attack and sideslip (rad).
@@ -70,13 +73,14 @@ pub trait ClosedLoop<const N: usize>: Sync {
         c0: &StageCtx<<Self::Env as Environment>::Stage>,
     ) -> Result<SVector<f64, N>, SimError>;
     /// Write the time derivative of state `s` at stage `c` into `ds`, with the four-lane
-    /// arithmetic on lanes `V` (inlined into each build's copy, [`Build::rhs`]).
+    /// arithmetic on lanes `V` (inlined into each build's copy, [`Build::rhs`]); returns the
+    /// actuators at a limit.
     fn rhs_with<V: Lane4>(
         &self,
         c: &StageCtx<<Self::Env as Environment>::Stage>,
         s: &SVector<f64, N>,
         ds: &mut SVector<f64, N>,
-    ) -> Result<(), SimError>;
+    ) -> Result<Flags, SimError>;
     /// [`ClosedLoop::rhs_with`] in the instruction-set build `B` (its out-of-line copy).
     #[inline(always)]
     fn rhs<B: Build>(
@@ -84,7 +88,7 @@ pub trait ClosedLoop<const N: usize>: Sync {
         c: &StageCtx<<Self::Env as Environment>::Stage>,
         s: &SVector<f64, N>,
         ds: &mut SVector<f64, N>,
-    ) -> Result<(), SimError>
+    ) -> Result<Flags, SimError>
     where
         Self: Sized,
     {
@@ -203,7 +207,7 @@ impl<const N: usize, C: Controller, A: Actuation, E: Environment> ClosedLoop<N>
         c: &StageCtx<E::Stage>,
         s: &SVector<f64, N>,
         ds: &mut SVector<f64, N>,
-    ) -> Result<(), SimError> {
+    ) -> Result<Flags, SimError> {
         let (ctx, y_air, local) = self.context::<V>(s, &c.xref, &c.env);
         let (sl, dsl) = (s.as_slice(), ds.as_mut_slice());
         let (d_plant, d_rest) = dsl.split_at_mut(PLANT_N);
@@ -217,7 +221,7 @@ impl<const N: usize, C: Controller, A: Actuation, E: Environment> ClosedLoop<N>
             &mut d_act[..A::N],
             c.t_s,
         )?;
-        if a.saturated && self.actuation.freezes_adaptation() {
+        if self.actuation.freezes_adaptation() && a.flags.any() {
             self.controller.freeze_adaptation(d_ctrl);
         }
         let ydot = self.env.plant_ydot(
@@ -231,7 +235,7 @@ impl<const N: usize, C: Controller, A: Actuation, E: Environment> ClosedLoop<N>
         );
         d_plant[X..X + 6].copy_from_slice(ctx.xdot.as_slice());
         d_plant[Y..Y + 6].copy_from_slice(ydot.as_slice());
-        Ok(())
+        Ok(a.flags)
     }
 
     fn outputs(&self, t_s: f64, s: &SVector<f64, N>, d: &Desired) -> Result<Outputs, SimError> {
@@ -253,6 +257,8 @@ impl<const N: usize, C: Controller, A: Actuation, E: Environment> ClosedLoop<N>
             u_cmd: inputs.u_cmd,
             raw: o.raw,
             theta_est: o.theta_est,
+            a_cmd: inputs.a_cmd,
+            a: inputs.a,
             wind_m_s: self.env.wind_m_s(&env, &s.fixed_rows::<6>(X).into_owned()),
             airspeed_m_s: ad.speed_m_s,
             alpha_rad: ad.alpha_rad(),

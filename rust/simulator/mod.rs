@@ -14,6 +14,7 @@ mod checks;
 pub mod environment;
 pub mod layout;
 pub mod loops;
+pub mod physical;
 mod record;
 pub mod wind;
 
@@ -23,15 +24,16 @@ use std::sync::Arc;
 use nalgebra::SVector;
 
 pub use crate::dynamics::Plant;
-pub use actuation::{Actuation, Ideal};
+use crate::environment::Wind;
+pub use actuation::{Actuation, Flags, Ideal};
 pub use environment::{Environment, StillAir};
 pub use loops::{ClosedLoop, Loop, Outputs, StageCtx};
+use physical::Physical;
 pub use record::Record;
-use wind::{AnyWindTime, Wind};
 
 use crate::control::{AdaptiveController, Controller, OpenLoop, PidController};
 use crate::error::SimError;
-use crate::integrator::{rk4_step, Rhs, Rk4Work};
+use crate::integrator::{rk4_step_info, Rhs, RhsInfo, Rk4Work};
 use crate::reference::{ReferenceGenerator, XRef};
 use crate::scenario::{ControllerConfig, Limits, Scenario};
 use crate::Vec6;
@@ -39,7 +41,7 @@ use build::{Avx2, Baseline, Build, Ctx};
 use checks::{check_outputs, check_state};
 use std::marker::PhantomData;
 
-/// Most samples one run may record (each sample holds 75 numbers): about 6 GB.
+/// Most samples one run may record (each sample holds 87 numbers): about 7 GB.
 pub const MAX_RECORDS: usize = 10_000_000;
 /// Most steps one run may take.
 pub const MAX_STEPS: u64 = 100_000_000_000;
@@ -125,6 +127,11 @@ const fn ideal_n<C: Controller>() -> usize {
     layout::n_states(C::N, Ideal::N)
 }
 
+/// States of the closed loop of controller `C` with physical actuators.
+const fn physical_n<C: Controller>() -> usize {
+    layout::n_states(C::N, Physical::N)
+}
+
 /// States integrated by the adaptive loop (ideal actuators).
 pub const ADAPTIVE_N: usize = ideal_n::<AdaptiveController>();
 /// States of the adaptive loop in the documented layout (with the zero block of Yf).
@@ -139,66 +146,86 @@ pub type AdaptiveLoop = IdealLoop<ADAPTIVE_N, AdaptiveController>;
 /// The paper's PID loop.
 pub type PidLoop = IdealLoop<PID_N, PidController>;
 
-/// Every closed loop the simulator can run: one variant per combination of controller,
-/// actuation and environment (each a monomorphized, fully inlined right-hand side). Matched once
-/// per run, so the variants' sizes do not matter.
+/// The four loops of controller `C`: ideal or physical actuators (`N` or `NP` states), still
+/// air or wind. Each is a monomorphized, fully inlined right-hand side; matched once per run,
+/// so the variants' sizes do not matter.
 #[derive(Debug, Clone)]
 #[allow(clippy::large_enum_variant)]
-enum LoopKind {
-    Adaptive(AdaptiveLoop),
-    Pid(PidLoop),
-    Open(IdealLoop<{ ideal_n::<OpenLoop>() }, OpenLoop>),
-    AdaptiveWind(WindLoop<ADAPTIVE_N, AdaptiveController>),
-    PidWind(WindLoop<PID_N, PidController>),
-    OpenWind(WindLoop<{ ideal_n::<OpenLoop>() }, OpenLoop>),
+enum Worlds<const N: usize, const NP: usize, C> {
+    Ideal(Loop<N, C, Ideal, StillAir>),
+    IdealWind(Loop<N, C, Ideal, Wind>),
+    Physical(Loop<NP, C, Physical, StillAir>),
+    PhysicalWind(Loop<NP, C, Physical, Wind>),
 }
 
-/// A loop with ideal actuators in wind.
-type WindLoop<const N: usize, C> = Loop<N, C, Ideal, Wind<AnyWindTime>>;
+impl<const N: usize, const NP: usize, C: Controller> Worlds<N, NP, C> {
+    fn new(scn: &Scenario, plant: Plant, c: C) -> Self {
+        match (&scn.actuators, &scn.wind) {
+            (None, None) => Worlds::Ideal(Loop::new(plant, c, Ideal, StillAir)),
+            (None, Some(w)) => Worlds::IdealWind(Loop::new(plant, c, Ideal, w.clone())),
+            (Some(a), None) => {
+                Worlds::Physical(Loop::new(plant, c, Physical { model: *a }, StillAir))
+            }
+            (Some(a), Some(w)) => {
+                Worlds::PhysicalWind(Loop::new(plant, c, Physical { model: *a }, w.clone()))
+            }
+        }
+    }
+}
+
+/// Every closed loop the simulator can run, by controller.
+#[derive(Debug, Clone)]
+enum LoopKind {
+    Adaptive(Worlds<ADAPTIVE_N, { physical_n::<AdaptiveController>() }, AdaptiveController>),
+    Pid(Worlds<PID_N, { physical_n::<PidController>() }, PidController>),
+    Open(Worlds<{ ideal_n::<OpenLoop>() }, { physical_n::<OpenLoop>() }, OpenLoop>),
+}
+
+/// `$body` with `$l` bound to the loop of `$w`, a [`Worlds`].
+macro_rules! with_world {
+    ($w:expr, $l:ident => $body:expr) => {
+        match $w {
+            Worlds::Ideal($l) => $body,
+            Worlds::IdealWind($l) => $body,
+            Worlds::Physical($l) => $body,
+            Worlds::PhysicalWind($l) => $body,
+        }
+    };
+}
 
 /// `$body` with `$l` bound to the loop of every variant.
 macro_rules! with_loop {
     ($kind:expr, $l:ident => $body:expr) => {
         match $kind {
-            LoopKind::Adaptive($l) => $body,
-            LoopKind::Pid($l) => $body,
-            LoopKind::Open($l) => $body,
-            LoopKind::AdaptiveWind($l) => $body,
-            LoopKind::PidWind($l) => $body,
-            LoopKind::OpenWind($l) => $body,
+            LoopKind::Adaptive(w) => with_world!(w, $l => $body),
+            LoopKind::Pid(w) => with_world!(w, $l => $body),
+            LoopKind::Open(w) => with_world!(w, $l => $body),
         }
     };
 }
 
 /// The closed loop of a validated scenario.
 fn loop_kind(scn: &Scenario, plant: Plant) -> LoopKind {
-    /// The variant `$still` or `$wind` for controller `$c`.
-    macro_rules! pick {
-        ($c:expr, $still:ident, $wind:ident) => {
-            match &scn.wind {
-                None => LoopKind::$still(Loop::new(plant, $c, Ideal, StillAir)),
-                Some(w) => LoopKind::$wind(Loop::new(plant, $c, Ideal, w.clone())),
-            }
-        };
-    }
     let theta_hat0 = scn.theta_hat0;
     match scn.controller {
-        ControllerConfig::Adaptive(gains) => pick!(
+        ControllerConfig::Adaptive(gains) => LoopKind::Adaptive(Worlds::new(
+            scn,
+            plant,
             AdaptiveController { gains, theta_hat0 },
-            Adaptive,
-            AdaptiveWind
-        ),
-        ControllerConfig::Pid(gains) => {
-            pick!(PidController::new(gains, theta_hat0), Pid, PidWind)
-        }
-        ControllerConfig::OpenLoop { u_trim } => pick!(
+        )),
+        ControllerConfig::Pid(gains) => LoopKind::Pid(Worlds::new(
+            scn,
+            plant,
+            PidController::new(gains, theta_hat0),
+        )),
+        ControllerConfig::OpenLoop { u_trim } => LoopKind::Open(Worlds::new(
+            scn,
+            plant,
             OpenLoop {
                 u_trim,
                 theta_nom: theta_hat0,
             },
-            Open,
-            OpenWind
-        ),
+        )),
     }
 }
 
@@ -239,7 +266,7 @@ impl Simulator {
             N
         }
         match &self.kind {
-            LoopKind::Adaptive(_) => ADAPTIVE_FULL_N,
+            LoopKind::Adaptive(w) => ADAPTIVE_FULL_N + with_world!(w, l => full(l)) - ADAPTIVE_N,
             k => with_loop!(k, l => full(l)),
         }
     }
@@ -292,7 +319,7 @@ fn integrate<const N: usize, L: ClosedLoop<N>>(
     };
     let s = l.initial_state(&x0, &y0, &c0)?;
     check_state(l, 0.0, &s, &c0.xref, &scn.limits)?;
-    on_step(0, 0.0, &s, &c0.xref)?;
+    on_step(0, 0.0, &s, &c0.xref, Flags::default())?;
     #[cfg(target_arch = "x86_64")]
     if crate::simd::avx2_enabled() {
         // SAFETY: the CPU has AVX2 (checked at run time by `avx2_enabled`).
@@ -301,8 +328,10 @@ fn integrate<const N: usize, L: ClosedLoop<N>>(
     steps::<N, L, Baseline>(l, refgen, &scn.limits, dt, n, s, c0, on_step)
 }
 
+/// Called with (k, t_k, state, reference at t_k, the actuators at a limit at the start of step
+/// k - 1 (none for k = 0)).
 type OnStep<'a, const N: usize> =
-    dyn FnMut(usize, f64, &SVector<f64, N>, &XRef) -> Result<(), SimError> + 'a;
+    dyn FnMut(usize, f64, &SVector<f64, N>, &XRef, Flags) -> Result<(), SimError> + 'a;
 
 /// The step loop from the state `s` at t = 0 (reference `d`), with build `B` of the
 /// right-hand side's large parts ([`build`]). Inlined into [`steps_avx2`] as well, so that the
@@ -324,7 +353,7 @@ fn steps<const N: usize, L: ClosedLoop<N>, B: Build>(
     let f = LoopRhs::<L, B>::new(l);
     let mut work = Rk4Work::default();
     let env = l.environment();
-    let mut stepper = env.stepper(dt);
+    let mut stepper = env.stepper(dt)?;
     for k in 0..n {
         let t = k as f64 * dt;
         let t_next = (k + 1) as f64 * dt;
@@ -341,9 +370,9 @@ fn steps<const N: usize, L: ClosedLoop<N>, B: Build>(
             xref: x1,
             env: e1,
         };
-        rk4_step(&f, &mut s, dt, &c0, &c_half, &c1, &mut work)?;
+        let flags = rk4_step_info(&f, &mut s, dt, &c0, &c_half, &c1, &mut work)?;
         check_state(l, t_next, &s, &c1.xref, lim)?;
-        on_step(k + 1, t_next, &s, &c1.xref)?;
+        on_step(k + 1, t_next, &s, &c1.xref, flags)?;
         c0 = c1;
     }
     Ok(())
@@ -369,6 +398,20 @@ impl<const N: usize, L: ClosedLoop<N>, B: Build> Rhs<N> for LoopRhs<'_, L, B> {
         x: &SVector<f64, N>,
         ds: &mut SVector<f64, N>,
     ) -> Result<(), SimError> {
+        self.0.rhs::<B>(c, x, ds).map(|_| ())
+    }
+}
+
+impl<const N: usize, L: ClosedLoop<N>, B: Build> RhsInfo<N> for LoopRhs<'_, L, B> {
+    /// The actuators at a limit.
+    type Info = Flags;
+    #[inline(always)]
+    fn eval_info(
+        &self,
+        c: &Ctx<L, N>,
+        x: &SVector<f64, N>,
+        ds: &mut SVector<f64, N>,
+    ) -> Result<Flags, SimError> {
         self.0.rhs::<B>(c, x, ds)
     }
 }
@@ -411,7 +454,10 @@ fn run_loop<const N: usize, L: ClosedLoop<N>>(
     let chunk = chunk.max(1);
     // Counters instead of `k % every` and `k % chunk` (two integer divisions per step).
     let (mut next_record, mut next_hook) = (0, chunk.min(n));
-    let res = integrate(l, refgen, scn, cfg.dt_s, n, &mut |k, t, s, xr| {
+    let res = integrate(l, refgen, scn, cfg.dt_s, n, &mut |k, t, s, xr, flags| {
+        if k > 0 {
+            rec.count_limits(flags);
+        }
         if k == next_record {
             next_record += every;
             // The full desired state (body rates, R_c) only where it is recorded.
@@ -440,7 +486,7 @@ fn states_loop<const N: usize, L: ClosedLoop<N>>(
     n: usize,
     push: &mut dyn FnMut(Vec<f64>),
 ) -> Result<(), SimError> {
-    integrate(l, refgen, scn, dt, n, &mut |_, _, s, _| {
+    integrate(l, refgen, scn, dt, n, &mut |_, _, s, _, _| {
         push(l.full_state(s));
         Ok(())
     })

@@ -1,6 +1,7 @@
 //! Time-major recorded signals of one run, stored flat (row k of a signal of width w is
 //! `[k * w .. (k + 1) * w]`). Memory grows with the number of recorded samples only.
 
+use crate::actuators::Flags;
 use crate::error::SimError;
 use crate::reference::Desired;
 use crate::simulator::loops::Outputs;
@@ -24,6 +25,15 @@ pub struct Record {
     pub u: Vec<f64>,
     pub u_cmd: Vec<f64>,
     pub raw: Vec<f64>,
+    /// Commanded and applied physical actuators `[F_1, F_2, mu_1, mu_2, delta_R, delta_E]`
+    /// (N, rad; width 6).
+    pub a_cmd: Vec<f64>,
+    pub a: Vec<f64>,
+    /// Accepted steps, and per channel those that started with the command clipped by a
+    /// position limit / the lag's rate clipped (docs/model.md section 10).
+    pub steps: u64,
+    pub position_limited_steps: [u64; 6],
+    pub rate_limited_steps: [u64; 6],
     /// Wind at the airship (NED, m/s; width 3).
     pub wind: Vec<f64>,
     /// Airspeed (m/s), angle of attack and sideslip (rad) of the air-relative velocity (width 3).
@@ -43,6 +53,18 @@ fn try_vec(n: usize) -> Result<Vec<f64>, SimError> {
 }
 
 impl Record {
+    /// Count one accepted step that started with the actuators `flags` at a limit.
+    #[inline(always)]
+    pub(crate) fn count_limits(&mut self, flags: Flags) {
+        self.steps += 1;
+        if flags.any() {
+            for j in 0..6 {
+                self.position_limited_steps[j] += u64::from(flags.at_position_limit(j));
+                self.rate_limited_steps[j] += u64::from(flags.rate_limited(j));
+            }
+        }
+    }
+
     /// Room for `n` samples, or a configuration error if that much memory is not available.
     pub fn try_with_capacity(n: usize) -> Result<Self, SimError> {
         Ok(Record {
@@ -58,6 +80,11 @@ impl Record {
             u: try_vec(6 * n)?,
             u_cmd: try_vec(6 * n)?,
             raw: try_vec(6 * n)?,
+            a_cmd: try_vec(6 * n)?,
+            a: try_vec(6 * n)?,
+            steps: 0,
+            position_limited_steps: [0; 6],
+            rate_limited_steps: [0; 6],
             wind: try_vec(3 * n)?,
             air: try_vec(3 * n)?,
         })
@@ -76,6 +103,8 @@ impl Record {
         self.u.extend_from_slice(o.u.as_slice());
         self.u_cmd.extend_from_slice(o.u_cmd.as_slice());
         self.raw.extend_from_slice(o.raw.as_slice());
+        self.a_cmd.extend_from_slice(o.a_cmd.as_slice());
+        self.a.extend_from_slice(o.a.as_slice());
         self.wind.extend_from_slice(o.wind_m_s.as_slice());
         self.air
             .extend_from_slice(&[o.airspeed_m_s, o.alpha_rad, o.beta_rad]);
