@@ -7,6 +7,7 @@ use std::sync::Arc;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
+use crate::actuators::Actuators;
 use crate::control::{AdaptiveGains, PidGains, PidMode};
 use crate::error::SimError;
 use crate::params::AirshipParams;
@@ -92,6 +93,19 @@ fn dict_at<'py>(
             "must be a dict",
         )
     })
+}
+
+/// An optional sub-dict: absent or `None` is `None`.
+fn optional_dict<'py>(
+    d: &Bound<'py, PyDict>,
+    key: &str,
+) -> Result<Option<Bound<'py, PyDict>>, SimError> {
+    match d.get_item(key) {
+        Ok(None) => Ok(None),
+        Ok(Some(v)) if v.is_none() => Ok(None),
+        Ok(Some(_)) => dict_at(d, key, "").map(Some),
+        Err(e) => Err(SimError::config(key, "<error>", e.to_string())),
+    }
 }
 
 fn str_at(d: &Bound<'_, PyDict>, key: &str, path: &str) -> Result<String, SimError> {
@@ -244,10 +258,13 @@ fn controller(d: &Bound<'_, PyDict>) -> Result<ControllerConfig, SimError> {
                 other => other,
             })?,
         })),
+        "open_loop" => Ok(ControllerConfig::OpenLoop {
+            u_trim: Vec6::from(arr_at::<6>(d, "u_trim", path)?),
+        }),
         other => Err(SimError::config(
             "controller.kind",
             format!("{other:?}"),
-            "must be \"adaptive\" or \"pid\"",
+            "must be \"adaptive\", \"pid\" or \"open_loop\"",
         )),
     }
 }
@@ -292,8 +309,12 @@ pub fn scenario(d: &Bound<'_, PyDict>) -> Result<Scenario, SimError> {
         theta_hat0: Vec8::from(arr_at::<8>(d, "theta_hat0", "")?),
         munk: bool_at(d, "munk", "")?,
         limits,
-        actuators: None,
-        wind: None,
+        actuators: optional_dict(d, "actuators")?
+            .map(|a| Actuators::new(super::realism::actuators(&a)?))
+            .transpose()?,
+        wind: optional_dict(d, "wind")?
+            .map(|w| super::realism::wind(&w))
+            .transpose()?,
     };
     scn.validate()?;
     Ok(scn)
