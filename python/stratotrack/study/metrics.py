@@ -1,0 +1,195 @@
+"""Per-run metrics of a study, extracted from a :class:`~stratotrack.SimulationResult`.
+
+Each metric is a :class:`Metric` in a registry: a name, units, a description, the result
+attributes it ``requires`` and a function ``f(result, settings) -> value``. A metric is computed
+for a run only when every attribute it requires exists on the result and is not ``None``, so
+a new result field (commanded input, saturation flags, wind, ...) adds its metrics by one
+:func:`register_metric` call and studies pick them up, with NaN for runs that lack it.
+
+Errors (rad, m) are those of the paper's figures: position error ``|z1[3:6]|`` (m), attitude
+error ``max_i |z1[i]|`` over phi, theta, psi (rad). RMS values are time averages by the
+trapezoidal rule over the recorded samples, ``sqrt(int e^2 dt / T)``; the band-entry time is
+the first recorded time after which the error stays inside the band until the end (NaN if the
+last sample is outside, or the run failed). Energy ``E = int_0^T |u|^2 dt`` over
+``T = min(energy_t_s, t_end)``, as :meth:`SimulationResult.energy`.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+from typing import Any, Callable, Dict, List, Tuple
+
+import numpy as np
+
+from ..paper import attitude_error, band_entry_time, position_error
+
+__all__ = ["Metric", "MetricSettings", "register_metric", "metrics", "extract", "STATUS_OK"]
+
+STATUS_OK = "ok"
+
+
+@dataclass(frozen=True)
+class MetricSettings:
+    """Thresholds of the metrics: the band of the band-entry time and the energy horizon."""
+
+    position_band_m: float = 1.0
+    attitude_band_rad: float = 0.01
+    energy_t_s: float = 10.0
+
+
+@dataclass(frozen=True)
+class Metric:
+    """One per-run metric. ``dims``/``labels``: extra dimensions of a vector metric (e.g. one
+    value per actuator channel)."""
+
+    name: str
+    func: Callable[[Any, MetricSettings], Any]
+    units: str
+    description: str
+    requires: Tuple[str, ...] = ("t", "z1")
+    dims: Tuple[str, ...] = ()
+    labels: Tuple[Tuple[str, ...], ...] = ()
+
+    @property
+    def shape(self) -> Tuple[int, ...]:
+        return tuple(len(lab) for lab in self.labels)
+
+    def applies(self, res: Any) -> bool:
+        return all(getattr(res, a, None) is not None for a in self.requires)
+
+    def empty(self) -> np.ndarray:
+        return np.full(self.shape, np.nan)
+
+
+_METRICS: Dict[str, Metric] = {}
+
+
+def register_metric(metric: Metric) -> None:
+    """Add (or replace) a metric of every study."""
+    if not isinstance(metric, Metric):
+        raise TypeError("register_metric takes a Metric")
+    _METRICS[metric.name] = metric
+
+
+def metrics() -> List[Metric]:
+    """The registered metrics, in registration order."""
+    return list(_METRICS.values())
+
+
+def _n(res) -> int:
+    return int(res.t.shape[0])
+
+
+def _final(f):
+    def g(res, s):
+        return float(f(res)[-1]) if _n(res) else math.nan
+    return g
+
+
+def _rms(f):
+    def g(res, s):
+        t = res.t
+        if t.shape[0] < 2 or t[-1] <= t[0]:
+            return math.nan
+        e2 = f(res) ** 2
+        return float(math.sqrt(np.sum(0.5 * (e2[1:] + e2[:-1]) * np.diff(t)) / (t[-1] - t[0])))
+    return g
+
+
+def _band(f, band_attr):
+    def g(res, s):
+        if res.status != STATUS_OK or not _n(res):
+            return math.nan
+        tb = band_entry_time(res.t, f(res), getattr(s, band_attr))
+        return math.nan if tb is None else tb
+    return g
+
+
+def _band_both(res, s):
+    a = _band(position_error, "position_band_m")(res, s)
+    b = _band(attitude_error, "attitude_band_rad")(res, s)
+    return max(a, b) if not (math.isnan(a) or math.isnan(b)) else math.nan
+
+
+def _energy(res, s):
+    if _n(res) < 2:
+        return math.nan
+    return res.energy(min(float(s.energy_t_s), float(res.t[-1])), "u")
+
+
+def _peak_u(res, s):
+    return float(np.max(np.linalg.norm(res.u, axis=1))) if _n(res) else math.nan
+
+
+def _peak_thrust(i):
+    def g(res, s):
+        return float(np.max(np.abs(res.actuators[:, i]))) if _n(res) else math.nan
+    return g
+
+
+def _failure_time(res, s):
+    if res.status == STATUS_OK:
+        return math.nan
+    t = getattr(res.error, "t_s", None)
+    return float(t) if t is not None else (float(res.t[-1]) if _n(res) else math.nan)
+
+
+def _saturation(res, s):
+    sat = np.asarray(res.saturated, dtype=bool)
+    return sat.mean(axis=0).astype(float) if sat.shape[0] else np.full(sat.shape[1:], np.nan)
+
+
+def _t_end(res, s):
+    return float(res.t[-1]) if _n(res) else math.nan
+
+
+for _m in (
+    Metric("t_end_s", _t_end, "s", "last recorded time", ("t",)),
+    Metric("failure_time_s", _failure_time, "s", "simulated time at which the run stopped (NaN: it completed)",
+           ("t",)),
+    Metric("band_entry_time_s", _band_both, "s",
+           "first time after which both errors stay inside their bands (NaN: never, or the run failed)"),
+    Metric("band_entry_position_s", _band(position_error, "position_band_m"), "s",
+           "band-entry time of the position error"),
+    Metric("band_entry_attitude_s", _band(attitude_error, "attitude_band_rad"), "s",
+           "band-entry time of the attitude error"),
+    Metric("final_position_error_m", _final(position_error), "m", "|z1[3:6]| at the last sample"),
+    Metric("final_attitude_error_rad", _final(attitude_error), "rad", "max |z1[0:3]| at the last sample"),
+    Metric("rms_position_error_m", _rms(position_error), "m", "time-RMS of |z1[3:6]| over the run"),
+    Metric("rms_attitude_error_rad", _rms(attitude_error), "rad", "time-RMS of max |z1[0:3]| over the run"),
+    Metric("energy_u", _energy, "N^2 s", "int_0^T |u|^2 dt, T = min(energy_t_s, t_end)", ("t", "u")),
+    Metric("peak_u", _peak_u, "N", "max over samples of |u|_2", ("t", "u")),
+    Metric("peak_thrust_1_N", _peak_thrust(0), "N", "max |F_1| (Remark 3 actuators)", ("t", "u")),
+    Metric("peak_thrust_2_N", _peak_thrust(1), "N", "max |F_2| (Remark 3 actuators)", ("t", "u")),
+    # Appears once results carry per-sample saturation flags (n, channels) named `saturated`
+    # (actuator limits): the fraction of recorded samples at a limit, per channel.
+    Metric("saturation_fraction", _saturation, "1", "fraction of samples at an actuator limit, per channel",
+           ("t", "saturated"), ("actuator",), (("F_1", "F_2", "mu_1", "mu_2", "delta_R", "delta_E"),)),
+):
+    register_metric(_m)
+
+
+def status_name(res: Any) -> str:
+    """``"ok"``, or the class name of the error that stopped the run (e.g. ``DivergenceError``)."""
+    if res.status == STATUS_OK:
+        return STATUS_OK
+    return type(res.error).__name__ if res.error is not None else "error"
+
+
+def extract(res: Any, settings: MetricSettings) -> Dict[str, Any]:
+    """Every applicable metric of one result, plus ``status``, ``message`` and ``wall_time_s``."""
+    out: Dict[str, Any] = {
+        "status": status_name(res),
+        "message": "" if res.status == STATUS_OK else str(res.status),
+        "wall_time_s": float(res.wall_time_s),
+    }
+    for m in metrics():
+        if m.applies(res):
+            out[m.name] = np.asarray(m.func(res, settings), dtype=float)
+    return out
+
+
+def metric_settings_fields() -> Tuple[str, ...]:
+    return tuple(f.name for f in dataclasses.fields(MetricSettings))

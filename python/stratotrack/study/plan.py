@@ -1,0 +1,123 @@
+"""What a study runs: a :class:`StudyPlan` is a list of scenarios laid out on labelled
+dimensions. :func:`sweep` builds the cartesian grid over dotted field paths (the swept values
+become the dimensions of the result); :func:`runs` takes any list of scenarios (for example
+from :func:`stratotrack.monte_carlo`) on one ``run`` dimension, with the parameters that vary
+between them as coordinates.
+
+A grid point whose configuration is invalid (a gain condition broken, a negative mass, ...) is
+not an error of the study: it becomes a run with status ``ConfigurationError``. A path that does
+not exist, or a value of the wrong type, is an error at once (it is a mistake in the study).
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from dataclasses import dataclass, field
+from typing import Any, Dict, List, Mapping, Optional, Sequence, Union
+
+from ..errors import ConfigurationError
+from ..scenario import Scenario
+from .codec import config_error, convert
+from .paths import flatten, resolve, set_path
+
+__all__ = ["StudyPlan", "sweep", "runs"]
+
+_SCALARS = (bool, int, float, str)
+
+
+@dataclass
+class StudyPlan:
+    """Scenarios of a study in C order over ``dims`` (``{name: values}``; empty: one ``run``
+    dimension), ``coords`` (``{path: value per run}``: sampled or varying parameters). Entries of
+    ``scenarios`` that are a :class:`ConfigurationError` are invalid configurations."""
+
+    base: Scenario
+    scenarios: List[Union[Scenario, ConfigurationError]]
+    dims: Dict[str, List[Any]] = field(default_factory=dict)
+    coords: Dict[str, List[Any]] = field(default_factory=dict)
+
+    @property
+    def shape(self):
+        return tuple(len(v) for v in self.dims.values()) if self.dims else (len(self.scenarios),)
+
+    @property
+    def dim_names(self):
+        return tuple(self.dims) if self.dims else ("run",)
+
+    def __len__(self) -> int:
+        return len(self.scenarios)
+
+    def run(self, **kwargs):
+        """Run the study: :func:`stratotrack.run_study` with this plan."""
+        from .runner import run_study
+
+        return run_study(self, **kwargs)
+
+
+def sweep(base: Scenario, axes: Mapping[str, Sequence[Any]]) -> StudyPlan:
+    """The cartesian grid of ``base`` over ``axes`` (``{"controller.k_p": [1, 2, 3],
+    "plant.mass_kg": [...]}``; the first path varies slowest). Paths are validated against the
+    dataclasses' fields and every value against the field's type
+    (:class:`ConfigurationError` naming the path and the value otherwise)."""
+    if not isinstance(base, Scenario):
+        raise config_error("base", base, "must be a stratotrack.Scenario")
+    if not isinstance(axes, Mapping) or not axes:
+        raise config_error("axes", axes, "must be a non-empty mapping {dotted path: values}")
+    leaves = []
+    dims: Dict[str, List[Any]] = {}
+    for path, values in axes.items():
+        segs, hint = resolve(base, path)
+        if isinstance(values, (str, bytes)) or not isinstance(values, Sequence) and not hasattr(values, "__len__"):
+            raise config_error(f"sweep[{path!r}]", values, "must be a list of values")
+        values = list(values.tolist() if hasattr(values, "tolist") else values)
+        if not values:
+            raise config_error(f"sweep[{path!r}]", values, "must not be empty")
+        conv = [convert(hint, v, f"sweep[{path!r}][{i}]") for i, v in enumerate(values)]
+        for i, v in enumerate(conv):
+            if not isinstance(v, _SCALARS):
+                raise config_error(f"sweep[{path!r}][{i}]", v,
+                                   "only scalar fields can be swept (index a tuple field: 'plant.k[0]')")
+            if isinstance(v, float) and math.isnan(v):
+                raise config_error(f"sweep[{path!r}][{i}]", v, "must not be NaN")
+        if len(set(conv)) != len(conv):
+            raise config_error(f"sweep[{path!r}]", values, "has repeated values")
+        leaves.append(segs)
+        dims[path] = conv
+    scenarios: List[Union[Scenario, ConfigurationError]] = []
+    for point in itertools.product(*dims.values()):
+        try:
+            scn = base
+            for segs, v in zip(leaves, point):
+                scn = set_path(scn, segs, v)
+            label = ", ".join(f"{p}={v!r}" for p, v in zip(dims, point))
+            scenarios.append(set_path(scn, ["name"], f"{base.name}[{label}]"))
+        except ConfigurationError as e:
+            scenarios.append(e)
+    return StudyPlan(base, scenarios, dims, {})
+
+
+def runs(scenarios: Sequence[Scenario], coords: Optional[Sequence[str]] = None,
+         base: Optional[Scenario] = None) -> StudyPlan:
+    """A plan of ``scenarios`` on one ``run`` dimension. ``coords``: paths to record per run
+    (default: every scalar leaf whose value differs between the scenarios, except ``name``)."""
+    scenarios = list(scenarios)
+    for i, s in enumerate(scenarios):
+        if not isinstance(s, Scenario):
+            raise config_error(f"scenarios[{i}]", s, "must be a stratotrack.Scenario")
+    if not scenarios and base is None:
+        raise config_error("scenarios", scenarios, "must not be empty (or give base)")
+    flat = [flatten(s) for s in scenarios]
+    if coords is None:
+        keys = list(flat[0]) if flat else []
+        coords = [k for k in keys if k != "name" and any(f.get(k) != flat[0][k] for f in flat[1:])]
+    else:
+        for c in coords:
+            resolve(scenarios[0] if scenarios else base, c)
+    out: Dict[str, List[Any]] = {}
+    for c in coords:
+        vals = [f.get(c) for f in flat]
+        if any(v is None for v in vals):
+            raise config_error("coords", c, "is not a scalar field of every scenario")
+        out[c] = vals
+    return StudyPlan(base if base is not None else scenarios[0], list(scenarios), {}, out)

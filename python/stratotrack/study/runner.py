@@ -1,0 +1,209 @@
+"""Running a study, locally or on a Dask cluster, into an :class:`xarray.Dataset`.
+
+The runs are cut into chunks of ``chunk_size``; each chunk is one Rust
+:func:`~stratotrack.run_batch` (GIL released) returning only the per-run metrics (and thinned
+traces when asked), so little data moves. Without ``client`` the chunks run one after the
+other in this process on all cores (rayon threads). With ``client`` (a
+``dask.distributed.Client``, local or remote) every chunk is one Dask task running the batch
+on one thread, so a worker with ``--nthreads N`` runs N chunks at once; a worker that dies
+loses its running chunks and the scheduler runs them again elsewhere (Dask's own retries),
+and results are placed by run index, so every run appears exactly once. Every run is
+deterministic and independent of the others, so the dataset is the same bit for bit whatever
+the executor, the chunk size or the number of threads (``wall_time_s`` aside, a measurement).
+A run that fails is a status in the dataset, never an exception of the study.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import uuid
+from dataclasses import asdict
+from typing import Any, Callable, Dict, List, Optional, Sequence, Union
+
+import numpy as np
+
+from ..errors import ConfigurationError
+from ..result import STATE_LABELS, U_LABELS
+from ..scenario import Scenario
+from ..simulator import DEFAULT_DT_S, _check_run_args
+from .metrics import STATUS_OK, MetricSettings, extract, metrics
+from .plan import StudyPlan, runs
+
+__all__ = ["run_study", "DEFAULT_CHUNK_SIZE", "TRACE_SIGNALS"]
+
+#: Runs per Dask task (see docs/scaling.md for the trade-off).
+DEFAULT_CHUNK_SIZE = 8
+#: Signals kept in the thinned traces: name -> (labels dimension, labels).
+TRACE_SIGNALS = {"x": ("state", STATE_LABELS), "z1": ("state", STATE_LABELS), "u": ("u_channel", U_LABELS)}
+
+Progress = Union[bool, Callable[[int, int], None], None]
+
+
+def _run_chunk(scenarios: Sequence[Scenario], t_final_s: float, dt_s: float, record_every: int,
+               threads: Optional[int], settings: MetricSettings, traces_every: Optional[int]) -> List[Dict[str, Any]]:
+    """One batch: the metrics (and thinned traces) of each run, in order. Never raises for a
+    failing run."""
+    from ..batch import run_batch
+
+    out = []
+    for res in run_batch(list(scenarios), t_final_s, dt_s, record_every, threads=threads):
+        row = extract(res, settings)
+        if traces_every:
+            row["trace_t"] = res.t[::traces_every].copy()
+            for name in TRACE_SIGNALS:
+                row[f"trace_{name}"] = getattr(res, name)[::traces_every].copy()
+        out.append(row)
+    return out
+
+
+def _progress(progress: Progress, label: str):
+    if progress is True:
+        from .._progress import ProgressBar
+
+        return ProgressBar(label)
+    if progress is None or progress is False:
+        return None
+    if not callable(progress):
+        raise ConfigurationError(f"invalid progress = {progress!r}: must be a bool or a callable f(done, total)")
+    return progress
+
+
+def _positive_int(name: str, v) -> int:
+    if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < 1:
+        raise ConfigurationError(f"invalid {name} = {v!r}: must be a positive integer")
+    return int(v)
+
+
+def run_study(plan: Union[StudyPlan, Sequence[Scenario]], t_final_s: float = 100.0, dt_s: float = DEFAULT_DT_S,
+              record_every: int = 100, client=None, chunk_size: Optional[int] = None,
+              threads: Optional[int] = None, progress: Progress = False, traces_every: Optional[int] = None,
+              settings: Optional[MetricSettings] = None):
+    """Run every scenario of ``plan`` (a :class:`StudyPlan` from :func:`sweep`, or a list of
+    scenarios such as :func:`stratotrack.monte_carlo` returns) and return an
+    :class:`xarray.Dataset` of per-run metrics on the plan's dimensions.
+
+    ``client``: a ``dask.distributed.Client`` to run the chunks on its workers (default: here,
+    on ``threads`` threads, all cores). ``chunk_size``: runs per chunk (default
+    :data:`DEFAULT_CHUNK_SIZE` with a client, 4 per core here). ``traces_every``: also keep
+    every ``traces_every``-th recorded sample of ``x``, ``z1`` and ``u`` (variables
+    ``trace_*`` on a ``time`` dimension, NaN after a failure). ``progress``: ``True`` for a
+    progress bar, or ``f(runs_done, runs_total)``. ``settings``: the band and energy horizon of
+    the metrics (:class:`MetricSettings`)."""
+    if not isinstance(plan, StudyPlan):
+        plan = runs(plan)
+    t_final_s, dt_s, record_every = _check_run_args(t_final_s, dt_s, record_every)
+    settings = MetricSettings() if settings is None else settings
+    if not isinstance(settings, MetricSettings):
+        raise ConfigurationError(f"invalid settings = {settings!r}: must be a MetricSettings")
+    if traces_every is not None:
+        traces_every = _positive_int("traces_every", traces_every)
+    if threads is not None:
+        threads = _positive_int("threads", threads)
+    cb = _progress(progress, "study")
+    valid = [i for i, s in enumerate(plan.scenarios) if isinstance(s, Scenario)]
+    if chunk_size is None:
+        chunk_size = DEFAULT_CHUNK_SIZE if client is not None else 4 * (threads or os.cpu_count() or 1)
+    chunk_size = _positive_int("chunk_size", chunk_size)
+    chunks = [valid[k:k + chunk_size] for k in range(0, len(valid), chunk_size)]
+    rows: List[Optional[Dict[str, Any]]] = [None] * len(plan.scenarios)
+    total = len(valid)
+    done = 0
+    if cb is not None:
+        cb(0, total)
+    args = (t_final_s, dt_s, record_every)
+    if client is None:
+        for idx in chunks:
+            for i, row in zip(idx, _run_chunk([plan.scenarios[i] for i in idx], *args, threads, settings, traces_every)):
+                rows[i] = row
+            done += len(idx)
+            if cb is not None:
+                cb(done, total)
+    else:
+        from distributed import as_completed
+
+        token = uuid.uuid4().hex[:12]
+        futures = {}
+        for c, idx in enumerate(chunks):
+            fut = client.submit(_run_chunk, [plan.scenarios[i] for i in idx], *args, 1, settings, traces_every,
+                                key=f"stratotrack-chunk-{token}-{c}", pure=False)
+            futures[fut] = idx
+        for fut in as_completed(list(futures)):
+            idx = futures[fut]
+            for i, row in zip(idx, fut.result()):
+                if rows[i] is not None:  # cannot happen: each future has one result
+                    raise RuntimeError(f"run {i} returned twice")
+                rows[i] = row
+            done += len(idx)
+            fut.release()
+            if cb is not None:
+                cb(done, total)
+    missing = [i for i in valid if rows[i] is None]
+    if missing:
+        raise RuntimeError(f"runs {missing[:10]} returned no result")
+    ds = _dataset(plan, rows, settings, traces_every)
+    ds.attrs.update({"t_final_s": t_final_s, "dt_s": dt_s, "record_every": record_every,
+                     **{k: v for k, v in asdict(settings).items()}})
+    return ds
+
+
+def _dataset(plan: StudyPlan, rows: List[Optional[Dict[str, Any]]], settings: MetricSettings,
+             traces_every: Optional[int]):
+    import xarray as xr
+
+    from .. import __version__
+    from .files import scenario_to_toml
+
+    n = len(plan.scenarios)
+    shape = plan.shape
+    dims = plan.dim_names
+    data: Dict[str, Any] = {}
+    status = np.empty(n, dtype=object)
+    message = np.empty(n, dtype=object)
+    for i, (s, row) in enumerate(zip(plan.scenarios, rows)):
+        if row is None:
+            status[i], message[i] = "ConfigurationError", str(s)
+        else:
+            status[i], message[i] = row["status"], row["message"]
+    data["status"] = (dims, status.reshape(shape), {"description": '"ok" or the class of the error that stopped the run'})
+    data["success"] = (dims, (status == STATUS_OK).reshape(shape), {"description": "status == 'ok'"})
+    data["message"] = (dims, message.reshape(shape), {"description": "error message ('' when ok)"})
+    wall = np.array([math.nan if r is None else r["wall_time_s"] for r in rows])
+    data["wall_time_s"] = (dims, wall.reshape(shape), {"units": "s", "description":
+                                                       "wall time of the run's batch divided by its runs"})
+    coords: Dict[str, Any] = {}
+    for m in metrics():
+        if not any(r is not None and m.name in r for r in rows):
+            continue
+        arr = np.full((n,) + m.shape, np.nan)
+        for i, r in enumerate(rows):
+            if r is not None and m.name in r:
+                arr[i] = r[m.name]
+        data[m.name] = (dims + m.dims, arr.reshape(shape + m.shape), {"units": m.units, "description": m.description})
+        for d, lab in zip(m.dims, m.labels):
+            coords[d] = list(lab)
+    if plan.dims:
+        for name, vals in plan.dims.items():
+            coords[name] = np.asarray(vals)
+    else:
+        coords["run"] = np.arange(n)
+        for name, vals in plan.coords.items():
+            coords[name] = ("run", np.asarray(vals))
+    if traces_every:
+        lengths = [len(r["trace_t"]) for r in rows if r is not None]
+        nt = max(lengths, default=0)
+        t = next((r["trace_t"] for r in rows if r is not None and len(r["trace_t"]) == nt), np.zeros(0))
+        coords["time"] = t
+        for name, (ldim, labels) in TRACE_SIGNALS.items():
+            arr = np.full((n, nt, len(labels)), np.nan)
+            for i, r in enumerate(rows):
+                if r is not None:
+                    a = r[f"trace_{name}"]
+                    arr[i, : a.shape[0]] = a
+            data[f"trace_{name}"] = (dims + ("time", ldim), arr.reshape(shape + (nt, len(labels))),
+                                     {"description": f"{name} every {traces_every} recorded samples (NaN after a failure)"})
+            coords[ldim] = list(labels)
+    ds = xr.Dataset(data, coords=coords)
+    ds.attrs["stratotrack_version"] = __version__
+    ds.attrs["base_scenario_toml"] = scenario_to_toml(plan.base)
+    return ds
