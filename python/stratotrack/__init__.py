@@ -41,6 +41,8 @@ from .scenario import (
 )
 from .simulator import DEFAULT_DT_S, Simulator
 from .batch import DEFAULT_SPREAD, monte_carlo, run_batch
+from .study import StudyPlan, load_scenario, run_study, sweep
+from .study.spec import Study, load_study
 
 __all__ = [
     "__version__",
@@ -49,6 +51,12 @@ __all__ = [
     "run_batch",
     "monte_carlo",
     "DEFAULT_SPREAD",
+    "sweep",
+    "run_study",
+    "StudyPlan",
+    "Study",
+    "load_study",
+    "load_scenario",
     "SimulationResult",
     "Scenario",
     "paper_scenario",

@@ -50,6 +50,9 @@ def build_parser() -> argparse.ArgumentParser:
                    help="processes drawing the figures in parallel (default: 1)")
     p.add_argument("--no-progress", action="store_true", help="no progress bars")
     p.add_argument("-q", "--quiet", action="store_true", help="print nothing but errors")
+    from .study.cli import add_subcommands
+
+    add_subcommands(sub)
     return parser
 
 
@@ -105,6 +108,10 @@ def main(argv: Optional[List[str]] = None) -> int:
         if not (args.t_final > 0) or not (args.dt > 0) or not (args.record_dt > 0):
             parser.error("--t-final, --dt and --record-dt must be positive")
         return _paper(args)
+    if args.command in ("run", "study"):
+        from .study.cli import dispatch
+
+        return dispatch(args)
     parser.print_help()
     return 2
 

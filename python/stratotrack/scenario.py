@@ -381,6 +381,12 @@ class Scenario:
     def theta_true(self) -> Tuple[float, ...]:
         return self.plant.theta()
 
+    def to_toml(self) -> str:
+        """This scenario as a TOML scenario file (see :func:`stratotrack.load_scenario`)."""
+        from .study.files import scenario_to_toml
+
+        return scenario_to_toml(self)
+
     def to_config(self) -> dict:
         """The plain dict the Rust core reads."""
         return {

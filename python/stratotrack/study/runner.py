@@ -109,8 +109,6 @@ def run_study(plan: Union[StudyPlan, Sequence[Scenario]], t_final_s: float = 100
     rows: List[Optional[Dict[str, Any]]] = [None] * len(plan.scenarios)
     total = len(valid)
     done = 0
-    if cb is not None:
-        cb(0, total)
     args = (t_final_s, dt_s, record_every)
     if client is None:
         for idx in chunks:

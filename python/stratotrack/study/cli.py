@@ -1,0 +1,202 @@
+"""Command line of studies: ``stratotrack run scenario.toml --out DIR`` (one run: figure,
+summary, CSV and NPZ) and ``stratotrack study study.toml --out DIR [--scheduler ADDRESS |
+--workers N]`` (the dataset, summary tables and plots). Exit status 0 when the run or the
+study completed (failed runs of a study are results, not errors), 1 when ``run``'s simulation
+failed, 2 on a usage or configuration error."""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import shutil
+import sys
+import time
+from typing import Any, Dict
+
+__all__ = ["add_subcommands", "dispatch", "study_summary"]
+
+
+def add_subcommands(sub) -> None:
+    """Register ``run`` and ``study`` on an argparse subparsers object."""
+    p = sub.add_parser("run", help="simulate one scenario file",
+                       description="Run one scenario (TOML) and write overview.png, summary.json, result.csv "
+                                   "and result.npz to DIR.")
+    p.add_argument("scenario", metavar="SCENARIO.toml")
+    p.add_argument("--out", required=True, metavar="DIR", help="output folder (created if missing)")
+    p.add_argument("--t-final", type=float, default=100.0, metavar="S", help="simulated horizon in s (default: 100)")
+    p.add_argument("--dt", type=float, default=1e-3, metavar="S", help="RK4 step in s (default: 0.001)")
+    p.add_argument("--record-every", type=int, default=100, metavar="N", help="record every N steps (default: 100)")
+    p.add_argument("--no-figures", action="store_true", help="write no figure")
+    p.add_argument("-q", "--quiet", action="store_true", help="print nothing but errors")
+
+    p = sub.add_parser("study", help="run a study file (sweep or Monte-Carlo), locally or on Dask",
+                       description="Run a study (TOML) and write its dataset, summary.md, summary.json and "
+                                   "plots to DIR.")
+    p.add_argument("study", metavar="STUDY.toml")
+    p.add_argument("--out", required=True, metavar="DIR", help="output folder (created if missing)")
+    g = p.add_mutually_exclusive_group()
+    g.add_argument("--scheduler", metavar="ADDRESS", help="address of a running Dask scheduler (tcp://host:8786)")
+    g.add_argument("--workers", type=int, metavar="N", help="start a local Dask cluster of N worker processes")
+    p.add_argument("--no-plots", action="store_true", help="write no figure (overrides outputs.plots)")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.add_argument("-q", "--quiet", action="store_true", help="print nothing but errors")
+
+
+def _say(args):
+    return (lambda *a: None) if args.quiet else (lambda *a: print(*a, flush=True))
+
+
+def _run(args) -> int:
+    from ..errors import ConfigurationError
+    from ..simulator import Simulator
+    from .files import load_scenario
+
+    say = _say(args)
+    try:
+        scn = load_scenario(args.scenario)
+        sim = Simulator(scn)
+        os.makedirs(args.out, exist_ok=True)
+        err = None
+        try:
+            res = sim.run(args.t_final, args.dt, args.record_every, progress=not args.quiet)
+        except ConfigurationError:
+            raise
+        except Exception as e:  # a SimulationError: keep what was recorded
+            res, err = getattr(e, "partial", None), e
+            if res is None:
+                raise
+    except ConfigurationError as e:
+        print(f"stratotrack run: error: {e}", file=sys.stderr)
+        return 2
+    with open(os.path.join(args.out, "scenario.toml"), "w") as f:
+        f.write(scn.to_toml())
+    res.to_csv(os.path.join(args.out, "result.csv"))
+    res.to_npz(os.path.join(args.out, "result.npz"))
+    summary = {k: (None if isinstance(v, float) and not math.isfinite(v) else v) for k, v in res.summary().items()}
+    summary["wall_time_s"] = res.wall_time_s
+    with open(os.path.join(args.out, "summary.json"), "w") as f:
+        json.dump(summary, f, indent=2)
+    if not args.no_figures:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        fig = res.plot()
+        fig.savefig(os.path.join(args.out, "overview.png"), dpi=110)
+    say(f"{scn.name}: {res.status}; final position error {summary['final_position_error_m']} m; "
+        f"wrote {args.out}")
+    if err is not None:
+        print(f"stratotrack run: the run stopped: {err}", file=sys.stderr)
+        return 1
+    return 0
+
+
+def study_summary(ds) -> Dict[str, Any]:
+    """Status counts and min / median / max of every scalar metric over the successful runs."""
+    import numpy as np
+
+    status = ds["status"].values.ravel().astype(str)
+    names, counts = np.unique(status, return_counts=True)
+    ok = ds["success"].values.ravel()
+    stats = {}
+    for name, da in ds.data_vars.items():
+        if da.dims != ds["status"].dims or da.dtype.kind != "f" or name == "wall_time_s":
+            continue
+        v = da.values.ravel()[ok]
+        v = v[np.isfinite(v)]
+        stats[name] = {"units": da.attrs.get("units", ""), "finite_runs": int(v.size),
+                       **({"min": float(v.min()), "median": float(np.median(v)), "max": float(v.max())}
+                          if v.size else {"min": None, "median": None, "max": None})}
+    return {"runs": int(status.size), "succeeded": int(ok.sum()), "status": dict(zip(names.tolist(), counts.tolist())),
+            "dims": {d: int(n) for d, n in ds["status"].sizes.items()}, "metrics": stats}
+
+
+def _markdown(name: str, s: Dict[str, Any], seconds: float) -> str:
+    lines = [f"# Study {name}", "",
+             f"{s['runs']} runs on {' x '.join(f'{d} ({n})' for d, n in s['dims'].items())}: "
+             f"{s['succeeded']} succeeded ({100.0 * s['succeeded'] / max(s['runs'], 1):.1f} %), "
+             f"{seconds:.1f} s wall.", "", "| status | runs |", "| --- | ---: |"]
+    lines += [f"| {k} | {v} |" for k, v in s["status"].items()]
+    lines += ["", "Metrics over the successful runs:", "", "| metric | units | runs | min | median | max |",
+              "| --- | --- | ---: | ---: | ---: | ---: |"]
+    for k, m in s["metrics"].items():
+        f = (lambda v: "-" if v is None else f"{v:.4g}")
+        lines.append(f"| {k} | {m['units']} | {m['finite_runs']} | {f(m['min'])} | {f(m['median'])} | {f(m['max'])} |")
+    return "\n".join(lines) + "\n"
+
+
+def _client(args):
+    if args.scheduler:
+        from distributed import Client
+
+        return Client(args.scheduler), None
+    if args.workers:
+        from distributed import Client, LocalCluster
+
+        cluster = LocalCluster(n_workers=args.workers, threads_per_worker=1, processes=True,
+                               dashboard_address=None)
+        return Client(cluster), cluster
+    return None, None
+
+
+def _study(args) -> int:
+    from ..errors import ConfigurationError
+    from .io import write_dataset
+    from .spec import load_study
+
+    say = _say(args)
+    if args.workers is not None and args.workers < 1:
+        print("stratotrack study: error: --workers must be >= 1", file=sys.stderr)
+        return 2
+    try:
+        study = load_study(args.study)
+    except ConfigurationError as e:
+        print(f"stratotrack study: error: {e}", file=sys.stderr)
+        return 2
+    os.makedirs(args.out, exist_ok=True)
+    client, cluster = _client(args)
+    start = time.perf_counter()
+    try:
+        ds = study.execute(client=client, progress=not (args.no_progress or args.quiet))
+    finally:
+        if client is not None:
+            client.close()
+        if cluster is not None:
+            cluster.close()
+    seconds = time.perf_counter() - start
+    out = study.outputs
+    trace_vars = [v for v in ds.data_vars if v.startswith("trace_")]
+    files = [write_dataset(ds.drop_vars(trace_vars).drop_dims("time", errors="ignore"),
+                           os.path.join(args.out, out.dataset))]
+    if trace_vars:
+        files.append(write_dataset(ds[trace_vars], os.path.join(args.out, out.traces)))
+    summary = study_summary(ds)
+    summary["wall_time_s"] = seconds
+    with open(os.path.join(args.out, "summary.json"), "w") as f:
+        json.dump(summary, f, indent=2)
+    with open(os.path.join(args.out, "summary.md"), "w") as f:
+        f.write(_markdown(study.name, summary, seconds))
+    shutil.copyfile(args.study, os.path.join(args.out, "study.toml")) if os.path.abspath(args.study) != \
+        os.path.abspath(os.path.join(args.out, "study.toml")) else None
+    files += [os.path.join(args.out, n) for n in ("summary.json", "summary.md", "study.toml")]
+    if out.plots and not args.no_plots:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        from .plots import plot_study
+
+        for name, fig in plot_study(ds).items():
+            path = os.path.join(args.out, f"{name}.png")
+            fig.savefig(path, dpi=110)
+            plt.close(fig)
+            files.append(path)
+    say(f"{study.name}: {summary['succeeded']}/{summary['runs']} runs succeeded in {seconds:.1f} s; "
+        f"wrote {len(files)} files to {args.out}")
+    return 0
+
+
+def dispatch(args) -> int:
+    """Run the ``run`` or ``study`` subcommand."""
+    return _run(args) if args.command == "run" else _study(args)

@@ -1,0 +1,158 @@
+"""Study files (TOML): a base scenario, a sweep or a Monte-Carlo spec, run settings, outputs.
+
+::
+
+    name = "gain-sweep"
+    scenario_file = "helix.toml"     # or an inline [scenario] table (same keys as a scenario file)
+
+    [run]
+    t_final_s = 50.0
+    dt_s = 0.001
+    record_every = 100
+    chunk_size = 8                   # runs per Dask task
+
+    [sweep]                          # or [monte_carlo]: n = 100, seed = 1, [monte_carlo.spread]
+    "controller.k_p" = [1.0, 2.0, 3.0]
+    "plant.mass_kg" = [5.0e4, 5.6e4, 6.2e4]
+
+    [metrics]                        # optional: bands and energy horizon
+    position_band_m = 1.0
+
+    [outputs]
+    dataset = "study.nc"             # .nc (netCDF, h5netcdf) or .zarr
+    traces_every = 0                 # > 0: also write thinned traces to `traces`
+    traces = "traces.nc"
+    plots = true
+
+Every key is checked (unknown keys and wrong types are errors naming the key and its line);
+``scenario_file`` is relative to the study file. ``Study.to_toml()`` writes the file back
+(exact round trip, the scenario inline).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import os
+from dataclasses import dataclass, field
+from typing import Any, Dict, Optional, Tuple
+
+from ..batch import DEFAULT_SPREAD, monte_carlo
+from ..scenario import Scenario
+from . import tomlw
+from .codec import config_error, from_data, to_data
+from .files import _read, _with_source, key_locator, load_scenario, parse_toml, scenario_data
+from .metrics import MetricSettings
+from .plan import StudyPlan, runs, sweep
+from .runner import DEFAULT_CHUNK_SIZE
+
+__all__ = ["Study", "RunSettings", "MonteCarloSpec", "Outputs", "load_study", "loads_study"]
+
+
+@dataclass(frozen=True)
+class RunSettings:
+    """How every run of the study is simulated (see :meth:`Simulator.run`)."""
+
+    t_final_s: float = 100.0
+    dt_s: float = 1e-3
+    record_every: int = 100
+    chunk_size: int = DEFAULT_CHUNK_SIZE
+
+
+@dataclass(frozen=True)
+class MonteCarloSpec:
+    """``n`` plant draws (:func:`stratotrack.monte_carlo`): relative standard deviations
+    ``spread`` by plant field name."""
+
+    n: int = 100
+    seed: Optional[int] = None
+    spread: Dict[str, float] = field(default_factory=lambda: dict(DEFAULT_SPREAD))
+
+
+_FORMATS = (".nc", ".zarr")
+
+
+@dataclass(frozen=True)
+class Outputs:
+    """What ``stratotrack study`` writes into its output folder."""
+
+    dataset: str = "study.nc"
+    traces: str = "traces.nc"
+    traces_every: int = 0
+    plots: bool = True
+
+    def __post_init__(self):
+        for key in ("dataset", "traces"):
+            name = getattr(self, key)
+            if not name or os.path.basename(name) != name or not name.endswith(_FORMATS):
+                raise config_error(f"outputs.{key}", name, f"must be a file name ending in one of {_FORMATS}")
+        if self.traces_every < 0:
+            raise config_error("outputs.traces_every", self.traces_every, "must be >= 0 (0: no traces)")
+
+
+@dataclass(frozen=True)
+class Study:
+    """A complete study: exactly one of ``sweep`` (``{path: values}``) and ``monte_carlo``."""
+
+    name: str = "study"
+    scenario: Scenario = field(default_factory=Scenario)
+    scenario_file: Optional[str] = None
+    run: RunSettings = field(default_factory=RunSettings)
+    sweep: Optional[Dict[str, Tuple[Any, ...]]] = None
+    monte_carlo: Optional[MonteCarloSpec] = None
+    metrics: MetricSettings = field(default_factory=MetricSettings)
+    outputs: Outputs = field(default_factory=Outputs)
+
+    def __post_init__(self):
+        if (self.sweep is None) == (self.monte_carlo is None):
+            raise config_error("sweep", self.sweep, "a study has exactly one of [sweep] and [monte_carlo]")
+        if self.sweep is not None:
+            object.__setattr__(self, "sweep", {k: tuple(v) for k, v in dict(self.sweep).items()})
+            self.plan()  # validates the paths and the values' types
+
+    def plan(self) -> StudyPlan:
+        """The runs of the study."""
+        if self.sweep is not None:
+            return sweep(self.scenario, dict(self.sweep))
+        mc = self.monte_carlo
+        assert mc is not None
+        scns = monte_carlo(self.scenario, mc.n, seed=mc.seed, spread=dict(mc.spread))
+        return runs(scns, coords=[f"plant.{k}" for k in mc.spread], base=self.scenario)
+
+    def execute(self, client=None, progress=False):
+        """Run the study (:func:`stratotrack.run_study`) and return its dataset."""
+        from .runner import run_study
+
+        r = self.run
+        return run_study(self.plan(), r.t_final_s, r.dt_s, r.record_every, client=client,
+                         chunk_size=r.chunk_size if client is not None else None, progress=progress,
+                         traces_every=self.outputs.traces_every or None, settings=self.metrics)
+
+    def to_toml(self) -> str:
+        """The study file (scenario inline; exact round trip with :func:`loads_study`)."""
+        data = to_data(dataclasses.replace(self, scenario_file=None), Study)
+        return tomlw.dumps(data)
+
+
+def loads_study(text: str, source: str = "<string>", base_dir: Optional[str] = None) -> Study:
+    """A :class:`Study` from TOML text; ``scenario_file`` is read relative to ``base_dir``."""
+    data = parse_toml(text, source)
+    locate = key_locator(text)
+
+    def build() -> Study:
+        if "scenario_file" not in data:
+            return from_data(Study, data, "", locate)
+        path = data["scenario_file"]
+        if "scenario" in data:
+            raise config_error("scenario_file", path, "give either scenario_file or a [scenario] table, not both",
+                               locate("scenario_file"))
+        if not isinstance(path, str):
+            raise config_error("scenario_file", path, "must be a string (a path)", locate("scenario_file"))
+        scn = load_scenario(os.path.join(base_dir or os.getcwd(), path))
+        return from_data(Study, {**data, "scenario": scenario_data(scn)}, "", locate)
+
+    return _with_source(build, source)
+
+
+def load_study(path) -> Study:
+    """Read a study file (see the module documentation)."""
+    return loads_study(_read(path), os.fspath(path), os.path.dirname(os.path.abspath(path)))
