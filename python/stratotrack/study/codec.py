@@ -85,12 +85,23 @@ def _is_dc(t) -> bool:
 
 
 # ------------------------------------------------------------------------------------- writing
+def _needs_kind(hint, cls) -> bool:
+    """Whether a value of ``cls`` in a field of type ``hint`` must carry its ``kind`` tag (the
+    hint does not fix the class: a union of several dataclasses, or no hint)."""
+    if hint is cls:
+        return False
+    args = _union_args(hint)
+    if args is not None:
+        return len([a for a in args if a is not type(None)]) != 1
+    return True
+
+
 def to_data(obj: Any, hint: Any = None) -> Any:
     """Plain data (dicts, lists, scalars) of a configuration value; dataclasses become dicts
     (with ``kind`` when ``hint`` does not fix the class), ``None`` fields are left out."""
     if _is_dc(type(obj)):
         out: Dict[str, Any] = {}
-        if hint is not type(obj):
+        if _needs_kind(hint, type(obj)):
             out["kind"] = kind_of(type(obj))
         for name, h in field_hints(type(obj)).items():
             v = getattr(obj, name)
@@ -223,4 +234,19 @@ def from_data(cls: Type[Any], data: Any, key: str = "", locate: Callable[[str], 
     except ConfigurationError as e:
         if getattr(e, "line", None) is not None or key == "":
             raise
-        raise config_error(key, getattr(e, "value", None), str(e), locate(key)) from e
+        raise _rekey(e, key, hints, locate) from e
+
+
+def _rekey(e: ConfigurationError, key: str, hints, locate) -> ConfigurationError:
+    """The error of a dataclass built from table ``key``, its ``param`` made the dotted key of
+    the file (the dataclass names itself its own way, e.g. ``airship.mass_kg``)."""
+    param = str(getattr(e, "param", None) or "")
+    rest = param.partition(".")[2] if "." in param else param
+    if param.startswith(f"{key}."):
+        new = param
+    elif rest.split("[")[0].split(".")[0] in hints:
+        new = f"{key}.{rest}"
+    else:
+        new = key
+    reason = str(getattr(e, "reason", None) or e)
+    return config_error(new, getattr(e, "value", None), reason, locate(new))

@@ -33,10 +33,12 @@ from __future__ import annotations
 
 import dataclasses
 import os
+import re
 from dataclasses import dataclass, field
 from typing import Any, Dict, Optional, Tuple
 
 from ..batch import DEFAULT_SPREAD, monte_carlo
+from ..errors import ConfigurationError
 from ..scenario import Scenario
 from . import tomlw
 from .codec import config_error, from_data, to_data
@@ -150,7 +152,20 @@ def loads_study(text: str, source: str = "<string>", base_dir: Optional[str] = N
         scn = load_scenario(os.path.join(base_dir or os.getcwd(), path))
         return from_data(Study, {**data, "scenario": scenario_data(scn)}, "", locate)
 
-    return _with_source(build, source)
+    def located() -> Study:
+        try:
+            return build()
+        except ConfigurationError as e:
+            if getattr(e, "line", None) is None and e.param:
+                m = re.match(r"sweep\['(.+?)'\]", str(e.param))
+                path = m.group(1) if m else str(e.param).split("[")[0]
+                line = locate(f"sweep.{path}") if "sweep" in data else None
+                if line is not None:
+                    e.line = line  # type: ignore[attr-defined]
+                    e.args = (f"{e} (line {line})",) + e.args[1:]
+            raise
+
+    return _with_source(located, source)
 
 
 def load_study(path) -> Study:
