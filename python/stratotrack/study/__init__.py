@@ -12,7 +12,7 @@ and scenario and study files (TOML). See ``docs/scaling.md``.
 
 from .codec import kind_of, register_kind
 from .files import load_scenario, loads_scenario, scenario_to_toml
-from .metrics import Metric, MetricSettings, metrics, register_metric
+from .metrics import Metric, MetricSettings, register_metric, registered_metrics
 from .plan import StudyPlan, runs, sweep
 from .runner import DEFAULT_CHUNK_SIZE, run_study
 
@@ -24,7 +24,7 @@ __all__ = [
     "DEFAULT_CHUNK_SIZE",
     "Metric",
     "MetricSettings",
-    "metrics",
+    "registered_metrics",
     "register_metric",
     "register_kind",
     "kind_of",

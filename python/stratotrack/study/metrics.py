@@ -25,7 +25,7 @@ import numpy as np
 
 from ..paper import attitude_error, band_entry_time, position_error
 
-__all__ = ["Metric", "MetricSettings", "register_metric", "metrics", "extract", "STATUS_OK"]
+__all__ = ["Metric", "MetricSettings", "register_metric", "registered_metrics", "extract", "STATUS_OK"]
 
 STATUS_OK = "ok"
 
@@ -73,7 +73,7 @@ def register_metric(metric: Metric) -> None:
     _METRICS[metric.name] = metric
 
 
-def metrics() -> List[Metric]:
+def registered_metrics() -> List[Metric]:
     """The registered metrics, in registration order."""
     return list(_METRICS.values())
 
@@ -185,7 +185,7 @@ def extract(res: Any, settings: MetricSettings) -> Dict[str, Any]:
         "message": "" if res.status == STATUS_OK else str(res.status),
         "wall_time_s": float(res.wall_time_s),
     }
-    for m in metrics():
+    for m in registered_metrics():
         if m.applies(res):
             out[m.name] = np.asarray(m.func(res, settings), dtype=float)
     return out

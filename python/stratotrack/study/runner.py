@@ -27,7 +27,7 @@ from ..errors import ConfigurationError
 from ..result import STATE_LABELS, U_LABELS
 from ..scenario import Scenario
 from ..simulator import DEFAULT_DT_S, _check_run_args
-from .metrics import STATUS_OK, MetricSettings, extract, metrics
+from .metrics import STATUS_OK, MetricSettings, extract, registered_metrics
 from .plan import StudyPlan, runs
 
 __all__ = ["run_study", "DEFAULT_CHUNK_SIZE", "TRACE_SIGNALS"]
@@ -170,7 +170,7 @@ def _dataset(plan: StudyPlan, rows: List[Optional[Dict[str, Any]]], settings: Me
     data["wall_time_s"] = (dims, wall.reshape(shape), {"units": "s", "description":
                                                        "wall time of the run's batch divided by its runs"})
     coords: Dict[str, Any] = {}
-    for m in metrics():
+    for m in registered_metrics():
         if not any(r is not None and m.name in r for r in rows):
             continue
         arr = np.full((n,) + m.shape, np.nan)
