@@ -142,6 +142,7 @@ def _client(args):
 def _study(args) -> int:
     from ..errors import ConfigurationError
     from .io import write_dataset
+    from .runner import split_traces
     from .spec import load_study
 
     say = _say(args)
@@ -165,11 +166,10 @@ def _study(args) -> int:
             cluster.close()
     seconds = time.perf_counter() - start
     out = study.outputs
-    trace_vars = [v for v in ds.data_vars if v.startswith("trace_")]
-    files = [write_dataset(ds.drop_vars(trace_vars).drop_dims("time", errors="ignore"),
-                           os.path.join(args.out, out.dataset))]
-    if trace_vars:
-        files.append(write_dataset(ds[trace_vars], os.path.join(args.out, out.traces)))
+    metrics, traces = split_traces(ds)
+    files = [write_dataset(metrics, os.path.join(args.out, out.dataset))]
+    if traces is not None:
+        files.append(write_dataset(traces, os.path.join(args.out, out.traces)))
     summary = study_summary(ds)
     summary["wall_time_s"] = seconds
     with open(os.path.join(args.out, "summary.json"), "w") as f:

@@ -30,7 +30,7 @@ from ..simulator import DEFAULT_DT_S, _check_run_args
 from .metrics import STATUS_OK, MetricSettings, extract, registered_metrics
 from .plan import StudyPlan, runs
 
-__all__ = ["run_study", "DEFAULT_CHUNK_SIZE", "TRACE_SIGNALS"]
+__all__ = ["run_study", "split_traces", "DEFAULT_CHUNK_SIZE", "TRACE_SIGNALS"]
 
 #: Runs per Dask task (see docs/scaling.md for the trade-off).
 DEFAULT_CHUNK_SIZE = 8
@@ -205,3 +205,13 @@ def _dataset(plan: StudyPlan, rows: List[Optional[Dict[str, Any]]], settings: Me
     ds.attrs["stratotrack_version"] = __version__
     ds.attrs["base_scenario_toml"] = scenario_to_toml(plan.base)
     return ds
+
+
+def split_traces(ds):
+    """``(metrics, traces)``: the dataset without the ``trace_*`` variables and their
+    dimensions, and those variables alone (``None`` when the study kept no traces)."""
+    names = [v for v in ds.data_vars if str(v).startswith("trace_")]
+    if not names:
+        return ds, None
+    dims = ["time"] + sorted({ldim for ldim, _ in TRACE_SIGNALS.values()})
+    return ds.drop_vars(names).drop_dims(dims, errors="ignore"), ds[names]
