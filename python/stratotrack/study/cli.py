@@ -58,6 +58,7 @@ def _run(args) -> int:
         sim = Simulator(scn)
         os.makedirs(args.out, exist_ok=True)
         err = None
+        res: Any
         try:
             res = sim.run(args.t_final, args.dt, args.record_every, progress=not args.quiet)
         except ConfigurationError:
@@ -119,8 +120,10 @@ def _markdown(name: str, s: Dict[str, Any], seconds: float) -> str:
     lines += [f"| {k} | {v} |" for k, v in s["status"].items()]
     lines += ["", "Metrics over the successful runs:", "", "| metric | units | runs | min | median | max |",
               "| --- | --- | ---: | ---: | ---: | ---: |"]
+    def f(v):
+        return "-" if v is None else f"{v:.4g}"
+
     for k, m in s["metrics"].items():
-        f = (lambda v: "-" if v is None else f"{v:.4g}")
         lines.append(f"| {k} | {m['units']} | {m['finite_runs']} | {f(m['min'])} | {f(m['median'])} | {f(m['max'])} |")
     return "\n".join(lines) + "\n"
 
@@ -187,7 +190,8 @@ def _study(args) -> int:
 
         from .plots import plot_study
 
-        for name, fig in plot_study(ds).items():
+        figs: Dict[str, Any] = plot_study(ds)
+        for name, fig in figs.items():
             path = os.path.join(args.out, f"{name}.png")
             fig.savefig(path, dpi=110)
             plt.close(fig)

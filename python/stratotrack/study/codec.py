@@ -21,7 +21,6 @@ re-raised with the dotted key of the table too.
 from __future__ import annotations
 
 import dataclasses
-import functools
 import math
 import types
 import typing
@@ -66,16 +65,20 @@ def config_error(param: str, value: Any, reason: str, line: Optional[int] = None
     return e
 
 
-@functools.lru_cache(maxsize=None)
+_HINTS: Dict[type, Dict[str, Any]] = {}
+
+
 def field_hints(cls: type) -> Dict[str, Any]:
-    """Resolved type of every dataclass field of ``cls``."""
-    hints = typing.get_type_hints(cls)
-    return {f.name: hints.get(f.name, Any) for f in dataclasses.fields(cls)}
+    """Resolved type of every dataclass field of ``cls`` (cached)."""
+    if cls not in _HINTS:
+        hints = typing.get_type_hints(cls)
+        _HINTS[cls] = {f.name: hints.get(f.name, Any) for f in dataclasses.fields(cls)}
+    return _HINTS[cls]
 
 
 def _union_args(hint) -> Optional[Tuple[Any, ...]]:
     origin = typing.get_origin(hint)
-    if origin is Union or (hasattr(types, "UnionType") and origin is getattr(types, "UnionType")):
+    if origin is Union or origin is getattr(types, "UnionType", Union):
         return typing.get_args(hint)
     return None
 

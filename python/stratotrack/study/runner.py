@@ -40,7 +40,7 @@ TRACE_SIGNALS = {"x": ("state", STATE_LABELS), "z1": ("state", STATE_LABELS), "u
 Progress = Union[bool, Callable[[int, int], None], None]
 
 
-def _run_chunk(scenarios: Sequence[Scenario], t_final_s: float, dt_s: float, record_every: int,
+def _run_chunk(scenarios: Sequence[Any], t_final_s: float, dt_s: float, record_every: int,
                threads: Optional[int], settings: MetricSettings, traces_every: Optional[int]) -> List[Dict[str, Any]]:
     """One batch: the metrics (and thinned traces) of each run, in order. Never raises for a
     failing run."""
@@ -112,7 +112,8 @@ def run_study(plan: Union[StudyPlan, Sequence[Scenario]], t_final_s: float = 100
     args = (t_final_s, dt_s, record_every)
     if client is None:
         for idx in chunks:
-            for i, row in zip(idx, _run_chunk([plan.scenarios[i] for i in idx], *args, threads, settings, traces_every)):
+            chunk = [plan.scenarios[i] for i in idx]
+            for i, row in zip(idx, _run_chunk(chunk, *args, threads, settings, traces_every)):
                 rows[i] = row
             done += len(idx)
             if cb is not None:
@@ -163,7 +164,8 @@ def _dataset(plan: StudyPlan, rows: List[Optional[Dict[str, Any]]], settings: Me
             status[i], message[i] = "ConfigurationError", str(s)
         else:
             status[i], message[i] = row["status"], row["message"]
-    data["status"] = (dims, status.reshape(shape), {"description": '"ok" or the class of the error that stopped the run'})
+    data["status"] = (dims, status.reshape(shape),
+                      {"description": '"ok" or the class of the error that stopped the run'})
     data["success"] = (dims, (status == STATUS_OK).reshape(shape), {"description": "status == 'ok'"})
     data["message"] = (dims, message.reshape(shape), {"description": "error message ('' when ok)"})
     wall = np.array([math.nan if r is None else r["wall_time_s"] for r in rows])
@@ -199,7 +201,8 @@ def _dataset(plan: StudyPlan, rows: List[Optional[Dict[str, Any]]], settings: Me
                     a = r[f"trace_{name}"]
                     arr[i, : a.shape[0]] = a
             data[f"trace_{name}"] = (dims + ("time", ldim), arr.reshape(shape + (nt, len(labels))),
-                                     {"description": f"{name} every {traces_every} recorded samples (NaN after a failure)"})
+                                     {"description": f"{name} every {traces_every} recorded samples "
+                                                     "(NaN after a failure)"})
             coords[ldim] = list(labels)
     ds = xr.Dataset(data, coords=coords)
     ds.attrs["stratotrack_version"] = __version__
