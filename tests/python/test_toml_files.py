@@ -135,8 +135,16 @@ class _Calm:
 
 
 @dataclass(frozen=True)
+class _Breeze:
+    speed_m_s: float = 2.0
+
+    def to_config(self):
+        return {"kind": "breeze", "speed_m_s": self.speed_m_s}
+
+
+@dataclass(frozen=True)
 class _Config:
-    wind: Union[_Gust, _Calm] = field(default_factory=_Calm)
+    wind: Union[_Gust, _Calm, _Breeze] = field(default_factory=_Calm)
     extra: Optional[_Gust] = None
     count: int = 3
 
@@ -153,6 +161,9 @@ def test_codec_is_generic_over_new_dataclasses_and_registered_kinds():
     with pytest.raises(st.ConfigurationError) as e:
         codec.from_data(_Config, {"count": 2.5})
     assert e.value.param == "count"
+    # a class following the to_config() convention is tagged with its "kind", unregistered
+    assert codec.to_data(_Config(wind=_Breeze(3.0)), _Config)["wind"] == {"kind": "breeze", "speed_m_s": 3.0}
+    assert codec.from_data(_Config, {"wind": {"kind": "breeze", "speed_m_s": 3}}).wind == _Breeze(3.0)
     with pytest.raises(ValueError, match="already registered"):
         codec.register_kind(_Calm, "gust-test")
 
@@ -186,6 +197,9 @@ def test_study_file_errors_name_the_key_and_line():
     with pytest.raises(st.ConfigurationError) as e:
         loads_study(_study_text(s='[monte_carlo]\nn = 3\nsed = 1\n'))
     assert (e.value.param, e.value.line) == ("monte_carlo.sed", 7)
+    with pytest.raises(st.ConfigurationError) as e:
+        loads_study(_study_text(s='[monte_carlo]\nn = 3\n[monte_carlo.spread]\nmass_kg = 0.1\nmas = 0.1\n'))
+    assert (e.value.param, e.value.line) == ("monte_carlo.spread.mas", 9) and "AirshipParams" in str(e.value)
     with pytest.raises(st.ConfigurationError) as e:
         loads_study(_study_text(s='[monte_carlo]\nn = 3\n[outputs]\ndataset = "x.csv"\n'))
     assert e.value.param == "outputs.dataset"

@@ -8,7 +8,8 @@ table with a ``kind`` tag; the tags live in a small registry::
     from stratotrack.study import register_kind
     register_kind(MyGains, "my-gains")   # [controller] kind = "my-gains"
 
-A class that is not registered is tagged with its class name. ``None`` (an ``Optional`` field)
+A class that is not registered is tagged with the ``"kind"`` of its ``to_config()`` (the
+convention of the configuration classes), or else its class name. ``None`` (an ``Optional`` field)
 is written by leaving the key out (TOML has no null), so a field may only be ``None`` when its
 default is ``None``.
 
@@ -52,7 +53,19 @@ for _cls, _kind in ((Helix, "helix"), (Line, "line"), (Fourier, "fourier"), (Ada
 
 
 def kind_of(cls: type) -> str:
-    return _KIND_OF.get(cls, cls.__name__)
+    """The ``kind`` tag of ``cls``: the registered one, else the ``"kind"`` its default
+    instance's ``to_config()`` reports (the convention of the configuration classes), else the
+    class name. The first lookup registers the answer."""
+    if cls not in _KIND_OF:
+        kind = cls.__name__
+        try:
+            k = cls().to_config().get("kind")
+            if isinstance(k, str) and k and k not in _CLASS_OF:
+                kind = k
+        except Exception:  # no defaults, no to_config: the class name
+            pass
+        register_kind(cls, kind)
+    return _KIND_OF[cls]
 
 
 def config_error(param: str, value: Any, reason: str, line: Optional[int] = None) -> ConfigurationError:

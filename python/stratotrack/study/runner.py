@@ -100,6 +100,8 @@ def run_study(plan: Union[StudyPlan, Sequence[Scenario]], t_final_s: float = 100
         traces_every = _positive_int("traces_every", traces_every)
     if threads is not None:
         threads = _positive_int("threads", threads)
+    if client is not None and not callable(getattr(client, "submit", None)):
+        raise ConfigurationError(f"invalid client = {client!r}: must be a dask.distributed.Client (or None)")
     cb = _progress(progress, "study")
     valid = [i for i, s in enumerate(plan.scenarios) if isinstance(s, Scenario)]
     if chunk_size is None:

@@ -107,6 +107,16 @@ class Study:
     def __post_init__(self):
         if (self.sweep is None) == (self.monte_carlo is None):
             raise config_error("sweep", self.sweep, "a study has exactly one of [sweep] and [monte_carlo]")
+        if self.monte_carlo is not None:  # checks the spread's keys and values (no draw)
+            try:
+                monte_carlo(self.scenario, 0, seed=self.monte_carlo.seed, spread=dict(self.monte_carlo.spread))
+            except ConfigurationError as e:
+                bad = [k for k in self.monte_carlo.spread if repr(k) in str(e)]
+                key = f"monte_carlo.spread.{bad[0]}" if bad else "monte_carlo.spread"
+                raise config_error(key, self.monte_carlo.spread.get(bad[0]) if bad else self.monte_carlo.spread,
+                                   str(e)) from None
+            if self.monte_carlo.n < 0:
+                raise config_error("monte_carlo.n", self.monte_carlo.n, "must be >= 0")
         if self.sweep is not None:
             object.__setattr__(self, "sweep", {k: tuple(v) for k, v in dict(self.sweep).items()})
             self.plan()  # validates the paths and the values' types
@@ -160,6 +170,7 @@ def loads_study(text: str, source: str = "<string>", base_dir: Optional[str] = N
                 m = re.match(r"sweep\['(.+?)'\]", str(e.param))
                 path = m.group(1) if m else str(e.param).split("[")[0]
                 line = locate(f"sweep.{path}") if "sweep" in data else None
+                line = line if line is not None or "." not in str(e.param) else locate(str(e.param))
                 if line is not None:
                     e.line = line  # type: ignore[attr-defined]
                     e.args = (f"{e} (line {line})",) + e.args[1:]
