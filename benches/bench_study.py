@@ -54,10 +54,16 @@ def main() -> None:
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--chunks", type=int, nargs="*", default=[1, 2, 4, 8, 16])
+    ap.add_argument("--no-profile", action="store_true",
+                    help="start the workers with Dask's statistical profiler off (distributed.worker.profile)")
     ap.add_argument("--json", metavar="PATH")
     a = ap.parse_args()
 
+    import dask
     import distributed
+
+    if a.no_profile:
+        dask.config.set({"distributed.worker.profile.enabled": False})
 
     load0 = ", ".join(f"{x:.1f}" for x in os.getloadavg())
     scns = st.monte_carlo(st.paper_scenario("A"), a.runs, seed=1)
@@ -84,6 +90,10 @@ def main() -> None:
             wall, used = timed(fn, client)
             best[k] = min(best[k], wall)
             cpu[k] = min(cpu[k], used)
+    # background CPU of the idle cluster (heartbeats, monitors, profiler), per second of wall
+    c0, t0 = _cpu_all(client), time.perf_counter()
+    time.sleep(3.0)
+    idle_rate = (_cpu_all(client) - c0) / (time.perf_counter() - t0)
     client.close()
     cluster.close()
 
@@ -103,9 +113,26 @@ def main() -> None:
         tag = " (default)" if k == f"dask_chunk_{DEFAULT_CHUNK_SIZE}" else ""
         print(f"{k + tag:<22} {w:>9.3f} {a.runs / w:>8.2f} {ow:>+13.1f}% {c:>8.3f} {oc:>+12.1f}% "
               f"{1e6 * c / steps:>14.3f}")
+    # The distributed overhead = idle background x wall + a cost per task. On a loaded machine
+    # the wall time (and so the background) is inflated; on an idle one the study would take
+    # about CPU(run_batch) / workers of wall.
+    work = cpu["run_batch"]
+    ideal_wall = work / a.workers
+    print(f"idle cluster background: {idle_rate:.3f} CPU s per wall s")
+    print(f"{'variant':<22} {'per-task CPU (ms)':>18} {'projected overhead, idle machine':>33}")
+    for k in variants:
+        if not k.startswith("dask_chunk_"):
+            continue
+        c = int(k.rsplit("_", 1)[1])
+        ntask = -(-a.runs // c)
+        per_task = (cpu[k] - work - idle_rate * best[k]) / ntask
+        projected = 100.0 * (idle_rate * ideal_wall + max(per_task, 0.0) * ntask) / work
+        rows.append({"variant": k, "per_task_cpu_s": per_task, "projected_overhead_pct": projected})
+        print(f"{k:<22} {1e3 * per_task:>18.2f} {projected:>+32.1f}%")
     if a.json:
         with open(a.json, "w") as f:
-            json.dump({"args": vars(a), "startup_s": startup, "rows": rows}, f, indent=2)
+            json.dump({"args": vars(a), "startup_s": startup, "idle_cpu_rate": idle_rate, "load0": load0,
+                       "rows": rows}, f, indent=2)
 
 
 if __name__ == "__main__":

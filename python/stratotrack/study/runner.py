@@ -7,7 +7,9 @@ other in this process on all cores (rayon threads). With ``client`` (a
 ``dask.distributed.Client``, local or remote) every chunk is one Dask task running the batch
 on one thread, so a worker with ``--nthreads N`` runs N chunks at once; a worker that dies
 loses its running chunks and the scheduler runs them again elsewhere (Dask's own retries),
-and results are placed by run index, so every run appears exactly once. Every run is
+and results are placed by run index, so every run appears exactly once. At most three chunks
+per worker thread are in flight at a time (more are submitted as they complete), so the
+scheduler holds little data however long the study. Every run is
 deterministic and independent of the others, so the dataset is the same bit for bit whatever
 the executor, the chunk size or the number of threads (``wall_time_s`` aside, a measurement).
 A run that fails is a status in the dataset, never an exception of the study.
@@ -124,19 +126,31 @@ def run_study(plan: Union[StudyPlan, Sequence[Scenario]], t_final_s: float = 100
         from distributed import as_completed
 
         token = uuid.uuid4().hex[:12]
-        futures = {}
-        for c, idx in enumerate(chunks):
+        # at most a few chunks per worker thread in flight: the scheduler holds little data
+        # however long the study (see docs/scaling.md)
+        window = max(4, 3 * sum(client.nthreads().values()))
+        futures: Dict[Any, List[int]] = {}
+
+        def submit(c: int):
+            idx = chunks[c]
             fut = client.submit(_run_chunk, [plan.scenarios[i] for i in idx], *args, 1, settings, traces_every,
                                 key=f"stratotrack-chunk-{token}-{c}", pure=False)
             futures[fut] = idx
-        for fut in as_completed(list(futures)):
-            idx = futures[fut]
+            return fut
+
+        pending = as_completed([submit(c) for c in range(min(window, len(chunks)))])
+        next_chunk = min(window, len(chunks))
+        for fut in pending:
+            idx = futures.pop(fut)
             for i, row in zip(idx, fut.result()):
                 if rows[i] is not None:  # cannot happen: each future has one result
                     raise RuntimeError(f"run {i} returned twice")
                 rows[i] = row
-            done += len(idx)
             fut.release()
+            if next_chunk < len(chunks):
+                pending.add(submit(next_chunk))
+                next_chunk += 1
+            done += len(idx)
             if cb is not None:
                 cb(done, total)
     missing = [i for i in valid if rows[i] is None]
