@@ -113,22 +113,7 @@ def main() -> None:
         tag = " (default)" if k == f"dask_chunk_{DEFAULT_CHUNK_SIZE}" else ""
         print(f"{k + tag:<22} {w:>9.3f} {a.runs / w:>8.2f} {ow:>+13.1f}% {c:>8.3f} {oc:>+12.1f}% "
               f"{1e6 * c / steps:>14.3f}")
-    # The distributed overhead = idle background x wall + a cost per task. On a loaded machine
-    # the wall time (and so the background) is inflated; on an idle one the study would take
-    # about CPU(run_batch) / workers of wall.
-    work = cpu["run_batch"]
-    ideal_wall = work / a.workers
-    print(f"idle cluster background: {idle_rate:.3f} CPU s per wall s")
-    print(f"{'variant':<22} {'per-task CPU (ms)':>18} {'projected overhead, idle machine':>33}")
-    for k in variants:
-        if not k.startswith("dask_chunk_"):
-            continue
-        c = int(k.rsplit("_", 1)[1])
-        ntask = -(-a.runs // c)
-        per_task = (cpu[k] - work - idle_rate * best[k]) / ntask
-        projected = 100.0 * (idle_rate * ideal_wall + max(per_task, 0.0) * ntask) / work
-        rows.append({"variant": k, "per_task_cpu_s": per_task, "projected_overhead_pct": projected})
-        print(f"{k:<22} {1e3 * per_task:>18.2f} {projected:>+32.1f}%")
+    print(f"idle cluster background: {idle_rate:.3f} CPU s per wall s (heartbeats, monitors, profiler)")
     if a.json:
         with open(a.json, "w") as f:
             json.dump({"args": vars(a), "startup_s": startup, "idle_cpu_rate": idle_rate, "load0": load0,

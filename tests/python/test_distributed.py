@@ -80,3 +80,17 @@ def test_a_worker_killed_mid_study_loses_nothing(client):
     local = st.run_study(scns, **kw)
     xr.testing.assert_identical(_strip(remote), _strip(local))
     assert remote.sizes["run"] == 16 and (remote["status"] == "ok").all()
+
+
+def test_study_command_on_a_local_cluster_writes_the_same_dataset(tmp_path):
+    from stratotrack.cli import main
+    from stratotrack.study.io import open_dataset
+
+    (tmp_path / "mc.toml").write_text('name = "mc"\n[run]\nt_final_s = 1.0\nchunk_size = 2\n'
+                                      '[monte_carlo]\nn = 5\nseed = 2\n[monte_carlo.spread]\nmass_kg = 0.1\n'
+                                      '[outputs]\nplots = false\n')
+    assert main(["study", str(tmp_path / "mc.toml"), "--out", str(tmp_path / "d"), "--workers", "2", "-q"]) == 0
+    assert main(["study", str(tmp_path / "mc.toml"), "--out", str(tmp_path / "l"), "-q"]) == 0
+    remote, local = open_dataset(tmp_path / "d" / "study.nc"), open_dataset(tmp_path / "l" / "study.nc")
+    xr.testing.assert_identical(_strip(remote), _strip(local))
+    assert list(remote.coords) == ["run", "plant.mass_kg"] and remote.sizes["run"] == 5

@@ -134,10 +134,14 @@ def _client(args):
 
         return Client(args.scheduler), None
     if args.workers:
+        import dask
         from distributed import Client, LocalCluster
 
-        cluster = LocalCluster(n_workers=args.workers, threads_per_worker=1, processes=True,
-                               dashboard_address=None)
+        # Dask's statistical profiler samples every worker thread each 10 ms: a few % of CPU
+        # that a study does not need (docs/scaling.md, measured throughput)
+        with dask.config.set({"distributed.worker.profile.enabled": False}):
+            cluster = LocalCluster(n_workers=args.workers, threads_per_worker=1, processes=True,
+                                   dashboard_address=":0")
         return Client(cluster), cluster
     return None, None
 
@@ -157,8 +161,19 @@ def _study(args) -> int:
     except ConfigurationError as e:
         print(f"stratotrack study: error: {e}", file=sys.stderr)
         return 2
+    import importlib.util
+
+    for name in (study.outputs.dataset, study.outputs.traces if study.outputs.traces_every else ""):
+        if name.endswith(".zarr") and importlib.util.find_spec("zarr") is None:
+            print(f"stratotrack study: error: {name}: writing zarr needs the zarr package (pip install zarr)",
+                  file=sys.stderr)
+            return 2
     os.makedirs(args.out, exist_ok=True)
-    client, cluster = _client(args)
+    try:
+        client, cluster = _client(args)
+    except (OSError, TimeoutError) as e:
+        print(f"stratotrack study: error: cannot reach the Dask scheduler {args.scheduler}: {e}", file=sys.stderr)
+        return 2
     start = time.perf_counter()
     try:
         ds = study.execute(client=client, progress=not (args.no_progress or args.quiet))
