@@ -211,3 +211,21 @@ def test_study_with_scenario_file_relative_to_the_study(tmp_path):
     study = st.load_study(tmp_path / "study.toml")
     assert study.scenario == st.paper_scenario("B") and study.scenario_file == "base.toml"
     assert [s.controller.k_p for s in study.plan().scenarios] == [1.0, 2.0]
+
+
+def test_writer_round_trips_any_float_and_string():
+    from hypothesis import given, settings
+    from hypothesis import strategies as hs
+
+    keys = hs.text(hs.characters(blacklist_categories=("Cs",)), min_size=1, max_size=8)
+    scalars = hs.one_of(hs.floats(allow_nan=False), hs.integers(-2**63, 2**63 - 1), hs.booleans(),
+                        hs.text(hs.characters(blacklist_categories=("Cs",)), max_size=12))
+    values = hs.recursive(scalars, lambda inner: hs.lists(inner, max_size=4), max_leaves=8)
+    tables = hs.dictionaries(keys, hs.one_of(values, hs.dictionaries(keys, values, max_size=3)), max_size=5)
+
+    @settings(max_examples=300, deadline=None)
+    @given(tables)
+    def check(d):
+        assert tomllib.loads(tomlw.dumps(d)) == d
+
+    check()

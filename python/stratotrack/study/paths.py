@@ -19,7 +19,7 @@ from .codec import config_error, field_hints
 
 __all__ = ["parse_path", "resolve", "get_path", "set_path", "flatten"]
 
-_SEGMENT = re.compile(r"^([A-Za-z_][A-Za-z0-9_]*)((?:\[\d+\])*)$")
+_SEGMENT = re.compile(r"([A-Za-z_][A-Za-z0-9_]*)((?:\[\d+\])*)")
 
 Segment = Union[str, int]
 
@@ -30,7 +30,7 @@ def parse_path(path: str) -> List[Segment]:
         raise config_error("path", path, "must be a dotted field path such as 'controller.k_p'")
     out: List[Segment] = []
     for part in path.split("."):
-        m = _SEGMENT.match(part)
+        m = _SEGMENT.fullmatch(part)
         if not m:
             raise config_error(path, part, "not a field name (expected name or name[index])")
         out.append(m.group(1))

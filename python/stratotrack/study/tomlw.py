@@ -14,7 +14,7 @@ from typing import Any, List, Mapping
 
 __all__ = ["dumps", "format_key", "format_value"]
 
-_BARE = re.compile(r"^[A-Za-z0-9_-]+$")
+_BARE = re.compile(r"[A-Za-z0-9_-]+")
 _ESCAPES = {'"': '\\"', "\\": "\\\\", "\b": "\\b", "\t": "\\t", "\n": "\\n", "\f": "\\f", "\r": "\\r"}
 
 
@@ -34,7 +34,7 @@ def format_key(key: str) -> str:
     """A bare key when TOML allows one, else a quoted key (e.g. ``"controller.k_p"``)."""
     if not isinstance(key, str):
         raise TypeError(f"TOML keys must be strings, got {key!r}")
-    return key if _BARE.match(key) else _string(key)
+    return key if _BARE.fullmatch(key) else _string(key)
 
 
 def _float(x: float) -> str:
