@@ -41,6 +41,7 @@ def test_sweep_paths_and_types_are_validated():
         ({"controller.k_p": []}, "sweep['controller.k_p']", "empty"),
         ({"controller.k_p": [1.0, 1]}, "sweep['controller.k_p']", "repeated"),
         ({"controller..k_p": [1.0]}, "controller..k_p", "not a field name"),
+        ({"controller.k_p\n": [1.0]}, "controller.k_p\n", "not a field name"),
     ]
     for axes, param, text in cases:
         with pytest.raises(st.ConfigurationError) as e:
@@ -206,3 +207,16 @@ def test_study_and_run_commands_write_their_files(tmp_path, capsys):
     (tmp_path / "bad.toml").write_text("[plant]\nmass = 1\n")
     assert main(["run", str(tmp_path / "bad.toml"), "--out", str(tmp_path / "x")]) == 2
     assert "plant.mass" in capsys.readouterr().err
+
+
+def test_a_grid_point_is_built_in_one_step():
+    """delta >= 1/k_d: from (k_d, delta) = (3, 0.5), k_d = 1 alone is invalid, and so is a
+    half-applied grid point; (k_d, delta) = (1, 1) together is valid and must be built."""
+    base = dataclasses.replace(st.paper_scenario("A"), controller=st.AdaptiveGains(3.0, 3.0, 10.0, 0.5))
+    with pytest.raises(st.ConfigurationError, match="delta"):
+        dataclasses.replace(base, controller=dataclasses.replace(base.controller, k_d=1.0))
+    plan = st.sweep(base, {"controller.k_d": [1.0, 4.0], "controller.delta": [0.5, 1.0]})
+    status = ["invalid" if isinstance(s, st.ConfigurationError) else "ok" for s in plan.scenarios]
+    assert status == ["invalid", "ok", "ok", "ok"]
+    assert plan.scenarios[1].controller == st.AdaptiveGains(3.0, 1.0, 10.0, 1.0)
+    assert plan.scenarios[1].name == "adaptive-A[controller.k_d=1.0, controller.delta=1.0]"

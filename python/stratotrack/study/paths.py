@@ -17,7 +17,7 @@ from typing import Any, Dict, List, Tuple, Union
 
 from .codec import config_error, field_hints
 
-__all__ = ["parse_path", "resolve", "get_path", "set_path", "flatten"]
+__all__ = ["parse_path", "resolve", "get_path", "set_path", "set_paths", "flatten"]
 
 _SEGMENT = re.compile(r"([A-Za-z_][A-Za-z0-9_]*)((?:\[\d+\])*)")
 
@@ -87,6 +87,26 @@ def set_path(obj: Any, segs: List[Segment], value: Any) -> Any:
         items[s] = set_path(items[s], rest, value)
         return tuple(items)
     return dataclasses.replace(obj, **{s: set_path(getattr(obj, s), rest, value)})
+
+
+def set_paths(obj: Any, changes: List[Tuple[List[Segment], Any]]) -> Any:
+    """A copy of ``obj`` with every ``(segments, value)`` of ``changes`` applied at once: each
+    dataclass on the way is rebuilt (and validated) once, with all its changes, so values that
+    are only valid together (a gain condition on k_p and k_z) never meet a half-changed state."""
+    if not changes:
+        return obj
+    for segs, value in changes:
+        if not segs:
+            return value
+    groups: Dict[Segment, List[Tuple[List[Segment], Any]]] = {}
+    for segs, value in changes:
+        groups.setdefault(segs[0], []).append((segs[1:], value))
+    if isinstance(obj, tuple):
+        items = list(obj)
+        for i, sub in groups.items():
+            items[int(i)] = set_paths(items[int(i)], sub)
+        return tuple(items)
+    return dataclasses.replace(obj, **{str(k): set_paths(getattr(obj, str(k)), sub) for k, sub in groups.items()})
 
 
 def flatten(obj: Any, prefix: str = "") -> Dict[str, Any]:

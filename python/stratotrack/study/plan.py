@@ -19,9 +19,9 @@ from typing import Any, Dict, List, Mapping, Optional, Sequence, Union
 from ..errors import ConfigurationError
 from ..scenario import Scenario
 from .codec import config_error, convert
-from .paths import flatten, resolve, set_path
+from .paths import flatten, resolve, set_paths
 
-__all__ = ["StudyPlan", "sweep", "runs"]
+__all__ = ["StudyPlan", "sweep", "runs", "check_axes"]
 
 _SCALARS = (bool, int, float, str)
 
@@ -60,6 +60,21 @@ def sweep(base: Scenario, axes: Mapping[str, Sequence[Any]]) -> StudyPlan:
     "plant.mass_kg": [...]}``; the first path varies slowest). Paths are validated against the
     dataclasses' fields and every value against the field's type
     (:class:`ConfigurationError` naming the path and the value otherwise)."""
+    leaves, dims = check_axes(base, axes)
+    scenarios: List[Union[Scenario, ConfigurationError]] = []
+    for point in itertools.product(*dims.values()):
+        label = ", ".join(f"{p}={v!r}" for p, v in zip(dims, point))
+        changes = list(zip(leaves, point)) + [(["name"], f"{base.name}[{label}]")]
+        try:
+            scenarios.append(set_paths(base, changes))
+        except ConfigurationError as e:
+            scenarios.append(e)
+    return StudyPlan(base, scenarios, dims, {})
+
+
+def check_axes(base: Scenario, axes: Mapping[str, Sequence[Any]]):
+    """Validate the sweep ``axes`` against ``base`` without building any scenario: returns the
+    parsed paths and ``{path: converted values}``."""
     if not isinstance(base, Scenario):
         raise config_error("base", base, "must be a stratotrack.Scenario")
     if not isinstance(axes, Mapping) or not axes:
@@ -84,17 +99,7 @@ def sweep(base: Scenario, axes: Mapping[str, Sequence[Any]]) -> StudyPlan:
             raise config_error(f"sweep[{path!r}]", values, "has repeated values")
         leaves.append(segs)
         dims[path] = conv
-    scenarios: List[Union[Scenario, ConfigurationError]] = []
-    for point in itertools.product(*dims.values()):
-        try:
-            scn = base
-            for segs, v in zip(leaves, point):
-                scn = set_path(scn, segs, v)
-            label = ", ".join(f"{p}={v!r}" for p, v in zip(dims, point))
-            scenarios.append(set_path(scn, ["name"], f"{base.name}[{label}]"))
-        except ConfigurationError as e:
-            scenarios.append(e)
-    return StudyPlan(base, scenarios, dims, {})
+    return leaves, dims
 
 
 def runs(scenarios: Sequence[Scenario], coords: Optional[Sequence[str]] = None,

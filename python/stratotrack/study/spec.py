@@ -44,7 +44,7 @@ from . import tomlw
 from .codec import config_error, from_data, to_data
 from .files import _read, _with_source, key_locator, load_scenario, parse_toml, scenario_data
 from .metrics import MetricSettings
-from .plan import StudyPlan, runs, sweep
+from .plan import StudyPlan, check_axes, runs, sweep
 from .runner import DEFAULT_CHUNK_SIZE
 
 __all__ = ["Study", "RunSettings", "MonteCarloSpec", "Outputs", "load_study", "loads_study"]
@@ -119,7 +119,7 @@ class Study:
                 raise config_error("monte_carlo.n", self.monte_carlo.n, "must be >= 0")
         if self.sweep is not None:
             object.__setattr__(self, "sweep", {k: tuple(v) for k, v in dict(self.sweep).items()})
-            self.plan()  # validates the paths and the values' types
+            check_axes(self.scenario, self.sweep)  # the paths and the values' types
 
     def plan(self) -> StudyPlan:
         """The runs of the study."""
