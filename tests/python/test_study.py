@@ -100,17 +100,23 @@ def test_metrics_known_answers():
     assert rms == pytest.approx(math.sqrt(12.5 * (1 - math.exp(-20)) / 10), rel=2e-3)
     assert row["energy_u"] == pytest.approx(4.0 * 10.0 + 49.0 * 0.1, rel=1e-12)  # trapezoid of the spike
     assert row["peak_u"] == pytest.approx(math.hypot(2.0, 7.0), rel=1e-15)
-    assert "saturation_fraction" not in row  # no such result field yet
+    assert "position_limited_fraction" not in row  # no such result field here
 
 
 def test_a_result_field_that_exists_adds_its_metric():
     t = np.linspace(0.0, 1.0, 5)
-    sat = np.zeros((5, 6), dtype=bool)
-    sat[:2, 0] = True
-    sat[:, 5] = True
-    fake = _Fake(t, np.zeros((5, 6)), np.ones((5, 6)), saturated=sat)
+    fake = _Fake(t, np.zeros((5, 6)), np.ones((5, 6)), steps=1000,
+                 position_limited_steps=np.array([400, 0, 0, 0, 0, 1000]), rate_limited_steps=[1, 2, 3, 4, 5, 6])
     row = mt.extract(fake, mt.MetricSettings())
-    np.testing.assert_array_equal(row["saturation_fraction"], [0.4, 0, 0, 0, 0, 1.0])
+    np.testing.assert_array_equal(row["position_limited_fraction"], [0.4, 0, 0, 0, 0, 1.0])
+    np.testing.assert_array_equal(row["rate_limited_fraction"], np.arange(1, 7) / 1000)
+    # ... and lands in the dataset with its channel dimension, NaN for runs without the field
+    plan = st.study.runs([st.paper_scenario("A")] * 2)
+    ds = st.study.runner._dataset(plan, [row, mt.extract(_Fake(t, np.zeros((5, 6)), np.ones((5, 6))),
+                                                        mt.MetricSettings())], mt.MetricSettings(), None)
+    assert ds["position_limited_fraction"].dims == ("run", "actuator")
+    assert ds["position_limited_fraction"].values[0, 0] == 0.4 and np.isnan(ds["rate_limited_fraction"][1]).all()
+    assert list(ds["actuator"].values) == ["F_1", "F_2", "mu_1", "mu_2", "delta_R", "delta_E"]
     failed = mt.extract(_Fake(t, np.zeros((5, 6)), np.ones((5, 6)), status="boom",
                               error=types.SimpleNamespace(t_s=0.75)), mt.MetricSettings())
     assert failed["failure_time_s"] == 0.75 and math.isnan(failed["band_entry_time_s"])

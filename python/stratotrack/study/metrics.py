@@ -11,7 +11,8 @@ error ``max_i |z1[i]|`` over phi, theta, psi (rad). RMS values are time averages
 trapezoidal rule over the recorded samples, ``sqrt(int e^2 dt / T)``; the band-entry time is
 the first recorded time after which the error stays inside the band until the end (NaN if the
 last sample is outside, or the run failed). Energy ``E = int_0^T |u|^2 dt`` over
-``T = min(energy_t_s, t_end)``, as :meth:`SimulationResult.energy`.
+``T = min(energy_t_s, t_end)``, as :meth:`SimulationResult.energy`. With physical actuators,
+the fraction of steps each channel spent at its position limit and rate-limited.
 """
 
 from __future__ import annotations
@@ -28,6 +29,7 @@ from ..paper import attitude_error, band_entry_time, position_error
 __all__ = ["Metric", "MetricSettings", "register_metric", "registered_metrics", "extract", "STATUS_OK"]
 
 STATUS_OK = "ok"
+_ACTUATORS = ("F_1", "F_2", "mu_1", "mu_2", "delta_R", "delta_E")
 
 
 @dataclass(frozen=True)
@@ -136,9 +138,12 @@ def _failure_time(res, s):
     return float(t) if t is not None else (float(res.t[-1]) if _n(res) else math.nan)
 
 
-def _saturation(res, s):
-    sat = np.asarray(res.saturated, dtype=bool)
-    return sat.mean(axis=0).astype(float) if sat.shape[0] else np.full(sat.shape[1:], np.nan)
+def _limited(attr):
+    def g(res, s):
+        steps = float(res.steps)
+        counts = np.asarray(getattr(res, attr), dtype=float)
+        return counts / steps if steps > 0 else np.full(counts.shape, np.nan)
+    return g
 
 
 def _t_end(res, s):
@@ -163,10 +168,15 @@ for _m in (
     Metric("peak_u", _peak_u, "N", "max over samples of |u|_2", ("t", "u")),
     Metric("peak_thrust_1_N", _peak_thrust(0), "N", "max |F_1| (Remark 3 actuators)", ("t", "u")),
     Metric("peak_thrust_2_N", _peak_thrust(1), "N", "max |F_2| (Remark 3 actuators)", ("t", "u")),
-    # Appears once results carry per-sample saturation flags (n, channels) named `saturated`
-    # (actuator limits): the fraction of recorded samples at a limit, per channel.
-    Metric("saturation_fraction", _saturation, "1", "fraction of samples at an actuator limit, per channel",
-           ("t", "saturated"), ("actuator",), (("F_1", "F_2", "mu_1", "mu_2", "delta_R", "delta_E"),)),
+    # Physical actuators (docs/model.md section 10): the run's counts of steps that started with
+    # a channel at its position limit / rate-limited, next to the number of steps. They appear
+    # for results that carry those counts (attributes named as in the core's record).
+    Metric("position_limited_fraction", _limited("position_limited_steps"), "1",
+           "fraction of steps that started with the channel's command clipped at a position limit",
+           ("steps", "position_limited_steps"), ("actuator",), (_ACTUATORS,)),
+    Metric("rate_limited_fraction", _limited("rate_limited_steps"), "1",
+           "fraction of steps that started with the channel's lag rate-limited",
+           ("steps", "rate_limited_steps"), ("actuator",), (_ACTUATORS,)),
 ):
     register_metric(_m)
 
