@@ -8,7 +8,8 @@
 //! * `rk4_step_avx2` / `rk4_step_baseline`: one RK4 step including the two reference
 //!   evaluations it needs (`t + dt/2`, `t + dt`; the `t` evaluation is reused from the previous
 //!   step, as in the simulator), compiled for AVX2 and for the baseline x86-64 instruction set
-//!   (the simulator picks the first where the CPU has it; the results are bit-identical);
+//!   (`simulator::rk4_step_in`; the simulator picks the first where the CPU has it; the results
+//!   are bit-identical);
 //! * `paper_100s`: the full paper scenario, 100 s at dt = 1e-3 s (1e5 steps), record_every = 100,
 //!   through `Simulator::run`. After it, the real-time factor (simulated seconds per wall second)
 //!   and the cost per RK4 step are printed from the criterion measurements themselves.
@@ -24,13 +25,13 @@ use nalgebra::SVector;
 
 use stratotrack::control::{AdaptiveGains, PidGains, PidMode};
 use stratotrack::dynamics::mass_matrix;
-use stratotrack::integrator::{rk4_step, Rk4Work};
+use stratotrack::integrator::Rk4Work;
 use stratotrack::reference::{ReferenceGenerator, XRef};
 use stratotrack::scenario::{ControllerConfig, Scenario};
 use stratotrack::simd::avx2_enabled;
-use stratotrack::simulator::build::{Avx2, Baseline, Build};
+use stratotrack::simd::isa::{Avx2, Baseline, Isa};
 use stratotrack::simulator::{
-    AdaptiveLoop, ClosedLoop, LoopRhs, PidLoop, Plant, RunConfig, Simulator, ADAPTIVE_N, PID_N,
+    rk4_step_in, AdaptiveLoop, ClosedLoop, PidLoop, Plant, RunConfig, Simulator, ADAPTIVE_N, PID_N,
 };
 
 const DT: f64 = 1e-3;
@@ -48,11 +49,12 @@ fn pid_scenario() -> Scenario {
 }
 
 /// RK4 step of the closed loop from `t` with the reference `d` at `t`, exactly as the simulator
-/// does it: the reference is evaluated at `t + dt/2` and `t + dt` in one call (psi_c on the branch nearest
-/// psi_c(t)); returns the new state and the reference at `t + dt`. Inlined into
-/// [`step_avx2`] (the simulator's AVX2 build) and, for the baseline figure, called as is.
+/// does it, in build `isa` (`simulator::rk4_step_in`: the step compiled for the build, the
+/// reference evaluated at `t + dt/2` and `t + dt` in one call, psi_c on the branch nearest
+/// psi_c(t)); returns the new state and the reference at `t + dt`.
 #[inline(always)]
-fn step<const N: usize, L: ClosedLoop<N>, B: Build>(
+fn step<const N: usize, L: ClosedLoop<N>, I: Isa>(
+    isa: I,
     l: &L,
     refgen: &ReferenceGenerator,
     t: f64,
@@ -60,43 +62,10 @@ fn step<const N: usize, L: ClosedLoop<N>, B: Build>(
     d: &XRef,
     work: &mut Rk4Work<N>,
 ) -> XRef {
-    let f = LoopRhs::<L, B>::new(l);
-    let psi = d.x_c[2];
-    let c0 = (t, *d);
-    let (half, full) = refgen.eval_x2(t + 0.5 * DT, t + DT, psi).unwrap();
-    let c_half = (t + 0.5 * DT, half);
-    let c1 = (t + DT, full);
-    rk4_step(&f, s, DT, &c0, &c_half, &c1, work).unwrap();
-    c1.1
+    rk4_step_in(isa, l, refgen, t, DT, s, d, work).unwrap()
 }
 
-/// [`step`] compiled for AVX2, as `Simulator::run` does where the CPU has it.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn step_avx2<const N: usize, L: ClosedLoop<N>>(
-    l: &L,
-    refgen: &ReferenceGenerator,
-    t: f64,
-    s: &mut SVector<f64, N>,
-    d: &XRef,
-    work: &mut Rk4Work<N>,
-) -> XRef {
-    step::<N, L, Avx2>(l, refgen, t, s, d, work)
-}
-
-/// One right-hand side compiled for AVX2.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn rhs_avx2<const N: usize, L: ClosedLoop<N>>(
-    l: &L,
-    s: &SVector<f64, N>,
-    d: &XRef,
-    ds: &mut SVector<f64, N>,
-) {
-    l.rhs::<Avx2>(T_STATE, s, d, ds).unwrap();
-}
-
-/// The build the simulator runs: [`step_avx2`] where the CPU has AVX2, [`step`] otherwise.
+/// The build the simulator runs: AVX2 where the CPU has it, the baseline otherwise.
 #[inline(always)]
 fn step_dispatch<const N: usize, L: ClosedLoop<N>>(
     l: &L,
@@ -106,12 +75,10 @@ fn step_dispatch<const N: usize, L: ClosedLoop<N>>(
     d: &XRef,
     work: &mut Rk4Work<N>,
 ) -> XRef {
-    #[cfg(target_arch = "x86_64")]
-    if avx2_enabled() {
-        // SAFETY: the CPU has AVX2.
-        return unsafe { step_avx2(l, refgen, t, s, d, work) };
+    match Avx2::detect().filter(|_| avx2_enabled()) {
+        Some(isa) => step(isa, l, refgen, t, s, d, work),
+        None => step(Baseline, l, refgen, t, s, d, work),
     }
-    step::<N, L, Baseline>(l, refgen, t, s, d, work)
 }
 
 /// The integrated closed-loop state and the reference at `T_STATE` of the paper run, obtained
@@ -164,15 +131,13 @@ fn bench_loop<const N: usize, L: ClosedLoop<N>>(
     let mut ds = SVector::<f64, N>::zeros();
     g.bench_function(format!("rhs_{build}"), |b| {
         b.iter(|| {
-            #[cfg(target_arch = "x86_64")]
             if avx2_enabled() {
-                // SAFETY: the CPU has AVX2.
-                unsafe { rhs_avx2(l, black_box(&s), black_box(&d), &mut ds) };
-                black_box(&ds);
-                return;
+                l.rhs::<Avx2>(black_box(T_STATE), black_box(&s), black_box(&d), &mut ds)
+                    .unwrap();
+            } else {
+                l.rhs::<Baseline>(black_box(T_STATE), black_box(&s), black_box(&d), &mut ds)
+                    .unwrap();
             }
-            l.rhs::<Baseline>(black_box(T_STATE), black_box(&s), black_box(&d), &mut ds)
-                .unwrap();
             black_box(&ds);
         })
     });
@@ -193,7 +158,15 @@ fn bench_loop<const N: usize, L: ClosedLoop<N>>(
     });
     if build == "avx2" {
         bench_step("rk4_step_baseline".into(), &|s1, w| {
-            step::<N, L, Baseline>(l, &refgen, black_box(T_STATE), s1, black_box(&d), w)
+            step(
+                Baseline,
+                l,
+                &refgen,
+                black_box(T_STATE),
+                s1,
+                black_box(&d),
+                w,
+            )
         });
     }
 

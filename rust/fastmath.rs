@@ -4,31 +4,35 @@
 //! trigonometry of the hot loop, where it is about 3x cheaper than glibc's `sincos`.
 //!
 //! Also for the hot loop (the reference attitude), in [`atan`]: [`atan2`] (Cephes `atan`
-//! reduction and rational approximation, within 2 ulp of libm; four at once, bit-identical,
-//! in [`atan4`]), [`hypot`] (the plain formula for moderate inputs) and [`round`] (no
-//! libcall); each falls back to libm, or is exact, outside its fast range (see their docs).
+//! reduction and rational approximation, within 2 ulp of libm), [`hypot`] (the plain formula
+//! for moderate inputs) and [`round`] (no libcall); each falls back to libm, or is exact,
+//! outside its fast range (see their docs).
+//!
+//! Each fast function also exists on lanes of any [`Lane4`] type, every lane bit-identical to
+//! the scalar function for every input: [`sin_cos_lanes`], [`round_lanes`] and, in [`atan4`],
+//! [`atan2_lanes`] (and [`atan2_4`] on arrays), [`sin_cos3_on`].
 
 use std::f64::consts::FRAC_2_PI;
-use std::ops::{Add, Mul, Sub};
 
 use crate::simd::{Lane4, F4};
 
 pub mod atan;
 pub mod atan4;
-#[cfg(target_arch = "x86_64")]
-pub mod pair;
 pub use atan::{atan2, hypot, round};
-pub use atan4::atan2_4;
-#[cfg(target_arch = "x86_64")]
-pub use atan4::atan2_4_avx2;
+pub use atan4::{atan2_4, atan2_lanes};
 
 // pi/2 = P1 + P2 + P3, P1 and P2 with trailing zero bits so that k * P1, k * P2 are exact.
+// (The constants here are written with the digits Cephes publishes.)
+#[allow(clippy::excessive_precision)]
 const P1: f64 = 1.570_796_251_296_997_070_31;
+#[allow(clippy::excessive_precision)]
 const P2: f64 = 7.549_789_415_861_596_353_35e-8;
+#[allow(clippy::excessive_precision)]
 const P3: f64 = 5.390_302_858_158_119_052_90e-15;
 
 const ROUND_MAGIC: f64 = 6_755_399_441_055_744.0;
 
+#[allow(clippy::excessive_precision)]
 const S: [f64; 6] = [
     1.589_623_015_765_465_680_60e-10,
     -2.505_074_776_285_780_728_66e-8,
@@ -37,6 +41,7 @@ const S: [f64; 6] = [
     8.333_333_333_322_118_588_78e-3,
     -1.666_666_666_666_663_072_95e-1,
 ];
+#[allow(clippy::excessive_precision)]
 const C: [f64; 6] = [
     -1.135_853_652_138_768_173_00e-11,
     2.087_570_084_197_473_167_78e-9,
@@ -46,23 +51,9 @@ const C: [f64; 6] = [
     4.166_666_666_666_659_292_18e-2,
 ];
 
-/// Arithmetic the kernel needs; implemented by `f64` and by the four-lane [`F4`].
-trait Lane:
-    Copy
-    + Add<Output = Self>
-    + Sub<Output = Self>
-    + Mul<Output = Self>
-    + Add<f64, Output = Self>
-    + Sub<f64, Output = Self>
-    + Mul<f64, Output = Self>
-{
-}
-impl Lane for f64 {}
-impl<V: Lane4> Lane for V {}
-
 /// `(k, sin r, cos r)` with `x = k pi/2 + r`, `|r| <= pi/4` (for `|x| < 1e5`).
 #[inline(always)]
-fn kernel<T: Lane>(x: T) -> (T, T, T) {
+fn kernel<T: Lane4>(x: T) -> (T, T, T) {
     // Round to nearest by the 1.5 * 2^52 trick: exact for |x * 2/pi| < 2^51, and a single
     // add/sub pair where `f64::round` is a library call on the baseline x86-64 target (no
     // SSE4.1 `roundsd`). Ties go to even instead of away from zero; either keeps |r| <= pi/4.
@@ -136,9 +127,72 @@ pub fn sin_cos3_on<V: Lane4>(x: [f64; 3]) -> [(f64, f64); 3] {
     [(sn[0], cs[0]), (sn[1], cs[1]), (sn[2], cs[2])]
 }
 
+/// `(sin, cos)` of every lane: each lane bit-identical to [`sin_cos`], for every input.
+///
+/// The quadrant as in `sin_cos`, on the bits of the rounding sum `u = x 2/pi + 1.5 2^52`
+/// (whose low mantissa bits are `k mod 4`), with lane masks instead of integer operations:
+/// odd `k` swaps sin and cos (by xor with `s ^ c`), then the sign bits `k & 2` and
+/// `(k + 1) & 2` (the latter is `k & 2` xor `k & 1`).
+#[inline(always)]
+pub fn sin_cos_lanes<V: Lane4>(x: V) -> (V, V) {
+    if !x.abs().all_in(0.0, 1.0e5) {
+        return sin_cos_lanes_scalar(x);
+    }
+    let (_, s, c) = kernel(x);
+    let u = x * FRAC_2_PI + ROUND_MAGIC;
+    let (bit0, bit1) = (V::splat(f64::from_bits(1)), V::splat(f64::from_bits(2)));
+    // All ones where the bit is set (the masked values are 0 or a subnormal, compared exactly).
+    let odd = u.and(bit0).eq_mask(bit0);
+    let two = u.and(bit1).eq_mask(bit1);
+    let sign = V::splat(-0.0);
+    let swap = s.xor(c).and(odd);
+    let (s1, c1) = (s.xor(swap), c.xor(swap));
+    (s1.xor(two.and(sign)), c1.xor(two.xor(odd).and(sign)))
+}
+
+#[cold]
+#[inline(never)]
+fn sin_cos_lanes_scalar<V: Lane4>(x: V) -> (V, V) {
+    let a = x.to_array();
+    let (mut s, mut c) = ([0.0; 4], [0.0; 4]);
+    for i in 0..V::LANES {
+        (s[i], c[i]) = sin_cos(a[i]);
+    }
+    (V::from_array(s), V::from_array(c))
+}
+
+/// [`round`] of every lane (half away from zero), each lane equal to `round` for every
+/// input. Below 2^30 the truncation of `x + copysign(0.5 - 2^-54, x)` by
+/// [`Lane4::trunc_small`] (exact there, as `round`'s `as i64`), with the sign of `x` put back;
+/// beyond, the scalar function.
+#[inline(always)]
+pub fn round_lanes<V: Lane4>(x: V) -> V {
+    const TWO_30: f64 = 1_073_741_824.0;
+    const HALF_BELOW: f64 = 0.49999999999999994; // 0.5 - 2^-54
+    if !x.abs().all_in(0.0, TWO_30) {
+        return round_lanes_scalar(x);
+    }
+    let sign = V::splat(-0.0);
+    let xs = sign.and(x);
+    let t = (x + V::splat(HALF_BELOW).or(xs)).trunc_small();
+    sign.andnot(t).or(xs)
+}
+
+#[cold]
+#[inline(never)]
+fn round_lanes_scalar<V: Lane4>(x: V) -> V {
+    let mut a = x.to_array();
+    for v in a.iter_mut().take(V::LANES) {
+        *v = round(*v);
+    }
+    V::from_array(a)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+    #[cfg(target_arch = "x86_64")]
+    use crate::simd::isa::{Isa, IsaLanes};
 
     #[test]
     fn matches_libm() {
@@ -189,9 +243,8 @@ mod tests {
             #[cfg(target_arch = "x86_64")]
             {
                 all.push(sin_cos3_on::<crate::simd::Sse4>([a, b, c]));
-                if crate::simd::cpu_has_avx2() {
-                    // SAFETY: the CPU has AVX2.
-                    all.push(unsafe { sin_cos3_avx2([a, b, c]) });
+                if let Some(isa) = crate::simd::isa::Avx2::detect() {
+                    all.push(isa.run(SinCos3([a, b, c])));
                 }
             }
             for got in all {
@@ -208,9 +261,17 @@ mod tests {
         assert_eq!(sin_cos(0.0), (0.0, 1.0));
     }
 
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
-    fn sin_cos3_avx2(x: [f64; 3]) -> [(f64, f64); 3] {
-        sin_cos3_on::<crate::simd::Avx4>(x)
+    /// `sin_cos3_on` in an instruction-set build.
+    struct SinCos3([f64; 3]);
+    impl crate::simd::isa::Kernel for SinCos3 {
+        type Output = [(f64, f64); 3];
+        #[inline(always)]
+        fn run<I: crate::simd::isa::Isa>(self, _: I) -> Self::Output {
+            sin_cos3_on::<I::L4>(self.0)
+        }
     }
 }
+
+#[cfg(test)]
+#[path = "fastmath/lanes_tests.rs"]
+mod lanes_tests;

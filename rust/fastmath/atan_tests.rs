@@ -1,8 +1,19 @@
 //! Tests of [`super`]: `atan2`, `hypot` and `round` against libm / std.
 
 use super::*;
-use crate::fastmath::atan4::{atan2_4, atan2_kernel, AtanLane};
-use crate::simd::F4;
+use crate::fastmath::atan4::{atan2_4, atan2_kernel, atan2_lanes};
+use crate::simd::isa::{Avx2, Isa, IsaLanes, Kernel};
+use crate::simd::{Lane4, F4};
+
+/// `atan2_lanes` on the four-lane type of an instruction-set build.
+struct Atan4([f64; 4], [f64; 4]);
+impl Kernel for Atan4 {
+    type Output = [f64; 4];
+    #[inline(always)]
+    fn run<I: Isa>(self, _: I) -> [f64; 4] {
+        atan2_lanes(I::L4::from_array(self.0), I::L4::from_array(self.1)).to_array()
+    }
+}
 
 /// Distance in units in the last place (0 for equal values, including `0 == -0`).
 fn ulps(a: f64, b: f64) -> u64 {
@@ -299,14 +310,11 @@ fn atan2_lanes_bit_identical_to_atan2() {
     assert!(in_range > inputs.len() * 9 / 10);
     // Four lanes: consecutive inputs (mostly all in range), and each input in every lane
     // position next to in-range ones (so one out-of-range lane takes the scalar path).
-    #[cfg(target_arch = "x86_64")]
-    let avx2 = crate::simd::cpu_has_avx2();
+    let avx2 = Avx2::detect();
     let check = |y: [f64; 4], x: [f64; 4]| {
         let got = atan2_4(y, x);
-        #[cfg(target_arch = "x86_64")]
-        if avx2 {
-            // SAFETY: the CPU has AVX2.
-            let got_avx = unsafe { crate::fastmath::atan2_4_avx2(y, x) };
+        if let Some(isa) = avx2 {
+            let got_avx = isa.run(Atan4(y, x));
             for i in 0..4 {
                 assert!(
                     same(got_avx[i], got[i]),

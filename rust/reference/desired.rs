@@ -14,14 +14,13 @@
 //!
 //! Outputs (units rad, rad/s, rad/s^2, m, m/s, m/s^2): `x_c = [gamma_c; zeta_c]`,
 //! `y_c = [omega_c; v_c]`, `ydot_c = [omegadot_c; vdot_c]`, `R_c = R(gamma_c)`,
-//! `Rdot_c = d/dt R(gamma_c(t))`. `gamma_c(t)` is evaluated on second-order jets
-//! ([`super::jet`]) of `zd, zdd` and their derivatives (written out in `eval_x` so that the
-//! three atan2 share their sums; the three atan2 values and their jets are computed on four
-//! lanes, bit-identical to three scalar [`fastmath::atan2`] and jets), so `gammadot_c`,
-//! `gammaddot_c` and everything derived from them are exact (no finite differences):
-//!
-//! [`ReferenceGenerator::eval_x2`] (in `desired_pair.rs`) gives `eval_x` at two times at once
-//! (the two new stages of an RK4 step), on two SIMD lanes, bit-identical to two calls.
+//! `Rdot_c = d/dt R(gamma_c(t))`. `gamma_c(t)` is evaluated on second-order jets of `zd, zdd`
+//! and their derivatives, written out so that the three atan2 share their sums, so
+//! `gammadot_c`, `gammaddot_c` and everything derived from them are exact (no finite
+//! differences). The formula is written once (`desired_lanes.rs`), generic over lanes:
+//! [`ReferenceGenerator::eval_x`] is its one-time instance (the three atan2 on four lanes),
+//! [`ReferenceGenerator::eval_x2`] its two-time instance (the two new stages of an RK4 step,
+//! on two SIMD lanes, bit-identical to two `eval_x` calls).
 //!
 //! ```text
 //! omega_c    = R_gamma^-1 gammadot_c
@@ -29,9 +28,9 @@
 //! v_c        = R_g^T zd,    vdot_c = R_g^T zdd - omega_c x v_c
 //! ```
 
-use super::jet::Jet2;
 use super::trajectory::{Derivs, Trajectory};
 use crate::kinematics::{skew, Blk, Trig};
+use crate::simd::isa::{self, Isa};
 use crate::simd::F4;
 use crate::{fastmath, SimError, Vec3, Vec6};
 use std::f64::consts::TAU;
@@ -154,126 +153,57 @@ impl ReferenceGenerator {
     /// +-pi/2) and, in Frenet mode, curvature < [`MIN_CURVATURE_1_M`] or
     /// `|e_b3| <` [`MIN_ABS_EB3`]; `FrenetFlip` when `sgn(e_b3) != sigma`.
     ///
-    /// Runs an AVX2 build of the same code where [`crate::simd::avx2_enabled`] (three-operand
-    /// instructions, far fewer register copies; no FMA, so the same bits).
+    /// Runs in the instruction-set build of [`crate::simd::isa::select`] (the AVX2 build has
+    /// three-operand instructions, far fewer register copies; no FMA, so the same bits).
     pub fn eval_x(&self, t_s: f64, psi_hint_rad: f64) -> Result<XRef, SimError> {
-        #[cfg(target_arch = "x86_64")]
-        if crate::simd::avx2_enabled() {
-            // SAFETY: the CPU has AVX2 (checked at run time).
-            return unsafe { self.eval_x_avx2(t_s, psi_hint_rad) };
-        }
-        self.eval_x_sse2(t_s, psi_hint_rad)
+        isa::select(self.eval_x_kernel(t_s, psi_hint_rad))
     }
 
-    /// [`Self::eval_x`] in the baseline build (out of line, so that `eval_x` itself is only
-    /// the dispatch).
-    #[inline(never)]
-    fn eval_x_sse2(&self, t_s: f64, psi_hint_rad: f64) -> Result<XRef, SimError> {
-        self.eval_x_body::<Sse2>(t_s, psi_hint_rad)
-    }
-
-    /// [`Self::eval_x`] compiled with AVX2. Safety: the CPU must have AVX2.
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
-    unsafe fn eval_x_avx2(&self, t_s: f64, psi_hint_rad: f64) -> Result<XRef, SimError> {
-        self.eval_x_body::<Avx2>(t_s, psi_hint_rad)
-    }
-
-    /// The body of [`Self::eval_x`], with the four-lane atan2 of `A` (no closures here: they
-    /// would not get the AVX2 build's target features).
+    /// [`Self::eval_x`] in build `isa` (a token: no check of the CPU).
     #[inline(always)]
-    fn eval_x_body<A: Atan4>(&self, t_s: f64, psi_hint_rad: f64) -> Result<XRef, SimError> {
-        if !psi_hint_rad.is_finite() {
-            return Err(non_finite(
-                t_s,
-                "psi hint for the reference yaw (rad)".into(),
-                psi_hint_rad,
-            ));
-        }
-        let derivs = self.traj.eval(t_s);
-        check_derivs(t_s, &derivs)?;
-        let d = &derivs.d;
-        let speed = check_speed(t_s, &d[1])?;
-        let hspeed = fastmath::hypot(d[1].x, d[1].y);
-        if !(hspeed >= MIN_HORIZONTAL_SPEED_M_S) {
-            return Err(degenerate(
-                t_s,
-                "horizontal speed (m/s) (vertical path: desired pitch would be +-pi/2)",
-                hspeed,
-            ));
-        }
-        // Jets in time, written out to share the pieces (h = hypot(zd_1, zd_2) = hspeed,
-        // s = |zd| = speed): h^2 = x^2 + y^2 with (h^2)' = 2 p, (h^2)'' = 2 q, and
-        // (s^2)' = 2 (p + z z'), (s^2)'' = 2 (q + z'^2 + z z''), for zd = [x, y, z].
-        let (x, y, z) = (d[1].x, d[1].y, d[1].z);
-        let (x1, y1, z1) = (d[2].x, d[2].y, d[2].z);
-        let (x2, y2, z2) = (d[3].x, d[3].y, d[3].z);
-        let h2 = x * x + y * y;
-        let p = x * x1 + y * y1;
-        let q = x1 * x1 + y1 * y1 + (x * x2 + y * y2);
-        let ps = p + z * z1;
-        let qs = q + z1 * z1 + z * z2;
+    pub fn eval_x_on<I: Isa>(&self, isa: I, t_s: f64, psi_hint_rad: f64) -> Result<XRef, SimError> {
+        isa.run(self.eval_x_kernel(t_s, psi_hint_rad))
+    }
 
-        let h1 = p / hspeed;
-        let h = Jet2::new(hspeed, h1, (q - h1 * h1) / hspeed);
-        // phi = atan2(r32, r33) from the jets n3, r33 below; in level mode phi = 0, which the
-        // lane computes exactly from (0, 1): atan2 = +0, derivatives +0.
-        let (n3, r33, sigma) = match self.mode {
-            AttitudeMode::Level => (Jet2::constant(0.0), Jet2::constant(1.0), 1.0),
-            AttitudeMode::Frenet => {
-                let c0 = d[1].cross(&d[2]);
-                let eb3 = frenet_eb3(t_s, &c0, speed)?;
-                // sgn(e_b3) != sigma (e_b3 is not NaN here, sigma is +-1).
-                if eb3.is_sign_negative() != self.sigma.is_sign_negative() {
-                    return Err(flip(t_s, eb3, self.sigma));
-                }
-                // r32 = sigma e_n3 = sigma (c x zd)_3 / (|c| |zd|), r33 = sigma e_b3
-                // = sigma c_3 / |c|; multiply both by |c| |zd| > 0. For c = zd x zdd,
-                // (c x zd)_3 = z' h^2 - z p and c_3 = x y' - y x' (psi's numerator); with p' = q
-                // and q' = 3 (x' x'' + y' y'') + x x''' + y y''' their jets need no cross product.
-                let (x3, y3, z3) = (d[4].x, d[4].y, d[4].z);
-                let q1 = 3.0 * (x1 * x2 + y1 * y2) + (x * x3 + y * y3);
-                let n3 = Jet2::new(
-                    z1 * h2 - z * p,
-                    z2 * h2 + z1 * p - z * q,
-                    z3 * h2 + 3.0 * z2 * p - z * q1,
-                );
-                let c3 = Jet2::new(c0.z, x * y2 - y * x2, x1 * y2 - y1 * x2 + (x * y3 - y * x3));
-                let s1 = ps / speed;
-                let s = Jet2::new(speed, s1, (qs - s1 * s1) / speed);
-                (n3, s * c3, self.sigma)
-            }
-        };
-        // psi = atan2(e_t2, e_t1), theta = atan2(-e_t3, hypot(e_t1, e_t2)) (the positive factor
-        // 1/|zd| cancels inside atan2), phi as above; the derivatives of atan2 are even in
-        // (y, x) -> (-y, -x), so sigma only enters the value. One four-lane atan2, bit-identical
-        // to three scalar ones.
-        let [v_psi, v_theta, v_phi, _] =
-            A::atan2_4([y, -z, n3.v * sigma, 0.0], [x, hspeed, r33.v * sigma, 1.0]);
-        // The jets of atan2(y, x), given m = x^2 + y^2 > 0 and pm = (x^2 + y^2)' / 2:
-        // atan2' = (x y' - y x') / m, atan2'' = ((x y'' - y x'') - 2 pm atan2') / m (the x' y'
-        // terms cancel); on four lanes (psi, theta, phi, unused).
-        // The jets of atan2(y, x), given m = x^2 + y^2 > 0 and pm = (x^2 + y^2)' / 2:
-        // atan2' = (x y' - y x') / m, atan2'' = ((x y'' - y x'') - 2 pm atan2') / m (the x' y'
-        // terms cancel); on four lanes (psi, theta, phi, unused).
-        let yv = F4([y, -z, n3.v, 0.0]);
-        let xv = F4([x, hspeed, r33.v, 1.0]);
-        let m = F4([h2, h2 + z * z, n3.v * n3.v + r33.v * r33.v, 1.0]);
-        let pm = F4([p, ps, n3.v * n3.d1 + r33.v * r33.d1, 0.0]);
-        let d1 = (xv * F4([y1, -z1, n3.d1, 0.0]) - yv * F4([x1, h.d1, r33.d1, 0.0])) / m;
-        let xy2 = xv * F4([y2, -z2, n3.d2, 0.0]) - yv * F4([x2, h.d2, r33.d2, 0.0]);
-        let d2 = (xy2 - d1 * 2.0 * pm) / m;
-        let (d1, d2) = (d1.0, d2.0);
-        let mut psi = Jet2::new(v_psi, d1[0], d2[0]);
-        let theta = Jet2::new(v_theta, d1[1], d2[1]);
-        let phi = Jet2::new(v_phi, d1[2], d2[2]);
-        psi.v += TAU * fastmath::round((psi_hint_rad - psi.v) / TAU);
+    #[inline(always)]
+    fn eval_x_kernel(&self, t_s: f64, psi_hint_rad: f64) -> lanes::EvalX<'_> {
+        lanes::EvalX {
+            gen: self,
+            t_s,
+            psi_hint_rad,
+        }
+    }
 
-        Ok(XRef {
-            x_c: Vec6::new(phi.v, theta.v, psi.v, d[0].x, d[0].y, d[0].z),
-            xdot_c: Vec6::new(phi.d1, theta.d1, psi.d1, d[1].x, d[1].y, d[1].z),
-            xddot_c: Vec6::new(phi.d2, theta.d2, psi.d2, d[2].x, d[2].y, d[2].z),
-        })
+    /// `(eval_x(t_a_s, psi_hint_rad)?, eval_x(t_b_s, psi_hint_rad)?)`, bit for bit and error
+    /// for error, evaluated on two lanes (cheaper than two calls; in `desired_lanes.rs`).
+    pub fn eval_x2(
+        &self,
+        t_a_s: f64,
+        t_b_s: f64,
+        psi_hint_rad: f64,
+    ) -> Result<(XRef, XRef), SimError> {
+        isa::select(self.eval_x2_kernel(t_a_s, t_b_s, psi_hint_rad))
+    }
+
+    /// [`Self::eval_x2`] in build `isa` (the step loop's: no check of the CPU).
+    #[inline(always)]
+    pub fn eval_x2_on<I: Isa>(
+        &self,
+        isa: I,
+        t_a_s: f64,
+        t_b_s: f64,
+        psi_hint_rad: f64,
+    ) -> Result<(XRef, XRef), SimError> {
+        isa.run(self.eval_x2_kernel(t_a_s, t_b_s, psi_hint_rad))
+    }
+
+    #[inline(always)]
+    fn eval_x2_kernel(&self, t_a_s: f64, t_b_s: f64, psi_hint_rad: f64) -> lanes::EvalX2<'_> {
+        lanes::EvalX2 {
+            gen: self,
+            t_s: [t_a_s, t_b_s],
+            psi_hint_rad,
+        }
     }
 
     /// Desired states at `t_s` (s): [`eval_x`](Self::eval_x) plus the body-frame rates
@@ -309,48 +239,27 @@ impl ReferenceGenerator {
     }
 }
 
-/// The four-lane atan2 for [`ReferenceGenerator::eval_x_body`]: [`fastmath::atan2_4`] (SSE2)
-/// or [`fastmath::atan2_4_avx2`] (the same bits).
-trait Atan4 {
-    fn atan2_4(y: [f64; 4], x: [f64; 4]) -> [f64; 4];
-}
-
-struct Sse2;
-impl Atan4 for Sse2 {
-    #[inline(always)]
-    fn atan2_4(y: [f64; 4], x: [f64; 4]) -> [f64; 4] {
-        fastmath::atan2_4(y, x)
-    }
-}
-
-/// Only used by `eval_x_avx2` (AVX2 code, entered after a run-time check).
-#[cfg(target_arch = "x86_64")]
-struct Avx2;
-#[cfg(target_arch = "x86_64")]
-impl Atan4 for Avx2 {
-    #[inline(always)]
-    fn atan2_4(y: [f64; 4], x: [f64; 4]) -> [f64; 4] {
-        // SAFETY: only called from `eval_x_avx2`, which runs where the CPU has AVX2.
-        unsafe { fastmath::atan2_4_avx2(y, x) }
-    }
-}
-
 /// All 15 trajectory numbers must be finite.
 #[inline]
 fn check_derivs(t_s: f64, d: &Derivs) -> Result<(), SimError> {
     // The sum is finite if all are (NaN or infinite otherwise, whatever the association); a
     // finite sum is the fast path, the rest (including an overflowing sum of finite numbers)
     // is sorted out off line. Summed on four lanes.
-    let v = &d.d;
-    let sum = F4([v[0].x, v[0].y, v[0].z, v[1].x])
-        + F4([v[1].y, v[1].z, v[2].x, v[2].y])
-        + F4([v[2].z, v[3].x, v[3].y, v[3].z])
-        + F4([v[4].x, v[4].y, v[4].z, 0.0]);
-    if sum.sum().is_finite() {
+    if derivs_sum(d).sum().is_finite() {
         Ok(())
     } else {
         first_non_finite(t_s, d)
     }
+}
+
+/// The 15 trajectory numbers summed on four lanes.
+#[inline(always)]
+fn derivs_sum(d: &Derivs) -> F4 {
+    let v = &d.d;
+    F4([v[0].x, v[0].y, v[0].z, v[1].x])
+        + F4([v[1].y, v[1].z, v[2].x, v[2].y])
+        + F4([v[2].z, v[3].x, v[3].y, v[3].z])
+        + F4([v[4].x, v[4].y, v[4].z, 0.0])
 }
 
 /// The error for the first non-finite trajectory number, if any.
@@ -415,13 +324,13 @@ fn flip(t_s: f64, e_b3: f64, sigma: f64) -> SimError {
     SimError::FrenetFlip { t_s, e_b3, sigma }
 }
 
-#[path = "desired_pair.rs"]
-mod pair;
+#[path = "desired_lanes.rs"]
+mod lanes;
 
 #[cfg(test)]
 #[path = "desired_tests.rs"]
 mod tests;
 
 #[cfg(test)]
-#[path = "desired_scalar.rs"]
-mod scalar;
+#[path = "desired_instances.rs"]
+mod instances;

@@ -130,24 +130,28 @@ impl Trajectory for Helix {
         }
     }
 
-    /// Both times on two SSE2 lanes ([`crate::fastmath::pair::sin_cos2`]), the operations of
-    /// `eval` per lane.
+    /// Both times on two SSE2 lanes ([`crate::fastmath::sin_cos_lanes`]), the operations of
+    /// `eval` per lane (with the lane operand first: the same IEEE products and sums).
     #[cfg(target_arch = "x86_64")]
     #[inline]
     fn eval2(&self, t_s: [f64; 2]) -> [Derivs; 2] {
-        use crate::fastmath::pair::{sin_cos2, Pd2};
+        use crate::simd::{Lane4, Pd2};
         let (r, w) = (self.radius_m, self.rate_rad_s);
         let t = Pd2::new(t_s[0], t_s[1]);
-        let (s, c) = sin_cos2(w * t + self.phase_rad);
+        let (s, c) = crate::fastmath::sin_cos_lanes(t * w + self.phase_rad);
         let (rw, rw2) = (r * w, r * w * w);
         let (rw3, rw4) = (rw2 * w, rw2 * w * w);
         let cm = &self.center_m;
         let rows = [
-            [cm.x + r * s, cm.y + r * c, cm.z - self.climb_m_s * t],
-            [rw * c, -rw * s, Pd2::splat(-self.climb_m_s)],
-            [-rw2 * s, -rw2 * c, Pd2::splat(0.0)],
-            [-rw3 * c, rw3 * s, Pd2::splat(0.0)],
-            [rw4 * s, rw4 * c, Pd2::splat(0.0)],
+            [
+                s * r + cm.x,
+                c * r + cm.y,
+                Pd2::splat(cm.z) - t * self.climb_m_s,
+            ],
+            [c * rw, s * -rw, Pd2::splat(-self.climb_m_s)],
+            [s * -rw2, c * -rw2, Pd2::splat(0.0)],
+            [c * -rw3, s * rw3, Pd2::splat(0.0)],
+            [s * rw4, c * rw4, Pd2::splat(0.0)],
         ];
         let mut out = [Derivs {
             d: [Vec3::zeros(); 5],

@@ -1,15 +1,15 @@
 //! [`Avx4`]: four lanes in one AVX register.
 //!
 //! Soundness: its methods execute AVX instructions, so an `Avx4` must only be used where the
-//! CPU has AVX2. The crate uses it only as the lane type of the `#[target_feature(enable =
-//! "avx2")]` copies of the hot loop (`crate::simulator::build`, the reference's AVX2 build),
-//! which are entered only after a run-time check of the CPU (`crate::simd::cpu_has_avx2`),
-//! and in tests behind the same check. The type is not exported from the crate, so no safe
-//! code outside it can create one on a CPU without AVX.
+//! CPU has AVX2. The crate uses it only as the four-lane type of [`super::isa::Avx2`], whose
+//! code runs inside `#[target_feature(enable = "avx2")]` functions entered with an `Avx2`
+//! token (which only CPU detection creates), and in tests behind the same check. Neither the
+//! type nor the `Isa` trait naming it is exported from the crate, so no safe code outside it
+//! can create one on a CPU without AVX.
 
 use super::Lane4;
 use std::arch::x86_64::*;
-use std::ops::{Add, Mul, Sub};
+use std::ops::{Add, Div, Mul, Sub};
 
 #[derive(Clone, Copy)]
 pub struct Avx4(__m256d);
@@ -29,10 +29,34 @@ macro_rules! binop {
 binop!(Add, add, _mm256_add_pd);
 binop!(Sub, sub, _mm256_sub_pd);
 binop!(Mul, mul, _mm256_mul_pd);
+binop!(Div, div, _mm256_div_pd);
 
 super::derived_ops!(Avx4);
 
+/// A lanewise operation of two `Avx4` by the AVX intrinsic `$intr`.
+macro_rules! lanes {
+    ($f:ident, $intr:ident) => {
+        #[inline(always)]
+        fn $f(self, o: Avx4) -> Avx4 {
+            // SAFETY: see the module documentation.
+            Avx4(unsafe { $intr(self.0, o.0) })
+        }
+    };
+}
+
+/// A compare of two `Avx4` with predicate `$p`.
+macro_rules! cmp {
+    ($f:ident, $p:ident) => {
+        #[inline(always)]
+        fn $f(self, o: Avx4) -> Avx4 {
+            // SAFETY: see the module documentation.
+            Avx4(unsafe { _mm256_cmp_pd::<$p>(self.0, o.0) })
+        }
+    };
+}
+
 impl Lane4 for Avx4 {
+    const LANES: usize = 4;
     #[inline(always)]
     fn zero() -> Self {
         // SAFETY: see the module documentation.
@@ -86,5 +110,39 @@ impl Lane4 for Avx4 {
             let mask = _mm256_cmp_pd::<_CMP_EQ_OQ>(self.0, other.0);
             Avx4(_mm256_blendv_pd(otherwise.0, then.0, mask))
         }
+    }
+    #[inline(always)]
+    fn sum(self) -> f64 {
+        let [a, b, c, d] = self.to_array();
+        (a + b) + (c + d)
+    }
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        // SAFETY: see the module documentation.
+        Avx4(unsafe { _mm256_sqrt_pd(self.0) })
+    }
+    cmp!(eq_mask, _CMP_EQ_OQ);
+    cmp!(gt_mask, _CMP_GT_OQ);
+    cmp!(ge_mask, _CMP_GE_OQ);
+    cmp!(lt_mask, _CMP_LT_OQ);
+    lanes!(and, _mm256_and_pd);
+    lanes!(andnot, _mm256_andnot_pd);
+    lanes!(or, _mm256_or_pd);
+    lanes!(xor, _mm256_xor_pd);
+    #[inline(always)]
+    fn all(self) -> bool {
+        // SAFETY: see the module documentation.
+        unsafe { _mm256_movemask_pd(self.0) == 15 }
+    }
+    #[inline(always)]
+    fn trunc_small(self) -> Self {
+        // SAFETY: see the module documentation.
+        Avx4(unsafe { _mm256_cvtepi32_pd(_mm256_cvttpd_epi32(self.0)) })
+    }
+    #[inline(always)]
+    fn select(mask: Self, then: Self, otherwise: Self) -> Self {
+        // SAFETY: see the module documentation. (`blendv` reads the sign bits: the same
+        // lanes as the bitwise select for a mask.)
+        Avx4(unsafe { _mm256_blendv_pd(otherwise.0, then.0, mask.0) })
     }
 }

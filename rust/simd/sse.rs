@@ -4,7 +4,7 @@
 
 use super::Lane4;
 use std::arch::x86_64::*;
-use std::ops::{Add, Mul, Sub};
+use std::ops::{Add, Div, Mul, Sub};
 
 #[derive(Clone, Copy)]
 pub struct Sse4(__m128d, __m128d);
@@ -24,6 +24,7 @@ macro_rules! binop {
 binop!(Add, add, _mm_add_pd);
 binop!(Sub, sub, _mm_sub_pd);
 binop!(Mul, mul, _mm_mul_pd);
+binop!(Div, div, _mm_div_pd);
 
 super::derived_ops!(Sse4);
 
@@ -34,7 +35,19 @@ fn pair_sums(a: __m128d, b: __m128d) -> __m128d {
     unsafe { _mm_add_pd(_mm_unpacklo_pd(a, b), _mm_unpackhi_pd(a, b)) }
 }
 
+/// A lanewise operation of two `Sse4` by the SSE2 intrinsic `$intr`.
+macro_rules! lanes {
+    ($f:ident, $intr:ident) => {
+        #[inline(always)]
+        fn $f(self, o: Sse4) -> Sse4 {
+            // SAFETY: SSE2 is part of the x86-64 baseline.
+            unsafe { Sse4($intr(self.0, o.0), $intr(self.1, o.1)) }
+        }
+    };
+}
+
 impl Lane4 for Sse4 {
+    const LANES: usize = 4;
     #[inline(always)]
     fn zero() -> Self {
         // SAFETY: SSE2 is part of the x86-64 baseline.
@@ -91,5 +104,38 @@ impl Lane4 for Sse4 {
             pick(self.0, other.0, then.0, otherwise.0),
             pick(self.1, other.1, then.1, otherwise.1),
         )
+    }
+    #[inline(always)]
+    fn sum(self) -> f64 {
+        let [a, b, c, d] = self.to_array();
+        (a + b) + (c + d)
+    }
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        // SAFETY: SSE2 is part of the x86-64 baseline.
+        unsafe { Sse4(_mm_sqrt_pd(self.0), _mm_sqrt_pd(self.1)) }
+    }
+    lanes!(eq_mask, _mm_cmpeq_pd);
+    lanes!(gt_mask, _mm_cmpgt_pd);
+    lanes!(ge_mask, _mm_cmpge_pd);
+    lanes!(lt_mask, _mm_cmplt_pd);
+    lanes!(and, _mm_and_pd);
+    lanes!(andnot, _mm_andnot_pd);
+    lanes!(or, _mm_or_pd);
+    lanes!(xor, _mm_xor_pd);
+    #[inline(always)]
+    fn all(self) -> bool {
+        // SAFETY: SSE2 is part of the x86-64 baseline.
+        unsafe { _mm_movemask_pd(_mm_and_pd(self.0, self.1)) == 3 }
+    }
+    #[inline(always)]
+    fn trunc_small(self) -> Self {
+        // SAFETY: SSE2 is part of the x86-64 baseline.
+        unsafe {
+            Sse4(
+                _mm_cvtepi32_pd(_mm_cvttpd_epi32(self.0)),
+                _mm_cvtepi32_pd(_mm_cvttpd_epi32(self.1)),
+            )
+        }
     }
 }

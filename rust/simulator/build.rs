@@ -1,33 +1,44 @@
-//! The two instruction-set builds of the hot loop.
+//! The closed loops' right-hand side in an instruction-set build ([`crate::simd::isa`]).
 //!
-//! The step loop is compiled twice from the same source: for the baseline x86-64 instruction
-//! set and for AVX2 (see `steps_avx2` in the parent module). Each closed loop's right-hand
-//! side (tracking context, controller, plant) is one out-of-line function per build, with the
+//! The step loop runs as one kernel of the run's build (`Steps` in the parent module, entered
+//! once per run by `isa::select`). Inside it, each closed loop's right-hand side (tracking
+//! context, controller, plant) is one out-of-line kernel per build ([`RhsKernel`]), with the
 //! build's four-lane type (`Sse4` / `Avx4`, `F4` elsewhere) for the row products: the step
 //! loop stays small, the right-hand side keeps its values in registers (inlining it into the
 //! step loop measured slower; splitting it into context and controller copied a 1 kB context
-//! per stage). The AVX2 copies are only entered after a
-//! run-time check (a cached flag read, a few instructions), so using [`Avx2`] on a CPU without
-//! AVX2 falls back to the baseline copies instead of faulting. Same operations in the same
-//! order in both builds: bit-identical results (`tests/simd_builds.rs`).
+//! per stage). The step loop passes its build's token on, so the AVX2 copies are reached
+//! without checking the CPU again. Same operations in the same order in both builds:
+//! bit-identical results (`tests/simd_builds.rs`).
 
 use nalgebra::SVector;
 
 use crate::error::SimError;
 use crate::reference::XRef;
-#[cfg(target_arch = "x86_64")]
-use crate::simd::{cpu_has_avx2, Avx4};
+use crate::simd::isa::{Baseline, Isa, IsaLanes, Kernel};
 use crate::simulator::loops::ClosedLoop;
 
-/// The baseline build's lanes: two SSE2 registers on x86-64, the portable type elsewhere.
-#[cfg(target_arch = "x86_64")]
-type BaseLanes = crate::simd::Sse4;
-#[cfg(not(target_arch = "x86_64"))]
-type BaseLanes = crate::simd::F4;
+/// `lp`'s right-hand side ([`ClosedLoop::rhs_with`]) at `t_s`, as a kernel.
+pub(crate) struct RhsKernel<'a, const N: usize, L> {
+    pub lp: &'a L,
+    pub t_s: f64,
+    pub s: &'a SVector<f64, N>,
+    pub d: &'a XRef,
+    pub ds: &'a mut SVector<f64, N>,
+}
 
-/// One instruction-set build of a closed loop's right-hand side.
-pub trait Build {
-    /// `lp`'s right-hand side ([`ClosedLoop::rhs_with`]) in this build's out-of-line copy.
+impl<const N: usize, L: ClosedLoop<N>> Kernel for RhsKernel<'_, N, L> {
+    type Output = Result<(), SimError>;
+    #[inline(always)]
+    fn run<I: Isa>(self, _: I) -> Self::Output {
+        self.lp.rhs_with::<I::L4>(self.t_s, self.s, self.d, self.ds)
+    }
+}
+
+/// A closed loop's right-hand side in the build named by type, for [`ClosedLoop::rhs`]
+/// (benchmarks, tests): checks the CPU at each call and runs the [`Baseline`] copy where the
+/// build is not available. Implemented for every [`Isa`].
+pub trait Build: Isa {
+    /// `lp`'s right-hand side in this build's out-of-line copy.
     fn rhs<const N: usize, L: ClosedLoop<N>>(
         lp: &L,
         t_s: f64,
@@ -37,24 +48,7 @@ pub trait Build {
     ) -> Result<(), SimError>;
 }
 
-/// The baseline x86-64 (SSE2) build, also the only one on other architectures.
-pub struct Baseline;
-
-/// The AVX2 build (falls back to [`Baseline`] where the CPU has no AVX2).
-pub struct Avx2;
-
-#[inline(never)]
-fn rhs_baseline<const N: usize, L: ClosedLoop<N>>(
-    lp: &L,
-    t_s: f64,
-    s: &SVector<f64, N>,
-    d: &XRef,
-    ds: &mut SVector<f64, N>,
-) -> Result<(), SimError> {
-    lp.rhs_with::<BaseLanes>(t_s, s, d, ds)
-}
-
-impl Build for Baseline {
+impl<B: Isa> Build for B {
     #[inline(always)]
     fn rhs<const N: usize, L: ClosedLoop<N>>(
         lp: &L,
@@ -63,37 +57,10 @@ impl Build for Baseline {
         d: &XRef,
         ds: &mut SVector<f64, N>,
     ) -> Result<(), SimError> {
-        rhs_baseline(lp, t_s, s, d, ds)
-    }
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-#[inline(never)]
-fn rhs_avx2<const N: usize, L: ClosedLoop<N>>(
-    lp: &L,
-    t_s: f64,
-    s: &SVector<f64, N>,
-    d: &XRef,
-    ds: &mut SVector<f64, N>,
-) -> Result<(), SimError> {
-    lp.rhs_with::<Avx4>(t_s, s, d, ds)
-}
-
-impl Build for Avx2 {
-    #[inline(always)]
-    fn rhs<const N: usize, L: ClosedLoop<N>>(
-        lp: &L,
-        t_s: f64,
-        s: &SVector<f64, N>,
-        d: &XRef,
-        ds: &mut SVector<f64, N>,
-    ) -> Result<(), SimError> {
-        #[cfg(target_arch = "x86_64")]
-        if cpu_has_avx2() {
-            // SAFETY: the CPU has AVX2 (checked just above).
-            return unsafe { rhs_avx2(lp, t_s, s, d, ds) };
+        let k = RhsKernel { lp, t_s, s, d, ds };
+        match B::detect() {
+            Some(isa) => isa.run(k),
+            None => Baseline.run(k),
         }
-        rhs_baseline(lp, t_s, s, d, ds)
     }
 }
