@@ -235,7 +235,13 @@ impl ReferenceGenerator {
 /// The `XRef` of lane `lane`, `d` its trajectory.
 #[inline(always)]
 fn xref<T: Lane4>(a: &Angles<T>, d: &Derivs, lane: usize) -> XRef {
-    let at = |j: [T; 3]| [j[0].to_array()[lane], j[1].to_array()[lane], j[2].to_array()[lane]];
+    let at = |j: [T; 3]| {
+        [
+            j[0].to_array()[lane],
+            j[1].to_array()[lane],
+            j[2].to_array()[lane],
+        ]
+    };
     let v = [at(a.phi), at(a.theta), at(a.psi)];
     let [phi, theta, psi] = v;
     let d = &d.d;

@@ -1,7 +1,7 @@
 //! The closed loops' right-hand side in an instruction-set build ([`crate::simd::isa`]).
 //!
-//! The step loop runs as one kernel of the run's build (`Steps` in the parent module, entered
-//! once per run by `isa::select`). Inside it, each closed loop's right-hand side (tracking
+//! The step loop runs as one kernel of the run's build ([`Steps`], entered once per run by
+//! `isa::select` in the parent module; [`rk4_step_in`] is one of its steps, for benchmarks). Inside it, each closed loop's right-hand side (tracking
 //! context, controller, plant) is one out-of-line kernel per build ([`RhsKernel`]), with the
 //! build's four-lane type (`Sse4` / `Avx4`, `F4` elsewhere) for the row products: the step
 //! loop stays small, the right-hand side keeps its values in registers (inlining it into the
@@ -12,8 +12,12 @@
 
 use nalgebra::SVector;
 
+use super::checks::check_state;
+use super::OnStep;
 use crate::error::SimError;
-use crate::reference::XRef;
+use crate::integrator::{rk4_step, Rhs, Rk4Work};
+use crate::reference::{ReferenceGenerator, XRef};
+use crate::scenario::Limits;
 use crate::simd::isa::{Baseline, Isa, IsaLanes, Kernel};
 use crate::simulator::loops::ClosedLoop;
 
@@ -62,5 +66,154 @@ impl<B: Isa> Build for B {
             Some(isa) => isa.run(k),
             None => Baseline.run(k),
         }
+    }
+}
+
+/// The step loop from the state `s` at t = 0 (reference `d`), as a kernel: compiled once
+/// for the baseline instruction set and once for AVX2, the run's build chosen once
+/// ([`isa::select`]) and its token passed on to the right-hand side and the reference (same
+/// operations in the same order: the results are bit-identical, `tests/simd_builds.rs`
+/// checks it).
+pub(super) struct Steps<'a, 'b, const N: usize, L> {
+    pub l: &'a L,
+    pub refgen: &'a ReferenceGenerator,
+    pub lim: &'a Limits,
+    pub dt: f64,
+    pub n: usize,
+    pub s: SVector<f64, N>,
+    pub d: XRef,
+    pub on_step: &'a mut OnStep<'b, N>,
+}
+
+impl<const N: usize, L: ClosedLoop<N>> Kernel for Steps<'_, '_, N, L> {
+    type Output = Result<(), SimError>;
+    #[inline(always)]
+    fn run<I: Isa>(self, isa: I) -> Self::Output {
+        let Steps {
+            l,
+            refgen,
+            lim,
+            dt,
+            n,
+            mut s,
+            mut d,
+            on_step,
+        } = self;
+        let f = LoopRhs::new(l, isa);
+        let mut work = Rk4Work::default();
+        for k in 0..n {
+            let t = k as f64 * dt;
+            let t_next = (k + 1) as f64 * dt;
+            d = step(&f, refgen, t, dt, t_next, &mut s, &d, &mut work)?;
+            check_state(l, t_next, &s, &d, lim)?;
+            on_step(k + 1, t_next, &s, &d)?;
+        }
+        Ok(())
+    }
+}
+
+/// One RK4 step of size `dt` from `(t, s)` (reference `d` at `t`) to `t_next`, the reference
+/// evaluated at `t + dt/2` and `t_next` in one call (the `t` evaluation is the previous
+/// step's); returns the reference at `t_next`.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn step<const N: usize, L: ClosedLoop<N>, I: Isa>(
+    f: &LoopRhs<'_, L, I>,
+    refgen: &ReferenceGenerator,
+    t: f64,
+    dt: f64,
+    t_next: f64,
+    s: &mut SVector<f64, N>,
+    d: &XRef,
+    work: &mut Rk4Work<N>,
+) -> Result<XRef, SimError> {
+    let t_half = t + 0.5 * dt;
+    let (x_half, x1) = refgen.eval_x2_on(f.1, t_half, t_next, d.x_c[2])?;
+    rk4_step(f, s, dt, &(t, *d), &(t_half, x_half), &(t_next, x1), work)?;
+    Ok(x1)
+}
+
+/// One RK4 step of `l` from `(t_s, s)` (reference `d` at `t_s`) to `t_s + dt_s` in build
+/// `isa`, exactly as the step loop takes it (for benchmarks); returns the reference at
+/// `t_s + dt_s`.
+#[allow(clippy::too_many_arguments)]
+pub fn rk4_step_in<const N: usize, L: ClosedLoop<N>, I: Isa>(
+    isa: I,
+    l: &L,
+    refgen: &ReferenceGenerator,
+    t_s: f64,
+    dt_s: f64,
+    s: &mut SVector<f64, N>,
+    d: &XRef,
+    work: &mut Rk4Work<N>,
+) -> Result<XRef, SimError> {
+    isa.run(OneStep {
+        f: LoopRhs::new(l, isa),
+        refgen,
+        t: t_s,
+        dt: dt_s,
+        s,
+        d,
+        work,
+    })
+}
+
+/// [`rk4_step_in`] as a kernel.
+struct OneStep<'a, const N: usize, L, I> {
+    f: LoopRhs<'a, L, I>,
+    refgen: &'a ReferenceGenerator,
+    t: f64,
+    dt: f64,
+    s: &'a mut SVector<f64, N>,
+    d: &'a XRef,
+    work: &'a mut Rk4Work<N>,
+}
+
+impl<const N: usize, L: ClosedLoop<N>, J: Isa> Kernel for OneStep<'_, N, L, J> {
+    type Output = Result<XRef, SimError>;
+    #[inline(always)]
+    fn run<I: Isa>(self, _: I) -> Self::Output {
+        let t_next = self.t + self.dt;
+        let (t, dt) = (self.t, self.dt);
+        step(
+            &self.f,
+            self.refgen,
+            t,
+            dt,
+            t_next,
+            self.s,
+            self.d,
+            self.work,
+        )
+    }
+}
+
+/// A closed loop as the integrator's right-hand side in build `I` (holding its token); the
+/// stage context is the stage time and the reference at that time.
+pub struct LoopRhs<'a, L, I>(pub &'a L, pub I);
+
+impl<'a, L, I: Isa> LoopRhs<'a, L, I> {
+    pub fn new(l: &'a L, isa: I) -> Self {
+        LoopRhs(l, isa)
+    }
+}
+
+impl<const N: usize, L: ClosedLoop<N>, I: Isa> Rhs<N> for LoopRhs<'_, L, I> {
+    type Ctx = (f64, XRef);
+    type Error = SimError;
+    #[inline(always)]
+    fn eval(
+        &self,
+        c: &(f64, XRef),
+        x: &SVector<f64, N>,
+        ds: &mut SVector<f64, N>,
+    ) -> Result<(), SimError> {
+        self.1.run(RhsKernel {
+            lp: self.0,
+            t_s: c.0,
+            s: x,
+            d: &c.1,
+            ds,
+        })
     }
 }
