@@ -5,7 +5,10 @@
 //! (columns) in [`AttitudeMode::Frenet`], with the Frenet frame `e_t = zd/|zd|`,
 //! `e_b = (zd x zdd)/|zd x zdd|`, `e_n = e_b x e_t`, and `sigma = sgn(e_b3(0))` fixed at
 //! construction (`sigma = -1` for a left turn seen from above, whose binormal points up). In
-//! [`AttitudeMode::Level`] the body x axis is `e_t` and the roll is zero.
+//! [`AttitudeMode::Level`] the body x axis is `e_t` and the roll is zero. [`AttitudeMode::Air`]
+//! is the level mode applied to the air-relative path velocity `zd_air = zd - w_mean` (a
+//! constant NED wind, m/s; docs/model.md section 12): `e_t = zd_air/|zd_air|`, while
+//! `v_c = R_g^T zd` stays the ground velocity (with a lateral component in a cross wind).
 //!
 //! Sign conventions: `gamma_c = [phi_c, theta_c, psi_c]` are Z-Y-X Euler angles (rad), positive
 //! pitch = nose up, positive yaw = from north towards east; `phi_c = atan2(r32, r33)`,
@@ -46,13 +49,18 @@ pub const MIN_CURVATURE_1_M: f64 = 1e-12;
 pub const MIN_ABS_EB3: f64 = 1e-6;
 
 /// How the desired attitude is derived from the path.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub enum AttitudeMode {
     /// Body axes along the Frenet frame: `[e_t, sigma e_n, sigma e_b]` (needs curvature).
     Frenet,
     /// Body x along the path, zero roll: `phi_c = 0`, `theta_c = -asin(e_t3)`,
     /// `psi_c = atan2(e_t2, e_t1)` (works for straight lines).
     Level,
+    /// Level mode along the air-relative path velocity `zd - w_mean_m_s` (`w_mean_m_s`: the
+    /// known mean wind, constant, NED, m/s): the hull points into the relative wind, so a
+    /// cross wind gives a crab angle instead of sideslip. Needs `|zd - w_mean_m_s|` (and its
+    /// horizontal part) away from zero.
+    Air { w_mean_m_s: Vec3 },
 }
 
 /// The desired states at one time.
@@ -111,9 +119,24 @@ pub struct ReferenceGenerator {
 
 impl ReferenceGenerator {
     /// Check the reference at `t = 0` (finite, nonzero speed, and in Frenet mode an existing
-    /// frame with `|e_b3| >= MIN_ABS_EB3`) and fix `sigma = sgn(e_b3(0))` (`+1` in level mode,
-    /// where it is unused).
+    /// frame with `|e_b3| >= MIN_ABS_EB3`) and fix `sigma = sgn(e_b3(0))` (`+1` in level and
+    /// air modes, where it is unused). Errors also for a non-finite wind in air mode.
     pub fn new(traj: Arc<dyn Trajectory>, mode: AttitudeMode) -> Result<Self, SimError> {
+        let mut mode = mode;
+        if let AttitudeMode::Air { w_mean_m_s: w } = &mut mode {
+            // +0 for a zero of either sign, so that `zd - w` is `zd` bit for bit (x - (-0) is
+            // +0 for x = -0).
+            *w = w.map(|v| v + 0.0);
+            for (i, v) in w.iter().enumerate() {
+                if !v.is_finite() {
+                    return Err(SimError::config(
+                        format!("attitude_mode.w_mean_m_s[{i}]"),
+                        format!("{v}"),
+                        "must be finite",
+                    ));
+                }
+            }
+        }
         let d = traj.eval(0.0);
         check_derivs(0.0, &d)?;
         let mut sigma = 1.0;
@@ -129,7 +152,7 @@ impl ReferenceGenerator {
         Ok(gen)
     }
 
-    /// `sgn(e_b3(0))` in Frenet mode, `+1` in level mode.
+    /// `sgn(e_b3(0))` in Frenet mode, `+1` in level and air modes.
     #[inline]
     pub fn sigma(&self) -> f64 {
         self.sigma
@@ -150,7 +173,7 @@ impl ReferenceGenerator {
     ///
     /// Errors: `NonFinite` for a non-finite trajectory value or hint; `FrenetDegenerate` for
     /// speed < [`MIN_SPEED_M_S`], horizontal speed < [`MIN_HORIZONTAL_SPEED_M_S`] (pitch
-    /// +-pi/2) and, in Frenet mode, curvature < [`MIN_CURVATURE_1_M`] or
+    /// +-pi/2; both of the air-relative velocity in air mode) and, in Frenet mode, curvature < [`MIN_CURVATURE_1_M`] or
     /// `|e_b3| <` [`MIN_ABS_EB3`]; `FrenetFlip` when `sgn(e_b3) != sigma`.
     ///
     /// Runs in the instruction-set build of [`crate::simd::isa::select`] (the AVX2 build has
@@ -334,3 +357,7 @@ mod tests;
 #[cfg(test)]
 #[path = "desired_instances.rs"]
 mod instances;
+
+#[cfg(test)]
+#[path = "desired_air_tests.rs"]
+mod air_tests;

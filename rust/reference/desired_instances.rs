@@ -20,17 +20,23 @@ fn scale(v: Jet3v, k: Jet2) -> Jet3v {
 /// The reference in x coordinates from the definitions (docs/model.md section 4), on jets:
 /// `e_t = zd / |zd|`, `e_b = (zd x zdd) / |zd x zdd|`, `e_n = e_b x e_t`,
 /// `psi = atan2(e_t2, e_t1)`, `theta = atan2(-e_t3, hypot(e_t1, e_t2))`,
-/// `phi = atan2(sigma e_n3, sigma e_b3)` (Frenet) or 0 (level). No checks.
+/// `phi = atan2(sigma e_n3, sigma e_b3)` (Frenet) or 0 (level; air: `zd - w_mean` for `zd`).
+/// No checks.
 fn dense(gen: &ReferenceGenerator, t_s: f64, psi_hint_rad: f64) -> XRef {
     let d = gen.trajectory().eval(t_s).d;
-    let zd = Jet3v::new(&d[1], &d[2], &d[3]);
     let zdd = Jet3v::new(&d[2], &d[3], &d[4]);
+    // Air mode: the level mode of the air-relative velocity (the wind is constant).
+    let w = match gen.mode() {
+        AttitudeMode::Air { w_mean_m_s } => w_mean_m_s,
+        _ => Vec3::zeros(),
+    };
+    let zd = Jet3v::new(&(d[1] - w), &d[2], &d[3]);
     let one = Jet2::constant(1.0);
     let et = scale(zd, one / zd.norm());
     let psi = Jet2::atan2(et.y, et.x);
     let theta = Jet2::atan2(-et.z, Jet2::hypot(et.x, et.y));
     let phi = match gen.mode() {
-        AttitudeMode::Level => Jet2::constant(0.0),
+        AttitudeMode::Level | AttitudeMode::Air { .. } => Jet2::constant(0.0),
         AttitudeMode::Frenet => {
             let c = zd.cross(&zdd);
             let eb = scale(c, one / c.norm());
@@ -228,7 +234,11 @@ mod tests {
         .unwrap();
         let wavy: Arc<dyn Trajectory> = Arc::new(wavy);
         check_same(wavy.clone(), AttitudeMode::Frenet, 300.0, 3000);
-        check_same(wavy, AttitudeMode::Level, 300.0, 3000);
+        check_same(wavy.clone(), AttitudeMode::Level, 300.0, 3000);
+        let cross_wind = AttitudeMode::Air {
+            w_mean_m_s: Vec3::new(1.0, 3.0, -0.2),
+        };
+        check_same(wavy, cross_wind, 300.0, 3000);
         // An S-curve whose e_b3 changes sign (flip errors after t* = 100 (pi - 1)).
         let s_curve = Fourier::new(
             Vec3::zeros(),

@@ -127,6 +127,12 @@ impl ReferenceGenerator {
         }
         // (No closures in this function: they would not get the AVX2 build's target features.)
         let [x, y, z] = gather::<T, W>(ds, 1);
+        // In air mode the attitude follows zd_air = zd - w_mean (zdd, zddd are unchanged:
+        // the wind is constant); `x - 0` is `x`, so a zero wind gives level mode's bits.
+        let (x, y, z, air) = match self.mode {
+            AttitudeMode::Air { w_mean_m_s: w } => (x - w.x, y - w.y, z - w.z, true),
+            _ => (x, y, z, false),
+        };
         let [x1, y1, z1] = gather::<T, W>(ds, 2);
         let [x2, y2, z2] = gather::<T, W>(ds, 3);
         // speed s = |zd| (as Vec3::norm: sqrt((x^2 + y^2) + z^2)), horizontal speed
@@ -135,7 +141,12 @@ impl ReferenceGenerator {
         let h2 = x * x + y * y;
         let speed = (h2 + z * z).sqrt();
         require::<T, W>(speed.ge_mask(T::splat(MIN_SPEED_M_S)), || {
-            degenerate(t0, "speed |zeta_c'| (m/s)", lane0(speed))
+            let what = if air {
+                "air-relative speed |zeta_c' - w_mean| (m/s)"
+            } else {
+                "speed |zeta_c'| (m/s)"
+            };
+            degenerate(t0, what, lane0(speed))
         })?;
         let hspeed = if W == 1 {
             T::splat(fastmath::hypot(lane0(x), lane0(y)))
@@ -147,7 +158,11 @@ impl ReferenceGenerator {
             h
         };
         require::<T, W>(hspeed.ge_mask(T::splat(MIN_HORIZONTAL_SPEED_M_S)), || {
-            let what = "horizontal speed (m/s) (vertical path: desired pitch would be +-pi/2)";
+            let what = if air {
+                "horizontal air-relative speed (m/s) (desired pitch would be +-pi/2)"
+            } else {
+                "horizontal speed (m/s) (vertical path: desired pitch would be +-pi/2)"
+            };
             degenerate(t0, what, lane0(hspeed))
         })?;
         // Jets in time, written out to share the pieces: h^2 = x^2 + y^2 with (h^2)' = 2 p,
@@ -160,10 +175,10 @@ impl ReferenceGenerator {
         let h1 = p / hspeed;
         let hd2 = (q - h1 * h1) / hspeed;
 
-        // phi = atan2(r32, r33). In level mode phi = 0 (on one time its atan2 lane computes
+        // phi = atan2(r32, r33). In level and air modes phi = 0 (on one time its atan2 lane computes
         // it exactly from (0, 1)).
         let (phi_y, phi_x, phi_jets) = match self.mode {
-            AttitudeMode::Level => (T::zero(), T::splat(1.0), None),
+            AttitudeMode::Level | AttitudeMode::Air { .. } => (T::zero(), T::splat(1.0), None),
             AttitudeMode::Frenet => {
                 // e_b3 = c_3 / |c| for c = zd x zdd (nalgebra's cross and norm), with the
                 // curvature |c| / s^3, |e_b3| and sgn(e_b3) = sigma checks.

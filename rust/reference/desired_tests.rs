@@ -10,7 +10,7 @@ use std::ops::{Add, Mul, Sub};
 
 /// Test-only trajectory: per axis `offset + slope t + sum a sin(w t + p)`, exact derivatives.
 #[derive(Debug)]
-struct Sines {
+pub(super) struct Sines {
     offset: Vec3,
     slope: Vec3,
     terms: [[(f64, f64, f64); 2]; 3],
@@ -37,7 +37,7 @@ impl Trajectory for Sines {
 }
 
 /// Time-varying curvature and torsion; e_b3 in [-0.963, -0.205] on [0, 300] s (sigma = -1).
-fn wavy() -> Sines {
+pub(super) fn wavy() -> Sines {
     Sines {
         offset: Vec3::new(0.0, 0.0, -20000.0),
         slope: Vec3::new(0.0, 0.0, -3.0),
@@ -63,14 +63,14 @@ fn s_curve() -> Sines {
     }
 }
 
-fn gen(traj: impl Trajectory + 'static, mode: AttitudeMode) -> ReferenceGenerator {
+pub(super) fn gen(traj: impl Trajectory + 'static, mode: AttitudeMode) -> ReferenceGenerator {
     ReferenceGenerator::new(Arc::new(traj), mode).unwrap()
 }
 
-fn top(v: &Vec6) -> Vec3 {
+pub(super) fn top(v: &Vec6) -> Vec3 {
     Vec3::new(v[0], v[1], v[2])
 }
-fn bot(v: &Vec6) -> Vec3 {
+pub(super) fn bot(v: &Vec6) -> Vec3 {
     Vec3::new(v[3], v[4], v[5])
 }
 
@@ -187,7 +187,7 @@ fn frenet_serret_form_on_wavy_path() {
     );
 }
 
-fn check_against_finite_differences(mode: AttitudeMode) {
+pub(super) fn check_against_finite_differences(mode: AttitudeMode) {
     let g = gen(wavy(), mode);
     let h = 0.25; // observed worst rel. error ~1.4e-12 (truncation ~ h^8)
     let mut worst = [0.0f64; 6];
