@@ -18,7 +18,7 @@
 //! [`F4`]). No fused multiply-add, no reassociation.
 //!
 //! The instruction set of a run is a type ([`isa`]: `Baseline`, `Avx2`), chosen once per run
-//! by [`isa::select`]; only CPU detection creates an `Avx2` token, so the AVX2 code cannot be
+//! by `isa::select`; only CPU detection creates an `Avx2` token, so the AVX2 code cannot be
 //! reached from safe code without the check. [`set_baseline_only`] forces the baseline build.
 
 use std::ops::{Add, AddAssign, Div, Mul, Neg, Sub, SubAssign};

@@ -176,7 +176,7 @@ impl ReferenceGenerator {
     /// +-pi/2; both of the air-relative velocity in air mode) and, in Frenet mode, curvature < [`MIN_CURVATURE_1_M`] or
     /// `|e_b3| <` [`MIN_ABS_EB3`]; `FrenetFlip` when `sgn(e_b3) != sigma`.
     ///
-    /// Runs in the instruction-set build of [`crate::simd::isa::select`] (the AVX2 build has
+    /// Runs in the instruction-set build of `crate::simd::isa::select` (the AVX2 build has
     /// three-operand instructions, far fewer register copies; no FMA, so the same bits).
     pub fn eval_x(&self, t_s: f64, psi_hint_rad: f64) -> Result<XRef, SimError> {
         isa::select(self.eval_x_kernel(t_s, psi_hint_rad))

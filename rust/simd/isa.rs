@@ -2,17 +2,17 @@
 //! enters code compiled for it.
 //!
 //! * [`Isa`]: an instruction-set build. Its lane types (`L4`: four lanes, `L2`: two) and
-//!   [`Isa::run`] are crate-private (the AVX lane type must not be reachable from safe code
+//!   `IsaLanes::run` are crate-private (the AVX lane type must not be reachable from safe code
 //!   outside the crate); its public face is [`Isa::detect`].
 //! * [`Baseline`]: the x86-64 baseline (SSE2: [`super::Sse4`], [`super::Pd2`]), or the
 //!   portable [`super::F4`] on other architectures. Always available.
 //! * [`Avx2`]: AVX2 (`Avx4`, [`super::Pd2`]). A token with a private field: only
 //!   [`Avx2::detect`] creates one, after checking the CPU, so holding an `Avx2` proves that the
 //!   AVX2 code may run.
-//! * [`Kernel`]: code generic over the instruction set. [`Isa::run`] runs it in the build's
+//! * `Kernel`: code generic over the instruction set. `IsaLanes::run` runs it in the build's
 //!   out-of-line copy: for `Avx2` a `#[target_feature(enable = "avx2")]` function into which
 //!   the kernel (`#[inline(always)]`) is inlined, so all of it is compiled for AVX2.
-//! * [`select`]: the build of a run, chosen once: `Avx2` where the CPU has it and
+//! * `select`: the build of a run, chosen once: `Avx2` where the CPU has it and
 //!   [`super::set_baseline_only`] was not asked for, `Baseline` otherwise.
 //!
 //! Both builds perform the same IEEE operations in the same order (no FMA): their results are
@@ -21,8 +21,8 @@
 
 use super::Lane4;
 
-/// Code generic over the instruction set, run by [`Isa::run`]. Implementations mark
-/// [`Kernel::run`] `#[inline(always)]`, so that it is compiled into each build's copy.
+/// Code generic over the instruction set, run by `IsaLanes::run`. Implementations mark
+/// `Kernel::run` `#[inline(always)]`, so that it is compiled into each build's copy.
 pub(crate) trait Kernel {
     type Output;
     fn run<I: Isa>(self, isa: I) -> Self::Output;

@@ -1,8 +1,8 @@
 //! The closed loops' right-hand side in an instruction-set build ([`crate::simd::isa`]).
 //!
-//! The step loop runs as one kernel of the run's build ([`Steps`], entered once per run by
+//! The step loop runs as one kernel of the run's build (`Steps`, entered once per run by
 //! `isa::select` in the parent module; [`rk4_step_in`] is one of its steps, for benchmarks). Inside it, each closed loop's right-hand side (tracking
-//! context, controller, plant) is one out-of-line kernel per build ([`RhsKernel`]), with the
+//! context, controller, plant) is one out-of-line kernel per build (`RhsKernel`), with the
 //! build's four-lane type (`Sse4` / `Avx4`, `F4` elsewhere) for the row products: the step
 //! loop stays small, the right-hand side keeps its values in registers (inlining it into the
 //! step loop measured slower; splitting it into context and controller copied a 1 kB context
@@ -71,7 +71,7 @@ impl<B: Isa> Build for B {
 
 /// The step loop from the state `s` at t = 0 (reference `d`), as a kernel: compiled once
 /// for the baseline instruction set and once for AVX2, the run's build chosen once
-/// ([`isa::select`]) and its token passed on to the right-hand side and the reference (same
+/// (`isa::select`) and its token passed on to the right-hand side and the reference (same
 /// operations in the same order: the results are bit-identical, `tests/simd_builds.rs`
 /// checks it).
 pub(super) struct Steps<'a, 'b, const N: usize, L> {
