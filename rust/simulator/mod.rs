@@ -31,15 +31,16 @@ pub use loops::{ClosedLoop, Loop, Outputs, StageCtx};
 use physical::Physical;
 pub use record::Record;
 
+pub use build::{rk4_step_in, LoopRhs};
+
 use crate::control::{AdaptiveController, Controller, OpenLoop, PidController};
 use crate::error::SimError;
-use crate::integrator::{rk4_step_info, Rhs, RhsInfo, Rk4Work};
 use crate::reference::{ReferenceGenerator, XRef};
-use crate::scenario::{ControllerConfig, Limits, Scenario};
+use crate::scenario::{ControllerConfig, Scenario};
+use crate::simd::isa;
 use crate::Vec6;
-use build::{Avx2, Baseline, Build, Ctx};
+use build::Steps;
 use checks::{check_outputs, check_state};
-use std::marker::PhantomData;
 
 /// Most samples one run may record (each sample holds 87 numbers): about 7 GB.
 pub const MAX_RECORDS: usize = 10_000_000;
@@ -320,117 +321,22 @@ fn integrate<const N: usize, L: ClosedLoop<N>>(
     let s = l.initial_state(&x0, &y0, &c0)?;
     check_state(l, 0.0, &s, &c0.xref, &scn.limits)?;
     on_step(0, 0.0, &s, &c0.xref, Flags::default())?;
-    #[cfg(target_arch = "x86_64")]
-    if crate::simd::avx2_enabled() {
-        // SAFETY: the CPU has AVX2 (checked at run time by `avx2_enabled`).
-        return unsafe { steps_avx2(l, refgen, &scn.limits, dt, n, s, c0, on_step) };
-    }
-    steps::<N, L, Baseline>(l, refgen, &scn.limits, dt, n, s, c0, on_step)
+    isa::select(Steps {
+        l,
+        refgen,
+        lim: &scn.limits,
+        dt,
+        n,
+        s,
+        c0,
+        on_step,
+    })
 }
 
 /// Called with (k, t_k, state, reference at t_k, the actuators at a limit at the start of step
 /// k - 1 (none for k = 0)).
-type OnStep<'a, const N: usize> =
+pub(crate) type OnStep<'a, const N: usize> =
     dyn FnMut(usize, f64, &SVector<f64, N>, &XRef, Flags) -> Result<(), SimError> + 'a;
-
-/// The step loop from the state `s` at t = 0 (reference `d`), with build `B` of the
-/// right-hand side's large parts ([`build`]). Inlined into [`steps_avx2`] as well, so that the
-/// same source is compiled once for the baseline instruction set and once for AVX2 (same
-/// operations in the same order: the results are bit-identical, `tests/simd_builds.rs`
-/// checks it).
-#[inline(always)]
-#[allow(clippy::too_many_arguments)]
-fn steps<const N: usize, L: ClosedLoop<N>, B: Build>(
-    l: &L,
-    refgen: &ReferenceGenerator,
-    lim: &Limits,
-    dt: f64,
-    n: usize,
-    mut s: SVector<f64, N>,
-    mut c0: Ctx<L, N>,
-    on_step: &mut OnStep<N>,
-) -> Result<(), SimError> {
-    let f = LoopRhs::<L, B>::new(l);
-    let mut work = Rk4Work::default();
-    let env = l.environment();
-    let mut stepper = env.stepper(dt)?;
-    for k in 0..n {
-        let t = k as f64 * dt;
-        let t_next = (k + 1) as f64 * dt;
-        let t_half = t + 0.5 * dt;
-        let (x_half, x1) = refgen.eval_x2(t_half, t_next, c0.xref.x_c[2])?;
-        let (e_half, e1) = env.advance(&mut stepper, k);
-        let c_half = StageCtx {
-            t_s: t_half,
-            xref: x_half,
-            env: e_half,
-        };
-        let c1 = StageCtx {
-            t_s: t_next,
-            xref: x1,
-            env: e1,
-        };
-        let flags = rk4_step_info(&f, &mut s, dt, &c0, &c_half, &c1, &mut work)?;
-        check_state(l, t_next, &s, &c1.xref, lim)?;
-        on_step(k + 1, t_next, &s, &c1.xref, flags)?;
-        c0 = c1;
-    }
-    Ok(())
-}
-
-/// A closed loop as the integrator's right-hand side in build `B`; the stage context is the
-/// stage time and the reference at that time.
-pub struct LoopRhs<'a, L, B>(pub &'a L, pub PhantomData<B>);
-
-impl<'a, L, B> LoopRhs<'a, L, B> {
-    pub fn new(l: &'a L) -> Self {
-        LoopRhs(l, PhantomData)
-    }
-}
-
-impl<const N: usize, L: ClosedLoop<N>, B: Build> Rhs<N> for LoopRhs<'_, L, B> {
-    type Ctx = Ctx<L, N>;
-    type Error = SimError;
-    #[inline(always)]
-    fn eval(
-        &self,
-        c: &Ctx<L, N>,
-        x: &SVector<f64, N>,
-        ds: &mut SVector<f64, N>,
-    ) -> Result<(), SimError> {
-        self.0.rhs::<B>(c, x, ds).map(|_| ())
-    }
-}
-
-impl<const N: usize, L: ClosedLoop<N>, B: Build> RhsInfo<N> for LoopRhs<'_, L, B> {
-    /// The actuators at a limit.
-    type Info = Flags;
-    #[inline(always)]
-    fn eval_info(
-        &self,
-        c: &Ctx<L, N>,
-        x: &SVector<f64, N>,
-        ds: &mut SVector<f64, N>,
-    ) -> Result<Flags, SimError> {
-        self.0.rhs::<B>(c, x, ds)
-    }
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-#[allow(clippy::too_many_arguments)]
-fn steps_avx2<const N: usize, L: ClosedLoop<N>>(
-    l: &L,
-    refgen: &ReferenceGenerator,
-    lim: &Limits,
-    dt: f64,
-    n: usize,
-    s: SVector<f64, N>,
-    c0: Ctx<L, N>,
-    on_step: &mut OnStep<N>,
-) -> Result<(), SimError> {
-    steps::<N, L, Avx2>(l, refgen, lim, dt, n, s, c0, on_step)
-}
 
 fn run_loop<const N: usize, L: ClosedLoop<N>>(
     l: &L,
