@@ -3,7 +3,7 @@
 
 use std::sync::Arc;
 
-use crate::control::{AdaptiveGains, PidGains};
+use crate::control::{AdaptiveGains, CeGains, PidGains};
 use crate::error::{check_finite, check_positive, SimError};
 use crate::params::AirshipParams;
 use crate::reference::{AttitudeMode, Helix, Trajectory};
@@ -14,6 +14,8 @@ use crate::{Vec3, Vec6, Vec8};
 pub enum ControllerConfig {
     Adaptive(AdaptiveGains),
     Pid(PidGains),
+    /// Certainty-equivalence (Slotine-Li) adaptive baseline, `docs/model.md` section 13.
+    Ce(CeGains),
 }
 
 /// Initial plant state (spec order: attitude, position, body rates, body velocity).
@@ -140,6 +142,9 @@ impl Scenario {
         match &self.controller {
             ControllerConfig::Adaptive(g) => g.validate()?,
             ControllerConfig::Pid(g) => g.validate()?,
+            ControllerConfig::Ce(g) => {
+                g.scaled(&self.theta_hat0)?;
+            }
         }
         let names = ["phi", "theta", "psi", "x_n", "y_e", "z_d"];
         let rates = ["p", "q", "r", "u", "v", "w"];

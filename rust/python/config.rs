@@ -7,7 +7,7 @@ use std::sync::Arc;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::control::{AdaptiveGains, PidGains, PidMode};
+use crate::control::{AdaptiveGains, CeGains, PidGains, PidMode};
 use crate::error::SimError;
 use crate::params::AirshipParams;
 use crate::reference::fourier::MAX_TERMS;
@@ -244,10 +244,15 @@ fn controller(d: &Bound<'_, PyDict>) -> Result<ControllerConfig, SimError> {
                 other => other,
             })?,
         })),
+        "ce" => Ok(ControllerConfig::Ce(CeGains {
+            lambda_per_s: f64_at(d, "lambda_per_s", path)?,
+            k_s_per_s: f64_at(d, "k_s_per_s", path)?,
+            gamma_per_j: f64_at(d, "gamma_per_j", path)?,
+        })),
         other => Err(SimError::config(
             "controller.kind",
             format!("{other:?}"),
-            "must be \"adaptive\" or \"pid\"",
+            "must be \"adaptive\", \"pid\" or \"ce\"",
         )),
     }
 }

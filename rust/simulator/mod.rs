@@ -9,6 +9,7 @@
 //! A failing run keeps what it recorded so far ([`RunResult::error`] says why it stopped).
 
 pub mod build;
+pub mod ce_loop;
 mod checks;
 pub mod loops;
 pub mod plant;
@@ -19,6 +20,7 @@ use std::sync::Arc;
 
 use nalgebra::SVector;
 
+pub use ce_loop::{CeLoop, CE_N};
 pub use loops::{AdaptiveLoop, ClosedLoop, Outputs, PidLoop, ADAPTIVE_FULL_N, ADAPTIVE_N, PID_N};
 pub use plant::Plant;
 pub use record::Record;
@@ -117,6 +119,7 @@ pub type Hook<'a> = &'a mut dyn FnMut(usize, usize) -> Result<(), SimError>;
 enum LoopKind {
     Adaptive(AdaptiveLoop),
     Pid(PidLoop),
+    Ce(CeLoop),
 }
 
 /// A validated scenario, ready to run any number of times (runs do not mutate it).
@@ -145,6 +148,9 @@ impl Simulator {
                 theta_nom: scenario.theta_hat0,
                 m_nom: crate::dynamics::mass_matrix(&scenario.theta_hat0),
             }),
+            ControllerConfig::Ce(gains) => {
+                LoopKind::Ce(CeLoop::new(plant, gains, scenario.theta_hat0)?)
+            }
         };
         Ok(Simulator {
             scenario,
@@ -161,11 +167,12 @@ impl Simulator {
         &self.refgen
     }
 
-    /// Number of closed-loop states in the spec's layout (80 adaptive, 18 PID).
+    /// Number of closed-loop states in the spec's layout (80 adaptive, 18 PID, 20 CE).
     pub fn n_states(&self) -> usize {
         match self.kind {
             LoopKind::Adaptive(_) => ADAPTIVE_FULL_N,
             LoopKind::Pid(_) => PID_N,
+            LoopKind::Ce(_) => CE_N,
         }
     }
 
@@ -187,6 +194,7 @@ impl Simulator {
             LoopKind::Pid(l) => {
                 run_loop(l, &self.refgen, &self.scenario, cfg, n_steps, chunk, hook)
             }
+            LoopKind::Ce(l) => run_loop(l, &self.refgen, &self.scenario, cfg, n_steps, chunk, hook),
         }
     }
 
@@ -206,6 +214,9 @@ impl Simulator {
                 states_loop(l, &self.refgen, &self.scenario, cfg.dt_s, n, &mut push)?
             }
             LoopKind::Pid(l) => {
+                states_loop(l, &self.refgen, &self.scenario, cfg.dt_s, n, &mut push)?
+            }
+            LoopKind::Ce(l) => {
                 states_loop(l, &self.refgen, &self.scenario, cfg.dt_s, n, &mut push)?
             }
         }

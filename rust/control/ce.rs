@@ -1,0 +1,365 @@
+//! Certainty-equivalence (Slotine-Li) adaptive controller in the error coordinates of
+//! `docs/model.md` section 5, the baseline of `docs/model.md` section 13.
+//!
+//! Same error dynamics `H z2dot + C1 z2 + C2 = tau` and the same parameter vector theta as the
+//! immersion-and-invariance controller ([`crate::control::adaptive`]):
+//!
+//! * sliding variable `s = z2 + lambda z1` (rad/s and m/s, x coordinates: Euler-angle rates
+//!   first, then NED velocity);
+//! * regressor `W` (6x8) defined by `W theta = H lambda z2 - C1 z2 - C2 + (1/2) Hdot s`,
+//!   evaluated in the factored form `W = P^T [ L(a) + T - (P Rdot)^T L(P s / 2) ]`,
+//!   `a = P (lambda z2 + Rdot (y - P s / 2) - xddot_c)` (two `L(.)` evaluations, the same
+//!   bracket as the I&I regressor; derivation in `docs/derivations.md` section 6);
+//! * control `tau = -W thetahat - K s`, body wrench `R^T tau = -[bracket] thetahat - R^T K s`
+//!   (because `R^T P^T = I`, `W thetahat` is never formed);
+//! * adaptive law `thetahat_dot = Gamma W^T s = Gamma [bracket]^T (P s)`.
+//!
+//! Scaling (`docs/model.md` section 13, choice): `K = k_s diag(M(thetahat(0)))` (kg/s and
+//! kg m^2/s; `k_s` in 1/s) and `Gamma = gamma diag(thetahat(0))^2` (`gamma` in 1/J: `W^T s` is a
+//! power per unit of theta, so `gamma` is the relative adaptation rate per joule of "sliding
+//! power", the same number for every parameter whatever its magnitude).
+//!
+//! Lyapunov function `V = s^T H s / 2 + (thetahat - theta)^T Gamma^-1 (thetahat - theta) / 2`,
+//! `Vdot = -s^T K s` along every ideal run (no skew-symmetry argument needed: `Hdot s / 2` sits
+//! in `W`).
+
+use crate::control::regressor::Reg;
+use crate::control::rows::{self, Rows};
+use crate::control::tracking::TrackingContext;
+use crate::dynamics::mass_matrix;
+use crate::error::{check_finite, check_positive, SimError};
+use crate::simd::{Lane4, F4};
+use crate::{Vec6, Vec8};
+
+/// Numbers in the controller's integrated state: `thetahat` (8).
+pub const STATE_LEN: usize = 8;
+
+/// Gains of the certainty-equivalence controller (the scalars; the per-axis and
+/// per-parameter scaling by `thetahat(0)` is [`CeScaled`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CeGains {
+    /// `lambda` of `s = z2 + lambda z1` (1/s), > 0.
+    pub lambda_per_s: f64,
+    /// `k_s` of `K = k_s diag(M(thetahat(0)))` (1/s), > 0.
+    pub k_s_per_s: f64,
+    /// `gamma` of `Gamma = gamma diag(thetahat(0))^2` (1/J), >= 0 (0: no adaptation).
+    pub gamma_per_j: f64,
+}
+
+impl CeGains {
+    /// The gains chosen by the tuning protocol of `docs/comparison.md` (band entry within 20 %
+    /// of I&I gain set A's on the paper scenario).
+    pub const TUNED: CeGains = CeGains {
+        lambda_per_s: 1.0,
+        k_s_per_s: 1.0,
+        gamma_per_j: 1e-6,
+    };
+
+    /// `lambda > 0`, `k_s > 0`, `gamma >= 0`, all finite.
+    pub fn validate(&self) -> Result<(), SimError> {
+        check_positive("gains.lambda_per_s", self.lambda_per_s)?;
+        check_positive("gains.k_s_per_s", self.k_s_per_s)?;
+        check_finite("gains.gamma_per_j", self.gamma_per_j)?;
+        if self.gamma_per_j < 0.0 {
+            return Err(SimError::config(
+                "gains.gamma_per_j",
+                self.gamma_per_j,
+                "must be >= 0 (Gamma must be positive semi-definite)",
+            ));
+        }
+        Ok(())
+    }
+
+    /// `K` and `Gamma` scaled by the initial estimate. `diag(M(thetahat(0)))` must be positive
+    /// (it is `[theta_1, theta_2, theta_3, theta_5, theta_6, theta_6]`, inertias and masses).
+    pub fn scaled(&self, theta_hat0: &Vec8) -> Result<CeScaled, SimError> {
+        self.validate()?;
+        let m_diag = mass_matrix(theta_hat0).diagonal();
+        for (i, idx) in [0usize, 1, 2, 4, 5, 5].iter().enumerate() {
+            if !(m_diag[i] > 0.0) {
+                return Err(SimError::config(
+                    format!("theta_hat0[{idx}]"),
+                    theta_hat0[*idx],
+                    "must be > 0 for the certainty-equivalence controller (K = k_s diag(M(theta_hat0)) must be positive definite)",
+                ));
+            }
+        }
+        Ok(CeScaled {
+            lambda: self.lambda_per_s,
+            k: self.k_s_per_s * m_diag,
+            gamma: self.gamma_per_j * theta_hat0.component_mul(theta_hat0),
+        })
+    }
+}
+
+/// The gains as the control law uses them.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CeScaled {
+    /// `lambda` (1/s).
+    pub lambda: f64,
+    /// Diagonal of `K` (kg m^2/s for the three attitude axes, kg/s for the three positions).
+    pub k: Vec6,
+    /// Diagonal of `Gamma` (units of theta^2 / J).
+    pub gamma: Vec8,
+}
+
+/// `s = z2 + lambda z1`.
+#[inline(always)]
+pub fn sliding<V>(ctx: &TrackingContext<V>, lambda: f64) -> Vec6 {
+    ctx.z2 + lambda * ctx.z1
+}
+
+/// The bracket `R^T W = T + L(a) - (P Rdot)^T L(P s / 2)` as rows, and `P s`.
+#[inline(always)]
+fn inner<V: Lane4>(ctx: &TrackingContext<V>, lambda: f64, s: &Vec6) -> (Rows<V>, Vec6) {
+    let kin = &ctx.kin;
+    let ps = kin.p_mul(s);
+    let half_ps = 0.5 * ps;
+    let a = kin.p_mul(&(lambda * ctx.z2 + (kin.rdot_mul(&(ctx.y - half_ps)) - ctx.xddot_c)));
+    (rows::inner(&ctx.t_rows, &ctx.p_rdot, &a, &half_ps), ps)
+}
+
+/// The regressor `W` at the given context.
+pub fn regressor(ctx: &TrackingContext, lambda: f64) -> Reg {
+    let s = sliding(ctx, lambda);
+    let (m, _) = inner::<F4>(ctx, lambda, &s);
+    rows::reg_of(&rows::p_tr_mul(&ctx.kin.p, &m))
+}
+
+/// Evaluate the controller at its state `thetahat` (read in place): writes `thetahat_dot =
+/// Gamma W^T s` into `deriv` and returns the body wrench `R^T tau` it asks for and `s`.
+#[inline(always)]
+pub fn evaluate_into<V: Lane4>(
+    ctx: &TrackingContext<V>,
+    g: &CeScaled,
+    state: &[f64; STATE_LEN],
+    deriv: &mut [f64; STATE_LEN],
+) -> (Vec6, Vec6) {
+    let theta_hat = Vec8::from_column_slice(state);
+    let s = sliding(ctx, g.lambda);
+    let (m, ps) = inner(ctx, g.lambda, &s);
+    let m_th = rows::mul_vec(&m, &theta_hat);
+    // W^T s = (P^T m)^T s = m^T (P s).
+    let [wts] = rows::tr_mul(&m, [&ps]);
+    let wrench = -m_th - ctx.kin.r_tr_mul(&g.k.component_mul(&s));
+    for j in 0..STATE_LEN {
+        deriv[j] = g.gamma[j] * wts[j];
+    }
+    (wrench, s)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::control::tracking::dense;
+    use crate::dynamics::coriolis_gravity;
+    use crate::kinematics::{Kinematics, Trig};
+    use crate::params::AirshipParams;
+    use crate::reference::Desired;
+    use crate::{Mat6, Vec3};
+
+    fn lcg(seed: &mut u64) -> f64 {
+        *seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        ((*seed >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+    }
+
+    /// A random self-consistent desired state (rates consistent with the attitude).
+    fn random_desired(s: &mut u64) -> Desired {
+        let gamma_c = Vec3::new(lcg(s) * 0.5, lcg(s) * 0.6, lcg(s) * 3.0);
+        let omega_c = Vec3::new(lcg(s) * 0.05, lcg(s) * 0.05, lcg(s) * 0.05);
+        let kc = Kinematics::new(&gamma_c, &omega_c);
+        let zeta = Vec3::new(lcg(s) * 500.0, lcg(s) * 500.0, -20000.0 + lcg(s) * 100.0);
+        let x_c = Vec6::new(gamma_c.x, gamma_c.y, gamma_c.z, zeta.x, zeta.y, zeta.z);
+        let y_c = Vec6::new(
+            omega_c.x,
+            omega_c.y,
+            omega_c.z,
+            5.0 + lcg(s),
+            lcg(s),
+            lcg(s),
+        );
+        let ydot_c = Vec6::from_fn(|_, _| lcg(s) * 0.1);
+        Desired {
+            x_c,
+            y_c,
+            ydot_c,
+            r_c: kc.r,
+            rdot_c: kc.rdot,
+            gammadot_c: kc.r.a * omega_c,
+            gammaddot_c: Vec3::zeros(),
+            xdot_c: kc.r.mul_vec(&y_c),
+            xddot_c: kc.rdot.mul_vec(&y_c) + kc.r.mul_vec(&ydot_c),
+        }
+    }
+
+    fn random_plant_state(s: &mut u64) -> (Vec6, Vec6) {
+        let x = Vec6::new(
+            lcg(s) * 0.8,
+            lcg(s) * 1.2,
+            lcg(s) * 3.0,
+            lcg(s) * 300.0,
+            lcg(s) * 300.0,
+            -20000.0 + lcg(s) * 300.0,
+        );
+        let y = Vec6::from_fn(|i, _| lcg(s) * if i < 3 { 0.3 } else { 10.0 });
+        (x, y)
+    }
+
+    /// `W theta = H lambda z2 - C1 z2 - C2 + (1/2) Hdot s` (docs/model.md section 13) against
+    /// H, Hdot, C1, C2 built densely from M, R, Rdot (docs/model.md section 5), at 1200 random
+    /// states, with and without the Munk terms, for three lambdas; and the sparsity `Reg`
+    /// assumes.
+    #[test]
+    fn regressor_identity_at_random_states() {
+        let prm = AirshipParams::default();
+        let th = prm.theta();
+        let m = mass_matrix(&th);
+        let mut seed = 11u64;
+        let mut worst: f64 = 0.0;
+        for munk in [false, true] {
+            for lambda in [0.3, 1.0, 4.0] {
+                for _ in 0..200 {
+                    let d = random_desired(&mut seed);
+                    let (x, y) = random_plant_state(&mut seed);
+                    let ctx = TrackingContext::new(&x, &y, &d.xref(), prm.g_m_s2, munk);
+                    let w = regressor(&ctx, lambda);
+                    let dense_w = w.to_mat68();
+                    assert!(dense_w.fixed_view::<3, 4>(3, 0).iter().all(|v| *v == 0.0));
+                    let lhs = dense_w * th;
+                    let n12 = coriolis_gravity(
+                        &Trig::new(&Vec3::new(x[0], x[1], x[2])),
+                        &y,
+                        prm.g_m_s2,
+                        munk,
+                    ) * th;
+                    let dn = dense::build(&x, &y, &d, &m, &n12);
+                    let s = ctx.z2 + lambda * ctx.z1;
+                    let rhs =
+                        dn.h * (lambda * ctx.z2) - dn.c1 * ctx.z2 - dn.c2 + 0.5 * (dn.hdot * s);
+                    // Scale: the largest single term, so cancellation does not hide errors.
+                    let scale = (dn.h * (lambda * ctx.z2))
+                        .norm()
+                        .max((dn.c1 * ctx.z2).norm())
+                        .max((dn.hdot * s).norm())
+                        .max(dn.c2.norm());
+                    let err = (lhs - rhs).norm() / scale;
+                    worst = worst.max(err);
+                    assert!(err < 1e-12, "relative error {err:e}");
+                }
+            }
+        }
+        eprintln!("CE regressor identity: worst relative error {worst:e}");
+    }
+
+    /// The factored evaluation equals the spec's formulas with dense matrices:
+    /// `tau = -W thetahat - K s` (wrench `R^T tau`), `thetahat_dot = Gamma W^T s`; and the
+    /// scaling `K = k_s diag(M(thetahat(0)))`, `Gamma = gamma diag(thetahat(0))^2`.
+    #[test]
+    fn evaluate_matches_spec_formulas() {
+        let prm = AirshipParams::default();
+        let th = prm.theta();
+        let th0 = Vec8::from(crate::scenario::PAPER_THETA_HAT0);
+        let g = CeGains {
+            lambda_per_s: 0.7,
+            k_s_per_s: 1.3,
+            gamma_per_j: 2e-6,
+        };
+        let sc = g.scaled(&th0).unwrap();
+        let m0 = mass_matrix(&th0);
+        for i in 0..6 {
+            assert_eq!(sc.k[i], 1.3 * m0[(i, i)]);
+        }
+        for j in 0..8 {
+            assert_eq!(sc.gamma[j], 2e-6 * (th0[j] * th0[j]));
+        }
+        let mut seed = 5u64;
+        for _ in 0..50 {
+            let d = random_desired(&mut seed);
+            let (x, y) = random_plant_state(&mut seed);
+            let ctx = TrackingContext::new(&x, &y, &d.xref(), prm.g_m_s2, false);
+            let theta_hat = th.component_mul(&Vec8::from_fn(|_, _| 1.0 + 0.3 * lcg(&mut seed)));
+            let mut deriv = [0.0; STATE_LEN];
+            let mut state = [0.0; STATE_LEN];
+            state.copy_from_slice(theta_hat.as_slice());
+            let (wrench, s) = evaluate_into::<F4>(&ctx, &sc, &state, &mut deriv);
+            let wm = regressor(&ctx, g.lambda_per_s).to_mat68();
+            let s_want = ctx.z2 + g.lambda_per_s * ctx.z1;
+            assert!((s - s_want).norm() <= 1e-15 * s_want.norm());
+            let tau = -(wm * theta_hat) - Mat6::from_diagonal(&sc.k) * s_want;
+            let wrench_want = ctx.kin.r.to_mat6().transpose() * tau;
+            assert!(
+                (wrench - wrench_want).norm() <= 1e-12 * wrench_want.norm(),
+                "{wrench} vs {wrench_want}"
+            );
+            let dth = sc.gamma.component_mul(&(wm.transpose() * s_want));
+            let got = Vec8::from_column_slice(&deriv);
+            assert!((got - dth).norm() <= 1e-12 * dth.norm());
+        }
+    }
+
+    #[test]
+    fn gain_conditions_name_the_gain() {
+        assert!(CeGains::TUNED.validate().is_ok());
+        let bad = [
+            (
+                CeGains {
+                    lambda_per_s: 0.0,
+                    ..CeGains::TUNED
+                },
+                "gains.lambda_per_s",
+            ),
+            (
+                CeGains {
+                    lambda_per_s: f64::NAN,
+                    ..CeGains::TUNED
+                },
+                "gains.lambda_per_s",
+            ),
+            (
+                CeGains {
+                    k_s_per_s: -1.0,
+                    ..CeGains::TUNED
+                },
+                "gains.k_s_per_s",
+            ),
+            (
+                CeGains {
+                    k_s_per_s: f64::NAN,
+                    ..CeGains::TUNED
+                },
+                "gains.k_s_per_s",
+            ),
+            (
+                CeGains {
+                    gamma_per_j: -1e-9,
+                    ..CeGains::TUNED
+                },
+                "gains.gamma_per_j",
+            ),
+            (
+                CeGains {
+                    gamma_per_j: f64::NAN,
+                    ..CeGains::TUNED
+                },
+                "gains.gamma_per_j",
+            ),
+        ];
+        for (g, name) in bad {
+            let e = g.validate().unwrap_err().to_string();
+            assert!(e.contains(name), "{e}");
+        }
+        // gamma = 0 (no adaptation) is allowed.
+        assert!(CeGains {
+            gamma_per_j: 0.0,
+            ..CeGains::TUNED
+        }
+        .validate()
+        .is_ok());
+        let mut th0 = Vec8::from(crate::scenario::PAPER_THETA_HAT0);
+        th0[4] = -1.0;
+        let e = CeGains::TUNED.scaled(&th0).unwrap_err().to_string();
+        assert!(e.contains("theta_hat0[4]"), "{e}");
+    }
+}
