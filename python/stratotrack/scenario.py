@@ -33,6 +33,7 @@ __all__ = [
     "circle",
     "AdaptiveGains",
     "PidGains",
+    "CEGains",
     "PID_MODES",
     "InitialState",
     "Limits",
@@ -291,6 +292,28 @@ class PidGains:
 
 
 @dataclass(frozen=True)
+class CEGains:
+    """Certainty-equivalence (Slotine-Li) adaptive baseline (spec section 13).
+
+    Sliding variable ``s = z2 + lambda_per_s z1``; control ``tau = -W thetahat - K s`` and
+    adaptive law ``thetahat_dot = Gamma W^T s`` with the scaling ``K = k_s_per_s
+    diag(M(thetahat(0)))`` and ``Gamma = gamma_per_j diag(thetahat(0))^2``: ``lambda_per_s > 0``
+    and ``k_s_per_s > 0`` in 1/s, ``gamma_per_j >= 0`` in 1/J (0: no adaptation). Defaults: the
+    gains chosen by the tuning protocol of ``docs/comparison.md``."""
+
+    lambda_per_s: float = 1.0
+    k_s_per_s: float = 2.0
+    gamma_per_j: float = 1e-10
+
+    def __post_init__(self):
+        _coerce(self, "gains", ("lambda_per_s", "k_s_per_s", "gamma_per_j"))
+
+    def to_config(self) -> dict:
+        return {"kind": "ce", "lambda_per_s": self.lambda_per_s, "k_s_per_s": self.k_s_per_s,
+                "gamma_per_j": self.gamma_per_j}
+
+
+@dataclass(frozen=True)
 class InitialState:
     """Initial plant state: attitude (rad), position (m, NED), body rates (rad/s), body
     velocity (m/s). Defaults: the paper's (spec section 8)."""
@@ -325,7 +348,7 @@ class Limits:
         return {f.name: getattr(self, f.name) for f in dataclasses.fields(self)}
 
 
-Controller = Union[AdaptiveGains, PidGains]
+Controller = Union[AdaptiveGains, PidGains, CEGains]
 Trajectory = Union[Helix, Line, Fourier]
 
 
@@ -354,7 +377,7 @@ class Scenario:
         for fname, types in (
             ("plant", AirshipParams),
             ("trajectory", (Helix, Line, Fourier)),
-            ("controller", (AdaptiveGains, PidGains)),
+            ("controller", (AdaptiveGains, PidGains, CEGains)),
             ("initial", InitialState),
             ("limits", Limits),
         ):
@@ -376,6 +399,8 @@ class Scenario:
 
     @property
     def controller_kind(self) -> str:
+        if isinstance(self.controller, CEGains):
+            return "ce"
         return "adaptive" if isinstance(self.controller, AdaptiveGains) else "pid"
 
     def theta_true(self) -> Tuple[float, ...]:
@@ -401,7 +426,8 @@ def paper_scenario(controller: str = "A", pid_mode: str = "acceleration") -> Sce
 
     ``controller``: ``"A"`` (k_p = 3, k_d = 3, k_z = 10, delta = 100; Figs. 2-7), ``"B"``
     (k_p = 1, k_d = 1, k_z = 3, delta = 10; Figs. 8-9) or ``"pid"`` (Figs. 10-11) with
-    ``pid_mode`` one of ``"actuator"``, ``"force"``, ``"acceleration"`` (default).
+    ``pid_mode`` one of ``"actuator"``, ``"force"``, ``"acceleration"`` (default), or ``"ce"``
+    (the certainty-equivalence baseline of spec section 13 with the tuned :class:`CEGains`).
     """
     key = str(controller).upper()
     if key == "A":
@@ -413,6 +439,9 @@ def paper_scenario(controller: str = "A", pid_mode: str = "acceleration") -> Sce
     elif key == "PID":
         ctrl = PidGains(mode=pid_mode)
         name = f"pid-{pid_mode}"
+    elif key == "CE":
+        ctrl = CEGains()
+        name = "ce"
     else:
-        raise _err("controller", controller, 'must be "A", "B" or "pid"')
+        raise _err("controller", controller, 'must be "A", "B", "pid" or "ce"')
     return Scenario(controller=ctrl, name=name)

@@ -51,8 +51,8 @@ impl CeGains {
     /// of I&I gain set A's on the paper scenario).
     pub const TUNED: CeGains = CeGains {
         lambda_per_s: 1.0,
-        k_s_per_s: 1.0,
-        gamma_per_j: 1e-6,
+        k_s_per_s: 2.0,
+        gamma_per_j: 1e-10,
     };
 
     /// `lambda > 0`, `k_s > 0`, `gamma >= 0`, all finite.
