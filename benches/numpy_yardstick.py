@@ -23,6 +23,8 @@ Public API
     THETA_TRUE, PARAMS, GAINS
     helpers: R_gamma, R_gamma_inv, R_g, S, kin_R, kin_P, kin_Rdot, Rdot_gamma, L_matrix,
              mass_matrix, T_matrix, aero, B_matrix, helix, reference, regressor, controller
+    certainty-equivalence baseline (spec 13, 20 states x, y, thetahat):
+    simulate_ce(gains="tuned", ...), ce_controller, ce_regressor, error_dynamics_terms, CE_GAINS
 
 Unwrapping of psi_c (spec 4): ``reference(t, psi_prev)`` returns the 2*pi branch of
 atan2(r21, r11) nearest to ``psi_prev``; ``simulate`` passes the psi_c accepted at the start of the
@@ -490,6 +492,126 @@ def simulate(gains="A", t_final_s=1.0, dt_s=1e-3, record_every=1, theta_hat0=Non
         if sigma0 is not None and ref_next["sigma"] != sigma0:
             raise ValueError(f"reference Frenet frame flipped (sigma changed) at t = {(k + 1) * h} s")
         psi_prev = ref_next["gamma_c"][2]
+    out["X_final"] = X
+    return out
+
+
+# --------------------------------------------------------------------------------------------
+# Certainty-equivalence (Slotine-Li) baseline (spec 13), closed-loop state X (20 numbers):
+#     x X[0:6], y X[6:12], thetahat X[12:20]
+# W is built column by column from its definition W theta = H Lambda z2 - C1 z2 - C2 + Hdot s / 2
+# with H, Hdot, C1, C2 written out densely (spec 5; all four are linear in theta), independently
+# of the factored form the Rust core uses.
+# --------------------------------------------------------------------------------------------
+CE_GAINS = {
+    "tuned": dict(lambda_per_s=1.0, k_s_per_s=2.0, gamma_per_j=1e-10),
+}
+
+
+def _ce_gains(gains):
+    g = CE_GAINS[gains] if isinstance(gains, str) else dict(gains)
+    lam, k_s, gamma = g["lambda_per_s"], g["k_s_per_s"], g["gamma_per_j"]
+    if not (lam > 0 and k_s > 0 and gamma >= 0):
+        raise ValueError("CE gains need lambda_per_s > 0, k_s_per_s > 0, gamma_per_j >= 0")
+    return lam, k_s, gamma
+
+
+def error_dynamics_terms(theta, ref, kin, T):
+    """H, Hdot, C1, C2 of spec 5 for the parameter vector theta (dense)."""
+    R, P, Rdot = kin
+    R_c, Rdot_c, y_c, ydot_c = ref["R_c"], ref["Rdot_c"], ref["y_c"], ref["ydot_c"]
+    M = mass_matrix(theta)
+    Pdot = -P @ Rdot @ P
+    H = P.T @ M @ P
+    Hdot = Pdot.T @ M @ P + P.T @ M @ Pdot
+    C1 = -P.T @ M @ P @ Rdot @ P
+    C2 = (P.T @ M @ P @ Rdot @ P @ ((R - R_c) @ y_c)
+          - P.T @ M @ P @ ((Rdot - Rdot_c) @ y_c + (R - R_c) @ ydot_c)
+          - P.T @ (T @ theta - M @ ydot_c))
+    return H, Hdot, C1, C2
+
+
+def ce_regressor(z1, z2, ref, lam, kin, T):
+    """W (6x8): column j is the defining expression evaluated at theta = e_j."""
+    s = z2 + lam * z1
+    W = np.empty((6, 8))
+    for j in range(8):
+        e = np.zeros(8)
+        e[j] = 1.0
+        H, Hdot, C1, C2 = error_dynamics_terms(e, ref, kin, T)
+        W[:, j] = H @ (lam * z2) - C1 @ z2 - C2 + 0.5 * (Hdot @ s)
+    return W
+
+
+def ce_controller(t, X, gains="tuned", psi_prev=None, theta_hat0=None):
+    """Evaluate the CE closed loop at (t, X): (Xdot (20,), aux dict as in ``controller``)."""
+    lam, k_s, gamma = _ce_gains(gains)
+    th0 = THETA_HAT0_PAPER if theta_hat0 is None else np.asarray(theta_hat0, dtype=float)
+    x, y, thetahat = X[0:6], X[6:12], X[12:20]
+    gamma_e = x[0:3]
+    if not abs(gamma_e[1]) < THETA_LIMIT:
+        raise FloatingPointError(f"Euler singularity at t = {t:.6f} s")
+    ref = reference(t, psi_prev)
+    kin = (kin_R(gamma_e), kin_P(gamma_e), kin_Rdot(gamma_e, y[0:3]))
+    R = kin[0]
+    T = T_matrix(gamma_e, y)
+    z1 = x - ref["x_c"]
+    z2 = R @ y - ref["R_c"] @ ref["y_c"]
+    s = z2 + lam * z1
+    W = ce_regressor(z1, z2, ref, lam, kin, T)
+    K = k_s * np.diag(mass_matrix(th0))
+    Gamma = gamma * th0 ** 2
+    tau = -W @ thetahat - K * s
+    thetahat_dot = Gamma * (W.T @ s)
+    N3 = aero(y)
+    B = B_matrix(y)
+    u = np.linalg.solve(B, -N3 + R.T @ tau)
+    ydot = np.linalg.solve(M_TRUE, T @ THETA_TRUE + N3 + B @ u)
+    Xdot = np.concatenate((R @ y, ydot, thetahat_dot))
+    aux = dict(z1=z1, z2=z2, s=s, tau=tau, u=u, theta_est=thetahat.copy(), x_ref=ref["x_c"], y_ref=ref["y_c"])
+    return Xdot, aux
+
+
+def simulate_ce(gains="tuned", t_final_s=1.0, dt_s=1e-3, record_every=1, theta_hat0=None):
+    """Fixed-step classic RK4 of the CE closed loop from the spec 8 initial state, thetahat(0) =
+    theta_hat0 (default: the paper's). Returns the arrays of ``simulate`` plus ``s`` (n, 6)."""
+    _ce_gains(gains)
+    th0 = THETA_HAT0_PAPER if theta_hat0 is None else np.asarray(theta_hat0, dtype=float)
+    n_steps = int(round(t_final_s / dt_s))
+    n_rec = n_steps // record_every + 1
+    keys6 = ("x", "y", "z1", "z2", "s", "u", "tau", "x_ref", "y_ref")
+    out = {k: np.empty((n_rec, 6)) for k in keys6}
+    out["t"] = np.empty(n_rec)
+    out["theta_est"] = np.empty((n_rec, 8))
+    X = np.concatenate(([0.0, 0.0, 0.0, -300.0, 0.0, -19800.0], [0.0, 0.0, 0.0, 5.0, 0.0, 0.0], th0))
+    psi_prev = reference(0.0)["gamma_c"][2]
+    h = dt_s
+    i_rec = 0
+
+    def f(t, Z):
+        return ce_controller(t, Z, gains, psi_prev, th0)[0]
+
+    for k in range(n_steps + 1):
+        t = k * h
+        if k % record_every == 0:
+            k1, aux = ce_controller(t, X, gains, psi_prev, th0)
+            out["t"][i_rec] = t
+            out["x"][i_rec] = X[0:6]
+            out["y"][i_rec] = X[6:12]
+            for key in ("z1", "z2", "s", "u", "tau", "theta_est", "x_ref", "y_ref"):
+                out[key][i_rec] = aux[key]
+            i_rec += 1
+        else:
+            k1 = f(t, X)
+        if k == n_steps:
+            break
+        k2 = f(t + 0.5 * h, X + 0.5 * h * k1)
+        k3 = f(t + 0.5 * h, X + 0.5 * h * k2)
+        k4 = f(t + h, X + h * k3)
+        X = X + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+        if not np.all(np.isfinite(X)):
+            raise FloatingPointError(f"non-finite state after step {k + 1}")
+        psi_prev = reference((k + 1) * h, psi_prev)["gamma_c"][2]
     out["X_final"] = X
     return out
 

@@ -7,7 +7,9 @@ Arrays (n samples, t starting at 0 s):
 * ``t`` (n,) s; ``x``, ``x_ref`` (n, 6) ``[phi, theta, psi (rad), x_n, y_e, z_d (m)]``;
   ``y``, ``y_ref`` (n, 6) ``[p, q, r (rad/s), u, v, w (m/s)]``;
 * ``z1 = x - x_ref`` and ``z2 = R y - R_c y_c`` (n, 6) tracking errors (spec section 5);
-* ``theta_est`` (n, 8) thetahat + kappa (the PID holds the nominal thetahat(0));
+* ``theta_est`` (n, 8) thetahat + kappa (the certainty-equivalence controller: thetahat; the PID
+  holds the nominal thetahat(0)); ``sliding`` (n, 6) ``s = z2 + lambda z1`` of the
+  certainty-equivalence controller (``None`` for the others);
 * ``u`` (n, 6) actuator vector; ``tau`` (n, 6) raw controller output (adaptive: tau in the
   error coordinates; PID: u_pid); ``actuators`` (n, 6) thrusts F_1, F_2 (N), vectoring angles
   mu_1, mu_2 (rad), rudder and elevator deflections (Remark 3).
@@ -103,6 +105,18 @@ class SimulationResult:
             t = np.append(t, t_end_s)
             p_k = np.append(p_k, p_end)
         return float(np.sum(0.5 * (p_k[1:] + p_k[:-1]) * np.diff(t)))
+
+    @property
+    def sliding(self) -> Optional[np.ndarray]:
+        """Sliding variable ``s = z2 + lambda z1`` (n, 6) of the certainty-equivalence
+        controller (:class:`~stratotrack.CEGains`; rad/s and m/s, x coordinates); ``None`` for
+        the other controllers."""
+        from .scenario import CEGains
+
+        c = self.scenario.controller
+        if not isinstance(c, CEGains):
+            return None
+        return self.z2 + c.lambda_per_s * self.z1
 
     # ------------------------------------------------------------------ export
     def to_dict(self) -> Dict[str, np.ndarray]:
