@@ -10,8 +10,10 @@ compute the summary, write figures, ``summary.json`` and ``summary.md``.
     paper.write_outputs(runs, summary, "out/")       # figures, summary.json, summary.md
 
 Cases (:data:`CASES`): the adaptive controller with gain set A (Figs. 2-7) and B (Figs. 8-9),
-and the PID baseline (Figs. 10-11) in each output mode of spec section 7 (the paper's figures
-are reproduced with the default mode, ``"acceleration"``). A run that stops early (a
+the PID baseline (Figs. 10-11) in each output mode of spec section 7 (the paper's figures
+are reproduced with the default mode, ``"acceleration"``), and the certainty-equivalence
+(Slotine-Li) baseline of spec section 13 with its tuned gains (case ``"ce"``; the summary's
+``ce_comparison`` sets it against each I&I case). A run that stops early (a
 :class:`~stratotrack.SimulationError`) is kept with its partial result and reported as
 "diverged at t = ...".
 
@@ -65,6 +67,7 @@ CASES: Dict[str, Callable[[], Scenario]] = {
     "adaptive-A": lambda: paper_scenario("A"),
     "adaptive-B": lambda: paper_scenario("B"),
     **{f"pid-{m}": (lambda m=m: paper_scenario("pid", pid_mode=m)) for m in PID_MODES},
+    "ce": lambda: paper_scenario("ce"),
 }
 #: The PID case drawn in the paper-style Figs. 10-11 (the default PID output mode).
 PAPER_FIGURE_CASE = {"A": "adaptive-A", "B": "adaptive-B", "pid": "pid-acceleration"}
@@ -200,6 +203,8 @@ def _controller_info(scn: Scenario) -> Dict[str, Any]:
     c = scn.controller
     if scn.controller_kind == "adaptive":
         return {"kind": "adaptive", "k_p": c.k_p, "k_d": c.k_d, "k_z": c.k_z, "delta": c.delta}
+    if scn.controller_kind == "ce":
+        return {"kind": "ce", "lambda_per_s": c.lambda_per_s, "k_s_per_s": c.k_s_per_s, "gamma_per_j": c.gamma_per_j}
     return {"kind": "pid", "mode": c.mode, "K_p": list(c.k_p), "K_i": list(c.k_i), "K_d": list(c.k_d)}
 
 
@@ -245,7 +250,7 @@ def case_summary(run: CaseRun, times_s: Sequence[float] = DEFAULT_TIMES_S,
     t_e = min(float(energy_t_s), t_end)
     e_u = res.energy(t_e, "u")
     e_tau = res.energy(t_e, "tau")
-    paper_e = PAPER_ENERGY[kind]
+    paper_e = PAPER_ENERGY.get(kind)  # the paper has no certainty-equivalence figure
 
     converged = run.error is None and t_both is not None
     return {
@@ -295,8 +300,8 @@ def case_summary(run: CaseRun, times_s: Sequence[float] = DEFAULT_TIMES_S,
             "u": _f(e_u),
             "tau": _f(e_tau),
             "paper": paper_e,
-            "u_over_paper": _f(e_u / paper_e),
-            "tau_over_paper": _f(e_tau / paper_e),
+            "u_over_paper": None if paper_e is None else _f(e_u / paper_e),
+            "tau_over_paper": None if paper_e is None else _f(e_tau / paper_e),
         },
     }
 
@@ -341,6 +346,24 @@ def summarize(runs: Dict[str, CaseRun], times_s: Sequence[float] = DEFAULT_TIMES
                 "smaller_final_error": bool(fa < fp and aa < ap),
                 "adaptive_better": bool(ta < tp and fa < fp and aa < ap),
             })
+    ce_comparison = []
+    for name, c in cases.items():
+        if c["controller"]["kind"] != "adaptive":
+            continue
+        for p in (p for p in cases.values() if p["controller"]["kind"] == "ce"):
+            ta, tc = c["band"]["t_enter_both_s"], p["band"]["t_enter_both_s"]
+            ce_comparison.append({
+                "adaptive": name, "ce": p["name"],
+                "t_enter_band_s": [ta, tc],
+                "band_time_ratio": None if (ta is None or tc is None or ta == 0) else _f(tc / ta),
+                "final_position_error_m": [c["final"]["position_error_m"], p["final"]["position_error_m"]],
+                "final_attitude_error_rad": [c["final"]["attitude_error_rad"], p["final"]["attitude_error_rad"]],
+                "energy_u": [c["energy"]["u"], p["energy"]["u"]],
+                "peak_norm_u": [c["peak"]["norm_u"], p["peak"]["norm_u"]],
+                "final_max_relative_estimate_error": [
+                    _f(max(abs(v["relative_error"]) for v in c["theta"].values())),
+                    _f(max(abs(v["relative_error"]) for v in p["theta"].values()))],
+            })
     return {
         "stratotrack_version": __version__,
         "settings": {
@@ -362,6 +385,7 @@ def summarize(runs: Dict[str, CaseRun], times_s: Sequence[float] = DEFAULT_TIMES
         "cases": cases,
         "pid_modes": pid_modes,
         "comparison": comparison,
+        "ce_comparison": ce_comparison,
     }
 
 

@@ -76,6 +76,7 @@ _CASE_STYLE = {
     "pid-acceleration": dict(color="C3", lw=1.4),
     "pid-force": dict(color="C1", lw=1.0, ls="--"),
     "pid-actuator": dict(color="C4", lw=1.0, ls=":"),
+    "ce": dict(color="C9", lw=1.5, ls="-."),
 }
 
 Results = Union[Mapping[str, SimulationResult], Sequence[SimulationResult]]
@@ -106,6 +107,8 @@ def _title(res: SimulationResult) -> str:
     c = s.controller
     if s.controller_kind == "adaptive":
         gains = rf"$k_p$ = {c.k_p:g}, $k_d$ = {c.k_d:g}, $k_z$ = {c.k_z:g}, $\delta$ = {c.delta:g}"
+    elif s.controller_kind == "ce":
+        gains = rf"certainty equivalence, $\lambda$ = {c.lambda_per_s:g}/s, $k_s$ = {c.k_s_per_s:g}/s, $\gamma$ = {c.gamma_per_j:g}/J"
     else:
         gains = f"PID, output mode '{c.mode}'"
     tail = "" if res.success else f"  [stopped at t = {res.t[-1]:.3g} s]"
@@ -310,7 +313,7 @@ def plot_estimates(res: SimulationResult, ax=None, indices: Optional[Iterable[in
 # ---------------------------------------------------------------------------- extra figures
 def plot_comparison(results: Results, ax=None, time_range=None,
                     paper_energy: Optional[Mapping[str, float]] = None, energy_t_s: float = 10.0):
-    """Adaptive A vs B vs PID: position error norm ``|z1[3:6]|`` (m), largest attitude
+    """Adaptive A vs B vs PID (vs the certainty-equivalence case when run): position error norm ``|z1[3:6]|`` (m), largest attitude
     error ``max |z1[0:3]|`` (rad) and ``|u|`` on logarithmic axes, plus the cumulative
     control energy ``int_0^t |u|^2 dt`` with the paper's E at T = ``energy_t_s`` (``paper_energy``:
     label -> value; default the paper's 4.334e9 adaptive and 4.385e9 PID). Runs that stopped
@@ -361,7 +364,8 @@ def plot_comparison(results: Results, ax=None, time_range=None,
         if time_range is not None:
             a.set_xlim(*time_range)
     axs[0].legend(loc="upper right", fontsize="small")
-    fig.suptitle("Adaptive controller (gain sets A, B) against PID (every output mode), paper helix",
+    fig.suptitle("I&I adaptive controller (gain sets A, B), certainty-equivalence baseline (ce) and PID "
+                 "(every output mode), paper helix",
                  fontsize="medium")
     return fig
 

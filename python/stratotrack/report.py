@@ -69,8 +69,13 @@ def summary_markdown(summary: Dict[str, Any]) -> str:
     for n in names:
         c = cases[n]
         ctl = c["controller"]
-        desc = (f"adaptive, k_p = {ctl['k_p']:g}, k_d = {ctl['k_d']:g}, k_z = {ctl['k_z']:g}, delta = {ctl['delta']:g}"
-                if ctl["kind"] == "adaptive" else f"PID, output mode `{ctl['mode']}`")
+        if ctl["kind"] == "adaptive":
+            desc = f"adaptive, k_p = {ctl['k_p']:g}, k_d = {ctl['k_d']:g}, k_z = {ctl['k_z']:g}, delta = {ctl['delta']:g}"
+        elif ctl["kind"] == "ce":
+            desc = (f"certainty equivalence (Slotine-Li), lambda = {ctl['lambda_per_s']:g}/s, "
+                    f"k_s = {ctl['k_s_per_s']:g}/s, gamma = {ctl['gamma_per_j']:g}/J")
+        else:
+            desc = f"PID, output mode `{ctl['mode']}`"
         w(f"| `{n}` | {desc} | {_verdict(c)} |")
     w("")
 
@@ -148,6 +153,17 @@ def summary_markdown(summary: Dict[str, Any]) -> str:
         w("")
     else:
         w("No PID mode converged within the horizon: no adaptive-vs-PID comparison.\n")
+    if summary.get("ce_comparison"):
+        w("## I&I against the certainty-equivalence baseline\n")
+        w("| I&I | CE | inside both bands from (I&I / CE) | final position error (m) | final attitude error (rad) "
+          "| E(u) over 0-10 s | peak \\|u\\| | final max relative estimate error |")
+        w("|---|---|---|---|---|---|---|---|")
+        for c in summary["ce_comparison"]:
+            pair = [(c[k][0], c[k][1]) for k in ("final_position_error_m", "final_attitude_error_rad", "energy_u",
+                                                  "peak_norm_u", "final_max_relative_estimate_error")]
+            w(f"| `{c['adaptive']}` | `{c['ce']}` | {_time(c['t_enter_band_s'][0])} / {_time(c['t_enter_band_s'][1])} | "
+              + " | ".join(f"{_sci(a)} / {_sci(b)}" for a, b in pair) + " |")
+        w("")
     return "\n".join(lines)
 
 

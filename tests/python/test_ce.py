@@ -14,8 +14,8 @@ import stratotrack as st
 def test_parity_with_numpy_yardstick():
     """The Rust CE loop (factored W, wrench shortcut) and the yardstick's (W column by column
     from dense H, Hdot, C1, C2; u solved, then N3 + B u) agree to round-off on a short run
-    (observed ~1e-15 relative; the estimate's change from thetahat(0) ~1e-9 of its size at this
-    early time is compared on its own scale)."""
+    (observed ~1e-15 relative; the estimate's change from thetahat(0), up to 11 % of theta by
+    0.3 s, is compared on its own scale: observed 1.2e-15)."""
     ny = pytest.importorskip("numpy_yardstick")
     ref = ny.simulate_ce(gains="tuned", t_final_s=0.3, dt_s=1e-3, record_every=50)
     g = ny.CE_GAINS["tuned"]
@@ -30,7 +30,7 @@ def test_parity_with_numpy_yardstick():
     da, db = res.theta_est - th0, ref["theta_est"] - th0
     assert np.abs(db[-1]).min() > 0  # every parameter has moved
     err = (np.abs(da - db) / np.abs(db).max(axis=0)).max()
-    assert err < 1e-9, f"estimate change: relative deviation {err:e}"
+    assert err < 1e-12, f"estimate change: relative deviation {err:e}"
 
 
 def test_gains_dataclass_and_preset():

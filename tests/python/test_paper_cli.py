@@ -139,9 +139,12 @@ def test_summary_numbers_recomputed_from_arrays(short_runs):
         assert c["energy"]["t_end_s"] == t_e
         assert c["energy"]["u"] == pytest.approx(_trapezoid(r.t, r.u, t_e), rel=1e-9)
         assert c["energy"]["tau"] == pytest.approx(_trapezoid(r.t, r.tau, t_e), rel=1e-9)
-        paper_e = 4.334e9 if name.startswith("adaptive") else 4.385e9
+        paper_e = {"adaptive": 4.334e9, "pid": 4.385e9}.get(c["controller"]["kind"])
         assert c["energy"]["paper"] == paper_e
-        assert c["energy"]["u_over_paper"] == pytest.approx(c["energy"]["u"] / paper_e)
+        if paper_e is None:  # the paper has no certainty-equivalence figure
+            assert c["energy"]["u_over_paper"] is None
+        else:
+            assert c["energy"]["u_over_paper"] == pytest.approx(c["energy"]["u"] / paper_e)
     a = summary["cases"]["adaptive-A"]
     assert a["energy"]["complete"] is True
     assert a["band"]["t_enter_both_s"] is not None and a["band"]["t_enter_both_s"] < 12.0
@@ -251,6 +254,25 @@ def test_summary_adaptive_beats_converging_pid(full_summary):
         assert comp[(name, "pid-acceleration")]["adaptive_better"] is True
     # gain set A is faster than the smaller gain set B
     assert cases["adaptive-A"]["band"]["t_enter_both_s"] < cases["adaptive-B"]["band"]["t_enter_both_s"]
+
+
+def test_summary_ce_comparison(full_summary):
+    """The certainty-equivalence case is tuned (benches/ce_tuning.py) to enter the band within
+    20 % of I&I gain set A's time; the summary sets it against each I&I case with the numbers
+    of the two case summaries."""
+    cases = full_summary["cases"]
+    ce = cases["ce"]
+    assert ce["status"] == "ok" and ce["converged"] and ce["controller"]["kind"] == "ce"
+    comp = {c["adaptive"]: c for c in full_summary["ce_comparison"]}
+    assert set(comp) == {"adaptive-A", "adaptive-B"}
+    a = comp["adaptive-A"]
+    ta, tc = cases["adaptive-A"]["band"]["t_enter_both_s"], ce["band"]["t_enter_both_s"]
+    assert a["t_enter_band_s"] == [ta, tc] and abs(tc - ta) <= 0.2 * ta
+    assert a["band_time_ratio"] == pytest.approx(tc / ta)
+    assert a["energy_u"] == [cases["adaptive-A"]["energy"]["u"], ce["energy"]["u"]]
+    assert a["peak_norm_u"] == [cases["adaptive-A"]["peak"]["norm_u"], ce["peak"]["norm_u"]]
+    md = paper.summary_markdown(full_summary)
+    assert "certainty-equivalence baseline" in md and "`ce`" in md
 
 
 def test_summary_energy_is_far_from_the_paper(full_summary):
