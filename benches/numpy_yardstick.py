@@ -504,7 +504,8 @@ def simulate(gains="A", t_final_s=1.0, dt_s=1e-3, record_every=1, theta_hat0=Non
 # of the factored form the Rust core uses.
 # --------------------------------------------------------------------------------------------
 CE_GAINS = {
-    "tuned": dict(lambda_per_s=1.0, k_s_per_s=2.0, gamma_per_j=1e-10),
+    "tuned": dict(lambda_per_s=1.5, k_s_per_s=2.0, gamma_per_j=1e-12, damping="inertial"),
+    "diagonal": dict(lambda_per_s=1.0, k_s_per_s=2.0, gamma_per_j=1e-10, damping="diagonal"),
 }
 
 
@@ -513,7 +514,9 @@ def _ce_gains(gains):
     lam, k_s, gamma = g["lambda_per_s"], g["k_s_per_s"], g["gamma_per_j"]
     if not (lam > 0 and k_s > 0 and gamma >= 0):
         raise ValueError("CE gains need lambda_per_s > 0, k_s_per_s > 0, gamma_per_j >= 0")
-    return lam, k_s, gamma
+    if g.get("damping", "inertial") not in ("inertial", "diagonal"):
+        raise ValueError("CE damping must be 'inertial' or 'diagonal'")
+    return lam, k_s, gamma, g.get("damping", "inertial")
 
 
 def error_dynamics_terms(theta, ref, kin, T):
@@ -545,7 +548,7 @@ def ce_regressor(z1, z2, ref, lam, kin, T):
 
 def ce_controller(t, X, gains="tuned", psi_prev=None, theta_hat0=None):
     """Evaluate the CE closed loop at (t, X): (Xdot (20,), aux dict as in ``controller``)."""
-    lam, k_s, gamma = _ce_gains(gains)
+    lam, k_s, gamma, damping = _ce_gains(gains)
     th0 = THETA_HAT0_PAPER if theta_hat0 is None else np.asarray(theta_hat0, dtype=float)
     x, y, thetahat = X[0:6], X[6:12], X[12:20]
     gamma_e = x[0:3]
@@ -559,9 +562,13 @@ def ce_controller(t, X, gains="tuned", psi_prev=None, theta_hat0=None):
     z2 = R @ y - ref["R_c"] @ ref["y_c"]
     s = z2 + lam * z1
     W = ce_regressor(z1, z2, ref, lam, kin, T)
-    K = k_s * np.diag(mass_matrix(th0))
+    if damping == "diagonal":
+        K = k_s * np.diag(np.diag(mass_matrix(th0)))
+    else:  # inertial: K = k_s H(thetahat(0)) = k_s P^T M(thetahat(0)) P
+        P = kin[1]
+        K = k_s * (P.T @ mass_matrix(th0) @ P)
     Gamma = gamma * th0 ** 2
-    tau = -W @ thetahat - K * s
+    tau = -W @ thetahat - K @ s
     thetahat_dot = Gamma * (W.T @ s)
     N3 = aero(y)
     B = B_matrix(y)

@@ -6,7 +6,7 @@
 
 mod common;
 use common::*;
-use stratotrack::control::CeGains;
+use stratotrack::control::{CeDamping, CeGains};
 use stratotrack::kinematics::Kinematics;
 
 fn ce(g: CeGains) -> Scenario {
@@ -48,7 +48,13 @@ fn energies(r: &Record, scn: &Scenario, g: &CeGains) -> Energies {
             }
         }
         out.estimate.push(e);
-        out.dissipation.push(s.dot(&sc.k.component_mul(&s)));
+        out.dissipation.push(match sc.damping {
+            CeDamping::Diagonal => s.dot(&sc.k.component_mul(&s)),
+            CeDamping::Inertial => {
+                let ps = p * s;
+                ps.dot(&(sc.k_m0 * ps))
+            }
+        });
     }
     out
 }
@@ -66,6 +72,10 @@ fn lyapunov_function_never_increases_on_ideal_run() {
         CeGains::TUNED,
         CeGains {
             gamma_per_j: 1e-9,
+            ..CeGains::TUNED
+        },
+        CeGains {
+            damping: CeDamping::Diagonal,
             ..CeGains::TUNED
         },
     ] {

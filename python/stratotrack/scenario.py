@@ -55,6 +55,7 @@ THETA_LABELS: Tuple[str, ...] = (
     "m z_g",
 )
 PID_MODES: Tuple[str, ...] = ("actuator", "force", "acceleration")
+CE_DAMPINGS: Tuple[str, ...] = ("inertial", "diagonal")
 
 
 def _repr(value) -> str:
@@ -296,21 +297,25 @@ class CEGains:
     """Certainty-equivalence (Slotine-Li) adaptive baseline (spec section 13).
 
     Sliding variable ``s = z2 + lambda_per_s z1``; control ``tau = -W thetahat - K s`` and
-    adaptive law ``thetahat_dot = Gamma W^T s`` with the scaling ``K = k_s_per_s
-    diag(M(thetahat(0)))`` and ``Gamma = gamma_per_j diag(thetahat(0))^2``: ``lambda_per_s > 0``
-    and ``k_s_per_s > 0`` in 1/s, ``gamma_per_j >= 0`` in 1/J (0: no adaptation). Defaults: the
-    gains chosen by the tuning protocol of ``docs/comparison.md``."""
+    adaptive law ``thetahat_dot = Gamma W^T s`` with ``Gamma = gamma_per_j diag(thetahat(0))^2``;
+    ``lambda_per_s > 0`` and ``k_s_per_s > 0`` in 1/s, ``gamma_per_j >= 0`` in 1/J (0: no
+    adaptation). ``damping``: ``"inertial"`` (``K = k_s_per_s P^T M(thetahat(0)) P``, s decays at
+    about k_s on every axis) or ``"diagonal"`` (the spec's ``K = k_s_per_s diag(M(thetahat(0)))``).
+    Defaults: the gains chosen by the tuning protocol of ``docs/comparison.md``."""
 
-    lambda_per_s: float = 1.0
+    lambda_per_s: float = 1.5
     k_s_per_s: float = 2.0
-    gamma_per_j: float = 1e-10
+    gamma_per_j: float = 1e-12
+    damping: str = "inertial"
 
     def __post_init__(self):
         _coerce(self, "gains", ("lambda_per_s", "k_s_per_s", "gamma_per_j"))
+        if self.damping not in CE_DAMPINGS:
+            raise _err("controller.damping", self.damping, f"must be one of {CE_DAMPINGS}")
 
     def to_config(self) -> dict:
         return {"kind": "ce", "lambda_per_s": self.lambda_per_s, "k_s_per_s": self.k_s_per_s,
-                "gamma_per_j": self.gamma_per_j}
+                "gamma_per_j": self.gamma_per_j, "damping": self.damping}
 
 
 @dataclass(frozen=True)

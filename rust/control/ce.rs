@@ -14,10 +14,16 @@
 //!   (because `R^T P^T = I`, `W thetahat` is never formed);
 //! * adaptive law `thetahat_dot = Gamma W^T s = Gamma [bracket]^T (P s)`.
 //!
-//! Scaling (`docs/model.md` section 13, choice): `K = k_s diag(M(thetahat(0)))` (kg/s and
-//! kg m^2/s; `k_s` in 1/s) and `Gamma = gamma diag(thetahat(0))^2` (`gamma` in 1/J: `W^T s` is a
-//! power per unit of theta, so `gamma` is the relative adaptation rate per joule of "sliding
-//! power", the same number for every parameter whatever its magnitude).
+//! Scaling (`docs/model.md` section 13, choice): `Gamma = gamma diag(thetahat(0))^2` (`gamma` in
+//! 1/J: `W^T s` is a power per unit of theta, so `gamma` is the relative adaptation rate per
+//! joule of "sliding power", the same number for every parameter whatever its magnitude), and
+//! one of two dampings ([`CeDamping`]), `k_s` in 1/s:
+//! * [`CeDamping::Diagonal`], the spec's: `K = k_s diag(M(thetahat(0)))` (kg m^2/s, kg/s);
+//! * [`CeDamping::Inertial`]: `K(t) = k_s H(thetahat(0)) = k_s P^T M(thetahat(0)) P`, positive
+//!   definite at every instant, so `Vdot = -s^T K s <= 0` still holds; the body wrench of
+//!   `-K s` is `-k_s M(thetahat(0)) (P s)` (no `R^T` product). With it `s` decays at about
+//!   `k_s` on every axis (`H^-1 K ~ k_s I`), where the diagonal `K` couples the large position
+//!   part of `s` into roll through the `m z_g` entries of `H^-1` (`docs/comparison.md`).
 //!
 //! Lyapunov function `V = s^T H s / 2 + (thetahat - theta)^T Gamma^-1 (thetahat - theta) / 2`,
 //! `Vdot = -s^T K s` along every ideal run (no skew-symmetry argument needed: `Hdot s / 2` sits
@@ -29,10 +35,40 @@ use crate::control::tracking::TrackingContext;
 use crate::dynamics::mass_matrix;
 use crate::error::{check_finite, check_positive, SimError};
 use crate::simd::{Lane4, F4};
-use crate::{Vec6, Vec8};
+use crate::{Mat6, Vec6, Vec8};
 
 /// Numbers in the controller's integrated state: `thetahat` (8).
 pub const STATE_LEN: usize = 8;
+
+/// Which damping matrix `K` the control law uses (see the module documentation).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CeDamping {
+    /// `K = k_s diag(M(thetahat(0)))` (constant, x coordinates), `docs/model.md` section 13.
+    Diagonal,
+    /// `K(t) = k_s P^T M(thetahat(0)) P = k_s H(thetahat(0))`.
+    Inertial,
+}
+
+impl CeDamping {
+    pub fn parse(s: &str) -> Result<Self, SimError> {
+        match s {
+            "diagonal" => Ok(CeDamping::Diagonal),
+            "inertial" => Ok(CeDamping::Inertial),
+            other => Err(SimError::config(
+                "gains.damping",
+                format!("{other:?}"),
+                "must be \"diagonal\" or \"inertial\"",
+            )),
+        }
+    }
+
+    pub fn name(&self) -> &'static str {
+        match self {
+            CeDamping::Diagonal => "diagonal",
+            CeDamping::Inertial => "inertial",
+        }
+    }
+}
 
 /// Gains of the certainty-equivalence controller (the scalars; the per-axis and
 /// per-parameter scaling by `thetahat(0)` is [`CeScaled`]).
@@ -44,15 +80,19 @@ pub struct CeGains {
     pub k_s_per_s: f64,
     /// `gamma` of `Gamma = gamma diag(thetahat(0))^2` (1/J), >= 0 (0: no adaptation).
     pub gamma_per_j: f64,
+    /// The damping matrix `K`.
+    pub damping: CeDamping,
 }
 
 impl CeGains {
-    /// The gains chosen by the tuning protocol of `docs/comparison.md` (band entry within 20 %
-    /// of I&I gain set A's on the paper scenario).
+    /// The gains chosen by the tuning protocol of `docs/comparison.md` (`benches/ce_tuning.py`:
+    /// band entry within 20 % of I&I gain set A's on the paper scenario, peak roll <= 0.2 rad,
+    /// least control energy).
     pub const TUNED: CeGains = CeGains {
-        lambda_per_s: 1.0,
+        lambda_per_s: 1.5,
         k_s_per_s: 2.0,
-        gamma_per_j: 1e-10,
+        gamma_per_j: 1e-12,
+        damping: CeDamping::Inertial,
     };
 
     /// `lambda > 0`, `k_s > 0`, `gamma >= 0`, all finite.
@@ -86,7 +126,9 @@ impl CeGains {
         }
         Ok(CeScaled {
             lambda: self.lambda_per_s,
+            damping: self.damping,
             k: self.k_s_per_s * m_diag,
+            k_m0: self.k_s_per_s * mass_matrix(theta_hat0),
             gamma: self.gamma_per_j * theta_hat0.component_mul(theta_hat0),
         })
     }
@@ -97,8 +139,12 @@ impl CeGains {
 pub struct CeScaled {
     /// `lambda` (1/s).
     pub lambda: f64,
-    /// Diagonal of `K` (kg m^2/s for the three attitude axes, kg/s for the three positions).
+    pub damping: CeDamping,
+    /// Diagonal of `K` for [`CeDamping::Diagonal`] (kg m^2/s for the three attitude axes,
+    /// kg/s for the three positions).
     pub k: Vec6,
+    /// `k_s M(thetahat(0))` for [`CeDamping::Inertial`] (`K = P^T k_m0 P`).
+    pub k_m0: Mat6,
     /// Diagonal of `Gamma` (units of theta^2 / J).
     pub gamma: Vec8,
 }
@@ -128,6 +174,7 @@ pub fn regressor(ctx: &TrackingContext, lambda: f64) -> Reg {
 
 /// Evaluate the controller at its state `thetahat` (read in place): writes `thetahat_dot =
 /// Gamma W^T s` into `deriv` and returns the body wrench `R^T tau` it asks for and `s`.
+/// `tau = -W thetahat - K s` in the error coordinates.
 #[inline(always)]
 pub fn evaluate_into<V: Lane4>(
     ctx: &TrackingContext<V>,
@@ -141,7 +188,12 @@ pub fn evaluate_into<V: Lane4>(
     let m_th = rows::mul_vec(&m, &theta_hat);
     // W^T s = (P^T m)^T s = m^T (P s).
     let [wts] = rows::tr_mul(&m, [&ps]);
-    let wrench = -m_th - ctx.kin.r_tr_mul(&g.k.component_mul(&s));
+    // R^T K s: R^T diag(k) s, or R^T P^T k_m0 P s = k_m0 (P s).
+    let damping = match g.damping {
+        CeDamping::Diagonal => ctx.kin.r_tr_mul(&g.k.component_mul(&s)),
+        CeDamping::Inertial => g.k_m0 * ps,
+    };
+    let wrench = -m_th - damping;
     for j in 0..STATE_LEN {
         deriv[j] = g.gamma[j] * wts[j];
     }
@@ -163,6 +215,17 @@ mod tests {
             .wrapping_mul(6364136223846793005)
             .wrapping_add(1442695040888963407);
         ((*seed >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+    }
+
+    /// The dense damping matrix `K` at the context's attitude.
+    fn dense_k(sc: &CeScaled, ctx: &TrackingContext) -> Mat6 {
+        match sc.damping {
+            CeDamping::Diagonal => Mat6::from_diagonal(&sc.k),
+            CeDamping::Inertial => {
+                let p = ctx.kin.p.to_mat6();
+                p.transpose() * sc.k_m0 * p
+            }
+        }
     }
 
     /// A random self-consistent desired state (rates consistent with the attitude).
@@ -261,13 +324,26 @@ mod tests {
         let prm = AirshipParams::default();
         let th = prm.theta();
         let th0 = Vec8::from(crate::scenario::PAPER_THETA_HAT0);
+        for damping in [CeDamping::Diagonal, CeDamping::Inertial] {
+            evaluate_matches_spec_formulas_with(damping, &th0, &th, &prm);
+        }
+    }
+
+    fn evaluate_matches_spec_formulas_with(
+        damping: CeDamping,
+        th0: &Vec8,
+        th: &Vec8,
+        prm: &AirshipParams,
+    ) {
         let g = CeGains {
             lambda_per_s: 0.7,
             k_s_per_s: 1.3,
             gamma_per_j: 2e-6,
+            damping,
         };
-        let sc = g.scaled(&th0).unwrap();
-        let m0 = mass_matrix(&th0);
+        let sc = g.scaled(th0).unwrap();
+        assert_eq!(sc.k_m0, 1.3 * mass_matrix(th0));
+        let m0 = mass_matrix(th0);
         for i in 0..6 {
             assert_eq!(sc.k[i], 1.3 * m0[(i, i)]);
         }
@@ -287,7 +363,7 @@ mod tests {
             let wm = regressor(&ctx, g.lambda_per_s).to_mat68();
             let s_want = ctx.z2 + g.lambda_per_s * ctx.z1;
             assert!((s - s_want).norm() <= 1e-15 * s_want.norm());
-            let tau = -(wm * theta_hat) - Mat6::from_diagonal(&sc.k) * s_want;
+            let tau = -(wm * theta_hat) - dense_k(&sc, &ctx) * s_want;
             let wrench_want = ctx.kin.r.to_mat6().transpose() * tau;
             assert!(
                 (wrench - wrench_want).norm() <= 1e-12 * wrench_want.norm(),

@@ -10,7 +10,7 @@ pub mod rows;
 pub mod tracking;
 
 pub use adaptive::{AdaptiveGains, AdaptiveOutput, AdaptiveState};
-pub use ce::{CeGains, CeScaled};
+pub use ce::{CeDamping, CeGains, CeScaled};
 pub use pid::{PidGains, PidMode};
 pub use regressor::Reg;
 pub use tracking::TrackingContext;

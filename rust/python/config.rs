@@ -7,7 +7,7 @@ use std::sync::Arc;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::control::{AdaptiveGains, CeGains, PidGains, PidMode};
+use crate::control::{AdaptiveGains, CeDamping, CeGains, PidGains, PidMode};
 use crate::error::SimError;
 use crate::params::AirshipParams;
 use crate::reference::fourier::MAX_TERMS;
@@ -248,6 +248,14 @@ fn controller(d: &Bound<'_, PyDict>) -> Result<ControllerConfig, SimError> {
             lambda_per_s: f64_at(d, "lambda_per_s", path)?,
             k_s_per_s: f64_at(d, "k_s_per_s", path)?,
             gamma_per_j: f64_at(d, "gamma_per_j", path)?,
+            damping: CeDamping::parse(&str_at(d, "damping", path)?).map_err(|e| match e {
+                SimError::Config { value, reason, .. } => SimError::Config {
+                    param: "controller.damping".into(),
+                    value,
+                    reason,
+                },
+                other => other,
+            })?,
         })),
         other => Err(SimError::config(
             "controller.kind",

@@ -11,14 +11,15 @@ import pytest
 import stratotrack as st
 
 
-def test_parity_with_numpy_yardstick():
+@pytest.mark.parametrize("gains", ["tuned", "diagonal"])
+def test_parity_with_numpy_yardstick(gains):
     """The Rust CE loop (factored W, wrench shortcut) and the yardstick's (W column by column
     from dense H, Hdot, C1, C2; u solved, then N3 + B u) agree to round-off on a short run
     (observed ~1e-15 relative; the estimate's change from thetahat(0), up to 11 % of theta by
     0.3 s, is compared on its own scale: observed 1.2e-15)."""
     ny = pytest.importorskip("numpy_yardstick")
-    ref = ny.simulate_ce(gains="tuned", t_final_s=0.3, dt_s=1e-3, record_every=50)
-    g = ny.CE_GAINS["tuned"]
+    ref = ny.simulate_ce(gains=gains, t_final_s=0.3, dt_s=1e-3, record_every=50)
+    g = ny.CE_GAINS[gains]
     scn = dataclasses.replace(st.paper_scenario("ce"), controller=st.CEGains(**g))
     res = st.Simulator(scn).run(t_final_s=0.3, dt_s=1e-3, record_every=50)
     for name in ("x", "y", "z1", "z2", "u", "tau", "sliding"):
@@ -37,7 +38,8 @@ def test_gains_dataclass_and_preset():
     g = st.CEGains()
     with pytest.raises(dataclasses.FrozenInstanceError):
         g.lambda_per_s = 2.0  # type: ignore[misc]
-    assert g.to_config() == {"kind": "ce", "lambda_per_s": 1.0, "k_s_per_s": 2.0, "gamma_per_j": 1e-10}
+    assert g.to_config() == {"kind": "ce", "lambda_per_s": 1.5, "k_s_per_s": 2.0, "gamma_per_j": 1e-12,
+                             "damping": "inertial"}
     scn = st.paper_scenario("ce")
     assert isinstance(scn.controller, st.CEGains) and scn.controller_kind == "ce" and scn.name == "ce"
     assert st.Simulator(scn).n_states == 20
@@ -51,6 +53,7 @@ def test_gains_dataclass_and_preset():
     (dict(gamma_per_j=-1e-12), "gains.gamma_per_j"),
     (dict(gamma_per_j=math.nan), "gains.gamma_per_j"),
     (dict(lambda_per_s="fast"), "gains.lambda_per_s"),
+    (dict(damping="critical"), "controller.damping"),
 ])
 def test_bad_gains_name_the_gain(kw, param):
     with pytest.raises(st.ConfigurationError) as info:
@@ -68,9 +71,9 @@ def test_result_carries_estimate_and_sliding_variable():
     res = st.Simulator(st.paper_scenario("ce")).run(t_final_s=20.0, record_every=100)
     s = res.sliding
     assert s is not None and s.shape == (res.n, 6)
-    np.testing.assert_array_equal(s, res.z2 + 1.0 * res.z1)
+    np.testing.assert_array_equal(s, res.z2 + 1.5 * res.z1)
     # s starts at ~ lambda |z1(0)| and converges; thetahat moves from thetahat(0).
-    assert np.linalg.norm(s[0, 3:]) > 500.0 and np.linalg.norm(s[-1]) < 1e-2
+    assert np.linalg.norm(s[0, 3:]) > 900.0 and np.linalg.norm(s[-1]) < 1e-2
     np.testing.assert_array_equal(res.theta_est[0], st.PAPER_THETA_HAT0)
     assert np.all(res.theta_est[-1] != res.theta_est[0])
     assert st.Simulator(st.paper_scenario("A")).run(t_final_s=0.1).sliding is None
