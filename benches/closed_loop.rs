@@ -1,7 +1,8 @@
 //! Criterion benchmarks of the closed loop (`cargo bench --bench closed_loop`).
 //!
-//! For the adaptive loop (80 states in the spec's layout, integrated as `ADAPTIVE_N`, gain set A) and the PID loop in acceleration mode
-//! (18 states), on the paper's helix scenario:
+//! For the adaptive loop (80 states in the spec's layout, integrated as `ADAPTIVE_N`, gain set A),
+//! the PID loop in acceleration mode (18 states) and the certainty-equivalence loop (20 states,
+//! the tuned preset `CeGains::TUNED`), on the paper's helix scenario:
 //! * `rhs_avx2` (`rhs_baseline` on a CPU without AVX2): one right-hand-side evaluation
 //!   (`ClosedLoop::rhs`) at a paper state (t = 5 s of the paper run, after the initial
 //!   transient, with the reference at that time), in the build the simulator runs;
@@ -22,7 +23,7 @@ use std::time::{Duration, Instant};
 use criterion::{criterion_group, criterion_main, Criterion, SamplingMode, Throughput};
 use nalgebra::SVector;
 
-use stratotrack::control::{AdaptiveGains, PidGains, PidMode};
+use stratotrack::control::{AdaptiveGains, CeGains, PidGains, PidMode};
 use stratotrack::dynamics::mass_matrix;
 use stratotrack::integrator::{rk4_step, Rk4Work};
 use stratotrack::reference::{ReferenceGenerator, XRef};
@@ -30,7 +31,8 @@ use stratotrack::scenario::{ControllerConfig, Scenario};
 use stratotrack::simd::avx2_enabled;
 use stratotrack::simulator::build::{Avx2, Baseline, Build};
 use stratotrack::simulator::{
-    AdaptiveLoop, ClosedLoop, LoopRhs, PidLoop, Plant, RunConfig, Simulator, ADAPTIVE_N, PID_N,
+    AdaptiveLoop, CeLoop, ClosedLoop, LoopRhs, PidLoop, Plant, RunConfig, Simulator, ADAPTIVE_N,
+    CE_N, PID_N,
 };
 
 const DT: f64 = 1e-3;
@@ -261,6 +263,11 @@ fn benches(c: &mut Criterion) {
         m_nom: mass_matrix(&scn.theta_hat0),
     };
     bench_loop::<PID_N, _>(c, "pid_acceleration", &l, scn);
+
+    let scn = Scenario::paper(ControllerConfig::Ce(CeGains::TUNED));
+    let plant = Plant::new(scn.plant, scn.model, scn.munk).unwrap();
+    let l = CeLoop::new(plant, CeGains::TUNED, scn.theta_hat0).unwrap();
+    bench_loop::<CE_N, _>(c, "ce_tuned", &l, scn);
 }
 
 criterion_group!(closed_loop, benches);
