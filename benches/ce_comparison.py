@@ -119,8 +119,8 @@ def figures(runs: Dict[str, st.SimulationResult], img: str) -> None:
     os.makedirs(img, exist_ok=True)
     from stratotrack.plotting import plot_comparison
 
-    fig = plot_comparison({"adaptive-A": runs["I&I A"], "ce": runs["CE (tuned)"], "ce-diagonal": runs["CE (diagonal K)"],
-                           "pid-acceleration": runs["PID (acceleration)"]})
+    fig = plot_comparison({"adaptive-A": runs["I&I A"], "ce": runs["CE (tuned)"],
+                           "ce-diagonal": runs["CE (diagonal K)"], "pid-acceleration": runs["PID (acceleration)"]})
     fig.savefig(os.path.join(img, "comparison_ce.png"), dpi=100)
     plt.close(fig)
     fig, axs = plt.subplots(2, 4, figsize=(13, 6), sharex=True, layout="constrained")
@@ -185,8 +185,8 @@ def monte_carlo(n: int, img: str) -> None:
         ("latest band entry (s)", lambda s: fmt(s["band_worst"])),
         ("final max relative estimate error, median", lambda s: fmt(s["est_final_median"])),
     ]
-    for label, f in rows:
-        print(f"| {label} | " + " | ".join(f(stats[nm]) for nm in names) + " |")
+    for label, cell in rows:
+        print(f"| {label} | " + " | ".join(cell(stats[nm]) for nm in names) + " |")
     print()
     import matplotlib
 

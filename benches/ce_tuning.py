@@ -66,7 +66,7 @@ def band_entry_both(res: st.SimulationResult) -> Optional[float]:
     return max(tp, ta)
 
 
-def metrics(res: st.SimulationResult) -> Dict[str, float]:
+def metrics(res: st.SimulationResult) -> Dict[str, object]:
     nan = float("nan")
     t_band = band_entry_both(res)
     ok = res.success
@@ -130,9 +130,10 @@ def main() -> None:
     print("  lambda  k_s   gamma     t_band_s  E_u(10 s)   final pos m  final est rel  peak roll rad")
     for r in rows:
         if r["in_time"]:
-            print(("* " if r["admissible"] else "  ") + f"{r['lambda_per_s']:<7g} {r['k_s_per_s']:<5g} {r['gamma_per_j']:<9.0e} {r['t_band_s']:<9.2f} "
-                  f"{r['energy_u_10s']:<11.4g} {r['final_position_error_m']:<12.3g} {r['final_estimate_error_rel']:<14.3g} "
-                  f"{r['peak_roll_rad']:.3g}")
+            mark = "* " if r["admissible"] else "  "
+            print(f"{mark}{r['lambda_per_s']:<7g} {r['k_s_per_s']:<5g} {r['gamma_per_j']:<9.0e} "
+                  f"{r['t_band_s']:<9.2f} {r['energy_u_10s']:<11.4g} {r['final_position_error_m']:<12.3g} "
+                  f"{r['final_estimate_error_rel']:<14.3g} {r['peak_roll_rad']:.3g}")
     print("choice:", out["choice"])
     print("choice without the roll constraint:", out["choice_without_roll_constraint"])
     if args.csv:

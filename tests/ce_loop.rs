@@ -33,8 +33,8 @@ fn energies(r: &Record, scn: &Scenario, g: &CeGains) -> Energies {
     for k in 0..r.n {
         let x = row(&r.x, 6, k);
         let y = row(&r.y, 6, k);
-        let z1 = Vec6::from_column_slice(&row(&r.z1, 6, k));
-        let z2 = Vec6::from_column_slice(&row(&r.z2, 6, k));
+        let z1 = Vec6::from_column_slice(row(&r.z1, 6, k));
+        let z2 = Vec6::from_column_slice(row(&r.z2, 6, k));
         let s = z2 + g.lambda_per_s * z1;
         let kin = Kinematics::new(&Vec3::new(x[0], x[1], x[2]), &Vec3::new(y[0], y[1], y[2]));
         let p = kin.p.to_mat6();

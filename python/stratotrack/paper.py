@@ -38,7 +38,7 @@ import numpy as np
 from .errors import SimulationError
 from .report import _verdict, summary_markdown, write_summary_json, write_summary_md  # noqa: F401 (re-exported)
 from .result import ACTUATOR_LABELS, ACTUATOR_UNITS, SimulationResult
-from .scenario import PID_MODES, THETA_LABELS, Scenario, paper_scenario
+from .scenario import PID_MODES, THETA_LABELS, AdaptiveGains, CEGains, Scenario, paper_scenario
 from .simulator import DEFAULT_DT_S, Simulator
 
 __all__ = [
@@ -201,10 +201,11 @@ def _vec(a) -> List[Optional[float]]:
 
 def _controller_info(scn: Scenario) -> Dict[str, Any]:
     c = scn.controller
-    if scn.controller_kind == "adaptive":
+    if isinstance(c, AdaptiveGains):
         return {"kind": "adaptive", "k_p": c.k_p, "k_d": c.k_d, "k_z": c.k_z, "delta": c.delta}
-    if scn.controller_kind == "ce":
-        return {"kind": "ce", "lambda_per_s": c.lambda_per_s, "k_s_per_s": c.k_s_per_s, "gamma_per_j": c.gamma_per_j}
+    if isinstance(c, CEGains):
+        return {"kind": "ce", "lambda_per_s": c.lambda_per_s, "k_s_per_s": c.k_s_per_s,
+                "gamma_per_j": c.gamma_per_j, "damping": c.damping}
     return {"kind": "pid", "mode": c.mode, "K_p": list(c.k_p), "K_i": list(c.k_i), "K_d": list(c.k_d)}
 
 

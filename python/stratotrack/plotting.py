@@ -37,6 +37,7 @@ from typing import Iterable, List, Mapping, Optional, Sequence, Tuple, Union
 import numpy as np
 
 from .result import SimulationResult
+from .scenario import AdaptiveGains, CEGains
 
 __all__ = [
     "plot_path_3d",
@@ -105,10 +106,11 @@ def _new_axes(ax, nrows: int, ncols: int, figsize, sharex: bool = True, **subplo
 def _title(res: SimulationResult) -> str:
     s = res.scenario
     c = s.controller
-    if s.controller_kind == "adaptive":
+    if isinstance(c, AdaptiveGains):
         gains = rf"$k_p$ = {c.k_p:g}, $k_d$ = {c.k_d:g}, $k_z$ = {c.k_z:g}, $\delta$ = {c.delta:g}"
-    elif s.controller_kind == "ce":
-        gains = rf"certainty equivalence, $\lambda$ = {c.lambda_per_s:g}/s, $k_s$ = {c.k_s_per_s:g}/s, $\gamma$ = {c.gamma_per_j:g}/J"
+    elif isinstance(c, CEGains):
+        gains = (rf"certainty equivalence, $\lambda$ = {c.lambda_per_s:g}/s, $k_s$ = {c.k_s_per_s:g}/s, "
+                 rf"$\gamma$ = {c.gamma_per_j:g}/J, {c.damping} K")
     else:
         gains = f"PID, output mode '{c.mode}'"
     tail = "" if res.success else f"  [stopped at t = {res.t[-1]:.3g} s]"

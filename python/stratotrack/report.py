@@ -70,10 +70,11 @@ def summary_markdown(summary: Dict[str, Any]) -> str:
         c = cases[n]
         ctl = c["controller"]
         if ctl["kind"] == "adaptive":
-            desc = f"adaptive, k_p = {ctl['k_p']:g}, k_d = {ctl['k_d']:g}, k_z = {ctl['k_z']:g}, delta = {ctl['delta']:g}"
+            desc = (f"adaptive, k_p = {ctl['k_p']:g}, k_d = {ctl['k_d']:g}, k_z = {ctl['k_z']:g}, "
+                    f"delta = {ctl['delta']:g}")
         elif ctl["kind"] == "ce":
             desc = (f"certainty equivalence (Slotine-Li), lambda = {ctl['lambda_per_s']:g}/s, "
-                    f"k_s = {ctl['k_s_per_s']:g}/s, gamma = {ctl['gamma_per_j']:g}/J")
+                    f"k_s = {ctl['k_s_per_s']:g}/s, gamma = {ctl['gamma_per_j']:g}/J, {ctl['damping']} K")
         else:
             desc = f"PID, output mode `{ctl['mode']}`"
         w(f"| `{n}` | {desc} | {_verdict(c)} |")
@@ -161,7 +162,8 @@ def summary_markdown(summary: Dict[str, Any]) -> str:
         for c in summary["ce_comparison"]:
             pair = [(c[k][0], c[k][1]) for k in ("final_position_error_m", "final_attitude_error_rad", "energy_u",
                                                   "peak_norm_u", "final_max_relative_estimate_error")]
-            w(f"| `{c['adaptive']}` | `{c['ce']}` | {_time(c['t_enter_band_s'][0])} / {_time(c['t_enter_band_s'][1])} | "
+            ta, tc = c["t_enter_band_s"]
+            w(f"| `{c['adaptive']}` | `{c['ce']}` | {_time(ta)} / {_time(tc)} | "
               + " | ".join(f"{_sci(a)} / {_sci(b)}" for a, b in pair) + " |")
         w("")
     return "\n".join(lines)
