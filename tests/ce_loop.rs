@@ -63,9 +63,10 @@ fn energies(r: &Record, scn: &Scenario, g: &CeGains) -> Energies {
 /// increases (to integration error), and more sharply the balance
 /// `V(t) + int_0^t s^T K s dt = V(0)` holds (trapezoidal quadrature over every step): this is
 /// `Vdot = -s^T K s`, which fails for any error in W, the control law or the adaptive law.
-/// Measured over 20 s, dt = 1e-3, tuned gains and 10x their gamma: largest step-to-step
-/// increase 0 (V strictly decreasing), balance residual 2.1e-12 V(0) (bound 1e-9), the
-/// sliding part at 20 s 2.3e-9 V(0) (bound 1e-6).
+/// Measured over 20 s, dt = 1e-3, for the tuned gains, gamma = 1e-9 (1000x theirs) and the
+/// spec's diagonal K: largest step-to-step increase 0 (V strictly decreasing), balance residual
+/// 1.6e-12, 3.5e-10 and 9.2e-12 V(0) (bound 1e-9; RK4 error, larger with fast adaptation), the
+/// sliding part at 20 s 1.4e-9, 7.5e-9, 1.3e-9 V(0) (bound 1e-6).
 #[test]
 fn lyapunov_function_never_increases_on_ideal_run() {
     for g in [
@@ -130,8 +131,8 @@ fn lyapunov_function_never_increases_on_ideal_run() {
 /// With adaptation (`gamma > 0`) the Slotine-Li law moves the estimate even from the true
 /// value (`thetahat_dot = Gamma W^T s` does not vanish with `z_theta`); the Lyapunov
 /// function bounds how far: `z_theta^T Gamma^-1 z_theta <= s(0)^T H s(0)`.
-/// Measured over 20 s: `s^T H s` falls by 7e-26 (gamma = 0; bound 1e-8), never rises; the
-/// estimate bound is used at 4 % (gamma = 1e-10).
+/// Measured over 20 s: `s^T H s` falls by 4e-26 (gamma = 0; bound 1e-8), never rises; the
+/// estimate bound is used at 0.3 % (tuned gamma = 1e-12).
 #[test]
 fn known_parameters_estimate_stays_and_sliding_energy_decays() {
     let th = theta_true();
@@ -147,9 +148,12 @@ fn known_parameters_estimate_stays_and_sliding_energy_decays() {
         assert_eq!(row(&r.record.theta_est, 8, k), th.as_slice());
     }
     let e = energies(&r.record, &scn, &g0);
+    // Rises are judged against s(0)^T H s(0): once s is ~1e-5 of its start, recomputing it from
+    // the recorded z1, z2 (positions of 2e4 m) carries round-off of that relative size.
+    let k0 = e.kinetic[0];
     for k in 1..e.kinetic.len() {
         assert!(
-            e.kinetic[k] <= e.kinetic[k - 1] * (1.0 + 1e-12),
+            e.kinetic[k] <= e.kinetic[k - 1] + 1e-12 * k0,
             "s^T H s rose at sample {k}"
         );
     }
