@@ -27,6 +27,18 @@ fn avx2_and_baseline_builds_are_bit_identical() {
         ("adaptive A, model mismatch", mismatched),
         ("PID acceleration", pid(PidMode::Acceleration)),
         ("PID force", pid(PidMode::Force)),
+        (
+            "CE tuned",
+            Scenario::paper(ControllerConfig::Ce(stratotrack::control::CeGains::TUNED)),
+        ),
+        (
+            "CE diagonal K",
+            Scenario::paper(ControllerConfig::Ce(stratotrack::control::CeGains {
+                damping: stratotrack::control::CeDamping::Diagonal,
+                gamma_per_j: 1e-10,
+                ..stratotrack::control::CeGains::TUNED
+            })),
+        ),
     ];
     // 3 s at dt = 1e-3: through the paper's violent transient, every step compared.
     let c = cfg(3.0, 1e-3, 1);
