@@ -31,7 +31,7 @@ import stratotrack as st
 
 ARRAYS = ("t", "x", "y", "x_ref", "y_ref", "z1", "z2", "theta_est", "u", "tau")
 WIDTHS = {"t": None, "x": 6, "y": 6, "x_ref": 6, "y_ref": 6, "z1": 6, "z2": 6, "theta_est": 8, "u": 6, "tau": 6}
-BASES = ("A", "B", "pid-actuator", "pid-force", "pid-acceleration", "line")
+BASES = ("A", "B", "pid-actuator", "pid-force", "pid-acceleration", "line", "ce")
 MAX_STEPS = 20_000
 
 SETTINGS = dict(deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much], database=None)
@@ -43,7 +43,7 @@ WRONG_TYPES = ("1.0", None, True, [1.0], 10**400, 1j, object())
 
 # --------------------------------------------------------------------------- outcome checks
 def base_scenario(name: str) -> st.Scenario:
-    if name in ("A", "B"):
+    if name in ("A", "B", "ce"):
         return st.paper_scenario(name)
     if name.startswith("pid-"):
         return st.paper_scenario("pid", name[4:])
@@ -142,7 +142,7 @@ def field_value(default, decades: float, adversarial: bool):
 
 
 def overrides(cls, decades: float, adversarial: bool, max_size: int):
-    fields = [f for f in dc.fields(cls) if f.name != "mode"]
+    fields = [f for f in dc.fields(cls) if f.name not in ("mode", "damping")]
     return hs.lists(hs.sampled_from(fields), max_size=max_size, unique_by=lambda f: f.name).flatmap(
         lambda fs: hs.fixed_dictionaries({f.name: field_value(f.default, decades, adversarial) for f in fs})
     )
@@ -155,8 +155,8 @@ def recipes(draw, decades: float, adversarial: bool, max_size: int = 3):
     for key, cls in (("plant", st.AirshipParams), ("initial", st.InitialState), ("limits", st.Limits)):
         r[key] = draw(overrides(cls, decades, adversarial, max_size))
     r["model"] = draw(hs.none() | overrides(st.AirshipParams, decades, adversarial, max_size))
-    r["controller"] = draw(overrides(st.AdaptiveGains if r["base"] in ("A", "B", "line") else st.PidGains,
-                                     decades, adversarial, max_size))
+    ctl = st.AdaptiveGains if r["base"] in ("A", "B", "line") else st.CEGains if r["base"] == "ce" else st.PidGains
+    r["controller"] = draw(overrides(ctl, decades, adversarial, max_size))
     r["trajectory"] = draw(overrides(st.Line if r["base"] == "line" else st.Helix, decades, adversarial, max_size))
     r["theta_hat0"] = draw(hs.none() | field_value(st.PAPER_THETA_HAT0, decades, adversarial))
     r["munk"] = draw(hs.booleans())
@@ -330,6 +330,9 @@ def _fuzz_batch(seed: int, n: int) -> int:
             gains = scn.controller
             if isinstance(gains, st.AdaptiveGains):
                 gains = st.AdaptiveGains(*[10.0 ** rng.uniform(-4, 6) for _ in range(4)])
+            elif isinstance(gains, st.CEGains):
+                gains = st.CEGains(*[10.0 ** rng.uniform(-14, 3) for _ in range(3)],
+                                   damping=str(rng.choice(["inertial", "diagonal"])))
             init = st.InitialState(gamma_rad=tuple(rng.uniform(-1.6, 1.6, 3)), zeta_m=scn.initial.zeta_m,
                                    omega_rad_s=tuple(rng.normal(0, 1, 3)), upsilon_m_s=tuple(rng.normal(0, 20, 3)))
             scn = dc.replace(scn, plant=plant, controller=gains, initial=init)
