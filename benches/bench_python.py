@@ -7,6 +7,8 @@ Prints (and optionally writes as JSON):
   80-state closed loop written the way a researcher would) and of the Rust core, and their
   ratio;
 * the real-time factor of the Rust core at the documented step (simulated s per wall s);
+* the same for the PID and the certainty-equivalence loop (and the CE loop of the yardstick,
+  whose W is built column by column from dense matrices);
 * where the CPU has AVX2, the same figures for the baseline (SSE2) build of the step loop;
 * the cost of the Python call: a 1 s simulated run through ``Simulator.run`` (arrays, result
   object) against the same run timed inside Rust (``_core.Simulator.time_run``);
@@ -101,6 +103,15 @@ def main() -> None:
     # PID acceleration loop.
     pid = st.Simulator(st.paper_scenario("pid", pid_mode="acceleration"))
     fig["rust_pid_us_per_step"] = pid._core.time_run(t_final, dt, 1000, rep) / steps_rs * 1e6
+
+    # Certainty-equivalence loop (20 states), Rust and yardstick.
+    ce = st.Simulator(st.paper_scenario("ce"))
+    fig["rust_ce_us_per_step"] = ce._core.time_run(t_final, dt, 1000, rep) / steps_rs * 1e6
+    steps_ce = 20 if args.quick else 50
+    t_np_ce = best_of(lambda: ny.simulate_ce("tuned", t_final_s=steps_ce * dt, dt_s=dt, record_every=steps_ce),
+                      max(1, rep // 2))
+    fig["numpy_ce_us_per_step"] = t_np_ce / steps_ce * 1e6
+    fig["ce_over_adaptive_rust"] = fig["rust_ce_us_per_step"] / fig["rust_us_per_step"]
 
     # Python call overhead on a 1 s run (record every step: the worst case for conversion).
     for every in (1, 100):
