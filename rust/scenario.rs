@@ -142,9 +142,7 @@ impl Scenario {
         match &self.controller {
             ControllerConfig::Adaptive(g) => g.validate()?,
             ControllerConfig::Pid(g) => g.validate()?,
-            ControllerConfig::Ce(g) => {
-                g.scaled(&self.theta_hat0)?;
-            }
+            ControllerConfig::Ce(g) => g.validate()?,
         }
         let names = ["phi", "theta", "psi", "x_n", "y_e", "z_d"];
         let rates = ["p", "q", "r", "u", "v", "w"];
@@ -173,6 +171,10 @@ impl Scenario {
         }
         for i in 0..8 {
             check_finite(&format!("theta_hat0[{i}]"), self.theta_hat0[i])?;
+        }
+        if let ControllerConfig::Ce(g) = &self.controller {
+            // K = k_s diag(M(theta_hat0)) must be positive definite.
+            g.scaled(&self.theta_hat0)?;
         }
         if let ControllerConfig::Pid(_) = self.controller {
             if crate::dynamics::mass_matrix(&self.theta_hat0)

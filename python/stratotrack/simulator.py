@@ -44,7 +44,7 @@ class Simulator:
 
     @property
     def n_states(self) -> int:
-        """Closed-loop states integrated by RK4 (80 adaptive, 18 PID)."""
+        """Closed-loop states integrated by RK4 (80 adaptive, 18 PID, 20 certainty-equivalence)."""
         return self._core.n_states
 
     def run(self, t_final_s: float = 100.0, dt_s: float = DEFAULT_DT_S, record_every: int = 100,

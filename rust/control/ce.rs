@@ -111,7 +111,8 @@ impl CeGains {
     }
 
     /// `K` and `Gamma` scaled by the initial estimate. `diag(M(thetahat(0)))` must be positive
-    /// (it is `[theta_1, theta_2, theta_3, theta_5, theta_6, theta_6]`, inertias and masses).
+    /// (it is `[theta_1, theta_2, theta_3, theta_5, theta_6, theta_6]`, inertias and masses) and,
+    /// for the inertial damping, `M(thetahat(0))` positive definite.
     pub fn scaled(&self, theta_hat0: &Vec8) -> Result<CeScaled, SimError> {
         self.validate()?;
         let m_diag = mass_matrix(theta_hat0).diagonal();
@@ -124,11 +125,19 @@ impl CeGains {
                 ));
             }
         }
+        let m0 = mass_matrix(theta_hat0);
+        if self.damping == CeDamping::Inertial && m0.cholesky().is_none() {
+            return Err(SimError::config(
+                "theta_hat0",
+                "nominal",
+                "M(theta_hat0) must be positive definite for the inertial damping K = k_s P^T M(theta_hat0) P",
+            ));
+        }
         Ok(CeScaled {
             lambda: self.lambda_per_s,
             damping: self.damping,
             k: self.k_s_per_s * m_diag,
-            k_m0: self.k_s_per_s * mass_matrix(theta_hat0),
+            k_m0: self.k_s_per_s * m0,
             gamma: self.gamma_per_j * theta_hat0.component_mul(theta_hat0),
         })
     }
@@ -437,5 +446,15 @@ mod tests {
         th0[4] = -1.0;
         let e = CeGains::TUNED.scaled(&th0).unwrap_err().to_string();
         assert!(e.contains("theta_hat0[4]"), "{e}");
+        // Positive diagonal, indefinite M: |m x_g| larger than sqrt(I_y m).
+        let mut th0 = Vec8::from(crate::scenario::PAPER_THETA_HAT0);
+        th0[6] = 1e7;
+        let e = CeGains::TUNED.scaled(&th0).unwrap_err().to_string();
+        assert!(e.contains("positive definite"), "{e}");
+        let diag = CeGains {
+            damping: CeDamping::Diagonal,
+            ..CeGains::TUNED
+        };
+        assert!(diag.scaled(&th0).is_ok());
     }
 }

@@ -171,7 +171,7 @@ impl PySimulator {
         Ok(PySimulator { inner })
     }
 
-    /// Number of closed-loop states (80 adaptive, 18 PID).
+    /// Number of closed-loop states (80 adaptive, 18 PID, 20 certainty-equivalence).
     #[getter]
     fn n_states(&self) -> usize {
         self.inner.n_states()
