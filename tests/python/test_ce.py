@@ -65,6 +65,12 @@ def test_theta_hat0_that_makes_k_singular_is_a_configuration_error():
     with pytest.raises(st.ConfigurationError) as info:
         st.Scenario(controller=st.CEGains(), theta_hat0=(5e7, 3e8, 3e8, -6e4, -6.5e4, 1.1e5, 3e5, 9e5))
     assert info.value.param == "theta_hat0[4]"
+    # positive diagonal but indefinite M(theta_hat0): the inertial damping needs it definite
+    indefinite = (5e7, 3e8, 3e8, -6e4, 6.5e4, 1.1e5, 1e7, 9e5)
+    with pytest.raises(st.ConfigurationError, match="positive definite") as info:
+        st.Scenario(controller=st.CEGains(), theta_hat0=indefinite)
+    assert info.value.param == "theta_hat0"
+    st.Scenario(controller=st.CEGains(damping="diagonal"), theta_hat0=indefinite)
 
 
 def test_result_carries_estimate_and_sliding_variable():
