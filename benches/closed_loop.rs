@@ -1,7 +1,8 @@
 //! Criterion benchmarks of the closed loop (`cargo bench --bench closed_loop`).
 //!
-//! For the adaptive loop (80 states in the spec's layout, integrated as `ADAPTIVE_N`, gain set A) and the PID loop in acceleration mode
-//! (18 states), on the paper's helix scenario:
+//! For the adaptive loop (80 states in the spec's layout, integrated as `ADAPTIVE_N`, gain set A),
+//! the PID loop in acceleration mode (18 states) and the certainty-equivalence loop (20 states,
+//! the tuned preset `CeGains::TUNED`), on the paper's helix scenario:
 //! * `rhs_avx2` (`rhs_baseline` on a CPU without AVX2): one right-hand-side evaluation
 //!   (`ClosedLoop::rhs`) at a paper state (t = 5 s of the paper run, after the initial
 //!   transient, with the reference at that time), in the build the simulator runs;
@@ -23,15 +24,17 @@ use std::time::{Duration, Instant};
 use criterion::{criterion_group, criterion_main, Criterion, SamplingMode, Throughput};
 use nalgebra::SVector;
 
-use stratotrack::control::{AdaptiveController, AdaptiveGains, PidController, PidGains, PidMode};
+use stratotrack::control::{
+    AdaptiveController, AdaptiveGains, CeController, CeGains, PidController, PidGains, PidMode,
+};
 use stratotrack::integrator::Rk4Work;
 use stratotrack::reference::{ReferenceGenerator, XRef};
 use stratotrack::scenario::{ControllerConfig, Scenario};
 use stratotrack::simd::avx2_enabled;
 use stratotrack::simd::isa::{Avx2, Baseline, Isa};
 use stratotrack::simulator::{
-    rk4_step_in, AdaptiveLoop, ClosedLoop, Ideal, Loop, PidLoop, Plant, RunConfig, Simulator,
-    StageCtx, StillAir, ADAPTIVE_N, PID_N,
+    rk4_step_in, AdaptiveLoop, CeLoop, ClosedLoop, Ideal, Loop, PidLoop, Plant, RunConfig,
+    Simulator, StageCtx, StillAir, ADAPTIVE_N, CE_N, PID_N,
 };
 
 /// The stage context of a still-air loop at `t_s`.
@@ -241,6 +244,16 @@ fn benches(c: &mut Criterion) {
         StillAir,
     );
     bench_loop::<PID_N, _>(c, "pid_acceleration", &l, scn);
+
+    let scn = Scenario::paper(ControllerConfig::Ce(CeGains::TUNED));
+    let plant = Plant::new(scn.plant, scn.model, scn.munk).unwrap();
+    let l: CeLoop = Loop::new(
+        plant,
+        CeController::new(CeGains::TUNED, scn.theta_hat0).unwrap(),
+        Ideal,
+        StillAir,
+    );
+    bench_loop::<CE_N, _>(c, "ce_tuned", &l, scn);
 }
 
 criterion_group!(closed_loop, benches);

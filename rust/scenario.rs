@@ -4,7 +4,7 @@
 use std::sync::Arc;
 
 use crate::actuators::Actuators;
-use crate::control::{AdaptiveGains, PidGains};
+use crate::control::{AdaptiveGains, CeGains, PidGains};
 use crate::environment::Wind;
 use crate::error::{check_finite, check_positive, SimError};
 use crate::params::AirshipParams;
@@ -20,6 +20,8 @@ pub enum ControllerConfig {
     OpenLoop {
         u_trim: Vec6,
     },
+    /// Certainty-equivalence (Slotine-Li) adaptive baseline, `docs/model.md` section 13.
+    Ce(CeGains),
 }
 
 /// Initial plant state (spec order: attitude, position, body rates, body velocity).
@@ -157,6 +159,7 @@ impl Scenario {
                     check_finite(&format!("open_loop.u_trim[{i}]"), u_trim[i])?;
                 }
             }
+            ControllerConfig::Ce(g) => g.validate()?,
         }
         let names = ["phi", "theta", "psi", "x_n", "y_e", "z_d"];
         let rates = ["p", "q", "r", "u", "v", "w"];
@@ -185,6 +188,10 @@ impl Scenario {
         }
         for i in 0..8 {
             check_finite(&format!("theta_hat0[{i}]"), self.theta_hat0[i])?;
+        }
+        if let ControllerConfig::Ce(g) = &self.controller {
+            // K = k_s diag(M(theta_hat0)) must be positive definite.
+            g.scaled(&self.theta_hat0)?;
         }
         if let ControllerConfig::Pid(_) = self.controller {
             if crate::dynamics::mass_matrix(&self.theta_hat0)

@@ -8,7 +8,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use crate::actuators::Actuators;
-use crate::control::{AdaptiveGains, PidGains, PidMode};
+use crate::control::{AdaptiveGains, CeDamping, CeGains, PidGains, PidMode};
 use crate::error::SimError;
 use crate::params::AirshipParams;
 use crate::reference::fourier::MAX_TERMS;
@@ -258,13 +258,26 @@ fn controller(d: &Bound<'_, PyDict>) -> Result<ControllerConfig, SimError> {
                 other => other,
             })?,
         })),
+        "ce" => Ok(ControllerConfig::Ce(CeGains {
+            lambda_per_s: f64_at(d, "lambda_per_s", path)?,
+            k_s_per_s: f64_at(d, "k_s_per_s", path)?,
+            gamma_per_j: f64_at(d, "gamma_per_j", path)?,
+            damping: CeDamping::parse(&str_at(d, "damping", path)?).map_err(|e| match e {
+                SimError::Config { value, reason, .. } => SimError::Config {
+                    param: "controller.damping".into(),
+                    value,
+                    reason,
+                },
+                other => other,
+            })?,
+        })),
         "open_loop" => Ok(ControllerConfig::OpenLoop {
             u_trim: Vec6::from(arr_at::<6>(d, "u_trim", path)?),
         }),
         other => Err(SimError::config(
             "controller.kind",
             format!("{other:?}"),
-            "must be \"adaptive\", \"pid\" or \"open_loop\"",
+            "must be \"adaptive\", \"pid\", \"ce\" or \"open_loop\"",
         )),
     }
 }

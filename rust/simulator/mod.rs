@@ -33,7 +33,7 @@ pub use record::Record;
 
 pub use build::{rk4_step_in, LoopRhs};
 
-use crate::control::{AdaptiveController, Controller, OpenLoop, PidController};
+use crate::control::{AdaptiveController, CeController, Controller, OpenLoop, PidController};
 use crate::error::SimError;
 use crate::reference::{ReferenceGenerator, XRef};
 use crate::scenario::{ControllerConfig, Scenario};
@@ -139,6 +139,8 @@ pub const ADAPTIVE_N: usize = ideal_n::<AdaptiveController>();
 pub const ADAPTIVE_FULL_N: usize = layout::PLANT_N + AdaptiveController::FULL_N;
 /// States of the PID loop (ideal actuators).
 pub const PID_N: usize = ideal_n::<PidController>();
+/// States of the certainty-equivalence loop (ideal actuators).
+pub const CE_N: usize = ideal_n::<CeController>();
 
 /// A loop with ideal actuators in still air (the paper's).
 pub type IdealLoop<const N: usize, C> = Loop<N, C, Ideal, StillAir>;
@@ -146,6 +148,8 @@ pub type IdealLoop<const N: usize, C> = Loop<N, C, Ideal, StillAir>;
 pub type AdaptiveLoop = IdealLoop<ADAPTIVE_N, AdaptiveController>;
 /// The paper's PID loop.
 pub type PidLoop = IdealLoop<PID_N, PidController>;
+/// The certainty-equivalence loop.
+pub type CeLoop = IdealLoop<CE_N, CeController>;
 
 /// The four loops of controller `C`: ideal or physical actuators (`N` or `NP` states), still
 /// air or wind. Each is a monomorphized, fully inlined right-hand side; matched once per run,
@@ -179,6 +183,7 @@ impl<const N: usize, const NP: usize, C: Controller> Worlds<N, NP, C> {
 enum LoopKind {
     Adaptive(Worlds<ADAPTIVE_N, { physical_n::<AdaptiveController>() }, AdaptiveController>),
     Pid(Worlds<PID_N, { physical_n::<PidController>() }, PidController>),
+    Ce(Worlds<CE_N, { physical_n::<CeController>() }, CeController>),
     Open(Worlds<{ ideal_n::<OpenLoop>() }, { physical_n::<OpenLoop>() }, OpenLoop>),
 }
 
@@ -200,15 +205,16 @@ macro_rules! with_loop {
         match $kind {
             LoopKind::Adaptive(w) => with_world!(w, $l => $body),
             LoopKind::Pid(w) => with_world!(w, $l => $body),
+            LoopKind::Ce(w) => with_world!(w, $l => $body),
             LoopKind::Open(w) => with_world!(w, $l => $body),
         }
     };
 }
 
 /// The closed loop of a validated scenario.
-fn loop_kind(scn: &Scenario, plant: Plant) -> LoopKind {
+fn loop_kind(scn: &Scenario, plant: Plant) -> Result<LoopKind, SimError> {
     let theta_hat0 = scn.theta_hat0;
-    match scn.controller {
+    Ok(match scn.controller {
         ControllerConfig::Adaptive(gains) => LoopKind::Adaptive(Worlds::new(
             scn,
             plant,
@@ -219,6 +225,11 @@ fn loop_kind(scn: &Scenario, plant: Plant) -> LoopKind {
             plant,
             PidController::new(gains, theta_hat0),
         )),
+        ControllerConfig::Ce(gains) => LoopKind::Ce(Worlds::new(
+            scn,
+            plant,
+            CeController::new(gains, theta_hat0)?,
+        )),
         ControllerConfig::OpenLoop { u_trim } => LoopKind::Open(Worlds::new(
             scn,
             plant,
@@ -227,7 +238,7 @@ fn loop_kind(scn: &Scenario, plant: Plant) -> LoopKind {
                 theta_nom: theta_hat0,
             },
         )),
-    }
+    })
 }
 
 /// A validated scenario, ready to run any number of times (runs do not mutate it).
@@ -244,7 +255,7 @@ impl Simulator {
         let refgen =
             ReferenceGenerator::new(Arc::clone(&scenario.trajectory), scenario.attitude_mode)?;
         let plant = Plant::new(scenario.plant, scenario.model, scenario.munk)?;
-        let kind = loop_kind(&scenario, plant);
+        let kind = loop_kind(&scenario, plant)?;
         Ok(Simulator {
             scenario,
             refgen,
