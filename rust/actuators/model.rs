@@ -161,32 +161,34 @@ impl Actuators {
         self.f_eps_n
     }
 
-    /// Propeller `i`'s command; with `full`, every field, else only what the configuration
-    /// needs.
+    /// Both propellers' commands; with `full`, every field, else only what the configuration
+    /// needs (the propellers share their configuration, so both need the same).
     #[inline(always)]
-    fn prop(&self, i: usize, u: &Vec6, full: bool) -> Prop {
-        let (ux, uz) = (u[i], u[i + 2]);
-        let mu_dyn = self.lagged[2 + i];
-        let need_mu = full || mu_dyn || self.arc.is_some();
-        let need_f = need_mu || self.thrust_limited || self.lagged[i];
-        let mut p = Prop {
+    fn props(&self, u: &Vec6, full: bool) -> [Prop; 2] {
+        let need_mu = full || self.lagged[MU1] || self.arc.is_some();
+        let need_f = need_mu || self.thrust_limited || self.lagged[F1];
+        let mut p = [Prop {
             f_cmd: 0.0,
             f_sat: 0.0,
             f_clip: false,
             mu_sat: 0.0,
             mu_clip: Clamped::Inside,
-        };
+        }; 2];
         if need_f {
-            p.f_cmd = hypot(ux, uz);
-            p.f_clip = p.f_cmd > self.f_max_n;
-            p.f_sat = if p.f_clip { self.f_max_n } else { p.f_cmd };
+            for (i, pi) in p.iter_mut().enumerate() {
+                pi.f_cmd = hypot(u[i], u[i + 2]);
+                pi.f_clip = pi.f_cmd > self.f_max_n;
+                pi.f_sat = if pi.f_clip { self.f_max_n } else { pi.f_cmd };
+            }
         }
         if need_mu {
-            let mu = atan2(uz, ux);
-            (p.mu_sat, p.mu_clip) = match &self.arc {
-                Some(arc) => arc.clamp(mu),
-                None => (mu, Clamped::Inside),
-            };
+            let mu = atan2_pair([u[2], u[3]], [u[0], u[1]]);
+            for (pi, m) in p.iter_mut().zip(mu) {
+                (pi.mu_sat, pi.mu_clip) = match &self.arc {
+                    Some(arc) => arc.clamp(m),
+                    None => (m, Clamped::Inside),
+                };
+            }
         }
         p
     }
@@ -222,10 +224,15 @@ impl Actuators {
     fn applied_from(&self, p: &[Prop; 2], u: &Vec6, lag: &[f64; 6]) -> (Vec6, Flags) {
         let mut out = *u;
         let mut position = Self::position_bits(p);
+        let sc_lag = if self.lagged[MU1] {
+            sin_cos_pair([lag[MU1], lag[MU2]])
+        } else {
+            [(0.0, 1.0); 2]
+        };
         for (i, pi) in p.iter().enumerate() {
             let clipped_mu = pi.mu_clip != Clamped::Inside;
             let (ox, oz) = if self.lagged[2 + i] {
-                let (s, c) = sin_cos(lag[2 + i]);
+                let (s, c) = sc_lag[i];
                 let f = if self.lagged[i] { lag[i] } else { pi.f_sat };
                 (f * c, f * s)
             } else if self.lagged[i] || clipped_mu {
@@ -304,7 +311,7 @@ impl Actuators {
     /// kept); with a zero commanded thrust a lagged thrust acts along `mu = 0`.
     #[inline]
     pub fn applied_u(&self, u_cmd: &Vec6, lag: &[f64; 6]) -> (Vec6, Flags) {
-        let p = [self.prop(0, u_cmd, false), self.prop(1, u_cmd, false)];
+        let p = self.props(u_cmd, false);
         self.applied_from(&p, u_cmd, lag)
     }
 
@@ -314,7 +321,7 @@ impl Actuators {
     /// wrapped into (-pi, pi] without a range limit.
     #[inline]
     pub fn lag_derivs(&self, u_cmd: &Vec6, lag: &[f64; 6], out: &mut [f64; 6]) -> Flags {
-        let p = [self.prop(0, u_cmd, false), self.prop(1, u_cmd, false)];
+        let p = self.props(u_cmd, false);
         let rate = self.derivs_from(&p, u_cmd, lag, out);
         Flags {
             position: Self::position_bits(&p),
@@ -326,7 +333,7 @@ impl Actuators {
     /// once).
     #[inline]
     pub fn eval(&self, u_cmd: &Vec6, lag: &[f64; 6], out: &mut [f64; 6]) -> (Vec6, Flags) {
-        let p = [self.prop(0, u_cmd, false), self.prop(1, u_cmd, false)];
+        let p = self.props(u_cmd, false);
         let (u, mut flags) = self.applied_from(&p, u_cmd, lag);
         flags.rate = self.derivs_from(&p, u_cmd, lag, out);
         (u, flags)
@@ -349,7 +356,7 @@ impl Actuators {
     /// `atan2` value for the whole circle).
     #[inline]
     pub fn saturated(&self, u_cmd: &Vec6) -> (Vec6, Flags) {
-        let p = [self.prop(0, u_cmd, true), self.prop(1, u_cmd, true)];
+        let p = self.props(u_cmd, true);
         let mut position = Self::position_bits(&p);
         let (dr, cr) = self.surface_sat(0, u_cmd[4]);
         let (de, ce) = self.surface_sat(1, u_cmd[5]);
@@ -374,6 +381,37 @@ impl Actuators {
             }
         }
         a
+    }
+}
+
+/// `atan2` of two pairs `(y_i, x_i)`: [`crate::fastmath::atan2`] per lane (two lanes of one
+/// SSE2 register on x86-64, the same bits).
+#[inline(always)]
+fn atan2_pair(y: [f64; 2], x: [f64; 2]) -> [f64; 2] {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use crate::fastmath::pair::{atan2_2, Pd2};
+        let a = atan2_2(Pd2::new(y[0], y[1]), Pd2::new(x[0], x[1]));
+        [a.lo(), a.hi()]
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        [atan2(y[0], x[0]), atan2(y[1], x[1])]
+    }
+}
+
+/// `(sin, cos)` of two angles: [`crate::fastmath::sin_cos`] per lane (the same bits).
+#[inline(always)]
+fn sin_cos_pair(x: [f64; 2]) -> [(f64, f64); 2] {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use crate::fastmath::pair::{sin_cos2, Pd2};
+        let (s, c) = sin_cos2(Pd2::new(x[0], x[1]));
+        [(s.lo(), c.lo()), (s.hi(), c.hi())]
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        [sin_cos(x[0]), sin_cos(x[1])]
     }
 }
 

@@ -530,3 +530,30 @@ fn validation_names_the_parameter() {
         assert!(Actuators::new(cfg).is_ok(), "{arc:?}");
     }
 }
+
+/// The two-lane `atan2` / `sin_cos` of the propellers give the bits of the scalar functions.
+#[test]
+fn paired_transcendentals_match_the_scalar_ones() {
+    let plain = Actuators::new(ActuatorConfig {
+        thrust: lag(1.0),
+        vectoring_dynamics: lag(1.0),
+        ..ActuatorConfig::default()
+    })
+    .unwrap();
+    for k in 0..500 {
+        let x = k as f64 * 0.731;
+        let u = Vec6::new(
+            3e3 * x.sin(),
+            -2e3 * (1.3 * x).cos(),
+            1e3 * (0.7 * x).cos(),
+            5e2 * (2.1 * x).sin(),
+            0.0,
+            0.0,
+        );
+        let (sat, _) = plain.saturated(&u);
+        assert_eq!(bits(&sat), bits(&plain.commanded(&u)), "case {k}");
+        let state = [1e3 + x, 2e3 - x, 7.0 * x.sin(), -30.0 * x.cos(), 0.0, 0.0];
+        let (a, _) = plain.applied_u(&u, &state);
+        assert_eq!(bits(&a), bits(&input_of(&Vec6::from(state))), "case {k}");
+    }
+}

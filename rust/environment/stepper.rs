@@ -1,20 +1,26 @@
-//! A fixed-step evaluator of a [`SinusoidSet`]: each term's phasor `exp(i (omega t + phase))`
-//! is advanced by a fixed rotation `exp(i omega h/2)` per half step, so the RK4 stage times
-//! `t`, `t + h/2`, `t + h` cost no `sin`/`cos` (docs/model.md section 11.1).
+//! A fixed-step evaluator of a [`SinusoidSet`]: each term's scaled phasor
+//! `z = a exp(i (omega t + phase))` is advanced by a fixed rotation `exp(i omega h/2)` per half
+//! step, so the RK4 stage times `t`, `t + h/2`, `t + h` cost no `sin`/`cos`
+//! (docs/model.md section 11.1). The turbulence is `sum Im z` and its derivative
+//! `sum omega Re z`.
 //!
 //! Time of half step `n`: `t_n = t0 + n h/2` (computed from `n`, never accumulated). Every
-//! `resync_every` half steps all phasors are recomputed from `sin_cos(omega t_n + phase)`,
-//! the values [`SinusoidSet::eval`] uses, so the rotation's round-off cannot grow beyond
-//! `resync_every` steps (about 1e-13 relative with the default 1024).
+//! `resync_every` half steps all phasors are recomputed from `sin_cos(omega t_n + phase)`, so
+//! the rotation's round-off cannot grow beyond `resync_every` steps (about 1e-13 relative with
+//! the default 1024).
 //!
-//! Layout: terms grouped by axis, four to a block (zero-amplitude padding), each block's
-//! lanes in [`F4`] (lanewise IEEE operations: the same bits in every instruction-set build and
-//! on every thread). Per half step and term: 4 multiplications and 2 additions for the
-//! rotation, 2 and 2 for the sums. No allocation after construction.
+//! Layout: terms grouped by axis, four to a block (zero-amplitude padding). The rotation and
+//! the sums run on four-lane values ([`crate::simd::Lane4`]): an out-of-line baseline copy
+//! (`Sse4`, two SSE2 registers) and an AVX2 copy (`Avx4`) chosen at run time like the
+//! simulator's step loop; both do the same IEEE operations in the same order (no FMA), so the
+//! results are the same bits in both builds and on every thread. Per term and half step: 4
+//! multiplications and 2 additions for the rotation, 1 and 2 for the sums; [`Self::advance2`]
+//! does both half steps of an RK4 step in one pass over memory. No allocation after
+//! construction.
 
 use super::sinusoids::{SinusoidSet, TurbSample};
 use crate::error::{check_positive, SimError};
-use crate::simd::F4;
+use crate::simd::Lane4;
 use crate::Vec3;
 
 /// Default number of half steps between exact re-synchronisations.
@@ -23,16 +29,84 @@ pub const DEFAULT_RESYNC_EVERY: u64 = 1024;
 #[derive(Debug, Clone, Copy, Default)]
 #[repr(C, align(32))]
 struct Block {
-    /// `cos` and `sin` of the current angles.
-    c: F4,
-    s: F4,
+    /// `a cos` and `a sin` of the current angles.
+    re: [f64; 4],
+    im: [f64; 4],
     /// `cos` and `sin` of `omega h/2`.
-    rc: F4,
-    rs: F4,
-    amp: F4,
-    amp_omega: F4,
-    omega: F4,
-    phase: F4,
+    rc: [f64; 4],
+    rs: [f64; 4],
+    omega: [f64; 4],
+    amp: [f64; 4],
+    phase: [f64; 4],
+}
+
+/// The baseline build's lanes.
+#[cfg(target_arch = "x86_64")]
+type BaseLanes = crate::simd::Sse4;
+#[cfg(not(target_arch = "x86_64"))]
+type BaseLanes = crate::simd::F4;
+
+/// `(l0 + l1) + (l2 + l3)`, the same association in every lane type.
+#[inline(always)]
+fn hsum<V: Lane4>(v: V) -> f64 {
+    let a = v.to_array();
+    (a[0] + a[1]) + (a[2] + a[3])
+}
+
+/// Rotate every block once (`n = 1`) or twice (`n = 2`), storing the last phasors; the sums
+/// `[w, wdot]` (on the set's axes) after each rotation.
+#[inline(always)]
+fn rotate<V: Lane4, const N: usize>(blocks: &mut [Block], groups: &[usize; 4]) -> [[Vec3; 2]; N] {
+    let mut out = [[Vec3::zeros(); 2]; N];
+    for g in 0..3 {
+        let mut acc = [[V::zero(); 2]; N];
+        for b in &mut blocks[groups[g]..groups[g + 1]] {
+            let (rc, rs, om) = (
+                V::from_array(b.rc),
+                V::from_array(b.rs),
+                V::from_array(b.omega),
+            );
+            let (mut re, mut im) = (V::from_array(b.re), V::from_array(b.im));
+            for a in acc.iter_mut() {
+                let r = re * rc - im * rs;
+                let i = re * rs + im * rc;
+                re = r;
+                im = i;
+                a[0] += im;
+                a[1] += om * re;
+            }
+            b.re = re.to_array();
+            b.im = im.to_array();
+        }
+        for (o, a) in out.iter_mut().zip(acc) {
+            o[0][g] = hsum(a[0]);
+            o[1][g] = hsum(a[1]);
+        }
+    }
+    out
+}
+
+#[inline(never)]
+fn rotate_baseline<const N: usize>(blocks: &mut [Block], groups: &[usize; 4]) -> [[Vec3; 2]; N] {
+    rotate::<BaseLanes, N>(blocks, groups)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline(never)]
+fn rotate_avx2<const N: usize>(blocks: &mut [Block], groups: &[usize; 4]) -> [[Vec3; 2]; N] {
+    rotate::<crate::simd::Avx4, N>(blocks, groups)
+}
+
+/// The build the simulator runs: AVX2 where the CPU has it (and it is not switched off).
+#[inline(always)]
+fn rotate_dispatch<const N: usize>(blocks: &mut [Block], groups: &[usize; 4]) -> [[Vec3; 2]; N] {
+    #[cfg(target_arch = "x86_64")]
+    if crate::simd::avx2_enabled() {
+        // SAFETY: the CPU has AVX2 (checked just above).
+        return unsafe { rotate_avx2::<N>(blocks, groups) };
+    }
+    rotate_baseline::<N>(blocks, groups)
 }
 
 /// The fixed-step evaluator; see the module documentation.
@@ -71,16 +145,15 @@ impl TurbulenceStepper {
                 let mut b = Block::default();
                 for (l, t) in chunk.iter().enumerate() {
                     let (rs, rc) = (t.omega_rad_s * half_step_s).sin_cos();
-                    b.rc.0[l] = rc;
-                    b.rs.0[l] = rs;
-                    b.amp.0[l] = t.amplitude_m_s;
-                    b.amp_omega.0[l] = t.amplitude_m_s * t.omega_rad_s;
-                    b.omega.0[l] = t.omega_rad_s;
-                    b.phase.0[l] = t.phase_rad;
+                    b.rc[l] = rc;
+                    b.rs[l] = rs;
+                    b.amp[l] = t.amplitude_m_s;
+                    b.omega[l] = t.omega_rad_s;
+                    b.phase[l] = t.phase_rad;
                 }
                 // Padding lanes: zero amplitude, no rotation.
                 for l in chunk.len()..4 {
-                    b.rc.0[l] = 1.0;
+                    b.rc[l] = 1.0;
                 }
                 blocks.push(b);
             }
@@ -118,22 +191,31 @@ impl TurbulenceStepper {
     }
 
     /// Advance by one half step and return the turbulence there.
-    #[inline(always)]
+    #[inline]
     pub fn advance(&mut self) -> TurbSample {
         self.index += 1;
         self.current = if self.index % self.resync_every == 0 {
             self.resync_and_sum()
         } else {
-            self.rotate_and_sum()
+            let [[w, wd]] = rotate_dispatch::<1>(&mut self.blocks, &self.groups);
+            self.set.to_ned(w, wd)
         };
         self.current
     }
 
-    /// Two half steps (the RK4 step's `t + h/2` and `t + h`).
-    #[inline(always)]
+    /// Two half steps (the RK4 step's `t + h/2` and `t + h`) in one pass over the phasors:
+    /// the same bits as two [`Self::advance`] calls.
+    #[inline]
     pub fn advance2(&mut self) -> (TurbSample, TurbSample) {
-        let half = self.advance();
-        (half, self.advance())
+        let r = self.resync_every;
+        if (self.index + 1) % r == 0 || (self.index + 2) % r == 0 {
+            let half = self.advance();
+            return (half, self.advance());
+        }
+        self.index += 2;
+        let [[w1, wd1], [w2, wd2]] = rotate_dispatch::<2>(&mut self.blocks, &self.groups);
+        self.current = self.set.to_ned(w2, wd2);
+        (self.set.to_ned(w1, wd1), self.current)
     }
 
     /// Restart at `t0_s` (for example after a step of another size), exactly evaluated.
@@ -143,47 +225,73 @@ impl TurbulenceStepper {
         self.current = self.resync_and_sum();
     }
 
-    #[inline(always)]
-    fn rotate_and_sum(&mut self) -> TurbSample {
-        let mut w = Vec3::zeros();
-        let mut wd = Vec3::zeros();
-        for g in 0..3 {
-            let (mut aw, mut awd) = (F4::ZERO, F4::ZERO);
-            for b in &mut self.blocks[self.groups[g]..self.groups[g + 1]] {
-                let c = b.c * b.rc - b.s * b.rs;
-                let s = b.c * b.rs + b.s * b.rc;
-                b.c = c;
-                b.s = s;
-                aw += b.amp * s;
-                awd += b.amp_omega * c;
-            }
-            w[g] = aw.sum();
-            wd[g] = awd.sum();
-        }
-        self.set.to_ned(w, wd)
-    }
-
     #[cold]
     fn resync_and_sum(&mut self) -> TurbSample {
         let t = self.time_s();
-        for b in &mut self.blocks {
-            for l in 0..4 {
-                let (s, c) = crate::fastmath::sin_cos(b.omega.0[l] * t + b.phase.0[l]);
-                b.c.0[l] = c;
-                b.s.0[l] = s;
-            }
-        }
         let mut w = Vec3::zeros();
         let mut wd = Vec3::zeros();
         for g in 0..3 {
-            let (mut aw, mut awd) = (F4::ZERO, F4::ZERO);
-            for b in &self.blocks[self.groups[g]..self.groups[g + 1]] {
-                aw += b.amp * b.s;
-                awd += b.amp_omega * b.c;
+            let (mut aw, mut awd) = ([0.0; 4], [0.0; 4]);
+            for b in &mut self.blocks[self.groups[g]..self.groups[g + 1]] {
+                for l in 0..4 {
+                    let (s, c) = crate::fastmath::sin_cos(b.omega[l] * t + b.phase[l]);
+                    b.re[l] = b.amp[l] * c;
+                    b.im[l] = b.amp[l] * s;
+                    aw[l] += b.im[l];
+                    awd[l] += b.omega[l] * b.re[l];
+                }
             }
-            w[g] = aw.sum();
-            wd[g] = awd.sum();
+            w[g] = (aw[0] + aw[1]) + (aw[2] + aw[3]);
+            wd[g] = (awd[0] + awd[1]) + (awd[2] + awd[3]);
         }
         self.set.to_ned(w, wd)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::environment::DrydenConfig;
+
+    fn stepper() -> TurbulenceStepper {
+        let set = DrydenConfig::stratosphere(12.0).realise(&Vec3::new(3.0, -4.0, 0.0));
+        TurbulenceStepper::new(&set, 0.5, 5e-4, 64).unwrap()
+    }
+
+    /// `advance2` is two `advance` calls, bit for bit, also across re-synchronisations.
+    #[test]
+    fn advance2_is_two_advances() {
+        let (mut a, mut b) = (stepper(), stepper());
+        for _ in 0..200 {
+            let (h, f) = a.advance2();
+            assert_eq!(h, b.advance());
+            assert_eq!(f, b.advance());
+            assert_eq!(a.index(), b.index());
+        }
+    }
+
+    /// The baseline and AVX2 copies give the same bits.
+    #[test]
+    fn builds_are_bit_identical() {
+        let st = stepper();
+        let (mut x, mut y) = (st.blocks.clone(), st.blocks.clone());
+        for _ in 0..100 {
+            let p = rotate::<crate::simd::F4, 2>(&mut x, &st.groups);
+            let q = rotate_baseline::<2>(&mut y, &st.groups);
+            assert_eq!(p, q);
+            #[cfg(target_arch = "x86_64")]
+            if crate::simd::cpu_has_avx2() {
+                let mut z = x.clone();
+                // SAFETY: the CPU has AVX2.
+                let r = unsafe { rotate_avx2::<1>(&mut z, &st.groups) };
+                let mut w = x.clone();
+                let s = rotate_baseline::<1>(&mut w, &st.groups);
+                assert_eq!(r, s);
+                for (b0, b1) in z.iter().zip(&w) {
+                    assert_eq!(b0.re.map(f64::to_bits), b1.re.map(f64::to_bits));
+                    assert_eq!(b0.im.map(f64::to_bits), b1.im.map(f64::to_bits));
+                }
+            }
+        }
     }
 }

@@ -263,6 +263,7 @@ fn stepper_agrees_with_exact_evaluation_over_a_long_run() {
             worst = worst.max((s.wdot_m_s2 - e.wdot_m_s2).amax() / sc.1);
         }
     }
+    eprintln!("stepper vs exact over {n} half steps: worst relative difference {worst:e}");
     assert!(worst < 1e-12, "worst relative difference {worst:e}");
     // Without re-synchronisation the rotation's round-off accumulates (still small here).
     let mut free = TurbulenceStepper::new(&set, 2.0, hh, u64::MAX).unwrap();
