@@ -10,6 +10,30 @@
 //! * [`stepper`]: the fixed-step phasor evaluator for the RK4 stage times;
 //! * [`rng`]: SplitMix64, the platform-independent seeded generator;
 //! * [`gust`]: `G_w = [-(m r_G) x a_w; 0]`.
+//!
+//! Use in a fixed-step RK4 loop (no allocation per step):
+//!
+//! ```
+//! # use stratotrack::environment::*;
+//! # use stratotrack::Vec3;
+//! let wind = Wind::new(&WindConfig {
+//!     mean_m_s: Vec3::new(5.0, 0.0, 0.0),
+//!     turbulence: Turbulence::Dryden(DrydenConfig::stratosphere(12.0)),
+//!     ..WindConfig::default()
+//! })
+//! .unwrap();
+//! let dt = 0.01;
+//! let mut turb = wind.stepper(0.0, 0.5 * dt).unwrap().expect("has turbulence");
+//! for _step in 0..10 {
+//!     let at_t = turb.current(); // the stage at t (stage 1)
+//!     let (at_half, at_full) = turb.advance2(); // t + h/2 (stages 2, 3) and t + h (stage 4)
+//!     // In each stage's right-hand side, with the stage's zeta and zetadot:
+//!     let (zeta, zetadot) = (Vec3::new(0.0, 0.0, -20_000.0), Vec3::new(10.0, 0.0, 0.0));
+//!     let w = wind.velocity(&at_half, &zeta);
+//!     let wdot = wind.rate(&at_half, &zetadot);
+//!     # let _ = (at_t, at_full, w, wdot);
+//! }
+//! ```
 
 pub mod dryden;
 pub mod gust;
