@@ -28,3 +28,5 @@ pub use model::{
 
 #[cfg(test)]
 mod tests;
+#[cfg(test)]
+mod validation_tests;

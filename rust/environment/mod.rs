@@ -49,4 +49,6 @@ pub use stepper::{TurbulenceStepper, DEFAULT_RESYNC_EVERY};
 pub use wind::{Turbulence, Wind, WindConfig};
 
 #[cfg(test)]
+mod dryden_tests;
+#[cfg(test)]
 mod tests;
