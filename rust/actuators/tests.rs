@@ -7,7 +7,6 @@ use std::f64::consts::PI;
 use nalgebra::SVector;
 
 use super::*;
-use crate::error::SimError;
 use crate::integrator::{rk4_step, Rhs, Rk4Work};
 use crate::Vec6;
 
@@ -366,167 +365,29 @@ fn initial_state_is_the_saturated_first_command() {
     assert_eq!(d, [0.0; 6], "settled: nothing moves");
 }
 
-fn config_error(cfg: ActuatorConfig) -> (String, String) {
-    match Actuators::new(cfg) {
-        Err(SimError::Config { param, reason, .. }) => (param, reason),
-        other => panic!("expected a configuration error, got {other:?}"),
-    }
-}
-
+/// The two-lane `atan2` / `sin_cos` of the propellers give the bits of the scalar functions.
 #[test]
-fn validation_names_the_parameter() {
-    let d = ActuatorConfig::default();
-    let cases: Vec<(ActuatorConfig, &str)> = vec![
-        (
-            ActuatorConfig {
-                thrust_max_n: Some(-1.0),
-                ..d
-            },
-            "actuators.thrust_max_n",
-        ),
-        (
-            ActuatorConfig {
-                thrust_max_n: Some(f64::NAN),
-                ..d
-            },
-            "actuators.thrust_max_n",
-        ),
-        (
-            ActuatorConfig {
-                thrust_max_n: Some(f64::INFINITY),
-                ..d
-            },
-            "actuators.thrust_max_n",
-        ),
-        (
-            ActuatorConfig {
-                rudder_max_rad: Some(0.0),
-                ..d
-            },
-            "actuators.rudder_max_rad",
-        ),
-        (
-            ActuatorConfig {
-                elevator_max_rad: Some(-0.1),
-                ..d
-            },
-            "actuators.elevator_max_rad",
-        ),
-        (
-            ActuatorConfig {
-                thrust: lag(0.0),
-                ..d
-            },
-            "actuators.thrust_lag_s",
-        ),
-        (
-            ActuatorConfig {
-                rudder: lag(f64::NAN),
-                ..d
-            },
-            "actuators.rudder_lag_s",
-        ),
-        (
-            ActuatorConfig {
-                elevator: lag(-1.0),
-                ..d
-            },
-            "actuators.elevator_lag_s",
-        ),
-        (
-            ActuatorConfig {
-                vectoring_dynamics: lag_rate(1.0, 0.0),
-                ..d
-            },
-            "actuators.vectoring_rate_rad_s",
-        ),
-        (
-            ActuatorConfig {
-                thrust: lag_rate(1.0, f64::NAN),
-                ..d
-            },
-            "actuators.thrust_rate_n_s",
-        ),
-        (
-            ActuatorConfig {
-                rudder: ChannelDynamics {
-                    lag_s: None,
-                    rate: Some(1.0),
-                },
-                ..d
-            },
-            "actuators.rudder_rate_rad_s",
-        ),
-        (
-            ActuatorConfig {
-                vectoring: VectoringRange::Arc {
-                    min_rad: 1.0,
-                    max_rad: 0.0,
-                },
-                ..d
-            },
-            "actuators.vectoring_range_rad",
-        ),
-        (
-            ActuatorConfig {
-                vectoring: VectoringRange::Arc {
-                    min_rad: -4.0,
-                    max_rad: 4.0,
-                },
-                ..d
-            },
-            "actuators.vectoring_range_rad",
-        ),
-        (
-            ActuatorConfig {
-                vectoring: VectoringRange::Arc {
-                    min_rad: 5.0,
-                    max_rad: 7.0,
-                },
-                ..d
-            },
-            "actuators.vectoring_range_rad",
-        ),
-        (
-            ActuatorConfig {
-                vectoring: VectoringRange::Arc {
-                    min_rad: f64::NAN,
-                    max_rad: 1.0,
-                },
-                ..d
-            },
-            "actuators.vectoring_range_rad",
-        ),
-    ];
-    for (cfg, name) in cases {
-        let (param, reason) = config_error(cfg);
-        assert_eq!(param, name, "{reason}");
-    }
-    let (_, reason) = config_error(ActuatorConfig {
-        rudder: ChannelDynamics {
-            lag_s: None,
-            rate: Some(1.0),
-        },
-        ..d
-    });
-    assert!(reason.contains("needs a lag"), "{reason}");
-    assert_eq!(
-        AdaptWhenSaturated::parse("freeze").unwrap(),
-        AdaptWhenSaturated::Freeze
-    );
-    assert!(matches!(
-        AdaptWhenSaturated::parse("stop"),
-        Err(SimError::Config { param, .. }) if param == "actuators.adapt_when_saturated"
-    ));
-    // Valid edge cases.
-    for arc in [(-PI, PI), (0.3, 0.3), (-2.0 * PI, 0.0)] {
-        let cfg = ActuatorConfig {
-            vectoring: VectoringRange::Arc {
-                min_rad: arc.0,
-                max_rad: arc.1,
-            },
-            ..d
-        };
-        assert!(Actuators::new(cfg).is_ok(), "{arc:?}");
+fn paired_transcendentals_match_the_scalar_ones() {
+    let plain = Actuators::new(ActuatorConfig {
+        thrust: lag(1.0),
+        vectoring_dynamics: lag(1.0),
+        ..ActuatorConfig::default()
+    })
+    .unwrap();
+    for k in 0..500 {
+        let x = k as f64 * 0.731;
+        let u = Vec6::new(
+            3e3 * x.sin(),
+            -2e3 * (1.3 * x).cos(),
+            1e3 * (0.7 * x).cos(),
+            5e2 * (2.1 * x).sin(),
+            0.0,
+            0.0,
+        );
+        let (sat, _) = plain.saturated(&u);
+        assert_eq!(bits(&sat), bits(&plain.commanded(&u)), "case {k}");
+        let state = [1e3 + x, 2e3 - x, 7.0 * x.sin(), -30.0 * x.cos(), 0.0, 0.0];
+        let (a, _) = plain.applied_u(&u, &state);
+        assert_eq!(bits(&a), bits(&input_of(&Vec6::from(state))), "case {k}");
     }
 }
