@@ -256,5 +256,65 @@ fn benches(c: &mut Criterion) {
     bench_loop::<CE_N, _>(c, "ce_tuned", &l, scn);
 }
 
-criterion_group!(closed_loop, benches);
+/// The cost of realism: the "stratosphere" scenario (docs/model.md section 14; I&I, every
+/// actuator channel lagged, wind with shear and Dryden turbulence) against the same scenario
+/// with ideal actuators in still air, 60 s simulated at dt = 0.02 s, one after the other in the
+/// same run; prints the ratio of the per-step costs.
+fn realism(c: &mut Criterion) {
+    let gains = AdaptiveGains {
+        k_p: 0.02,
+        k_d: 0.4,
+        k_z: 1.0,
+        delta: 10.0,
+    };
+    let full = Scenario::stratosphere(ControllerConfig::Adaptive(gains), 0).unwrap();
+    let ideal = Scenario {
+        actuators: None,
+        wind: None,
+        ..full.clone()
+    };
+    let cfg = RunConfig {
+        t_final_s: 60.0,
+        dt_s: 0.02,
+        record_every: 50,
+    };
+    let n_steps = (cfg.t_final_s / cfg.dt_s).round() as u64;
+    let mut g = c.benchmark_group("realism");
+    g.sample_size(20)
+        .warm_up_time(Duration::from_millis(500))
+        .measurement_time(Duration::from_secs(3))
+        .throughput(Throughput::Elements(n_steps));
+    let mut per_step = [0.0; 2];
+    for (i, (name, scn)) in [("ideal", ideal), ("actuators_wind_turbulence", full)]
+        .into_iter()
+        .enumerate()
+    {
+        let sim = Simulator::new(scn).unwrap();
+        let total = Cell::new((Duration::ZERO, 0u64));
+        g.bench_function(name, |b| {
+            b.iter_custom(|iters| {
+                let start = Instant::now();
+                for _ in 0..iters {
+                    let r = sim.run(black_box(&cfg));
+                    assert!(r.error.is_none(), "{:?}", r.error);
+                }
+                let el = start.elapsed();
+                let (d0, n0) = total.get();
+                total.set((d0 + el, n0 + iters));
+                el
+            })
+        });
+        let (d, it) = total.get();
+        per_step[i] = d.as_secs_f64() / (it * n_steps) as f64;
+    }
+    g.finish();
+    println!(
+        "realism: stratosphere scenario, {:.3} us per RK4 step ideal, {:.3} us with lagged actuators, wind and turbulence: {:.2}x",
+        per_step[0] * 1e6,
+        per_step[1] * 1e6,
+        per_step[1] / per_step[0]
+    );
+}
+
+criterion_group!(closed_loop, benches, realism);
 criterion_main!(closed_loop);

@@ -139,6 +139,80 @@ impl Scenario {
         }
     }
 
+    /// The "stratosphere" scenario (docs/model.md section 14): a flyable task for the real
+    /// airship. Table 1 with `x_g = 0` (trimmed), a level circle of 3 km radius at 20 km
+    /// altitude flown at 8 m/s, actuators with the limits, lags and rates of section 14, a
+    /// 3 m/s west wind with 2 m/s per km of shear and Dryden turbulence (sigma 0.9 m/s, seed
+    /// `seed`), the hull along the air-relative path (attitude mode `Air`), starting 100 m
+    /// outside the path, heading 20 deg away from the centre, at 6 m/s airspeed.
+    pub fn stratosphere(controller: ControllerConfig, seed: u64) -> Result<Self, SimError> {
+        use crate::actuators::{ActuatorConfig, ChannelDynamics};
+        use crate::environment::{DrydenConfig, Turbulence, WindConfig};
+        const RADIUS_M: f64 = 3000.0;
+        const SPEED_M_S: f64 = 8.0;
+        let prm = AirshipParams {
+            x_g_m: 0.0,
+            ..AirshipParams::default()
+        };
+        let w_mean = Vec3::new(0.0, 3.0, 0.0);
+        let surface = ChannelDynamics {
+            lag_s: Some(0.5),
+            rate: Some(10f64.to_radians()),
+        };
+        let actuators = Actuators::new(ActuatorConfig {
+            thrust_max_n: Some(1.0e4),
+            rudder_max_rad: Some(20f64.to_radians()),
+            elevator_max_rad: Some(20f64.to_radians()),
+            thrust: ChannelDynamics {
+                lag_s: Some(2.0),
+                rate: Some(2.0e3),
+            },
+            vectoring_dynamics: ChannelDynamics {
+                lag_s: Some(2.0),
+                rate: Some(0.5),
+            },
+            rudder: surface,
+            elevator: surface,
+            ..ActuatorConfig::default()
+        })?;
+        let wind = Wind::new(&WindConfig {
+            mean_m_s: w_mean,
+            shear_per_m: Vec3::new(0.0, 2.0e-3, 0.0),
+            h_ref_m: 20_000.0,
+            turbulence: Turbulence::Dryden(DrydenConfig {
+                seed,
+                ..DrydenConfig::stratosphere(SPEED_M_S)
+            }),
+        })?;
+        let center = Vec3::new(0.0, 0.0, -20_000.0);
+        // The circle starts east of the centre heading north (Helix): 100 m further east,
+        // yawed 20 deg towards the east (away from the centre).
+        Ok(Scenario {
+            plant: prm,
+            model: prm,
+            trajectory: Arc::new(Helix::new(
+                RADIUS_M,
+                SPEED_M_S / RADIUS_M,
+                0.0,
+                center,
+                0.0,
+            )?),
+            attitude_mode: AttitudeMode::Air { w_mean_m_s: w_mean },
+            controller,
+            initial: InitialState {
+                gamma_rad: Vec3::new(0.0, 0.0, 20f64.to_radians()),
+                zeta_m: center + Vec3::new(0.0, RADIUS_M + 100.0, 0.0),
+                omega_rad_s: Vec3::zeros(),
+                upsilon_m_s: Vec3::new(6.0, 0.0, 0.0),
+            },
+            theta_hat0: Vec8::from(PAPER_THETA_HAT0),
+            munk: false,
+            limits: Limits::default(),
+            actuators: Some(actuators),
+            wind: Some(wind),
+        })
+    }
+
     /// Validate every number that does not need a run (the reference at t = 0 is checked when
     /// the simulator is built).
     pub fn validate(&self) -> Result<(), SimError> {

@@ -390,8 +390,8 @@ impl Actuators {
 fn atan2_pair(y: [f64; 2], x: [f64; 2]) -> [f64; 2] {
     #[cfg(target_arch = "x86_64")]
     {
-        use crate::fastmath::pair::{atan2_2, Pd2};
-        let a = atan2_2(Pd2::new(y[0], y[1]), Pd2::new(x[0], x[1]));
+        use crate::simd::Pd2;
+        let a = crate::fastmath::atan2_lanes(Pd2::new(y[0], y[1]), Pd2::new(x[0], x[1]));
         [a.lo(), a.hi()]
     }
     #[cfg(not(target_arch = "x86_64"))]
@@ -405,8 +405,8 @@ fn atan2_pair(y: [f64; 2], x: [f64; 2]) -> [f64; 2] {
 fn sin_cos_pair(x: [f64; 2]) -> [(f64, f64); 2] {
     #[cfg(target_arch = "x86_64")]
     {
-        use crate::fastmath::pair::{sin_cos2, Pd2};
-        let (s, c) = sin_cos2(Pd2::new(x[0], x[1]));
+        use crate::simd::Pd2;
+        let (s, c) = crate::fastmath::sin_cos_lanes(Pd2::new(x[0], x[1]));
         [(s.lo(), c.lo()), (s.hi(), c.hi())]
     }
     #[cfg(not(target_arch = "x86_64"))]

@@ -128,6 +128,14 @@ impl Plant {
         aero_forces(&self.prm, ad) + self.b1_plant * scaled
     }
 
+    /// `B_plant(Q) du` at air data `ad` (the change of the wrench when the input changes by
+    /// `du`).
+    #[inline(always)]
+    pub fn b_mul_at(&self, ad: &AirData, du: &Vec6) -> Vec6 {
+        let q = ad.q_pa(self.prm.rho_kg_m3);
+        self.b1_plant * Vec6::new(du[0], du[1], du[2], du[3], q * du[4], q * du[5])
+    }
+
     /// `u = B_model^-1 (F - N3_model)` at body velocity `y`.
     pub fn u_for_wrench(&self, y: &Vec6, wrench: &Vec6, t_s: f64) -> Result<Vec6, SimError> {
         self.u_for_wrench_at(&AirData::new(y), wrench, t_s)

@@ -7,6 +7,8 @@
 //! their states), and the plant feels `N3_plant + B_plant u`. When no channel is lagged or
 //! clipped the applied `u` is the command bit for bit, and the wrench is taken exactly as the
 //! ideal actuation takes it, so limits that are never reached change nothing (bit-identical).
+//! Otherwise, when plant and model share aerodynamics and propellers, the wrench is
+//! `F + B (u - u_cmd)` (= `N3 + B u`, one aerodynamics evaluation less).
 //!
 //! States: six lag states in channel order `[F_1, F_2, mu_1, mu_2, delta_R, delta_E]` (N, rad),
 //! integrated after the controller's; channels without a lag keep derivative 0.
@@ -72,7 +74,13 @@ impl Actuation for Physical {
         let wrench = if u == u_cmd {
             Ideal::wrench(plant, cmd, y_air, t_s)?
         } else {
-            plant.wrench_of_u_at(&ad, &u)
+            match cmd {
+                // F = N3 + B u_cmd when plant and model share aerodynamics and propellers, so
+                // N3 + B u = F + B (u - u_cmd): one aerodynamics evaluation less (equal to
+                // round-off).
+                Command::Wrench(f) if plant.matched => f + plant.b_mul_at(&ad, &(u - u_cmd)),
+                _ => plant.wrench_of_u_at(&ad, &u),
+            }
         };
         Ok(Actuated { wrench, flags })
     }
