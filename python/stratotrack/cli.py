@@ -6,15 +6,19 @@ helix scenario, with a progress bar per case, and writes the figures (PNG and PD
 "diverged at t = ..." and the others carry on. See ``docs/reproduction.md``.
 
 Exit status: 0 when the pipeline ran (diverging PID modes are an expected outcome), 1 when an
-adaptive case failed, 2 on a usage or configuration error.
+adaptive case failed, 2 on a usage or configuration error. The options and the output folder
+(``--out``: a directory that can be created and written) are checked before anything is
+simulated; an error is one line naming the option.
 """
 
 from __future__ import annotations
 
 import argparse
+import os
 import sys
+import tempfile
 import time
-from typing import List, Optional
+from typing import Any, List, Optional
 
 __all__ = ["main", "build_parser"]
 
@@ -46,16 +50,87 @@ def build_parser() -> argparse.ArgumentParser:
                    help=f"run only these cases (default: all of {', '.join(CASES)})")
     p.add_argument("--no-pdf", action="store_true", help="write PNG figures only")
     p.add_argument("--no-figures", action="store_true", help="write the summaries only")
-    p.add_argument("--jobs", type=int, default=None, metavar="N",
+    p.add_argument("--jobs", type=_positive_int, default=None, metavar="N",
                    help="processes drawing the figures in parallel (default: 1)")
     p.add_argument("--no-progress", action="store_true", help="no progress bars")
     p.add_argument("-q", "--quiet", action="store_true", help="print nothing but errors")
     return parser
 
 
+def _positive_int(text: str) -> int:
+    try:
+        n = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"invalid int value: {text!r}") from None
+    if n < 1:
+        raise argparse.ArgumentTypeError(f"must be >= 1, got {n}")
+    return n
+
+
+#: The option behind each run argument, to name what the user typed in an error.
+_OPTION_OF = {"t_final_s": "--t-final", "dt_s": "--dt", "record_every": "--record-dt", "record_dt_s": "--record-dt"}
+
+
+def _option_error(e: Any, args: argparse.Namespace) -> str:
+    """A ConfigurationError about a run argument, told in terms of the option given."""
+    opt = _OPTION_OF.get(getattr(e, "param", None) or "")
+    if opt is None:
+        return str(e)
+    given = {"--t-final": args.t_final, "--dt": args.dt, "--record-dt": args.record_dt}[opt]
+    derived = ""
+    if e.param == "record_every":
+        derived = f" (gives record_every = --record-dt / --dt = {args.record_dt / args.dt:.6g} steps)"
+    return f"invalid {opt} {given:g}{derived}: {e.reason}"
+
+
+def _check_run_options(args: argparse.Namespace) -> Optional[str]:
+    """The run options as the simulator will see them, before anything runs."""
+    from ._runargs import check_memory, check_run_args
+    from .errors import ConfigurationError
+    from .paper import record_every_for
+
+    try:
+        record_every = record_every_for(args.dt, args.record_dt)
+        t_final_s, dt_s, record_every = check_run_args(args.t_final, args.dt, record_every)
+        n_cases = len(args.cases) if args.cases else 5
+        check_memory(n_cases, t_final_s, dt_s, record_every)
+    except (ConfigurationError, OverflowError) as e:
+        if isinstance(e, OverflowError):
+            return f"invalid --record-dt {args.record_dt:g} / --dt {args.dt:g}: too large a ratio"
+        return _option_error(e, args)
+    if args.t_final > 0 and args.record_dt > args.t_final:
+        return (f"invalid --record-dt {args.record_dt:g}: longer than --t-final {args.t_final:g}, only the "
+                "t = 0 sample would be recorded")
+    return None
+
+
+def _check_out_dir(out: str) -> Optional[str]:
+    """Create ``out`` if needed and check that files can be written in it."""
+    if not out.strip():
+        return "invalid --out '': must name a directory"
+    if os.path.exists(out) and not os.path.isdir(out):
+        return f"invalid --out {out}: it is a file, not a directory"
+    try:
+        os.makedirs(out, exist_ok=True)
+    except OSError as e:
+        return f"invalid --out {out}: cannot create the directory ({e.strerror or e})"
+    try:
+        fd, probe = tempfile.mkstemp(dir=out, prefix=".stratotrack-write-test-")
+        os.close(fd)
+        os.remove(probe)
+    except OSError as e:
+        return f"invalid --out {out}: cannot write in the directory ({e.strerror or e})"
+    return None
+
+
 def _paper(args) -> int:
     from .errors import ConfigurationError
     from .paper import reproduce
+
+    problem = _check_run_options(args) or _check_out_dir(args.out)
+    if problem is not None:
+        print(f"stratotrack paper: error: {problem}", file=sys.stderr)
+        return 2
 
     say = (lambda *a: None) if args.quiet else (lambda *a: print(*a, flush=True))
     formats = () if args.no_figures else (("png",) if args.no_pdf else ("png", "pdf"))
@@ -73,7 +148,7 @@ def _paper(args) -> int:
                             formats=formats, progress=not (args.no_progress or args.quiet),
                             cases=args.cases, on_done=on_done, jobs=args.jobs)
     except ConfigurationError as e:
-        print(f"stratotrack paper: error: {e}", file=sys.stderr)
+        print(f"stratotrack paper: error: {_option_error(e, args)}", file=sys.stderr)
         return 2
     cases = summary["cases"]
     say("")
@@ -81,16 +156,16 @@ def _paper(args) -> int:
         f"{'E(u) 0-10s':>11} {'E(tau)':>10}")
     for name, c in cases.items():
         tb = c["band"]["t_enter_both_s"]
-        e = c["energy"]
+        en = c["energy"]
         say(f"{name:<18} {c['status']:<10} {c['final']['position_error_m']:>12.4g} "
             f"{c['final']['attitude_error_rad']:>13.4g} {('-' if tb is None else f'{tb:.3g} s'):>10} "
-            f"{e['u']:>11.4g} {e['tau']:>10.4g}" + ("" if e["complete"] else f"  (E over 0-{e['t_end_s']:.3g} s only)"))
+            f"{en['u']:>11.4g} {en['tau']:>10.4g}" + ("" if en["complete"] else f"  (E over 0-{en['t_end_s']:.3g} s only)"))
     say(f"paper: E = {summary['paper']['energy_adaptive']:.4g} (adaptive), {summary['paper']['energy_pid']:.4g} (PID)")
     for mode, v in summary["pid_modes"].items():
         say(f"PID mode {mode}: {v['text']}")
     say(f"wrote {len(summary['files'])} files to {args.out} in {time.perf_counter() - start:.1f} s "
         f"(summary.md, summary.json, figures)")
-    failed = [n for n, c in cases.items() if c["controller"]["kind"] == "adaptive" and c["status"] != "ok"]
+    failed = [n for n, c in cases.items() if c["controller"]["adaptive"] and c["status"] != "ok"]
     if failed:
         print(f"stratotrack paper: adaptive case(s) failed: {', '.join(failed)}", file=sys.stderr)
         return 1

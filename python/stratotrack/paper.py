@@ -36,6 +36,7 @@ import numpy as np
 from .errors import SimulationError
 from .report import _verdict, summary_markdown, write_summary_json, write_summary_md  # noqa: F401 (re-exported)
 from .result import ACTUATOR_LABELS, ACTUATOR_UNITS, SimulationResult
+from .controllers import PidGains
 from .scenario import PID_MODES, THETA_LABELS, Scenario, paper_scenario
 from .simulator import DEFAULT_DT_S, Simulator
 
@@ -197,10 +198,7 @@ def _vec(a) -> List[Optional[float]]:
 
 
 def _controller_info(scn: Scenario) -> Dict[str, Any]:
-    c = scn.controller
-    if scn.controller_kind == "adaptive":
-        return {"kind": "adaptive", "k_p": c.k_p, "k_d": c.k_d, "k_z": c.k_z, "delta": c.delta}
-    return {"kind": "pid", "mode": c.mode, "K_p": list(c.k_p), "K_i": list(c.k_i), "K_d": list(c.k_d)}
+    return scn.controller.describe()
 
 
 def case_summary(run: CaseRun, times_s: Sequence[float] = DEFAULT_TIMES_S,
@@ -211,7 +209,6 @@ def case_summary(run: CaseRun, times_s: Sequence[float] = DEFAULT_TIMES_S,
     t = res.t
     pe, ae = position_error(res), attitude_error(res)
     dv = res.y - res.y_ref
-    kind = scn.controller_kind
     t_end = float(t[-1])
 
     # errors at chosen times (the recorded sample nearest to each time within the run)
@@ -245,7 +242,8 @@ def case_summary(run: CaseRun, times_s: Sequence[float] = DEFAULT_TIMES_S,
     t_e = min(float(energy_t_s), t_end)
     e_u = res.energy(t_e, "u")
     e_tau = res.energy(t_e, "tau")
-    paper_e = PAPER_ENERGY[kind]
+    # the paper prints E for its adaptive controller and its PID only
+    paper_e = PAPER_ENERGY.get(scn.controller.kind)
 
     converged = run.error is None and t_both is not None
     return {
@@ -295,8 +293,8 @@ def case_summary(run: CaseRun, times_s: Sequence[float] = DEFAULT_TIMES_S,
             "u": _f(e_u),
             "tau": _f(e_tau),
             "paper": paper_e,
-            "u_over_paper": _f(e_u / paper_e),
-            "tau_over_paper": _f(e_tau / paper_e),
+            "u_over_paper": None if paper_e is None else _f(e_u / paper_e),
+            "tau_over_paper": None if paper_e is None else _f(e_tau / paper_e),
         },
     }
 
@@ -311,22 +309,26 @@ def summarize(runs: Dict[str, CaseRun], times_s: Sequence[float] = DEFAULT_TIMES
     cases = {name: case_summary(r, times_s, position_band_m, attitude_band_rad, energy_t_s)
              for name, r in runs.items()}
     any_run = next(iter(runs.values()))
+    # controller roles from the controllers' types: the PID modes get a verdict each; every
+    # adaptive controller is compared with every converging PID mode
+    is_pid = {name: isinstance(r.scenario.controller, PidGains) for name, r in runs.items()}
+    is_adaptive = {name: r.scenario.controller.estimates_theta for name, r in runs.items()}
     pid_modes = {}
     for name, c in cases.items():
-        if c["controller"]["kind"] == "pid":
+        if is_pid[name]:
             pid_modes[c["controller"]["mode"]] = {
                 "case": name,
                 "outcome": "diverges" if c["status"] != "ok" else ("converges" if c["converged"] else "does not converge"),
                 "text": _verdict(c),
             }
-    converging_pid = [c for c in cases.values() if c["controller"]["kind"] == "pid" and c["converged"]]
+    converging_pid = [c for name, c in cases.items() if is_pid[name] and c["converged"]]
 
     def inf(v):
         return math.inf if v is None else v
 
     comparison = []
     for name, c in cases.items():
-        if c["controller"]["kind"] != "adaptive":
+        if not is_adaptive[name]:
             continue
         for p in converging_pid:
             ta, tp = inf(c["band"]["t_enter_both_s"]), inf(p["band"]["t_enter_both_s"])

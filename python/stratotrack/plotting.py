@@ -103,13 +103,9 @@ def _new_axes(ax, nrows: int, ncols: int, figsize, sharex: bool = True, **subplo
 
 def _title(res: SimulationResult) -> str:
     s = res.scenario
-    c = s.controller
-    if s.controller_kind == "adaptive":
-        gains = rf"$k_p$ = {c.k_p:g}, $k_d$ = {c.k_d:g}, $k_z$ = {c.k_z:g}, $\delta$ = {c.delta:g}"
-    else:
-        gains = f"PID, output mode '{c.mode}'"
+    gains = "" if s is None else ": " + s.controller.label(math=True)
     tail = "" if res.success else f"  [stopped at t = {res.t[-1]:.3g} s]"
-    return f"{s.name}: {gains}{tail}"
+    return f"{res.name}{gains}{tail}"
 
 
 def _mark_stop(ax, res: SimulationResult, y=None) -> None:
@@ -121,10 +117,10 @@ def _mark_stop(ax, res: SimulationResult, y=None) -> None:
 
 def _case_items(results: Results) -> List[Tuple[str, SimulationResult]]:
     if isinstance(results, SimulationResult):
-        return [(results.scenario.name, results)]
+        return [(results.name, results)]
     if isinstance(results, Mapping):
         return list(results.items())
-    return [(r.scenario.name, r) for r in results]
+    return [(r.name, r) for r in results]
 
 
 def _style(name: str, i: int) -> dict:
@@ -149,7 +145,8 @@ def _thin(res: SimulationResult) -> SimulationResult:
         idx = np.append(idx, res.n - 1)
     arrays = {name: getattr(res, name)[idx] for name in
               ("t", "x", "y", "x_ref", "y_ref", "z1", "z2", "theta_est", "u", "tau")}
-    return SimulationResult(arrays, res.scenario, res.dt_s, res.record_every * k, res.wall_time_s, res.status)
+    return SimulationResult(arrays, res.scenario, res.dt_s, res.record_every * k, res.wall_time_s, res.status,
+                            t_final_s=res.t_final_s, name=res.name)
 
 
 def _positive(a: np.ndarray) -> np.ndarray:
@@ -217,10 +214,10 @@ def plot_path_3d(res: SimulationResult, ax=None, label: Optional[str] = None, re
         if getattr(ax, "name", "") != "3d":
             raise ValueError("invalid ax: plot_path_3d needs a 3-D Axes (projection='3d')")
     res = _thin(res)
-    items = [(label or res.scenario.name, res)] + [(n, _thin(r)) for n, r in
+    items = [(label or res.name, res)] + [(n, _thin(r)) for n, r in
                                                    (_case_items(others) if others is not None else [])]
     for i, (name, r) in enumerate(items):
-        st = _style(r.scenario.name, i)
+        st = _style(r.name, i)
         st["lw"] = st.get("lw", 1.2) + 0.8
         ax.plot(r.x[:, 3], r.x[:, 4], -r.x[:, 5], label=f"airship ({name})", **st)
         if i == 0:

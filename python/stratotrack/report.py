@@ -69,9 +69,7 @@ def summary_markdown(summary: Dict[str, Any]) -> str:
     for n in names:
         c = cases[n]
         ctl = c["controller"]
-        desc = (f"adaptive, k_p = {ctl['k_p']:g}, k_d = {ctl['k_d']:g}, k_z = {ctl['k_z']:g}, delta = {ctl['delta']:g}"
-                if ctl["kind"] == "adaptive" else f"PID, output mode `{ctl['mode']}`")
-        w(f"| `{n}` | {desc} | {_verdict(c)} |")
+        w(f"| `{n}` | {ctl['label']} | {_verdict(c)} |")
     w("")
 
     rows = [

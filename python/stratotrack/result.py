@@ -15,11 +15,14 @@ Arrays (n samples, t starting at 0 s):
 
 from __future__ import annotations
 
+import os
+import zipfile
 from typing import Any, Dict, Optional, Tuple
 
 import numpy as np
 
 from . import _core
+from ._checks import _err
 from .scenario import THETA_LABELS, Scenario
 
 __all__ = ["SimulationResult", "STATE_LABELS", "RATE_LABELS", "U_LABELS", "ACTUATOR_LABELS"]
@@ -32,6 +35,9 @@ U_LABELS: Tuple[str, ...] = ("u1", "u2", "u3", "u4", "u5", "u6")
 ACTUATOR_LABELS: Tuple[str, ...] = ("F_1", "F_2", "mu_1", "mu_2", "delta_R", "delta_E")
 ACTUATOR_UNITS: Tuple[str, ...] = ("N", "N", "rad", "rad", "-", "-")
 ARRAY_NAMES: Tuple[str, ...] = ("t", "x", "y", "x_ref", "y_ref", "z1", "z2", "theta_est", "u", "tau")
+#: Columns of each recorded array (``t`` is one-dimensional).
+ARRAY_WIDTHS: Dict[str, int] = {"t": 0, "x": 6, "y": 6, "x_ref": 6, "y_ref": 6, "z1": 6, "z2": 6,
+                                "theta_est": 8, "u": 6, "tau": 6}
 
 
 class SimulationResult:
@@ -43,8 +49,9 @@ class SimulationResult:
     u_labels = U_LABELS
     actuator_labels = ACTUATOR_LABELS
 
-    def __init__(self, arrays: Dict[str, np.ndarray], scenario: Scenario, dt_s: float, record_every: int,
-                 wall_time_s: float = float("nan"), status: str = "ok"):
+    def __init__(self, arrays: Dict[str, np.ndarray], scenario: Optional[Scenario], dt_s: float, record_every: int,
+                 wall_time_s: float = float("nan"), status: str = "ok", t_final_s: Optional[float] = None,
+                 name: Optional[str] = None):
         self.t = arrays["t"]
         self.x = arrays["x"]
         self.y = arrays["y"]
@@ -54,15 +61,19 @@ class SimulationResult:
         self.z2 = arrays["z2"]
         self.theta_est = arrays["theta_est"]
         self.u = arrays["u"]
-        self.tau = arrays["tau"] if "tau" in arrays else arrays["raw"]
+        self.tau = arrays["tau"]
+        #: The scenario that was run; None for a result read from a file without one.
         self.scenario = scenario
+        #: The requested horizon (s), if known; ``t[-1]`` is the last recorded sample.
+        self.t_final_s = None if t_final_s is None else float(t_final_s)
+        self._name = name
         self.dt_s = float(dt_s)
         self.record_every = int(record_every)
         self.wall_time_s = float(wall_time_s)
         #: "ok", or the message of the error that stopped the run early.
         self.status = status
         #: The exception that stopped the run early (batch runs), else None.
-        self.error = None
+        self.error: Optional[BaseException] = None
 
     # ------------------------------------------------------------------ derived signals
     @property
@@ -74,9 +85,22 @@ class SimulationResult:
         return int(self.t.shape[0])
 
     @property
+    def name(self) -> str:
+        """The scenario's name (also kept for a result read from a file)."""
+        if self.scenario is not None:
+            return self.scenario.name
+        return self._name if self._name is not None else "unknown"
+
+    def _scenario(self, what: str) -> Scenario:
+        if self.scenario is None:
+            raise ValueError(f"{what} needs the scenario, which this result does not have (read from a file "
+                             "without it): pass it, SimulationResult.from_npz(path, scenario=...)")
+        return self.scenario
+
+    @property
     def theta_true(self) -> np.ndarray:
         """True parameter vector of the plant (8,)."""
-        return np.asarray(self.scenario.plant.theta())
+        return np.asarray(self._scenario("theta_true").plant.theta())
 
     @property
     def actuators(self) -> np.ndarray:
@@ -126,8 +150,12 @@ class SimulationResult:
         return cols
 
     def to_dataframe(self):
-        """A pandas DataFrame indexed by ``t`` with one labelled column per signal."""
-        import pandas as pd
+        """A pandas DataFrame indexed by ``t`` with one labelled column per signal (needs
+        pandas: ``pip install "stratotrack[pandas]"``)."""
+        try:
+            import pandas as pd
+        except ImportError:
+            raise ImportError('to_dataframe() needs pandas, which is not installed: pip install "stratotrack[pandas]"') from None
 
         cols = self.columns()
         t = cols.pop("t")
@@ -141,18 +169,59 @@ class SimulationResult:
         np.savetxt(path, data, delimiter=",", header=",".join(names), comments="", fmt="%.17g")
 
     def to_npz(self, path) -> None:
-        """Write the arrays and the run settings to a ``.npz`` file (see :meth:`from_npz`)."""
-        np.savez(path, **self.to_dict(), dt_s=self.dt_s, record_every=self.record_every, status=self.status)
+        """Write the arrays and the run settings to a ``.npz`` file (see :meth:`from_npz`).
+        The scenario itself is not stored, only its name."""
+        np.savez(path, **self.to_dict(), dt_s=self.dt_s, record_every=self.record_every, status=self.status,
+                 name=self.name, t_final_s=np.nan if self.t_final_s is None else self.t_final_s)
 
     @classmethod
     def from_npz(cls, path, scenario: Optional[Scenario] = None) -> "SimulationResult":
-        """Read a file written by :meth:`to_npz` (the scenario is not stored; pass it)."""
-        from .scenario import paper_scenario
+        """Read a file written by :meth:`to_npz`, checking every array (name, dtype, shape,
+        length, finiteness) on load; a file that is missing something, truncated, corrupted
+        or not such a file raises a ``ConfigurationError`` (``param = "path"``) naming the
+        file and the array. The file holds no scenario: ``scenario`` is attached as given
+        (``None``: the result has no scenario; ``theta_true`` then needs one)."""
+        if scenario is not None and not isinstance(scenario, Scenario):
+            raise _err("scenario", scenario, "must be a stratotrack.Scenario or None")
+        where = os.fspath(path) if isinstance(path, (str, bytes, os.PathLike)) else repr(path)
 
-        with np.load(path) as f:
-            arrays = {name: f[name] for name in ARRAY_NAMES}
-            return cls(arrays, scenario or paper_scenario("A"), float(f["dt_s"]), int(f["record_every"]),
-                       status=str(f["status"]))
+        def bad(reason: str) -> Exception:
+            return _err("path", where, f"not a stratotrack result file: {reason}")
+
+        try:
+            f = np.load(path, allow_pickle=False)
+        except FileNotFoundError:
+            raise
+        except (OSError, ValueError, EOFError, zipfile.BadZipFile) as e:
+            raise bad(f"cannot be read as .npz ({type(e).__name__}: {e})") from None
+        if not isinstance(f, np.lib.npyio.NpzFile):
+            raise bad("holds a single array, not an .npz archive")
+        with f:
+            try:
+                arrays = {name: _load_array(f, name, bad) for name in ARRAY_NAMES}
+                dt_s = float(_load_scalar(f, "dt_s", "f", bad))
+                record_every = int(_load_scalar(f, "record_every", "i", bad))
+                status = str(_load_scalar(f, "status", "U", bad))
+                name = str(_load_scalar(f, "name", "U", bad)) if "name" in f.files else None
+                t_final = float(_load_scalar(f, "t_final_s", "f", bad)) if "t_final_s" in f.files else float("nan")
+            except (OSError, ValueError, EOFError, zipfile.BadZipFile, KeyError) as e:
+                raise bad(f"truncated or corrupted ({type(e).__name__}: {e})") from None
+        n = arrays["t"].shape[0]
+        for arr_name in ARRAY_NAMES:
+            a = arrays[arr_name]
+            w = ARRAY_WIDTHS[arr_name]
+            want = (n,) if w == 0 else (n, w)
+            if a.shape != want:
+                raise bad(f"array {arr_name!r} has shape {a.shape}, expected {want} (n = len(t) = {n})")
+            if not np.isfinite(a).all():
+                raise bad(f"array {arr_name!r} holds NaN or infinite values")
+        t = arrays["t"]
+        if n and (t[0] != 0.0 or not np.all(np.diff(t) > 0)):
+            raise bad("array 't' must start at 0 and increase")
+        if not (dt_s > 0.0 and np.isfinite(dt_s)) or record_every < 1:
+            raise bad(f"dt_s = {dt_s!r} and record_every = {record_every!r} must be positive")
+        return cls(arrays, scenario, dt_s, record_every, status=status,
+                   t_final_s=t_final if np.isfinite(t_final) else None, name=name)
 
     # ------------------------------------------------------------------ display
     def plot(self, **kwargs):
@@ -162,17 +231,29 @@ class SimulationResult:
         return plot_overview(self, **kwargs)
 
     def summary(self) -> Dict[str, Any]:
-        return {
-            "scenario": self.scenario.name,
+        """Status and final errors. ``t_end_s`` is the last recorded sample; the ``final_*``
+        errors are taken there. When the recording cadence left only the t = 0 sample of a
+        run that went further, there is no final state: they are NaN and ``note`` says why."""
+        out: Dict[str, Any] = {
+            "scenario": self.name,
             "status": self.status,
             "t_end_s": float(self.t[-1]) if self.n else 0.0,
+            "t_final_s": self.t_final_s,
             "final_attitude_error_rad": float(np.max(np.abs(self.z1[-1, :3]))) if self.n else float("nan"),
             "final_position_error_m": float(np.linalg.norm(self.z1[-1, 3:])) if self.n else float("nan"),
         }
+        simulated = self.t_final_s if self.success else (self.error.t_s if getattr(self.error, "t_s", None) else None)
+        if self.n == 1 and simulated is not None and simulated > 0.0:
+            out["final_attitude_error_rad"] = out["final_position_error_m"] = float("nan")
+            out["note"] = (f"only the t = 0 sample was recorded (record_every = {self.record_every} steps of "
+                           f"{self.dt_s:g} s, the run simulated {simulated:g} s): no final state; record more often")
+        elif self.n == 0:
+            out["note"] = "nothing was recorded"
+        return out
 
     def __repr__(self) -> str:
         span = f"t = 0 .. {self.t[-1]:g} s" if self.n else "empty"
-        return f"<SimulationResult {self.scenario.name!r}: {self.n} samples, {span}, dt = {self.dt_s:g} s, status: {self.status}>"
+        return f"<SimulationResult {self.name!r}: {self.n} samples, {span}, dt = {self.dt_s:g} s, status: {self.status}>"
 
     def __eq__(self, other) -> bool:
         if not isinstance(other, SimulationResult):
@@ -181,3 +262,24 @@ class SimulationResult:
             self.dt_s == other.dt_s and self.record_every == other.record_every
 
     __hash__ = None  # type: ignore[assignment]
+
+
+def _load_array(f: Any, name: str, bad: Any) -> np.ndarray:
+    """Array ``name`` of an open .npz file, float64, or the error naming it."""
+    if name not in f.files:
+        raise bad(f"array {name!r} is missing (holds {sorted(f.files)[:12]})")
+    a = f[name]
+    if a.dtype.kind not in "fiu":
+        raise bad(f"array {name!r} has dtype {a.dtype}, expected float64")
+    return np.ascontiguousarray(a, dtype=np.float64)
+
+
+def _load_scalar(f: Any, name: str, kinds: str, bad: Any) -> Any:
+    """Scalar entry ``name`` of an open .npz file (numpy dtype kind in ``kinds``)."""
+    if name not in f.files:
+        raise bad(f"entry {name!r} is missing")
+    a = f[name]
+    ok = a.dtype.kind in kinds or (kinds == "f" and a.dtype.kind in "iu")
+    if a.shape != () or not ok:
+        raise bad(f"entry {name!r} must be a scalar of kind {kinds!r}, got shape {a.shape} dtype {a.dtype}")
+    return a[()]

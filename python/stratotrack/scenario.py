@@ -21,9 +21,11 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass, field
-from typing import Optional, Tuple, Union
+from typing import Any, Dict, Optional, Tuple, Union
 
-from .errors import ConfigurationError
+from . import _core
+from ._checks import _coerce, _err, _real, _repr, _vec  # noqa: F401 (_real, _repr: used by other modules)
+from .controllers import CONTROLLER_TYPES, PID_MODES, AdaptiveGains, ControllerGains, PidGains
 
 __all__ = [
     "AirshipParams",
@@ -53,57 +55,6 @@ THETA_LABELS: Tuple[str, ...] = (
     "m x_g",
     "m z_g",
 )
-PID_MODES: Tuple[str, ...] = ("actuator", "force", "acceleration")
-
-
-def _repr(value) -> str:
-    """``repr(value)``, never raising and at most ~100 characters."""
-    try:
-        r = repr(value)
-    except Exception:  # e.g. an int too large for str() on Python >= 3.11
-        r = f"<unprintable {type(value).__name__}>"
-    return r if len(r) <= 100 else r[:97] + "..."
-
-
-def _err(param: str, value, reason: str) -> ConfigurationError:
-    text = _repr(value)
-    e = ConfigurationError(f"invalid {param} = {text}: {reason}")
-    e.param, e.value, e.reason = param, text, reason
-    return e
-
-
-def _real(param: str, v) -> float:
-    if isinstance(v, (str, bytes)) or isinstance(v, bool):
-        raise _err(param, v, "must be a real number")
-    try:
-        f = float(v)
-    except (TypeError, ValueError):
-        raise _err(param, v, "must be a real number") from None
-    except OverflowError:
-        raise _err(param, v, "must be finite (too large for a float)") from None
-    if not math.isfinite(f):
-        raise _err(param, v, "must be finite")
-    return f
-
-
-def _vec(param: str, v, n: int) -> Tuple[float, ...]:
-    if isinstance(v, (str, bytes)):
-        raise _err(param, v, f"must be a sequence of {n} numbers")
-    try:
-        items = list(v)
-    except TypeError:
-        raise _err(param, v, f"must be a sequence of {n} numbers") from None
-    if len(items) != n:
-        raise _err(param, v, f"must have exactly {n} entries, got {len(items)}")
-    return tuple(_real(f"{param}[{i}]", x) for i, x in enumerate(items))
-
-
-def _coerce(obj, prefix: str, scalars=(), vectors=()) -> None:
-    """Convert fields in place (frozen dataclass) to floats / tuples of floats."""
-    for name in scalars:
-        object.__setattr__(obj, name, _real(f"{prefix}.{name}", getattr(obj, name)))
-    for name, n in vectors:
-        object.__setattr__(obj, name, _vec(f"{prefix}.{name}", getattr(obj, name), n))
 
 
 @dataclass(frozen=True)
@@ -252,45 +203,6 @@ class Fourier:
 
 
 @dataclass(frozen=True)
-class AdaptiveGains:
-    """Gains of the adaptive controller (spec section 6): ``k_p, k_d, k_z > 0``,
-    ``delta >= 1/k_d`` and ``k_z^2 - k_z k_d + k_p != 0``. Defaults: the paper's set A."""
-
-    k_p: float = 3.0
-    k_d: float = 3.0
-    k_z: float = 10.0
-    delta: float = 100.0
-
-    def __post_init__(self):
-        _coerce(self, "gains", ("k_p", "k_d", "k_z", "delta"))
-
-    def to_config(self) -> dict:
-        return {"kind": "adaptive", "k_p": self.k_p, "k_d": self.k_d, "k_z": self.k_z, "delta": self.delta}
-
-
-@dataclass(frozen=True)
-class PidGains:
-    """PID baseline (spec section 7), diagonal gains (attitude block first), the paper's values.
-
-    ``mode`` says how u_pid drives the airship: ``"actuator"`` (u = u_pid, the paper read
-    literally), ``"force"`` (body wrench ``R^T u_pid``) or ``"acceleration"`` (computed torque
-    with the nominal parameters thetahat(0); the default, and the mode that converges)."""
-
-    k_p: Tuple[float, ...] = (15.0, 15.0, 15.0, 2.4, 2.4, 2.4)
-    k_i: Tuple[float, ...] = (7.2, 7.2, 7.2, 5.6, 5.6, 5.6)
-    k_d: Tuple[float, ...] = (212.0, 212.0, 212.0, 16.0, 16.0, 16.0)
-    mode: str = "acceleration"
-
-    def __post_init__(self):
-        _coerce(self, "pid", (), (("k_p", 6), ("k_i", 6), ("k_d", 6)))
-        if self.mode not in PID_MODES:
-            raise _err("controller.mode", self.mode, f"must be one of {PID_MODES}")
-
-    def to_config(self) -> dict:
-        return {"kind": "pid", "k_p": self.k_p, "k_i": self.k_i, "k_d": self.k_d, "mode": self.mode}
-
-
-@dataclass(frozen=True)
 class InitialState:
     """Initial plant state: attitude (rad), position (m, NED), body rates (rad/s), body
     velocity (m/s). Defaults: the paper's (spec section 8)."""
@@ -325,7 +237,8 @@ class Limits:
         return {f.name: getattr(self, f.name) for f in dataclasses.fields(self)}
 
 
-Controller = Union[AdaptiveGains, PidGains]
+#: Any controller configuration (the registry is ``controllers.CONTROLLER_TYPES``).
+Controller = ControllerGains
 Trajectory = Union[Helix, Line, Fourier]
 
 
@@ -354,7 +267,7 @@ class Scenario:
         for fname, types in (
             ("plant", AirshipParams),
             ("trajectory", (Helix, Line, Fourier)),
-            ("controller", (AdaptiveGains, PidGains)),
+            ("controller", CONTROLLER_TYPES),
             ("initial", InitialState),
             ("limits", Limits),
         ):
@@ -369,14 +282,31 @@ class Scenario:
         if not isinstance(self.name, str):
             raise _err("name", self.name, "must be a string")
         object.__setattr__(self, "theta_hat0", _vec("theta_hat0", self.theta_hat0, 8))
-        # Whole-scenario validation by the core (ranges, gains, reference at t = 0).
-        from . import _core
+        # Whole-scenario validation by the core (ranges, gains, reference at t = 0). The
+        # validated core simulator is kept: Simulator(scn) and run_batch reuse it instead of
+        # building (and validating) it again.
+        object.__setattr__(self, "_core", _core.Simulator(self.to_config()))
 
-        _core.Simulator(self.to_config())
+    def _core_simulator(self) -> _core.Simulator:
+        """The core simulator of this scenario, built once (again after unpickling)."""
+        sim = self.__dict__.get("_core")
+        if sim is None:
+            sim = _core.Simulator(self.to_config())
+            object.__setattr__(self, "_core", sim)
+        return sim
+
+    def __getstate__(self) -> Dict[str, Any]:
+        # the core simulator does not pickle; it is rebuilt on first use
+        return {k: v for k, v in self.__dict__.items() if k != "_core"}
+
+    def __setstate__(self, state: Dict[str, Any]) -> None:
+        self.__dict__.update(state)
 
     @property
     def controller_kind(self) -> str:
-        return "adaptive" if isinstance(self.controller, AdaptiveGains) else "pid"
+        """The controller's ``kind`` key (``"adaptive"``, ``"pid"``), for display and files;
+        code asks the controller's class (``scn.controller.estimates_theta``, ...)."""
+        return self.controller.kind
 
     def theta_true(self) -> Tuple[float, ...]:
         return self.plant.theta()

@@ -14,15 +14,14 @@ from typing import Callable, Optional, Union
 
 import numpy as np
 
-from . import _core
+from . import batch
+from ._checks import _err
 from ._progress import ProgressBar
+from ._runargs import DEFAULT_DT_S, check_memory, check_run_args
 from .result import SimulationResult
-from .scenario import Scenario, _err, _real, paper_scenario
+from .scenario import Scenario, paper_scenario
 
 __all__ = ["Simulator", "DEFAULT_DT_S"]
-
-#: Documented default step (s): see docs/step-size.md.
-DEFAULT_DT_S = 1e-3
 
 Progress = Union[bool, Callable[[int, int], None], None]
 
@@ -40,7 +39,7 @@ class Simulator:
         if not isinstance(scenario, Scenario):
             raise _err("scenario", scenario, "must be a stratotrack.Scenario")
         self.scenario = scenario
-        self._core = _core.Simulator(scenario.to_config())
+        self._core = scenario._core_simulator()  # validated when the scenario was built
 
     @property
     def n_states(self) -> int:
@@ -55,7 +54,8 @@ class Simulator:
         ``progress``: ``True`` for a text progress bar on stderr, or a callable
         ``f(steps_done, steps_total)`` called about 100 times per run.
         """
-        t_final_s, dt_s, record_every = _check_run_args(t_final_s, dt_s, record_every)
+        t_final_s, dt_s, record_every = check_run_args(t_final_s, dt_s, record_every)
+        check_memory(1, t_final_s, dt_s, record_every)
         cb = ProgressBar(self.scenario.name) if progress is True else (progress or None)
         if cb is not None and not callable(cb):
             raise _err("progress", progress, "must be a bool or a callable")
@@ -63,7 +63,7 @@ class Simulator:
         arrays, err = self._core.run(t_final_s, dt_s, record_every, cb)
         wall = time.perf_counter() - start
         res = SimulationResult(arrays, self.scenario, dt_s, record_every, wall,
-                               "ok" if err is None else str(err))
+                               "ok" if err is None else str(err), t_final_s=t_final_s)
         if err is not None:
             err.partial = res
             raise err
@@ -71,39 +71,18 @@ class Simulator:
 
     def states(self, t_final_s: float, dt_s: float = DEFAULT_DT_S) -> np.ndarray:
         """Every closed-loop state at every step, (n_steps + 1, n_states) (diagnostics)."""
-        t_final_s, dt_s, _ = _check_run_args(t_final_s, dt_s, 1)
+        t_final_s, dt_s, _ = check_run_args(t_final_s, dt_s, 1)
         return self._core.states(t_final_s, dt_s)
 
     @staticmethod
     def run_batch(scenarios, t_final_s: float = 100.0, dt_s: float = DEFAULT_DT_S, record_every: int = 100,
                   threads=None, progress: Progress = False):
         """Run many scenarios in parallel: see :func:`stratotrack.run_batch`."""
-        from .batch import run_batch
-
-        return run_batch(scenarios, t_final_s, dt_s, record_every, threads, progress)
+        return batch.run_batch(scenarios, t_final_s, dt_s, record_every, threads, progress)
 
     def __repr__(self) -> str:
         return f"<stratotrack.Simulator {self.scenario.name!r}, {self.n_states} states>"
 
 
-#: Largest accepted ``record_every`` (the core takes a signed 64-bit integer).
-_MAX_RECORD_EVERY = 2**63 - 1
-
-
-def _check_run_args(t_final_s, dt_s, record_every):
-    """Types and basic ranges of the run arguments; the core checks the rest (whole number of
-    steps, step and sample limits)."""
-
-    if isinstance(record_every, bool) or not isinstance(record_every, (int, np.integer)):
-        raise _err("record_every", record_every, "must be an integer >= 1")
-    record_every = int(record_every)
-    if not 1 <= record_every <= _MAX_RECORD_EVERY:
-        raise _err("record_every", record_every, f"must be an integer in [1, {_MAX_RECORD_EVERY}]")
-    t_final_s, dt_s = _real("t_final_s", t_final_s), _real("dt_s", dt_s)
-    if not dt_s > 0.0:
-        raise _err("dt_s", dt_s, "must be > 0")
-    if not t_final_s >= 0.0:
-        raise _err("t_final_s", t_final_s, "must be >= 0")
-    if t_final_s > 0.0 and t_final_s / dt_s < 0.5:
-        raise _err("t_final_s", t_final_s, f"is shorter than half a step dt_s = {dt_s!r}: the run would take no step")
-    return t_final_s, dt_s, record_every
+# Former name, kept for code that imported it from here.
+_check_run_args = check_run_args

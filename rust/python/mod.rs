@@ -7,6 +7,7 @@
 //! boundary: every entry point runs inside `catch_unwind` and turns a panic into
 //! `stratotrack.errors.InternalError`.
 
+mod cancel;
 mod config;
 mod errors;
 mod simulator;
@@ -25,7 +26,15 @@ mod _core {
         m.add("__version__", env!("CARGO_PKG_VERSION"))?;
         m.add("ADAPTIVE_STATES", crate::simulator::ADAPTIVE_N)?;
         m.add("PID_STATES", crate::simulator::PID_N)?;
+        super::cancel::install_sigint_handler();
         Ok(())
+    }
+
+    /// Stop every run in progress, in every thread (each ends with `KeyboardInterrupt`
+    /// within a few thousand steps); runs started afterwards are not affected.
+    #[pyfunction]
+    fn cancel_runs() {
+        super::cancel::request();
     }
 
     /// Actuator outputs of Remark 3 for an (n, 6) array of u: (n, 6) array of

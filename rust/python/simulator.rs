@@ -1,16 +1,19 @@
 //! `stratotrack._core.Simulator`: a frozen wrapper around the core
 //! [`Simulator`](crate::simulator::Simulator). Runs copy their inputs, release the GIL, check
-//! for Ctrl-C every few thousand steps and return `(arrays, error)` so that the Python layer can
-//! attach the part recorded before a failure to the exception it raises.
+//! for Ctrl-C and cancellation (in any thread, [`super::cancel`]) every few thousand steps and
+//! return `(arrays, error)` so that the Python layer can attach the part recorded before a
+//! failure to the exception it raises.
 
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::exceptions::PyKeyboardInterrupt;
+use pyo3::types::PyList;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
+use super::cancel::Token;
 use super::errors::{internal, panic_text, to_pyerr};
 use crate::error::SimError;
 use crate::simulator::{Record, RunConfig, RunResult, Simulator};
@@ -46,7 +49,7 @@ fn record_dict<'py>(py: Python<'py>, r: Record) -> PyResult<Bound<'py, PyDict>> 
     d.set_item("z2", array2(py, r.z2, n, 6)?)?;
     d.set_item("theta_est", array2(py, r.theta_est, n, 8)?)?;
     d.set_item("u", array2(py, r.u, n, 6)?)?;
-    d.set_item("raw", array2(py, r.raw, n, 6)?)?;
+    d.set_item("tau", array2(py, r.raw, n, 6)?)?;
     Ok(d)
 }
 
@@ -62,11 +65,18 @@ fn run_detached(
     let total = cfg.n_steps().unwrap_or(0);
     let every = (total / 100).max(1);
     let mut next_progress = every;
+    let token = Token::new(py);
     let outcome = py.detach(|| {
         catch_unwind(AssertUnwindSafe(|| {
             let mut hook = |done: usize, n: usize| -> Result<(), SimError> {
                 Python::attach(|py| {
-                    let r = py.check_signals().and_then(|_| match &progress {
+                    let r = py.check_signals().and_then(|_| {
+                        if token.cancelled(py) {
+                            return Err(PyKeyboardInterrupt::new_err("cancelled"));
+                        }
+                        Ok(())
+                    });
+                    let r = r.and_then(|_| match &progress {
                         Some(cb) if done >= next_progress || done == n => {
                             next_progress = done + every;
                             cb.call1(py, (done, n)).map(|_| ())
@@ -379,6 +389,7 @@ pub fn run_batch<'py>(
     cfg.n_steps().map_err(|e| to_pyerr(py, &e))?;
     let refs: Vec<&Simulator> = sims.iter().map(|s| &s.get().inner).collect();
     let total = refs.len();
+    let token = Token::new(py);
     let cancel = AtomicBool::new(false);
     let done = AtomicUsize::new(0);
     let mut py_err: Option<PyErr> = None;
@@ -397,7 +408,13 @@ pub fn run_batch<'py>(
                         return;
                     }
                     let n = done.load(Ordering::Relaxed);
-                    let r = py.check_signals().and_then(|_| match &progress {
+                    let r = py.check_signals().and_then(|_| {
+                        if token.cancelled(py) {
+                            return Err(PyKeyboardInterrupt::new_err("cancelled"));
+                        }
+                        Ok(())
+                    });
+                    let r = r.and_then(|_| match &progress {
                         Some(cb) if n != reported => {
                             reported = n;
                             cb.call1(py, (n, total)).map(|_| ())
@@ -422,10 +439,11 @@ pub fn run_batch<'py>(
         Ok(Err(e)) => return Err(to_pyerr(py, &e)),
         Ok(Ok(r)) => r,
     };
-    if let Some(e) = py_err {
-        return Err(e);
-    }
-    results
+    let finished = results
+        .iter()
+        .filter(|r| !matches!(r.error, Some(SimError::Interrupted { .. })))
+        .count();
+    let items = results
         .into_iter()
         .map(|res| {
             let err = res
@@ -434,5 +452,19 @@ pub fn run_batch<'py>(
                 .map(|e| to_pyerr(py, e).into_value(py).into_any());
             Ok((record_dict(py, res.record)?, err))
         })
-        .collect()
+        .collect::<PyResult<Vec<_>>>()?;
+    let Some(e) = py_err else { return Ok(items) };
+    // Stopped by Ctrl-C, a cancellation or the progress callback: raise, with every result
+    // (finished runs complete, the others partial) on the exception's `results`.
+    let e = if e.is_instance_of::<PyKeyboardInterrupt>(py) {
+        PyKeyboardInterrupt::new_err(format!(
+            "batch interrupted: {finished} of {total} runs had finished (their results are on .partial)"
+        ))
+    } else {
+        e
+    };
+    let list = PyList::new(py, items)?;
+    // An exception type that refuses new attributes is raised without the results.
+    let _ = e.value(py).setattr("results", list);
+    Err(e)
 }
