@@ -10,6 +10,7 @@ machine has available when it starts (``MemAvailable`` of ``/proc/meminfo`` on L
 
 from __future__ import annotations
 
+import math
 import os
 from typing import Any, Optional, Tuple
 
@@ -29,15 +30,16 @@ MAX_RECORD_EVERY = 2**63 - 1
 BYTES_PER_SAMPLE = 8 * (1 + 6 * 6 + 8 + 6 + 6)
 #: Most samples one batch may record in total (about 45.6 GB); ten runs at the per-run limit.
 MAX_BATCH_SAMPLES = 100_000_000
-# The core's per-run limits (rust/simulator/mod.rs MAX_STEPS, MAX_RECORDS): past them the core's
-# own error (naming dt_s or record_every) is the clearer one, so check_memory leaves them to it.
+# The core's per-run limits (rust/simulator/mod.rs MAX_STEPS, MAX_RECORDS); check_memory leaves
+# runs over them to the core's own error (naming dt_s or record_every), the clearer one.
 _CORE_MAX_STEPS = 100_000_000_000
 _CORE_MAX_RECORDS = 10_000_000
 
 
 def check_run_args(t_final_s: Any, dt_s: Any, record_every: Any) -> Tuple[float, float, int]:
-    """Types and basic ranges of the run arguments; the core checks the rest (whole number of
-    steps, step and sample limits)."""
+    """Types and ranges of the run arguments, with the core's rules (``RunConfig::n_steps`` in
+    rust/simulator/mod.rs: at most 1e11 steps, a whole number of steps) so that a caller can
+    check them before doing anything else; the core checks them again."""
     if isinstance(record_every, bool) or not isinstance(record_every, (int, np.integer)):
         raise _err("record_every", record_every, "must be an integer >= 1")
     record_every = int(record_every)
@@ -50,6 +52,11 @@ def check_run_args(t_final_s: Any, dt_s: Any, record_every: Any) -> Tuple[float,
         raise _err("t_final_s", t_final_s, "must be >= 0")
     if t_final_s > 0.0 and t_final_s / dt_s < 0.5:
         raise _err("t_final_s", t_final_s, f"is shorter than half a step dt_s = {dt_s!r}: the run would take no step")
+    n = round(t_final_s / dt_s) if t_final_s / dt_s < 1e300 else math.inf
+    if n > _CORE_MAX_STEPS:
+        raise _err("dt_s", dt_s, f"t_final_s / dt_s = {float(n):e} steps exceeds the limit {float(_CORE_MAX_STEPS):e}")
+    if abs(n * dt_s - t_final_s) > 1e-9 * max(t_final_s, dt_s):
+        raise _err("t_final_s", t_final_s, f"must be a whole number of steps dt_s = {dt_s!r} (nearest: {n * dt_s!r} s)")
     return t_final_s, dt_s, record_every
 
 

@@ -12,8 +12,12 @@
 //!   notes the epoch when it starts and stops when it has changed. A handler installed later
 //!   with `signal.signal(SIGINT, ...)` replaces this one; then only the main thread's runs see
 //!   Ctrl-C, as before.
-//! * **Shutdown.** A run stops when `threading._shutdown` began after the run started (the
-//!   interpreter is exiting and waits for the run's thread).
+//! * **Exit after Ctrl-C.** Once Ctrl-C was pressed (or [`request`] called), a run in a thread
+//!   other than the main one also stops while the interpreter shuts down
+//!   (`threading._shutdown` has begun), even one that started after the Ctrl-C, such as a task
+//!   still queued in a `ThreadPoolExecutor`, which the exiting interpreter would otherwise wait
+//!   for. Without a Ctrl-C, an exiting interpreter waits for runs in non-daemon threads as
+//!   Python always does (a script may end while its threads finish their work).
 //!
 //! [`request`] (Python: `stratotrack._core.cancel_runs()`) stops every run in progress the same
 //! way, from any thread.
@@ -42,11 +46,22 @@ fn shutting_down(py: Python<'_>) -> bool {
         .unwrap_or(false)
 }
 
+/// Whether the calling thread is Python's main thread.
+fn in_main_thread(py: Python<'_>) -> bool {
+    let check = || -> PyResult<bool> {
+        let threading = py.import("threading")?;
+        let main = threading.getattr("main_thread")?.call0()?;
+        let current = threading.getattr("current_thread")?.call0()?;
+        Ok(main.is(&current))
+    };
+    check().unwrap_or(true)
+}
+
 /// What a run notes when it starts, to tell later whether it must stop.
 #[derive(Debug, Clone, Copy)]
 pub struct Token {
     epoch: u64,
-    shutting_down: bool,
+    main_thread: bool,
 }
 
 impl Token {
@@ -54,14 +69,15 @@ impl Token {
     pub fn new(py: Python<'_>) -> Self {
         Token {
             epoch: epoch(),
-            shutting_down: shutting_down(py),
+            main_thread: in_main_thread(py),
         }
     }
 
-    /// Whether a cancellation was requested (Ctrl-C, [`request`]) or the shutdown began since
-    /// the token was taken.
+    /// Whether the run must stop: a cancellation (Ctrl-C, [`request`]) since the token was
+    /// taken, or, in a thread other than the main one, an interpreter exiting after one.
     pub fn cancelled(&self, py: Python<'_>) -> bool {
-        epoch() != self.epoch || (!self.shutting_down && shutting_down(py))
+        let now = epoch();
+        now != self.epoch || (!self.main_thread && now > 0 && shutting_down(py))
     }
 }
 
