@@ -1,20 +1,35 @@
-"""Type stubs of the native module ``stratotrack._core`` (written by hand)."""
+"""Type stubs of the native module ``stratotrack._core`` (written by hand; ``.ci/run`` checks
+them against the built module with ``python -m mypy.stubtest stratotrack._core``)."""
 
-from typing import Any, Callable, Dict, List, Optional, Tuple
+from typing import Any, Callable, Dict, List, Optional, Tuple, final
 
 import numpy as np
 import numpy.typing as npt
+
+__all__ = [
+    "run_batch",
+    "Simulator",
+    "cancel_runs",
+    "actuators",
+    "simd_build",
+    "set_baseline_only",
+    "theta_of",
+    "__version__",
+    "ADAPTIVE_STATES",
+    "PID_STATES",
+]
 
 __version__: str
 ADAPTIVE_STATES: int
 PID_STATES: int
 
-Arrays = Dict[str, npt.NDArray[np.float64]]
+_Arrays = Dict[str, npt.NDArray[np.float64]]
 
+@final
 class Simulator:
     """A validated scenario ready to run (frozen; safe to share between threads)."""
 
-    def __init__(self, config: Dict[str, Any]) -> None: ...
+    def __new__(cls, config: Dict[str, Any]) -> "Simulator": ...
     @property
     def n_states(self) -> int: ...
     @property
@@ -25,7 +40,7 @@ class Simulator:
         dt_s: float,
         record_every: int = 1,
         progress: Optional[Callable[[int, int], Any]] = None,
-    ) -> Tuple[Arrays, Optional[BaseException]]: ...
+    ) -> Tuple[_Arrays, Optional[BaseException]]: ...
     def states(self, t_final_s: float, dt_s: float) -> npt.NDArray[np.float64]: ...
     def time_run(self, t_final_s: float, dt_s: float, record_every: int = 1, repeats: int = 5) -> float: ...
 
@@ -36,8 +51,9 @@ def run_batch(
     record_every: int = 1,
     threads: Optional[int] = None,
     progress: Optional[Callable[[int, int], Any]] = None,
-) -> List[Tuple[Arrays, Optional[BaseException]]]: ...
+) -> List[Tuple[_Arrays, Optional[BaseException]]]: ...
 def actuators(u: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]: ...
 def theta_of(params: Dict[str, Any]) -> List[float]: ...
 def simd_build() -> str: ...
 def set_baseline_only(on: bool) -> None: ...
+def cancel_runs() -> None: ...

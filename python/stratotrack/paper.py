@@ -26,6 +26,7 @@ Metrics (all computed from the recorded arrays, see :func:`case_summary`):
 
 from __future__ import annotations
 
+import functools
 import math
 import os
 from dataclasses import dataclass
@@ -65,7 +66,7 @@ __all__ = [
 CASES: Dict[str, Callable[[], Scenario]] = {
     "adaptive-A": lambda: paper_scenario("A"),
     "adaptive-B": lambda: paper_scenario("B"),
-    **{f"pid-{m}": (lambda m=m: paper_scenario("pid", pid_mode=m)) for m in PID_MODES},
+    **{f"pid-{m}": functools.partial(paper_scenario, "pid", pid_mode=m) for m in PID_MODES},
 }
 #: The PID case drawn in the paper-style Figs. 10-11 (the default PID output mode).
 PAPER_FIGURE_CASE = {"A": "adaptive-A", "B": "adaptive-B", "pid": "pid-acceleration"}

@@ -171,8 +171,9 @@ class SimulationResult:
     def to_npz(self, path) -> None:
         """Write the arrays and the run settings to a ``.npz`` file (see :meth:`from_npz`).
         The scenario itself is not stored, only its name."""
-        np.savez(path, **self.to_dict(), dt_s=self.dt_s, record_every=self.record_every, status=self.status,
-                 name=self.name, t_final_s=np.nan if self.t_final_s is None else self.t_final_s)
+        entries: Dict[str, Any] = dict(self.to_dict(), dt_s=self.dt_s, record_every=self.record_every, status=self.status,
+                                       name=self.name, t_final_s=np.nan if self.t_final_s is None else self.t_final_s)
+        np.savez(path, **entries)
 
     @classmethod
     def from_npz(cls, path, scenario: Optional[Scenario] = None) -> "SimulationResult":
@@ -242,7 +243,7 @@ class SimulationResult:
             "final_attitude_error_rad": float(np.max(np.abs(self.z1[-1, :3]))) if self.n else float("nan"),
             "final_position_error_m": float(np.linalg.norm(self.z1[-1, 3:])) if self.n else float("nan"),
         }
-        simulated = self.t_final_s if self.success else (self.error.t_s if getattr(self.error, "t_s", None) else None)
+        simulated = self.t_final_s if self.success else getattr(self.error, "t_s", None)
         if self.n == 1 and simulated is not None and simulated > 0.0:
             out["final_attitude_error_rad"] = out["final_position_error_m"] = float("nan")
             out["note"] = (f"only the t = 0 sample was recorded (record_every = {self.record_every} steps of "

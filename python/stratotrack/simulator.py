@@ -65,7 +65,7 @@ class Simulator:
         res = SimulationResult(arrays, self.scenario, dt_s, record_every, wall,
                                "ok" if err is None else str(err), t_final_s=t_final_s)
         if err is not None:
-            err.partial = res
+            err.partial = res  # type: ignore[attr-defined]
             raise err
         return res
 

@@ -1,8 +1,6 @@
 """Batch runs (issue 4): identical to single runs, per-run status, Monte-Carlo sampling,
 argument checks, Ctrl-C."""
 
-import dataclasses
-import os
 import signal
 import subprocess
 import sys

@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import dataclasses as dc
 import math
-import os
 import pickle
 import signal
 import subprocess
