@@ -11,8 +11,8 @@ Quick start::
     res.plot()
 """
 
-from . import errors
-from ._core import __version__
+from . import controllers, errors
+from ._core import __version__, cancel_runs
 from .errors import (
     ConfigurationError,
     DivergenceError,
@@ -23,6 +23,7 @@ from .errors import (
     TrajectoryError,
 )
 from .result import ACTUATOR_LABELS, RATE_LABELS, STATE_LABELS, U_LABELS, SimulationResult
+from .controllers import CONTROLLER_TYPES, ControllerGains
 from .scenario import (
     PAPER_THETA_HAT0,
     PID_MODES,
@@ -45,6 +46,10 @@ from .batch import DEFAULT_SPREAD, monte_carlo, run_batch
 __all__ = [
     "__version__",
     "errors",
+    "controllers",
+    "cancel_runs",
+    "ControllerGains",
+    "CONTROLLER_TYPES",
     "Simulator",
     "run_batch",
     "monte_carlo",
