@@ -9,9 +9,8 @@ use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::exceptions::PyKeyboardInterrupt;
-use pyo3::types::PyList;
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
+use pyo3::types::{PyDict, PyList};
 
 use super::cancel::Token;
 use super::errors::{internal, panic_text, to_pyerr};
@@ -21,6 +20,9 @@ use crate::Vec6;
 
 /// Steps between two checks for Ctrl-C (about 1-2 ms of work).
 const SIGNAL_CHUNK: usize = 2048;
+
+/// What a run returns to Python: the recorded arrays and the exception that stopped it early.
+type RunOutput<'py> = (Bound<'py, PyDict>, Option<Py<PyAny>>);
 
 #[pyclass(frozen, name = "Simulator", module = "stratotrack._core")]
 pub struct PySimulator {
@@ -203,7 +205,7 @@ impl PySimulator {
         dt_s: f64,
         record_every: i64,
         progress: Option<Py<PyAny>>,
-    ) -> PyResult<(Bound<'py, PyDict>, Option<Py<PyAny>>)> {
+    ) -> PyResult<RunOutput<'py>> {
         if record_every < 1 {
             return Err(to_pyerr(
                 py,
@@ -360,7 +362,7 @@ pub fn run_batch<'py>(
     record_every: i64,
     threads: Option<i64>,
     progress: Option<Py<PyAny>>,
-) -> PyResult<Vec<(Bound<'py, PyDict>, Option<Py<PyAny>>)>> {
+) -> PyResult<Vec<RunOutput<'py>>> {
     if record_every < 1 {
         return Err(to_pyerr(
             py,
@@ -431,7 +433,7 @@ pub fn run_batch<'py>(
                 }
                 std::thread::sleep(std::time::Duration::from_millis(20));
             }
-            worker.join().unwrap_or_else(|p| Err(p))
+            worker.join().unwrap_or_else(Err)
         })
     });
     let results = match outcome {
