@@ -87,12 +87,12 @@ def _check_run_options(args: argparse.Namespace) -> Optional[str]:
     """The run options as the simulator will see them, before anything runs."""
     from ._runargs import check_memory, check_run_args
     from .errors import ConfigurationError
-    from .paper import record_every_for
+    from .paper import CASES, record_every_for
 
     try:
         record_every = record_every_for(args.dt, args.record_dt)
         t_final_s, dt_s, record_every = check_run_args(args.t_final, args.dt, record_every)
-        n_cases = len(args.cases) if args.cases else 5
+        n_cases = len(args.cases) if args.cases else len(CASES)
         check_memory(n_cases, t_final_s, dt_s, record_every)
     except (ConfigurationError, OverflowError) as e:
         if isinstance(e, OverflowError):

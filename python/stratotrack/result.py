@@ -23,6 +23,7 @@ import numpy as np
 
 from . import _core
 from ._checks import _err
+from ._optional import require
 from .scenario import THETA_LABELS, Scenario
 
 __all__ = ["SimulationResult", "STATE_LABELS", "RATE_LABELS", "U_LABELS", "ACTUATOR_LABELS"]
@@ -152,10 +153,7 @@ class SimulationResult:
     def to_dataframe(self):
         """A pandas DataFrame indexed by ``t`` with one labelled column per signal (needs
         pandas: ``pip install "stratotrack[pandas]"``)."""
-        try:
-            import pandas as pd
-        except ImportError:
-            raise ImportError('to_dataframe() needs pandas, which is not installed: pip install "stratotrack[pandas]"') from None
+        pd = require("pandas", extra="pandas", feature="to_dataframe()")
 
         cols = self.columns()
         t = cols.pop("t")

@@ -499,18 +499,9 @@ def test_summary_of_a_run_that_recorded_only_t0():
 
 # --------------------------------------------------------------------------- pandas message
 def test_missing_pandas_says_which_extra(monkeypatch):
-    import builtins
-
-    real_import = builtins.__import__
-
-    def fake(name, *a, **k):
-        if name == "pandas" or name.startswith("pandas."):
-            raise ImportError("No module named 'pandas'")
-        return real_import(name, *a, **k)
-
-    monkeypatch.setattr(builtins, "__import__", fake)
+    monkeypatch.setitem(sys.modules, "pandas", None)  # "import pandas" now raises ImportError
     res = st.Simulator(PAPER).run(0.01, record_every=1)
     with pytest.raises(ImportError) as info:
         res.to_dataframe()
     msg = str(info.value)
-    assert "\n" not in msg and 'pip install "stratotrack[pandas]"' in msg
+    assert "\n" not in msg and msg == 'to_dataframe() needs pandas, which is not installed: pip install "stratotrack[pandas]"'
