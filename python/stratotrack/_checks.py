@@ -39,6 +39,14 @@ def _real(param: str, v: Any) -> float:
     """``v`` as a finite float. Refused: strings, booleans (Python's and numpy's), complex
     numbers (Python's and numpy's: ``float()`` would drop the imaginary part) and non-numeric
     numpy values."""
+    if type(v) is float or type(v) is int:  # the common case, fast (bool is not int here)
+        try:
+            f = float(v)
+        except OverflowError:
+            raise _err(param, v, "must be finite (too large for a float)") from None
+        if not math.isfinite(f):
+            raise _err(param, v, "must be finite")
+        return f
     if isinstance(v, (str, bytes, bool, np.bool_)):
         raise _err(param, v, "must be a real number")
     if isinstance(v, (np.generic, np.ndarray)) and v.dtype.kind not in "iuf":

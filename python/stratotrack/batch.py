@@ -42,7 +42,7 @@ DEFAULT_SPREAD: Dict[str, float] = {
     "z_g_m": 0.10,
 }
 #: Most variants one :func:`monte_carlo` call draws: each is a validated Scenario (with its
-#: core simulator) held in memory, about 2 kB and 20-50 us to build.
+#: core simulator) held in memory, about 5 kB and 0.4 ms to build (100 000: about 40 s, 0.5 GB).
 MAX_MONTE_CARLO_N = 100_000
 #: Consecutive invalid draws after which :func:`monte_carlo` gives up (the spread cannot give a
 #: valid plant, e.g. it samples a field the model must share with the plant).
