@@ -5,13 +5,13 @@
 //! exit until the run ended (it joins non-daemon threads first). Two process-wide signals now
 //! stop runs in every thread, each checked every few thousand steps (with the GIL held):
 //!
-//! * **Ctrl-C.** At import the module puts a C-level SIGINT handler in front of the one Python
-//!   installed (Unix only; nothing is installed when SIGINT is ignored or left at its default).
-//!   It increments [`epoch`] and then calls Python's handler, so Python code and
-//!   `signal.getsignal` see no difference: the main thread still gets `KeyboardInterrupt`. A run
-//!   notes the epoch when it starts and stops when it has changed. A handler installed later
-//!   with `signal.signal(SIGINT, ...)` replaces this one; then only the main thread's runs see
-//!   Ctrl-C, as before.
+//! * **Ctrl-C.** At import, and again when a run starts, the module puts a C-level SIGINT
+//!   handler in front of Python's (Unix only; nothing is installed while SIGINT is ignored or
+//!   at its default, or handled by a C handler other than Python's). It increments [`epoch`]
+//!   and then calls Python's handler, so Python code and `signal.getsignal` see no difference:
+//!   the main thread still gets `KeyboardInterrupt` (or runs the Python-level handler set with
+//!   `signal.signal`). A run notes the epoch when it starts and stops when it has changed.
+//!   `signal.signal` puts Python's C handler back; the next run chains in front of it again.
 //! * **Exit after Ctrl-C.** Once Ctrl-C was pressed (or [`request`] called), a run in a thread
 //!   other than the main one also stops while the interpreter shuts down
 //!   (`threading._shutdown` has begun), even one that started after the Ctrl-C, such as a task
@@ -67,6 +67,7 @@ pub struct Token {
 impl Token {
     /// Take the token at the start of a run (with the GIL).
     pub fn new(py: Python<'_>) -> Self {
+        install_sigint_handler();
         Token {
             epoch: epoch(),
             main_thread: in_main_thread(py),
@@ -81,7 +82,8 @@ impl Token {
     }
 }
 
-/// Chain the SIGINT handler (once per process); see the module documentation.
+/// Chain the SIGINT handler in front of Python's, unless it is there already; see the module
+/// documentation.
 pub fn install_sigint_handler() {
     #[cfg(unix)]
     sigint::install();
@@ -89,18 +91,17 @@ pub fn install_sigint_handler() {
 
 #[cfg(unix)]
 mod sigint {
-    use std::sync::{Once, OnceLock};
+    use std::sync::OnceLock;
 
     use libc::{c_int, c_void, sigaction, siginfo_t, SA_SIGINFO, SIGINT, SIG_DFL, SIG_IGN};
 
-    /// The handler found at installation (Python's), called after counting the signal.
-    static PREVIOUS: OnceLock<sigaction> = OnceLock::new();
-    static INSTALL: Once = Once::new();
+    /// Python's handler, as found at the first installation; called after counting the signal.
+    static PYTHON: OnceLock<sigaction> = OnceLock::new();
 
     extern "C" fn on_sigint(sig: c_int, info: *mut siginfo_t, ctx: *mut c_void) {
         // Async-signal-safe: an atomic increment, a lock-free read, a call.
         super::request();
-        let Some(prev) = PREVIOUS.get() else { return };
+        let Some(prev) = PYTHON.get() else { return };
         let h = prev.sa_sigaction;
         if prev.sa_flags & SA_SIGINFO != 0 {
             // SAFETY: with SA_SIGINFO the kernel would have called `h` with this signature.
@@ -115,25 +116,26 @@ mod sigint {
     }
 
     pub fn install() {
-        INSTALL.call_once(|| {
-            // SAFETY: plain sigaction calls on zero-initialised structs (valid for the C type).
-            unsafe {
-                let mut old: sigaction = std::mem::zeroed();
-                if libc::sigaction(SIGINT, std::ptr::null(), &mut old) != 0 {
-                    return;
-                }
-                if old.sa_sigaction == SIG_DFL || old.sa_sigaction == SIG_IGN {
-                    return; // Ctrl-C kills the process, or is ignored on purpose: keep that
-                }
-                if PREVIOUS.set(old).is_err() {
-                    return;
-                }
-                let mut new: sigaction = std::mem::zeroed();
-                new.sa_sigaction = on_sigint as *const () as usize;
-                new.sa_flags = old.sa_flags | SA_SIGINFO;
-                new.sa_mask = old.sa_mask;
-                libc::sigaction(SIGINT, &new, std::ptr::null_mut());
+        let ours = on_sigint as *const () as usize;
+        // SAFETY: plain sigaction calls on zero-initialised structs (valid for the C type).
+        unsafe {
+            let mut cur: sigaction = std::mem::zeroed();
+            if libc::sigaction(SIGINT, std::ptr::null(), &mut cur) != 0 {
+                return;
             }
-        });
+            let h = cur.sa_sigaction;
+            if h == ours || h == SIG_DFL || h == SIG_IGN {
+                return; // in place; or Ctrl-C kills the process / is ignored on purpose
+            }
+            let python = PYTHON.get_or_init(|| cur);
+            if python.sa_sigaction != h {
+                return; // a C handler that is not Python's: leave it alone
+            }
+            let mut new: sigaction = std::mem::zeroed();
+            new.sa_sigaction = ours;
+            new.sa_flags = python.sa_flags | SA_SIGINFO;
+            new.sa_mask = python.sa_mask;
+            libc::sigaction(SIGINT, &new, std::ptr::null_mut());
+        }
     }
 }

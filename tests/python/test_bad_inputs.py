@@ -129,6 +129,13 @@ elif mode == "executor-queued":
     ex = cf.ThreadPoolExecutor(1)
     futs = [ex.submit(sim.run, 1e5, 1e-3, 1000) for _ in range(3)]
     futs[0].result()
+elif mode == "after-signal-signal":
+    # Python's handler put back (asyncio.run does so on exit): the next run chains again
+    import asyncio, signal
+    asyncio.run(asyncio.sleep(0))
+    signal.signal(signal.SIGINT, signal.default_int_handler)
+    with cf.ThreadPoolExecutor(2) as ex:
+        ex.submit(sim.run, 1e5, 1e-3, 1000).result()
 elif mode == "thread":
     t = threading.Thread(target=sim.run, args=(1e5, 1e-3, 1000))
     t.start()
@@ -145,7 +152,7 @@ elif mode == "batch-thread":
 """
 
 
-@pytest.mark.parametrize("mode", ["executor-with", "executor-queued", "thread", "batch-thread"])
+@pytest.mark.parametrize("mode", ["executor-with", "executor-queued", "after-signal-signal", "thread", "batch-thread"])
 def test_ctrl_c_stops_runs_in_worker_threads(mode, tmp_path):
     path = tmp_path / "threads.py"
     path.write_text(_THREAD_SCRIPT)
