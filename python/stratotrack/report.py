@@ -69,15 +69,7 @@ def summary_markdown(summary: Dict[str, Any]) -> str:
     for n in names:
         c = cases[n]
         ctl = c["controller"]
-        if ctl["kind"] == "adaptive":
-            desc = (f"adaptive, k_p = {ctl['k_p']:g}, k_d = {ctl['k_d']:g}, k_z = {ctl['k_z']:g}, "
-                    f"delta = {ctl['delta']:g}")
-        elif ctl["kind"] == "ce":
-            desc = (f"certainty equivalence (Slotine-Li), lambda = {ctl['lambda_per_s']:g}/s, "
-                    f"k_s = {ctl['k_s_per_s']:g}/s, gamma = {ctl['gamma_per_j']:g}/J, {ctl['damping']} K")
-        else:
-            desc = f"PID, output mode `{ctl['mode']}`"
-        w(f"| `{n}` | {desc} | {_verdict(c)} |")
+        w(f"| `{n}` | {ctl['label']} | {_verdict(c)} |")
     w("")
 
     rows = [
