@@ -23,7 +23,7 @@ from .errors import (
     TrajectoryError,
 )
 from .result import ACTUATOR_LABELS, RATE_LABELS, STATE_LABELS, U_LABELS, SimulationResult
-from .controllers import CONTROLLER_TYPES, ControllerGains
+from .controllers import CONTROLLER_TYPES, ControllerGains, OpenLoop
 from .scenario import (
     PAPER_THETA_HAT0,
     PID_MODES,
@@ -74,6 +74,7 @@ __all__ = [
     "circle",
     "AdaptiveGains",
     "CEGains",
+    "OpenLoop",
     "PidGains",
     "InitialState",
     "Limits",

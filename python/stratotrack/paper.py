@@ -39,7 +39,7 @@ import numpy as np
 from .errors import SimulationError
 from .report import _verdict, summary_markdown, write_summary_json, write_summary_md  # noqa: F401 (re-exported)
 from .result import ACTUATOR_LABELS, ACTUATOR_UNITS, SimulationResult
-from .controllers import PidGains
+from .controllers import AdaptiveGains, CEGains, PidGains
 from .scenario import PID_MODES, THETA_LABELS, Scenario, paper_scenario
 from .simulator import DEFAULT_DT_S, Simulator
 
@@ -316,7 +316,10 @@ def summarize(runs: Dict[str, CaseRun], times_s: Sequence[float] = DEFAULT_TIMES
     # controller roles from the controllers' types: the PID modes get a verdict each; every
     # adaptive controller is compared with every converging PID mode
     is_pid = {name: isinstance(r.scenario.controller, PidGains) for name, r in runs.items()}
-    is_adaptive = {name: r.scenario.controller.estimates_theta for name, r in runs.items()}
+    # the immersion-and-invariance controller (the paper's); the certainty-equivalence baseline
+    # is compared with it below
+    is_adaptive = {name: isinstance(r.scenario.controller, AdaptiveGains) for name, r in runs.items()}
+    is_ce = {name: isinstance(r.scenario.controller, CEGains) for name, r in runs.items()}
     pid_modes = {}
     for name, c in cases.items():
         if is_pid[name]:
@@ -349,9 +352,9 @@ def summarize(runs: Dict[str, CaseRun], times_s: Sequence[float] = DEFAULT_TIMES
             })
     ce_comparison = []
     for name, c in cases.items():
-        if c["controller"]["kind"] != "adaptive":
+        if not is_adaptive[name]:
             continue
-        for p in (p for p in cases.values() if p["controller"]["kind"] == "ce"):
+        for p in (cases[n] for n in cases if is_ce[n]):
             ta, tc = c["band"]["t_enter_both_s"], p["band"]["t_enter_both_s"]
             ce_comparison.append({
                 "adaptive": name, "ce": p["name"],

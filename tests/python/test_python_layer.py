@@ -83,7 +83,8 @@ def test_no_import_cycles_between_modules():
 
 
 def test_controller_kind_is_the_type():
-    assert controllers.CONTROLLERS == {"adaptive": st.AdaptiveGains, "pid": st.PidGains}
+    assert controllers.CONTROLLERS == {"adaptive": st.AdaptiveGains, "pid": st.PidGains, "ce": st.CEGains,
+                                       "open_loop": st.OpenLoop}
     for cls in controllers.CONTROLLER_TYPES:
         assert issubclass(cls, controllers.ControllerGains)
         c = cls()

@@ -90,9 +90,20 @@ def field_hints(cls: type) -> Dict[str, Any]:
 
 
 def _union_args(hint) -> Optional[Tuple[Any, ...]]:
+    """The alternatives of a union type; for a base class that is not a dataclass itself (such
+    as ``ControllerGains``), its dataclass subclasses."""
     origin = typing.get_origin(hint)
     if origin is Union or origin is getattr(types, "UnionType", Union):
         return typing.get_args(hint)
+    if isinstance(hint, type) and not _is_dc(hint) and hint.__subclasses__():
+        subs: List[type] = []
+        todo = list(hint.__subclasses__())
+        while todo:
+            c = todo.pop(0)
+            todo.extend(c.__subclasses__())
+            if _is_dc(c) and c not in subs:
+                subs.append(c)
+        return tuple(subs) or None
     return None
 
 
