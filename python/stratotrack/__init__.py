@@ -42,6 +42,7 @@ from .scenario import (
     paper_scenario,
 )
 from .simulator import DEFAULT_DT_S, Simulator
+from .stratosphere import STRATOSPHERE_GAINS, stratosphere_scenario
 from .realism import ADAPT_MODES, Actuators, Dryden, Wind, WindSinusoids
 from .batch import DEFAULT_SPREAD, monte_carlo, run_batch
 from .study import StudyPlan, load_scenario, run_study, sweep
@@ -67,6 +68,8 @@ __all__ = [
     "SimulationResult",
     "Scenario",
     "paper_scenario",
+    "stratosphere_scenario",
+    "STRATOSPHERE_GAINS",
     "AirshipParams",
     "Helix",
     "Line",

@@ -32,11 +32,11 @@ matplotlib is imported lazily; install it with ``pip install stratotrack[plot]``
 
 from __future__ import annotations
 
-from typing import Iterable, List, Mapping, Optional, Sequence, Tuple, Union
+from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
-from .result import SimulationResult
+from .result import ARRAY_NAMES, COUNT_NAMES, SimulationResult
 from .scenario import AdaptiveGains, CEGains
 
 __all__ = [
@@ -145,8 +145,8 @@ def _thin(res: SimulationResult) -> SimulationResult:
     idx = np.arange(0, res.n, k)
     if idx[-1] != res.n - 1:
         idx = np.append(idx, res.n - 1)
-    arrays = {name: getattr(res, name)[idx] for name in
-              ("t", "x", "y", "x_ref", "y_ref", "z1", "z2", "theta_est", "u", "tau")}
+    arrays: Dict[str, Any] = {name: getattr(res, name)[idx] for name in ARRAY_NAMES}
+    arrays.update({name: getattr(res, name) for name in COUNT_NAMES})
     return SimulationResult(arrays, res.scenario, res.dt_s, res.record_every * k, res.wall_time_s, res.status,
                             t_final_s=res.t_final_s, name=res.name)
 

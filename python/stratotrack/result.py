@@ -10,9 +10,17 @@ Arrays (n samples, t starting at 0 s):
 * ``theta_est`` (n, 8) thetahat + kappa (the certainty-equivalence controller: thetahat; the PID
   holds the nominal thetahat(0)); ``sliding`` (n, 6) ``s = z2 + lambda z1`` of the
   certainty-equivalence controller (``None`` for the others);
-* ``u`` (n, 6) actuator vector; ``tau`` (n, 6) raw controller output (adaptive: tau in the
-  error coordinates; PID: u_pid); ``actuators`` (n, 6) thrusts F_1, F_2 (N), vectoring angles
-  mu_1, mu_2 (rad), rudder and elevator deflections (Remark 3).
+* ``u`` (n, 6) applied input vector and ``u_cmd`` (n, 6) the commanded one (equal without
+  physical actuators); ``tau`` (n, 6) raw controller output (adaptive: tau in the error
+  coordinates; PID: u_pid); ``actuators`` (n, 6) applied physical actuators, thrusts F_1, F_2
+  (N), vectoring angles mu_1, mu_2 (rad), rudder and elevator deflections (rad; Remark 3), and
+  ``actuators_cmd`` (n, 6) the commanded ones;
+* ``wind`` (n, 3) the wind at the airship (NED, m/s; zero in still air); ``air`` (n, 3)
+  airspeed (m/s), angle of attack and sideslip (rad) of the air-relative velocity, also as
+  ``airspeed_m_s``, ``alpha_rad``, ``beta_rad``;
+* ``steps`` accepted steps, and per actuator channel ``position_limited_steps`` /
+  ``rate_limited_steps`` (6,) the steps that started at a position / rate limit, as fractions
+  ``position_limited_fraction`` / ``rate_limited_fraction`` (docs/model.md section 10).
 """
 
 from __future__ import annotations
@@ -37,10 +45,17 @@ RATE_UNITS: Tuple[str, ...] = ("rad/s", "rad/s", "rad/s", "m/s", "m/s", "m/s")
 U_LABELS: Tuple[str, ...] = ("u1", "u2", "u3", "u4", "u5", "u6")
 ACTUATOR_LABELS: Tuple[str, ...] = ("F_1", "F_2", "mu_1", "mu_2", "delta_R", "delta_E")
 ACTUATOR_UNITS: Tuple[str, ...] = ("N", "N", "rad", "rad", "-", "-")
-ARRAY_NAMES: Tuple[str, ...] = ("t", "x", "y", "x_ref", "y_ref", "z1", "z2", "theta_est", "u", "tau")
+ARRAY_NAMES: Tuple[str, ...] = ("t", "x", "y", "x_ref", "y_ref", "z1", "z2", "theta_est", "u", "tau",
+                                 "u_cmd", "actuators", "actuators_cmd", "wind", "air")
 #: Columns of each recorded array (``t`` is one-dimensional).
 ARRAY_WIDTHS: Dict[str, int] = {"t": 0, "x": 6, "y": 6, "x_ref": 6, "y_ref": 6, "z1": 6, "z2": 6,
-                                "theta_est": 8, "u": 6, "tau": 6}
+                                "theta_est": 8, "u": 6, "tau": 6, "u_cmd": 6, "actuators": 6,
+                                "actuators_cmd": 6, "wind": 3, "air": 3}
+AIR_LABELS: Tuple[str, ...] = ("airspeed", "alpha", "beta")
+WIND_LABELS: Tuple[str, ...] = ("n", "e", "d")
+#: Per-run counters (integers): accepted steps and, per actuator channel, the steps that
+#: started at a position / rate limit.
+COUNT_NAMES: Tuple[str, ...] = ("steps", "position_limited_steps", "rate_limited_steps")
 
 
 class SimulationResult:
@@ -65,6 +80,19 @@ class SimulationResult:
         self.theta_est = arrays["theta_est"]
         self.u = arrays["u"]
         self.tau = arrays["tau"]
+        # Signals of the realism options (docs/model.md sections 10-11). The core always records
+        # them; arrays built by hand without them get the values of ideal actuators in still air.
+        self.u_cmd = arrays["u_cmd"] if "u_cmd" in arrays else self.u
+        #: Applied and commanded physical actuators (n, 6): F_1, F_2 (N), mu_1, mu_2, delta_R,
+        #: delta_E (rad).
+        self.actuators = arrays["actuators"] if "actuators" in arrays else _core.actuators(np.ascontiguousarray(self.u))
+        self.actuators_cmd = arrays.get("actuators_cmd", self.actuators)
+        self.wind = arrays["wind"] if "wind" in arrays else np.zeros((self.t.shape[0], 3))
+        self.air = arrays["air"] if "air" in arrays else _air_data(self.y)
+        #: Accepted steps; per channel the steps that started at a position / rate limit.
+        self.steps = int(arrays.get("steps", 0))
+        self.position_limited_steps = np.asarray(arrays.get("position_limited_steps", np.zeros(6)), dtype=np.int64)
+        self.rate_limited_steps = np.asarray(arrays.get("rate_limited_steps", np.zeros(6)), dtype=np.int64)
         #: The scenario that was run; None for a result read from a file without one.
         self.scenario = scenario
         #: The requested horizon (s), if known; ``t[-1]`` is the last recorded sample.
@@ -106,9 +134,31 @@ class SimulationResult:
         return np.asarray(self._scenario("theta_true").plant.theta())
 
     @property
-    def actuators(self) -> np.ndarray:
-        """Remark 3 actuator outputs (n, 6): F_1, F_2 (N), mu_1, mu_2 (rad), delta_R, delta_E."""
-        return _core.actuators(np.ascontiguousarray(self.u))
+    def airspeed_m_s(self) -> np.ndarray:
+        """Airspeed |v_r| (n,), m/s."""
+        return self.air[:, 0]
+
+    @property
+    def alpha_rad(self) -> np.ndarray:
+        """Angle of attack atan2(w_r, u_r) (n,), rad."""
+        return self.air[:, 1]
+
+    @property
+    def beta_rad(self) -> np.ndarray:
+        """Sideslip (n,), rad."""
+        return self.air[:, 2]
+
+    @property
+    def position_limited_fraction(self) -> np.ndarray:
+        """Per actuator channel, the fraction of accepted steps that started with the command
+        clipped by a position limit (6,); zero without physical actuators."""
+        return self.position_limited_steps / max(self.steps, 1)
+
+    @property
+    def rate_limited_fraction(self) -> np.ndarray:
+        """Per actuator channel, the fraction of accepted steps that started with the lag's
+        rate clipped (6,)."""
+        return self.rate_limited_steps / max(self.steps, 1)
 
     def energy(self, t_end_s: float = 10.0, signal: str = "u") -> float:
         """Control energy ``E = int_0^T |s(t)|^2 dt`` of ``signal`` (``"u"``: actuator vector,
@@ -144,8 +194,9 @@ class SimulationResult:
         return self.z2 + c.lambda_per_s * self.z1
 
     # ------------------------------------------------------------------ export
-    def to_dict(self) -> Dict[str, np.ndarray]:
-        return {name: getattr(self, name) for name in ARRAY_NAMES}
+    def to_dict(self) -> Dict[str, Any]:
+        """The recorded arrays and the per-run counters."""
+        return {name: getattr(self, name) for name in ARRAY_NAMES + COUNT_NAMES}
 
     def columns(self) -> Dict[str, np.ndarray]:
         """Flat, labelled columns (``x.phi``, ``z1.x_n``, ``theta_est.I_x``, ...)."""
@@ -153,15 +204,14 @@ class SimulationResult:
         groups = (
             ("x", STATE_LABELS), ("y", RATE_LABELS), ("x_ref", STATE_LABELS), ("y_ref", RATE_LABELS),
             ("z1", STATE_LABELS), ("z2", STATE_LABELS), ("theta_est", THETA_LABELS), ("u", U_LABELS),
-            ("tau", tuple(f"tau{i + 1}" for i in range(6))),
+            ("tau", tuple(f"tau{i + 1}" for i in range(6))), ("u_cmd", U_LABELS),
+            ("actuators", ACTUATOR_LABELS), ("actuators_cmd", ACTUATOR_LABELS), ("wind", WIND_LABELS),
+            ("air", AIR_LABELS),
         )
         for name, labels in groups:
             arr = getattr(self, name)
             for j, lab in enumerate(labels):
                 cols[f"{name}.{lab}"] = arr[:, j]
-        act = self.actuators
-        for j, lab in enumerate(ACTUATOR_LABELS):
-            cols[f"actuators.{lab}"] = act[:, j]
         return cols
 
     def to_dataframe(self):
@@ -211,7 +261,15 @@ class SimulationResult:
             raise bad("holds a single array, not an .npz archive")
         with f:
             try:
-                arrays = {name: _load_array(f, name, bad) for name in ARRAY_NAMES}
+                arrays: Dict[str, Any] = {name: _load_array(f, name, bad) for name in ARRAY_NAMES}
+                arrays["steps"] = int(_load_scalar(f, "steps", "i", bad))
+                for cname in COUNT_NAMES[1:]:
+                    if cname not in f.files:
+                        raise bad(f"array {cname!r} is missing")
+                    c = f[cname]
+                    if c.shape != (6,) or c.dtype.kind not in "iu" or (c < 0).any():
+                        raise bad(f"array {cname!r} must hold 6 non-negative integers")
+                    arrays[cname] = c
                 dt_s = float(_load_scalar(f, "dt_s", "f", bad))
                 record_every = int(_load_scalar(f, "record_every", "i", bad))
                 status = str(_load_scalar(f, "status", "U", bad))
@@ -271,10 +329,17 @@ class SimulationResult:
     def __eq__(self, other) -> bool:
         if not isinstance(other, SimulationResult):
             return NotImplemented
-        return all(np.array_equal(getattr(self, n), getattr(other, n)) for n in ARRAY_NAMES) and \
+        return all(np.array_equal(getattr(self, n), getattr(other, n)) for n in ARRAY_NAMES + COUNT_NAMES) and \
             self.dt_s == other.dt_s and self.record_every == other.record_every
 
     __hash__ = None  # type: ignore[assignment]
+
+
+def _air_data(y: np.ndarray) -> np.ndarray:
+    """Airspeed, angle of attack and sideslip (n, 3) of body velocities ``y`` in still air."""
+    u, v, w = y[:, 3], y[:, 4], y[:, 5]
+    alpha = np.arctan2(w, u)
+    return np.column_stack([np.sqrt(u * u + v * v + w * w), alpha, np.arctan2(v * np.cos(alpha), u)])
 
 
 def _load_array(f: Any, name: str, bad: Any) -> np.ndarray:

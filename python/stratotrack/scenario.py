@@ -25,6 +25,7 @@ from typing import Any, Dict, Optional, Tuple, Union
 
 from . import _core
 from ._checks import _coerce, _err, _real, _repr, _vec  # noqa: F401 (_real, _repr: used by other modules)
+from .realism import Actuators, Dryden, Wind
 from .controllers import CE_DAMPINGS, CONTROLLER_TYPES, PID_MODES, AdaptiveGains, CEGains, ControllerGains, OpenLoop, PidGains  # noqa: F401
 
 __all__ = [
@@ -45,6 +46,10 @@ __all__ = [
     "THETA_LABELS",
 ]
 
+#: ``"frenet"`` (the paper's), ``"level"`` (zero roll, body x along the path) and ``"air"``
+#: (level along the air-relative path velocity, the path velocity minus the mean wind:
+#: docs/model.md section 12).
+ATTITUDE_MODES: Tuple[str, ...] = ("frenet", "level", "air")
 PAPER_THETA_HAT0: Tuple[float, ...] = (5e7, 3e8, 3e8, -6e4, 6.5e4, 1.1e5, 3e5, 9e5)
 THETA_LABELS: Tuple[str, ...] = (
     "I_x",
@@ -262,6 +267,11 @@ class Scenario:
     theta_hat0: Tuple[float, ...] = PAPER_THETA_HAT0
     munk: bool = False
     limits: Limits = field(default_factory=Limits)
+    #: Physical actuators (limits, lags, rate limits; docs/model.md section 10); ``None``: ideal.
+    actuators: Optional[Actuators] = None
+    #: Wind (mean, shear, turbulence; docs/model.md section 11); ``None``: still air. With wind
+    #: the initial body velocity ``initial.upsilon_m_s`` is the air-relative one.
+    wind: Optional[Wind] = None
     name: str = "custom"
 
     def __post_init__(self):
@@ -276,8 +286,18 @@ class Scenario:
                 raise _err(fname, getattr(self, fname), f"must be a {types}")
         if self.model is not None and not isinstance(self.model, AirshipParams):
             raise _err("model", self.model, "must be an AirshipParams or None")
-        if self.attitude_mode not in ("frenet", "level"):
-            raise _err("attitude_mode", self.attitude_mode, 'must be "frenet" or "level"')
+        if self.attitude_mode not in ATTITUDE_MODES:
+            raise _err("attitude_mode", self.attitude_mode, f"must be one of {ATTITUDE_MODES}")
+        if self.actuators is not None and not isinstance(self.actuators, Actuators):
+            raise _err("actuators", self.actuators, "must be a stratotrack.Actuators or None")
+        if self.wind is not None and not isinstance(self.wind, Wind):
+            raise _err("wind", self.wind, "must be a stratotrack.Wind or None")
+        turb = None if self.wind is None else self.wind.turbulence
+        if isinstance(turb, Dryden) and turb.v_ref_m_s is None:
+            # the Dryden time scale defaults to the path's nominal speed
+            v_ref = _path_speed_m_s(self.trajectory)
+            object.__setattr__(self, "wind", dataclasses.replace(
+                self.wind, turbulence=dataclasses.replace(turb, v_ref_m_s=v_ref)))
         if not isinstance(self.munk, bool):
             raise _err("munk", self.munk, "must be True or False")
         if not isinstance(self.name, str):
@@ -330,7 +350,19 @@ class Scenario:
             "theta_hat0": self.theta_hat0,
             "munk": self.munk,
             "limits": self.limits.to_config(),
+            "actuators": None if self.actuators is None else self.actuators.to_config(),
+            "wind": None if self.wind is None else self.wind.to_config(),
         }
+
+
+def _path_speed_m_s(traj: Trajectory) -> float:
+    """The path's speed at t = 0 (m/s): the default Dryden reference airspeed."""
+    if isinstance(traj, Helix):
+        return math.hypot(traj.radius_m * traj.rate_rad_s, traj.climb_m_s)
+    if isinstance(traj, Line):
+        return math.sqrt(sum(v * v for v in traj.velocity_m_s))
+    raise _err("wind.turbulence.v_ref_m_s", None,
+               "must be given for a Fourier path (the default is the speed of a helix or line path)")
 
 
 def paper_scenario(controller: str = "A", pid_mode: str = "acceleration") -> Scenario:

@@ -286,14 +286,21 @@ fn controller(d: &Bound<'_, PyDict>) -> Result<ControllerConfig, SimError> {
 pub fn scenario(d: &Bound<'_, PyDict>) -> Result<Scenario, SimError> {
     let plant = airship(&dict_at(d, "plant", "")?, "plant")?;
     let model = airship(&dict_at(d, "model", "")?, "model")?;
+    let wind = optional_dict(d, "wind")?
+        .map(|w| super::realism::wind(&w))
+        .transpose()?;
     let attitude_mode = match str_at(d, "attitude_mode", "")?.as_str() {
         "frenet" => AttitudeMode::Frenet,
         "level" => AttitudeMode::Level,
+        // Level along the air-relative path velocity: the known mean wind (zero in still air).
+        "air" => AttitudeMode::Air {
+            w_mean_m_s: wind.as_ref().map_or_else(Vec3::zeros, |w| w.mean_m_s()),
+        },
         other => {
             return Err(SimError::config(
                 "attitude_mode",
                 format!("{other:?}"),
-                "must be \"frenet\" or \"level\"",
+                "must be \"frenet\", \"level\" or \"air\"",
             ))
         }
     };
@@ -325,9 +332,7 @@ pub fn scenario(d: &Bound<'_, PyDict>) -> Result<Scenario, SimError> {
         actuators: optional_dict(d, "actuators")?
             .map(|a| Actuators::new(super::realism::actuators(&a)?))
             .transpose()?,
-        wind: optional_dict(d, "wind")?
-            .map(|w| super::realism::wind(&w))
-            .transpose()?,
+        wind,
     };
     scn.validate()?;
     Ok(scn)

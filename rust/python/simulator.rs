@@ -55,6 +55,17 @@ fn record_dict<'py>(py: Python<'py>, r: Record) -> PyResult<Bound<'py, PyDict>> 
     d.set_item("u_cmd", array2(py, r.u_cmd, n, 6)?)?;
     d.set_item("wind", array2(py, r.wind, n, 3)?)?;
     d.set_item("air", array2(py, r.air, n, 3)?)?;
+    d.set_item("actuators", array2(py, r.a, n, 6)?)?;
+    d.set_item("actuators_cmd", array2(py, r.a_cmd, n, 6)?)?;
+    d.set_item("steps", r.steps)?;
+    d.set_item(
+        "position_limited_steps",
+        PyArray1::from_slice(py, &r.position_limited_steps),
+    )?;
+    d.set_item(
+        "rate_limited_steps",
+        PyArray1::from_slice(py, &r.rate_limited_steps),
+    )?;
     Ok(d)
 }
 

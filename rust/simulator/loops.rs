@@ -31,6 +31,9 @@ use crate::{Vec3, Vec6, Vec8};
 /// Signals recorded alongside the state.
 #[derive(Debug, Clone, Copy)]
 pub struct Outputs {
+    /// Ground-relative body velocity `[omega; v]` (the navigation output; with wind the state
+    /// holds the air-relative one).
+    pub y: Vec6,
     pub z1: Vec6,
     pub z2: Vec6,
     /// Applied input vector u.
@@ -251,6 +254,7 @@ impl<const N: usize, C: Controller, A: Actuation, E: Environment> ClosedLoop<N>
         )?;
         let ad = AirData::new(&y_air);
         Ok(Outputs {
+            y: ctx.y,
             z1: ctx.z1,
             z2: ctx.z2,
             u: inputs.u,

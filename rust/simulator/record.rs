@@ -11,7 +11,8 @@ pub struct Record {
     /// Samples recorded.
     pub n: usize,
     pub t: Vec<f64>,
-    /// Plant attitude/position x (width 6) and body rates/velocities y (width 6).
+    /// Plant attitude/position x (width 6) and body rates/velocities y (width 6; ground-relative:
+    /// with wind the integrated state holds the air-relative velocity).
     pub x: Vec<f64>,
     pub y: Vec<f64>,
     /// Reference x_c and y_c (width 6 each).
@@ -94,7 +95,7 @@ impl Record {
         self.n += 1;
         self.t.push(t);
         self.x.extend_from_slice(&s[0..6]);
-        self.y.extend_from_slice(&s[6..12]);
+        self.y.extend_from_slice(o.y.as_slice());
         self.x_ref.extend_from_slice(d.x_c.as_slice());
         self.y_ref.extend_from_slice(d.y_c.as_slice());
         self.z1.extend_from_slice(o.z1.as_slice());

@@ -93,4 +93,6 @@ def test_study_command_on_a_local_cluster_writes_the_same_dataset(tmp_path):
     assert main(["study", str(tmp_path / "mc.toml"), "--out", str(tmp_path / "l"), "-q"]) == 0
     remote, local = open_dataset(tmp_path / "d" / "study.nc"), open_dataset(tmp_path / "l" / "study.nc")
     xr.testing.assert_identical(_strip(remote), _strip(local))
-    assert list(remote.coords) == ["run", "plant.mass_kg"] and remote.sizes["run"] == 5
+    # (the actuator-saturation metrics are always there: zero fractions with ideal actuators)
+    assert set(remote.coords) == {"run", "plant.mass_kg", "actuator"} and remote.sizes["run"] == 5
+    assert float(abs(remote["position_limited_fraction"]).max()) == 0.0

@@ -199,7 +199,7 @@ def test_study_and_run_commands_write_their_files(tmp_path, capsys):
     assert {"study.nc", "traces.nc", "summary.json", "summary.md", "study.toml", "status.png",
             "final_position_error_m.png"} <= names
     ds = open_dataset(out / "study.nc")
-    assert dict(ds.sizes) == {"controller.mode": 2, "controller.k_p[0]": 2}  # traces in their own file
+    assert dict(ds.sizes) == {"controller.mode": 2, "controller.k_p[0]": 2, "actuator": 6}  # traces in their own file
     assert "trace_z1" in open_dataset(out / "traces.nc")
     s = json.loads((out / "summary.json").read_text())
     assert s["runs"] == 4 and s["status"] == {"DivergenceError": 2, "ok": 2}  # mode "actuator" diverges at 0.31 s
