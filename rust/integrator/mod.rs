@@ -4,6 +4,11 @@
 //! evaluated at the stage time). RK4 uses three distinct stage times, `t`, `t + h/2` (twice)
 //! and `t + h`, so the caller evaluates the context three times per step and the `t + h`
 //! context is reused as the `t` context of the next step.
+//!
+//! [`tsit5`] holds the adaptive alternative: the Tsitouras 5(4) embedded pair with error
+//! control and dense output, which builds its own stage contexts through [`StageRhs`].
+
+pub mod tsit5;
 
 use nalgebra::SVector;
 
@@ -39,6 +44,24 @@ pub trait Rhs<const N: usize> {
         x: &SVector<f64, N>,
         out: &mut SVector<f64, N>,
     ) -> Result<(), Self::Error>;
+}
+
+/// A right-hand side whose context can be built for any time: what an adaptive integrator
+/// needs, since its stage times `t + c_i h` change with the step size. `near` is a context of
+/// the same step (at `t`), from which the implementation may take continuity hints (for the
+/// closed loop: the 2 pi branch of the reference's psi_c). RK4 does not use this trait.
+pub trait StageRhs<const N: usize>: Rhs<N> {
+    fn context_at(&self, t_s: f64, near: &Self::Ctx) -> Result<Self::Ctx, Self::Error>;
+    /// Two contexts at once (the closed loop evaluates a pair of reference times in one pass);
+    /// by default two calls of [`StageRhs::context_at`].
+    fn context_pair(
+        &self,
+        t_a_s: f64,
+        t_b_s: f64,
+        near: &Self::Ctx,
+    ) -> Result<(Self::Ctx, Self::Ctx), Self::Error> {
+        Ok((self.context_at(t_a_s, near)?, self.context_at(t_b_s, near)?))
+    }
 }
 
 /// One RK4 step of `x' = f(ctx, x)` with contexts at `t`, `t + h/2` and `t + h`. `x` is
