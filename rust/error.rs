@@ -67,6 +67,11 @@ pub enum SimError {
     #[error("the reference's Frenet frame flips at t = {t_s} s: e_b3 = {e_b3:e} changed sign (it was {sigma} at t = 0)")]
     FrenetFlip { t_s: f64, e_b3: f64, sigma: f64 },
 
+    /// The adaptive integrator's step fell below its minimum (a singular or very non-smooth
+    /// solution, or tolerances too tight for double precision).
+    #[error("the adaptive step h = {h_s:e} s fell below the minimum {h_min_s:e} s at t = {t_s} s: the solution is singular or not smooth there, or rtol/atol are too tight")]
+    StepTooSmall { t_s: f64, h_s: f64, h_min_s: f64 },
+
     /// The run was interrupted (Ctrl-C, or a cancellation request).
     #[error("simulation interrupted at t = {t_s} s")]
     Interrupted { t_s: f64 },
@@ -97,6 +102,7 @@ impl SimError {
             | SimError::SingularInput { t_s, .. }
             | SimError::FrenetDegenerate { t_s, .. }
             | SimError::FrenetFlip { t_s, .. }
+            | SimError::StepTooSmall { t_s, .. }
             | SimError::Interrupted { t_s } => Some(*t_s),
         }
     }

@@ -6,6 +6,7 @@
 //! | `Diverged`, `NonFinite` | `DivergenceError` |
 //! | `EulerSingularity`, `AirspeedTooLow`, `SingularInput` | `SingularityError` |
 //! | `FrenetDegenerate`, `FrenetFlip` | `TrajectoryError` |
+//! | `StepTooSmall` | `SimulationError` |
 //! | `Interrupted` | `KeyboardInterrupt` |
 //!
 //! Every `SimulationError` carries `t_s` (simulated time) and, where it applies, `state`,
@@ -25,6 +26,7 @@ fn class_name(e: &SimError) -> &'static str {
         | SimError::AirspeedTooLow { .. }
         | SimError::SingularInput { .. } => "SingularityError",
         SimError::FrenetDegenerate { .. } | SimError::FrenetFlip { .. } => "TrajectoryError",
+        SimError::StepTooSmall { .. } => "SimulationError",
         SimError::Interrupted { .. } => "KeyboardInterrupt",
     }
 }
@@ -83,6 +85,10 @@ fn attributes<'py>(py: Python<'py>, e: &SimError) -> PyResult<Bound<'py, PyDict>
         SimError::FrenetFlip { e_b3, .. } => {
             d.set_item("state", "e_b3")?;
             d.set_item("value", e_b3)?;
+        }
+        SimError::StepTooSmall { h_s, h_min_s, .. } => {
+            d.set_item("value", h_s)?;
+            d.set_item("limit", h_min_s)?;
         }
         SimError::Interrupted { .. } => {}
     }

@@ -125,6 +125,7 @@ fn failure_at_t0(e: SimError) -> SimError {
             (p, format!("{state} = {value:?}"))
         }
         SimError::SingularInput { matrix, .. } => ("model", format!("matrix {matrix}")),
+        SimError::StepTooSmall { h_s, .. } => ("scenario", format!("step {h_s:e} s")),
         SimError::Interrupted { .. } => ("scenario", "interrupted".to_string()),
     };
     SimError::config(

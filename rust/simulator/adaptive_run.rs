@@ -1,0 +1,555 @@
+//! Running a closed loop with the adaptive Tsitouras 5(4) integrator
+//! ([`crate::integrator::tsit5`]) instead of fixed-step RK4.
+//!
+//! * Steps are chosen by the error controller; samples are recorded on the fixed grid
+//!   `t_j = j record_dt_s` (j = 0..n, `t_n = t_final_s`) from the dense output, so a result
+//!   looks like an RK4 result recorded every `record_dt_s`.
+//! * The run-time checks of the RK4 loop ([`super::checks`]) run after every accepted step and
+//!   on every interpolated sample; the reference is evaluated at each stage time (the closed
+//!   loop as a [`StageRhs`]), with the 2 pi branch of psi_c taken nearest the step's start.
+//! * Tolerances: scalar `rtol`, per-component `atol` in the state's SI units. By default
+//!   `atol_i = rtol * scale_i` with a scale per block ([`default_scales_full`]), so that one
+//!   number sets the accuracy of every block relative to its natural size.
+//! * The hook is called every `chunk` accepted steps with (samples recorded, samples in total).
+//!
+//! Counts of accepted/rejected steps and right-hand-side evaluations come with the result.
+
+use std::marker::PhantomData;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+
+use nalgebra::SVector;
+
+use super::checks::{check_outputs, check_state};
+use super::loops::{AdaptiveLoop, ClosedLoop, PidLoop, ADAPTIVE_FULL_N, ADAPTIVE_N, PID_N};
+use super::{Hook, LoopKind, Record, Simulator, MAX_RECORDS};
+use crate::control::regressor::REG_LEN;
+use crate::error::{check_finite, SimError};
+use crate::integrator::tsit5::{StepControl, StepError, StepStats, Tolerances, Tsit5};
+use crate::integrator::{Rhs, StageRhs};
+use crate::reference::{ReferenceGenerator, XRef};
+use crate::scenario::Limits;
+use crate::simulator::build::{Avx2, Baseline, Build};
+
+/// Horizon, recording grid, tolerances and step limits of one adaptive run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AdaptiveConfig {
+    pub t_final_s: f64,
+    /// Interval of the recorded samples (the dense output is sampled there).
+    pub record_dt_s: f64,
+    /// Relative tolerance (> 0).
+    pub rtol: f64,
+    /// Absolute tolerances in the spec layout (`Simulator::n_states()` numbers, SI units of
+    /// each state); `None`: `rtol * scale` with the block scales of [`default_scales_full`].
+    /// The adaptive loop's 12 structurally zero Yf entries are not integrated: their values
+    /// are ignored.
+    pub atol: Option<Vec<f64>>,
+    /// Smallest step (s) before the run stops with [`SimError::StepTooSmall`].
+    pub h_min_s: f64,
+    /// Largest step (s).
+    pub h_max_s: f64,
+    /// Keep the (t, h) of every accepted step in the result (for step-size plots).
+    pub keep_steps: bool,
+}
+
+impl AdaptiveConfig {
+    /// Defaults: h_min = 1e-10 s, no step limit, no step history.
+    pub fn new(t_final_s: f64, record_dt_s: f64, rtol: f64) -> Self {
+        AdaptiveConfig {
+            t_final_s,
+            record_dt_s,
+            rtol,
+            atol: None,
+            h_min_s: StepControl::default().h_min_s,
+            h_max_s: f64::INFINITY,
+            keep_steps: false,
+        }
+    }
+
+    /// Validate against a simulator with `n_states` states; returns the number of record
+    /// intervals (samples - 1).
+    pub fn n_records(&self, n_states: usize) -> Result<usize, SimError> {
+        let (t, dt) = (self.t_final_s, self.record_dt_s);
+        if !t.is_finite() || t < 0.0 {
+            return Err(SimError::config("t_final_s", t, "must be finite and >= 0"));
+        }
+        if !dt.is_finite() || dt <= 0.0 {
+            return Err(SimError::config(
+                "record_dt_s",
+                dt,
+                "must be finite and > 0",
+            ));
+        }
+        if !self.rtol.is_finite() || self.rtol <= 0.0 {
+            return Err(SimError::config(
+                "rtol",
+                self.rtol,
+                "must be finite and > 0",
+            ));
+        }
+        if self.rtol < 1e-14 {
+            return Err(SimError::config(
+                "rtol",
+                self.rtol,
+                "must be >= 1e-14 (tighter is below double-precision round-off)",
+            ));
+        }
+        if let Some(a) = &self.atol {
+            if a.len() != n_states {
+                return Err(SimError::config(
+                    "atol",
+                    format!("{} values", a.len()),
+                    format!("must have one value per state ({n_states})"),
+                ));
+            }
+            if let Some(i) = a.iter().position(|v| !v.is_finite() || *v < 0.0) {
+                return Err(SimError::config(
+                    format!("atol[{i}]"),
+                    a[i],
+                    "must be finite and >= 0",
+                ));
+            }
+        }
+        check_finite("h_min_s", self.h_min_s)?;
+        if !(self.h_min_s > 0.0) {
+            return Err(SimError::config("h_min_s", self.h_min_s, "must be > 0"));
+        }
+        if !(self.h_max_s >= self.h_min_s) {
+            return Err(SimError::config(
+                "h_max_s",
+                self.h_max_s,
+                format!("must be >= h_min_s = {}", self.h_min_s),
+            ));
+        }
+        let n = (t / dt).round();
+        if (n * dt - t).abs() > 1e-9 * t.max(dt) {
+            return Err(SimError::config(
+                "t_final_s",
+                t,
+                format!(
+                    "must be a whole number of record_dt_s = {dt} (nearest: {} s)",
+                    n * dt
+                ),
+            ));
+        }
+        if n + 1.0 > MAX_RECORDS as f64 {
+            return Err(SimError::config(
+                "record_dt_s",
+                dt,
+                format!("would record {} samples (limit {MAX_RECORDS})", n + 1.0),
+            ));
+        }
+        Ok(n as usize)
+    }
+}
+
+/// The recorded part of an adaptive run, why it stopped early (if it did) and its work.
+#[derive(Debug, Clone)]
+pub struct AdaptiveRunResult {
+    pub record: Record,
+    pub error: Option<SimError>,
+    pub stats: StepStats,
+    /// (end time, size) of every accepted step if [`AdaptiveConfig::keep_steps`].
+    pub steps: Vec<(f64, f64)>,
+}
+
+/// Natural magnitudes (SI) of the blocks of the spec layout; the default absolute tolerance
+/// is `rtol` times these.
+///
+/// | block | states | scale |
+/// |---|---|---|
+/// | attitude phi, theta, psi | rad | 1 |
+/// | position x_n, y_e, z_d | m | 100 |
+/// | body rates p, q, r | rad/s | 0.01 |
+/// | body velocities u, v, w | m/s | 1 |
+/// | zf1, zf2 (rows 0-2 / 3-5), adaptive | like z1 / z2 | 0.01 / 1 |
+/// | Yf, adaptive | (N or N m) / theta_j | 1e-3 |
+/// | thetahat_j, adaptive | units of theta_j | |thetahat_j(0)| (1e4 if 0) |
+/// | int z1 dt, PID (rows 0-2 / 3-5) | rad s / m s | 1 / 100 |
+///
+/// Chosen from the magnitudes on the paper scenario (100 s, gain sets A and B): attitude
+/// 0.1-1 rad, position up to 2e4 m, rates 0.02-0.3 rad/s, velocities 5-360 m/s, zf1/zf2
+/// rows 0-2 1e-2..1e-1 and rows 3-5 20-160, Yf entries up to 1e-2..90 (decaying to 1e-10
+/// after the transient), thetahat 6e4..3e8. The scales set a floor below which a block's
+/// error is not resolved (a decayed Yf entry need not be integrated to 1e-9 of itself);
+/// above it `rtol` alone controls (the norm's `rtol * |y|` term).
+pub fn default_scales_full(sim: &Simulator) -> Vec<f64> {
+    let mut v = vec![1.0, 1.0, 1.0, 100.0, 100.0, 100.0];
+    v.extend([0.01; 3]);
+    v.extend([1.0; 3]);
+    match &sim.kind {
+        LoopKind::Adaptive(l) => {
+            v.extend([0.01, 0.01, 0.01, 1.0, 1.0, 1.0]);
+            v.extend([0.01, 0.01, 0.01, 1.0, 1.0, 1.0]);
+            v.extend([1e-3; 48]);
+            v.extend(
+                l.theta_hat0
+                    .iter()
+                    .map(|t| if *t == 0.0 { 1e4 } else { t.abs() }),
+            );
+        }
+        LoopKind::Pid(_) => {
+            v.extend([1.0, 1.0, 1.0, 100.0, 100.0, 100.0]);
+        }
+    }
+    v
+}
+
+/// Index in the spec layout (80) of the adaptive loop's integrated state `i` (68).
+fn adaptive_full_index(i: usize) -> usize {
+    const YF: usize = 24;
+    match i {
+        0..YF => i,
+        _ if i < YF + REG_LEN => {
+            // Compact Yf: rows 0-2 full (8 columns), rows 3-5 columns 4-7 (loops.rs labels).
+            let k = i - YF;
+            let (r, c) = if k < 24 {
+                (k / 8, k % 8)
+            } else {
+                (3 + (k - 24) / 4, 4 + (k - 24) % 4)
+            };
+            YF + 6 * c + r
+        }
+        _ => i + (ADAPTIVE_FULL_N - ADAPTIVE_N),
+    }
+}
+
+/// A closed loop as a right-hand side whose contexts (time, reference) can be built at any
+/// stage time, in build `B`.
+struct StageLoop<'a, L, B> {
+    l: &'a L,
+    refgen: &'a ReferenceGenerator,
+    _b: PhantomData<B>,
+}
+
+impl<const N: usize, L: ClosedLoop<N>, B: Build> Rhs<N> for StageLoop<'_, L, B> {
+    type Ctx = (f64, XRef);
+    type Error = SimError;
+    #[inline(always)]
+    fn eval(
+        &self,
+        c: &(f64, XRef),
+        x: &SVector<f64, N>,
+        ds: &mut SVector<f64, N>,
+    ) -> Result<(), SimError> {
+        self.l.rhs::<B>(c.0, x, &c.1, ds)
+    }
+}
+
+impl<const N: usize, L: ClosedLoop<N>, B: Build> StageRhs<N> for StageLoop<'_, L, B> {
+    #[inline(always)]
+    fn context_at(&self, t_s: f64, near: &(f64, XRef)) -> Result<(f64, XRef), SimError> {
+        Ok((t_s, self.refgen.eval_x(t_s, near.1.x_c[2])?))
+    }
+    #[inline(always)]
+    fn context_pair(
+        &self,
+        t_a_s: f64,
+        t_b_s: f64,
+        near: &(f64, XRef),
+    ) -> Result<((f64, XRef), (f64, XRef)), SimError> {
+        let (a, b) = self.refgen.eval_x2(t_a_s, t_b_s, near.1.x_c[2])?;
+        Ok(((t_a_s, a), (t_b_s, b)))
+    }
+}
+
+fn step_error(e: StepError<SimError>) -> SimError {
+    match e {
+        StepError::Rhs(e) => e,
+        StepError::StepTooSmall { t_s, h_s, h_min_s } => {
+            SimError::StepTooSmall { t_s, h_s, h_min_s }
+        }
+    }
+}
+
+/// What one adaptive run needs besides the loop.
+struct Plan<'a, const N: usize> {
+    refgen: &'a ReferenceGenerator,
+    lim: &'a Limits,
+    s0: SVector<f64, N>,
+    d0: XRef,
+    t_final_s: f64,
+    record_dt_s: f64,
+    n_rec: usize,
+    tol: Tolerances<N>,
+    ctl: StepControl,
+}
+
+/// Mutable outputs of a run.
+struct Sink<'h> {
+    rec: Record,
+    stats: StepStats,
+    steps: Option<Vec<(f64, f64)>>,
+    chunk: usize,
+    hook: Hook<'h>,
+}
+
+/// Record sample `t_s` of state `s` (reference evaluated there, outputs checked).
+#[inline(always)]
+fn record_sample<const N: usize, L: ClosedLoop<N>>(
+    l: &L,
+    refgen: &ReferenceGenerator,
+    t_s: f64,
+    s: &SVector<f64, N>,
+    psi_hint: f64,
+    rec: &mut Record,
+) -> Result<(), SimError> {
+    let d = refgen.eval(t_s, psi_hint)?;
+    let out = l.outputs(t_s, s, &d)?;
+    check_outputs(t_s, &out, &d)?;
+    rec.push(t_s, s.as_slice(), &d, &out);
+    Ok(())
+}
+
+/// The adaptive step loop in build `B` (compiled for the baseline and for AVX2 like the RK4
+/// loop; same operations in the same order in both).
+#[inline(always)]
+fn adaptive_steps<const N: usize, L: ClosedLoop<N>, B: Build>(
+    l: &L,
+    p: &Plan<N>,
+    sink: &mut Sink,
+) -> Result<(), SimError> {
+    let f = StageLoop::<L, B> {
+        l,
+        refgen: p.refgen,
+        _b: PhantomData,
+    };
+    let t_end = p.t_final_s;
+    let mut it = Tsit5::new(&f, 0.0, p.s0, (0.0, p.d0), p.tol, p.ctl, t_end).map_err(step_error)?;
+    let mut buf = SVector::<f64, N>::zeros();
+    let (mut j, mut next_hook) = (1usize, sink.chunk as u64);
+    let res = (|| {
+        while it.t() < t_end {
+            it.step(&f, t_end).map_err(step_error)?;
+            let (t, s, c) = (it.t(), it.y(), it.ctx());
+            check_state(l, t, s, &c.1, p.lim)?;
+            if let Some(v) = sink.steps.as_mut() {
+                v.push((t, it.last_step_s()));
+            }
+            let psi = c.1.x_c[2];
+            while j <= p.n_rec {
+                let tj = if j == p.n_rec {
+                    t_end
+                } else {
+                    j as f64 * p.record_dt_s
+                };
+                if tj > t {
+                    break;
+                }
+                if tj == t {
+                    record_sample(l, p.refgen, tj, s, psi, &mut sink.rec)?;
+                } else {
+                    it.dense_into(tj, &mut buf);
+                    let xr = p.refgen.eval_x(tj, psi)?;
+                    check_state(l, tj, &buf, &xr, p.lim)?;
+                    record_sample(l, p.refgen, tj, &buf, psi, &mut sink.rec)?;
+                }
+                j += 1;
+            }
+            if it.stats().accepted >= next_hook {
+                next_hook += sink.chunk as u64;
+                (sink.hook)(j - 1, p.n_rec)?;
+            }
+        }
+        Ok(())
+    })();
+    sink.stats = it.stats();
+    res
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn adaptive_steps_avx2<const N: usize, L: ClosedLoop<N>>(
+    l: &L,
+    p: &Plan<N>,
+    sink: &mut Sink,
+) -> Result<(), SimError> {
+    adaptive_steps::<N, L, Avx2>(l, p, sink)
+}
+
+fn run_adaptive_loop<const N: usize, L: ClosedLoop<N>>(
+    l: &L,
+    sim: &Simulator,
+    cfg: &AdaptiveConfig,
+    n_rec: usize,
+    atol_full: &[f64],
+    chunk: usize,
+    hook: Hook,
+) -> AdaptiveRunResult {
+    let mut sink = Sink {
+        rec: Record::default(),
+        stats: StepStats::default(),
+        steps: cfg.keep_steps.then(Vec::new),
+        chunk: chunk.max(1),
+        hook,
+    };
+    let res = (|| {
+        sink.rec = Record::try_with_capacity(n_rec + 1)?;
+        let scn = &sim.scenario;
+        let (x0, y0) = (scn.initial.x(), scn.initial.y());
+        let d0 = sim.refgen.eval_x(0.0, x0[2])?;
+        let s0 = l.initial_state(&x0, &y0, &d0);
+        check_state(l, 0.0, &s0, &d0, &scn.limits)?;
+        record_sample(l, &sim.refgen, 0.0, &s0, d0.x_c[2], &mut sink.rec)?;
+        if n_rec == 0 {
+            return Ok(());
+        }
+        let mut atol = SVector::<f64, N>::zeros();
+        for i in 0..N {
+            atol[i] = if N == ADAPTIVE_N {
+                atol_full[adaptive_full_index(i)]
+            } else {
+                atol_full[i]
+            };
+        }
+        let plan = Plan {
+            refgen: &sim.refgen,
+            lim: &scn.limits,
+            s0,
+            d0,
+            t_final_s: cfg.t_final_s,
+            record_dt_s: cfg.record_dt_s,
+            n_rec,
+            tol: Tolerances {
+                rtol: cfg.rtol,
+                atol,
+            },
+            ctl: StepControl {
+                h_min_s: cfg.h_min_s,
+                h_max_s: cfg.h_max_s,
+                ..StepControl::default()
+            },
+        };
+        #[cfg(target_arch = "x86_64")]
+        if crate::simd::avx2_enabled() {
+            // SAFETY: the CPU has AVX2 (checked at run time by `avx2_enabled`).
+            return unsafe { adaptive_steps_avx2(l, &plan, &mut sink) };
+        }
+        adaptive_steps::<N, L, Baseline>(l, &plan, &mut sink)
+    })();
+    AdaptiveRunResult {
+        record: sink.rec,
+        error: res.err(),
+        stats: sink.stats,
+        steps: sink.steps.unwrap_or_default(),
+    }
+}
+
+impl Simulator {
+    /// The absolute tolerances an adaptive run uses by default: `rtol` times
+    /// [`default_scales_full`] (spec layout).
+    pub fn default_atol(&self, rtol: f64) -> Vec<f64> {
+        default_scales_full(self).iter().map(|s| rtol * s).collect()
+    }
+
+    /// Run with the adaptive integrator, calling `hook(samples done, samples total)` every
+    /// `chunk` accepted steps.
+    pub fn run_adaptive_with(
+        &self,
+        cfg: &AdaptiveConfig,
+        chunk: usize,
+        hook: Hook,
+    ) -> AdaptiveRunResult {
+        let n_rec = match cfg.n_records(self.n_states()) {
+            Ok(n) => n,
+            Err(e) => {
+                return AdaptiveRunResult {
+                    record: Record::default(),
+                    error: Some(e),
+                    stats: StepStats::default(),
+                    steps: Vec::new(),
+                }
+            }
+        };
+        let atol = cfg
+            .atol
+            .clone()
+            .unwrap_or_else(|| self.default_atol(cfg.rtol));
+        match &self.kind {
+            LoopKind::Adaptive(l) => run_adaptive_loop::<ADAPTIVE_N, AdaptiveLoop>(
+                l, self, cfg, n_rec, &atol, chunk, hook,
+            ),
+            LoopKind::Pid(l) => {
+                run_adaptive_loop::<PID_N, PidLoop>(l, self, cfg, n_rec, &atol, chunk, hook)
+            }
+        }
+    }
+
+    /// Run to the end with the adaptive integrator (no hook).
+    pub fn run_adaptive(&self, cfg: &AdaptiveConfig) -> AdaptiveRunResult {
+        self.run_adaptive_with(cfg, usize::MAX, &mut |_, _| Ok(()))
+    }
+}
+
+/// Accepted steps between two looks at the cancel flag of a batch run.
+pub const ADAPTIVE_CANCEL_CHECK_STEPS: usize = 256;
+
+/// [`super::run_batch`] with the adaptive integrator: results in input order, identical to
+/// single runs; `cancel` stops every run within [`ADAPTIVE_CANCEL_CHECK_STEPS`] steps.
+pub fn run_batch_adaptive(
+    sims: &[&Simulator],
+    cfg: &AdaptiveConfig,
+    threads: Option<usize>,
+    cancel: &AtomicBool,
+    done: &AtomicUsize,
+) -> Result<Vec<AdaptiveRunResult>, SimError> {
+    use rayon::prelude::*;
+    let mut builder = rayon::ThreadPoolBuilder::new();
+    if let Some(n) = threads {
+        builder = builder.num_threads(n);
+    }
+    let pool = builder.build().map_err(|e| {
+        SimError::config(
+            "threads",
+            format!("{threads:?}"),
+            format!("cannot start the thread pool: {e}"),
+        )
+    })?;
+    let interrupted = |t_s: f64| SimError::Interrupted { t_s };
+    Ok(pool.install(|| {
+        sims.par_iter()
+            .map(|sim| {
+                let res = if cancel.load(Ordering::Relaxed) {
+                    AdaptiveRunResult {
+                        record: Record::default(),
+                        error: Some(interrupted(0.0)),
+                        stats: StepStats::default(),
+                        steps: Vec::new(),
+                    }
+                } else {
+                    sim.run_adaptive_with(cfg, ADAPTIVE_CANCEL_CHECK_STEPS, &mut |k, _| {
+                        if cancel.load(Ordering::Relaxed) {
+                            Err(interrupted(k as f64 * cfg.record_dt_s))
+                        } else {
+                            Ok(())
+                        }
+                    })
+                };
+                done.fetch_add(1, Ordering::Relaxed);
+                res
+            })
+            .collect()
+    }))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn compact_to_full_index_is_a_bijection_onto_the_nonzero_entries() {
+        let mut seen = [false; ADAPTIVE_FULL_N];
+        for i in 0..ADAPTIVE_N {
+            let k = adaptive_full_index(i);
+            assert!(!seen[k], "index {k} twice");
+            seen[k] = true;
+        }
+        // The 12 zero entries of Yf: rows 3-5, columns 0-3 (full index 24 + 6 c + r).
+        for c in 0..4 {
+            for r in 3..6 {
+                assert!(!seen[24 + 6 * c + r]);
+            }
+        }
+        assert_eq!(adaptive_full_index(60), 72);
+        assert_eq!(adaptive_full_index(67), 79);
+    }
+}
