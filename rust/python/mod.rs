@@ -7,6 +7,7 @@
 //! boundary: every entry point runs inside `catch_unwind` and turns a panic into
 //! `stratotrack.errors.InternalError`.
 
+mod adaptive;
 mod config;
 mod errors;
 mod simulator;
@@ -15,6 +16,8 @@ use pyo3::prelude::*;
 
 #[pymodule]
 mod _core {
+    #[pymodule_export]
+    use super::adaptive::{default_atol, run_adaptive, run_batch_adaptive, time_run_adaptive};
     #[pymodule_export]
     use super::simulator::{run_batch, PySimulator};
 

@@ -21,7 +21,7 @@ const SIGNAL_CHUNK: usize = 2048;
 
 #[pyclass(frozen, name = "Simulator", module = "stratotrack._core")]
 pub struct PySimulator {
-    inner: Simulator,
+    pub(super) inner: Simulator,
 }
 
 fn array2<'py>(
@@ -34,7 +34,7 @@ fn array2<'py>(
 }
 
 /// The record as a dict of numpy arrays (time-major).
-fn record_dict<'py>(py: Python<'py>, r: Record) -> PyResult<Bound<'py, PyDict>> {
+pub(super) fn record_dict<'py>(py: Python<'py>, r: Record) -> PyResult<Bound<'py, PyDict>> {
     let n = r.n;
     let d = PyDict::new(py);
     d.set_item("t", PyArray1::from_vec(py, r.t))?;
