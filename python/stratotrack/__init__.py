@@ -40,12 +40,15 @@ from .scenario import (
     paper_scenario,
 )
 from .simulator import DEFAULT_DT_S, Simulator
+from .integrators import RK4, Adaptive
 from .batch import DEFAULT_SPREAD, monte_carlo, run_batch
 
 __all__ = [
     "__version__",
     "errors",
     "Simulator",
+    "RK4",
+    "Adaptive",
     "run_batch",
     "monte_carlo",
     "DEFAULT_SPREAD",

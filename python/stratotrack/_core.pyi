@@ -37,6 +37,30 @@ def run_batch(
     threads: Optional[int] = None,
     progress: Optional[Callable[[int, int], Any]] = None,
 ) -> List[Tuple[Arrays, Optional[BaseException]]]: ...
+def run_adaptive(
+    sim: Simulator,
+    t_final_s: float,
+    record_dt_s: float,
+    rtol: float,
+    atol: Optional[List[float]] = None,
+    h_min_s: float = 1e-10,
+    h_max_s: float = ...,
+    keep_steps: bool = False,
+    progress: Optional[Callable[[int, int], Any]] = None,
+) -> Tuple[Arrays, Optional[BaseException], Dict[str, Any]]: ...
+def run_batch_adaptive(
+    sims: List[Simulator],
+    t_final_s: float,
+    record_dt_s: float,
+    rtol: float,
+    atol: Optional[List[float]] = None,
+    h_min_s: float = 1e-10,
+    h_max_s: float = ...,
+    threads: Optional[int] = None,
+    progress: Optional[Callable[[int, int], Any]] = None,
+) -> List[Tuple[Arrays, Optional[BaseException], Dict[str, Any]]]: ...
+def default_atol(sim: Simulator, rtol: float) -> List[float]: ...
+def time_run_adaptive(sim: Simulator, t_final_s: float, record_dt_s: float, rtol: float, repeats: int = 5) -> float: ...
 def actuators(u: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]: ...
 def theta_of(params: Dict[str, Any]) -> List[float]: ...
 def simd_build() -> str: ...

@@ -37,12 +37,18 @@ DEFAULT_SPREAD: Dict[str, float] = {
 
 
 def run_batch(scenarios: Sequence[Scenario], t_final_s: float = 100.0, dt_s: float = DEFAULT_DT_S,
-              record_every: int = 100, threads: Optional[int] = None, progress=False) -> List[SimulationResult]:
+              record_every: int = 100, threads: Optional[int] = None, progress=False,
+              integrator=None) -> List[SimulationResult]:
     """Run every scenario (in parallel on ``threads`` threads, all cores by default) and return
     one :class:`SimulationResult` per scenario, in order. A run that fails does not raise: its
     result has ``success == False``, ``status`` (the message), ``error`` (the exception) and the
     samples recorded up to the failure. Results are bit-identical to single runs.
-    ``progress``: ``True`` for a progress bar, or a callable ``f(runs_done, runs_total)``."""
+    ``progress``: ``True`` for a progress bar, or a callable ``f(runs_done, runs_total)``.
+    ``integrator``: as in :meth:`Simulator.run` (``stratotrack.RK4`` or ``stratotrack.Adaptive``)."""
+    from . import integrators
+
+    if integrator is not None and isinstance(integrators._check(integrator), integrators.RK4):
+        dt_s, integrator = integrator.dt_s, None
     t_final_s, dt_s, record_every = _check_run_args(t_final_s, dt_s, record_every)
     scenarios = list(scenarios)
     for i, s in enumerate(scenarios):
@@ -51,6 +57,9 @@ def run_batch(scenarios: Sequence[Scenario], t_final_s: float = 100.0, dt_s: flo
     if threads is not None and (isinstance(threads, bool) or not isinstance(threads, (int, np.integer))):
         raise ConfigurationError(f"invalid threads = {threads!r}: must be a positive integer or None")
     sims = [Simulator(s) for s in scenarios]
+    if integrator is not None:
+        return integrators.run_batch(sims, scenarios, t_final_s, dt_s, record_every,
+                                     None if threads is None else int(threads), progress, integrator)
     cb = ProgressBar("batch") if progress is True else (progress or None)
     start = time.perf_counter()
     raw = _core.run_batch([s._core for s in sims], t_final_s, dt_s, record_every,

@@ -1,4 +1,4 @@
-"""Command line: ``stratotrack paper --out DIR [--t-final S] [--dt S]``.
+"""Command line: ``stratotrack paper --out DIR [--t-final S] [--dt S] [--integrator rk4|adaptive]``.
 
 Runs the paper's cases (adaptive gain sets A and B, PID in every output mode) on the paper's
 helix scenario, with a progress bar per case, and writes the figures (PNG and PDF),
@@ -42,6 +42,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--dt", type=float, default=1e-3, metavar="S", help="RK4 step in s (default: 0.001)")
     p.add_argument("--record-dt", type=float, default=DEFAULT_RECORD_DT_S, metavar="S",
                    help=f"recording cadence in s, also the energy quadrature step (default: {DEFAULT_RECORD_DT_S:g})")
+    p.add_argument("--integrator", choices=["rk4", "adaptive"], default="rk4",
+                   help="rk4: fixed step --dt (default); adaptive: Tsitouras 5(4) with error control "
+                        "(--rtol), recording every --record-dt")
+    p.add_argument("--rtol", type=float, default=1e-8, metavar="TOL",
+                   help="relative tolerance of --integrator adaptive (default: 1e-8)")
     p.add_argument("--cases", nargs="+", choices=list(CASES), metavar="CASE",
                    help=f"run only these cases (default: all of {', '.join(CASES)})")
     p.add_argument("--no-pdf", action="store_true", help="write PNG figures only")
@@ -69,9 +74,14 @@ def _paper(args) -> int:
 
     start = time.perf_counter()
     try:
+        integrator = None
+        if args.integrator == "adaptive":
+            from .integrators import Adaptive
+
+            integrator = Adaptive(rtol=args.rtol, record_dt_s=args.record_dt)
         summary = reproduce(args.out, t_final_s=args.t_final, dt_s=args.dt, record_dt_s=args.record_dt,
                             formats=formats, progress=not (args.no_progress or args.quiet),
-                            cases=args.cases, on_done=on_done, jobs=args.jobs)
+                            cases=args.cases, on_done=on_done, jobs=args.jobs, integrator=integrator)
     except ConfigurationError as e:
         print(f"stratotrack paper: error: {e}", file=sys.stderr)
         return 2

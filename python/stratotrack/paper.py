@@ -107,13 +107,15 @@ def record_every_for(dt_s: float, record_dt_s: float = DEFAULT_RECORD_DT_S) -> i
 
 
 def run_case(name: str, scenario: Optional[Scenario] = None, t_final_s: float = 100.0,
-             dt_s: float = DEFAULT_DT_S, record_every: Optional[int] = None, progress=False) -> CaseRun:
+             dt_s: float = DEFAULT_DT_S, record_every: Optional[int] = None, progress=False,
+             integrator=None) -> CaseRun:
     """Run one case; a :class:`SimulationError` is caught and kept with the partial result."""
     scn = scenario if scenario is not None else CASES[name]()
     rec = record_every if record_every is not None else record_every_for(dt_s)
     bar = _FinishingBar(name) if progress is True else progress
     try:
-        res = Simulator(scn).run(t_final_s=t_final_s, dt_s=dt_s, record_every=rec, progress=bar)
+        res = Simulator(scn).run(t_final_s=t_final_s, dt_s=dt_s, record_every=rec, progress=bar,
+                                 integrator=integrator)
         return CaseRun(name, scn, res, None, float(t_final_s))
     except SimulationError as e:
         if e.partial is None:  # pragma: no cover - the simulator always attaches it
@@ -148,15 +150,16 @@ class _FinishingBar:
 
 def run_cases(t_final_s: float = 100.0, dt_s: float = DEFAULT_DT_S, record_every: Optional[int] = None,
               cases: Optional[Sequence[str]] = None, progress=False,
-              on_done: Optional[Callable[[CaseRun], None]] = None) -> Dict[str, CaseRun]:
+              on_done: Optional[Callable[[CaseRun], None]] = None, integrator=None) -> Dict[str, CaseRun]:
     """Run the paper's cases (default: all of :data:`CASES`). ``progress``: ``True`` for a
-    text bar per case. ``on_done(run)`` is called after each case."""
+    text bar per case. ``on_done(run)`` is called after each case. ``integrator``: see
+    :meth:`Simulator.run` (None: RK4 of ``dt_s``)."""
     names = list(CASES) if cases is None else list(cases)
     out: Dict[str, CaseRun] = {}
     for name in names:
         if name not in CASES:
             raise ValueError(f"invalid case = {name!r}: must be one of {list(CASES)}")
-        run = run_case(name, None, t_final_s, dt_s, record_every, progress)
+        run = run_case(name, None, t_final_s, dt_s, record_every, progress, integrator)
         out[name] = run
         if on_done is not None:
             on_done(run)
@@ -469,10 +472,12 @@ def write_outputs(runs: Dict[str, CaseRun], summary: Dict[str, Any], out_dir,
 def reproduce(out_dir, t_final_s: float = 100.0, dt_s: float = DEFAULT_DT_S,
               record_dt_s: float = DEFAULT_RECORD_DT_S, formats: Sequence[str] = ("png", "pdf"),
               progress=False, cases: Optional[Sequence[str]] = None,
-              on_done: Optional[Callable[[CaseRun], None]] = None, jobs: Optional[int] = None) -> Dict[str, Any]:
+              on_done: Optional[Callable[[CaseRun], None]] = None, jobs: Optional[int] = None,
+              integrator=None) -> Dict[str, Any]:
     """Run every case, write the figures and summaries to ``out_dir`` and return the
-    summary dict (``stratotrack paper``)."""
-    runs = run_cases(t_final_s, dt_s, record_every_for(dt_s, record_dt_s), cases, progress, on_done)
+    summary dict (``stratotrack paper``). ``integrator``: see :meth:`Simulator.run`."""
+    runs = run_cases(t_final_s, dt_s, record_every_for(dt_s, record_dt_s), cases, progress, on_done,
+                     integrator)
     summary = summarize(runs)
     summary["files"] = [os.path.basename(p) for p in write_outputs(runs, summary, out_dir, formats, jobs)]
     # rewrite so that the file list is in the JSON too

@@ -48,13 +48,23 @@ class Simulator:
         return self._core.n_states
 
     def run(self, t_final_s: float = 100.0, dt_s: float = DEFAULT_DT_S, record_every: int = 100,
-            progress: Progress = False) -> SimulationResult:
+            progress: Progress = False, integrator=None) -> SimulationResult:
         """Simulate from t = 0 to ``t_final_s`` with fixed-step RK4 of ``dt_s`` seconds,
         recording every ``record_every`` steps (and t = 0).
 
         ``progress``: ``True`` for a text progress bar on stderr, or a callable
         ``f(steps_done, steps_total)`` called about 100 times per run.
+
+        ``integrator``: ``stratotrack.RK4(dt_s=...)`` (replaces ``dt_s``) or
+        ``stratotrack.Adaptive(rtol=..., atol=...)`` (records every ``record_dt_s``, by default
+        ``dt_s * record_every``); the result then has ``integrator`` and ``step_stats``
+        (accepted / rejected steps, right-hand-side evaluations). See
+        :mod:`stratotrack.integrators`.
         """
+        if integrator is not None:
+            from . import integrators
+
+            return integrators.run(self, t_final_s, dt_s, record_every, progress, integrator)
         t_final_s, dt_s, record_every = _check_run_args(t_final_s, dt_s, record_every)
         cb = ProgressBar(self.scenario.name) if progress is True else (progress or None)
         if cb is not None and not callable(cb):
@@ -76,11 +86,11 @@ class Simulator:
 
     @staticmethod
     def run_batch(scenarios, t_final_s: float = 100.0, dt_s: float = DEFAULT_DT_S, record_every: int = 100,
-                  threads=None, progress: Progress = False):
+                  threads=None, progress: Progress = False, integrator=None):
         """Run many scenarios in parallel: see :func:`stratotrack.run_batch`."""
         from .batch import run_batch
 
-        return run_batch(scenarios, t_final_s, dt_s, record_every, threads, progress)
+        return run_batch(scenarios, t_final_s, dt_s, record_every, threads, progress, integrator)
 
     def __repr__(self) -> str:
         return f"<stratotrack.Simulator {self.scenario.name!r}, {self.n_states} states>"

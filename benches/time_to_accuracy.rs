@@ -1,0 +1,137 @@
+//! Time to accuracy on the paper scenario (gain set A): wall time and right-hand-side
+//! evaluations to keep the position within 1e-6 m of a fine reference over the whole run
+//! (run-max over samples every 0.1 s), adaptive Tsitouras 5(4) vs RK4 at its largest step
+//! meeting the same criterion, for 0-100 s and 0-1000 s, measured in one run.
+//!
+//! `cargo bench --bench time_to_accuracy` (fat-LTO release). Writes the adaptive run's step
+//! history (t, h) to `target/step_history_<T>s.csv` for docs/img/step_size_history.png.
+//! The reference is RK4 at dt = 1.25e-4 s (error ~1e-11 m, 160x below the criterion's RK4).
+
+use std::io::Write;
+use std::time::Instant;
+
+use stratotrack::control::AdaptiveGains;
+use stratotrack::scenario::{ControllerConfig, Scenario};
+use stratotrack::simulator::{AdaptiveConfig, Record, RunConfig, Simulator};
+
+const RECORD_DT_S: f64 = 0.1;
+const CRITERION_M: f64 = 1e-6;
+
+fn max_pos_err(a: &Record, b: &Record) -> f64 {
+    assert_eq!(a.n, b.n);
+    let mut worst = 0.0f64;
+    for k in 0..a.n {
+        let d: f64 = (3..6)
+            .map(|i| (a.x[6 * k + i] - b.x[6 * k + i]).powi(2))
+            .sum();
+        worst = worst.max(d.sqrt());
+    }
+    worst
+}
+
+fn best_of<F: FnMut()>(n: usize, mut f: F) -> f64 {
+    let mut best = f64::INFINITY;
+    for _ in 0..n {
+        let t0 = Instant::now();
+        f();
+        best = best.min(t0.elapsed().as_secs_f64());
+    }
+    best
+}
+
+fn rk4_cfg(t: f64, dt: f64) -> RunConfig {
+    RunConfig {
+        t_final_s: t,
+        dt_s: dt,
+        record_every: (RECORD_DT_S / dt).round() as usize,
+    }
+}
+
+fn main() {
+    let sim = Simulator::new(Scenario::paper(ControllerConfig::Adaptive(
+        AdaptiveGains::PAPER_A,
+    )))
+    .unwrap();
+    println!("simd build: {}", if stratotrack::simd::avx2_enabled() { "avx2" } else { "baseline" });
+    for t_final in [100.0, 1000.0] {
+        let t0 = Instant::now();
+        let reference = sim.run(&rk4_cfg(t_final, 1.25e-4));
+        assert!(reference.error.is_none());
+        println!(
+            "\n== 0-{t_final} s (reference RK4 dt = 1.25e-4 s in {:.2} s)",
+            t0.elapsed().as_secs_f64()
+        );
+        // RK4: the largest step (dividing 0.1 s) that meets the criterion.
+        let mut rk4_best = None;
+        for dt in [1e-2, 5e-3, 4e-3, 2.5e-3, 2e-3, 1.25e-3, 1e-3, 5e-4] {
+            let r = sim.run(&rk4_cfg(t_final, dt));
+            let e = if r.error.is_none() {
+                max_pos_err(&r.record, &reference.record)
+            } else {
+                f64::INFINITY
+            };
+            println!("rk4 dt = {dt:e} s: run-max position error {e:.2e} m");
+            if e <= CRITERION_M {
+                let wall = best_of(3, || {
+                    std::hint::black_box(sim.run(&rk4_cfg(t_final, dt)));
+                });
+                let steps = (t_final / dt).round() as u64;
+                rk4_best = Some((dt, wall, steps, 4 * steps, e));
+                break;
+            }
+        }
+        let (dt, rk4_wall, rk4_steps, rk4_evals, rk4_err) = rk4_best.expect("some RK4 step meets it");
+        // Adaptive: the loosest rtol that meets the criterion.
+        let mut ad_best = None;
+        for rtol in [
+            1e-7, 5e-8, 2e-8, 1e-8, 5e-9, 2e-9, 1e-9, 5e-10, 2e-10, 1e-10, 5e-11, 2e-11, 1e-11,
+        ] {
+            let c = AdaptiveConfig::new(t_final, RECORD_DT_S, rtol);
+            let r = sim.run_adaptive(&c);
+            let e = if r.error.is_none() {
+                max_pos_err(&r.record, &reference.record)
+            } else {
+                f64::INFINITY
+            };
+            println!(
+                "adaptive rtol = {rtol:e}: run-max position error {e:.2e} m, {:?}",
+                r.stats
+            );
+            if e <= CRITERION_M {
+                let wall = best_of(5, || {
+                    std::hint::black_box(sim.run_adaptive(&c));
+                });
+                ad_best = Some((rtol, wall, r.stats, e));
+                let mut ck = c.clone();
+                ck.keep_steps = true;
+                let steps = sim.run_adaptive(&ck).steps;
+                let path = format!("target/step_history_{}s.csv", t_final as u64);
+                let mut f = std::fs::File::create(&path).unwrap();
+                writeln!(f, "t_s,h_s").unwrap();
+                for (t, h) in steps {
+                    writeln!(f, "{t:.9e},{h:.9e}").unwrap();
+                }
+                println!("wrote {path}");
+                break;
+            }
+        }
+        let (rtol, ad_wall, st, ad_err) = ad_best.expect("some rtol meets it");
+        println!("RESULT 0-{t_final} s, criterion {CRITERION_M:e} m run-max position error:");
+        println!(
+            "  RK4 dt = {dt:e} s: {rk4_steps} steps, {rk4_evals} rhs evals, {:.2} ms, error {rk4_err:.2e} m",
+            rk4_wall * 1e3
+        );
+        println!(
+            "  Tsit5 rtol = {rtol:e}: {} accepted + {} rejected steps, {} rhs evals, {:.2} ms, error {ad_err:.2e} m",
+            st.accepted,
+            st.rejected,
+            st.rhs_evals,
+            ad_wall * 1e3
+        );
+        println!(
+            "  speed-up: {:.1}x wall time, {:.1}x rhs evals",
+            rk4_wall / ad_wall,
+            rk4_evals as f64 / st.rhs_evals as f64
+        );
+    }
+}
