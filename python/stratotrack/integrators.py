@@ -96,7 +96,8 @@ class Adaptive:
             if not (math.isfinite(r) and r > 0.0):
                 raise _err("record_dt_s", self.record_dt_s, "must be finite and > 0")
             object.__setattr__(self, "record_dt_s", r)
-        hmin, hmax = _real("h_min_s", self.h_min_s), _real("h_max_s", self.h_max_s)
+        hmin = _real("h_min_s", self.h_min_s)
+        hmax = math.inf if self.h_max_s == math.inf else _real("h_max_s", self.h_max_s)
         if not (math.isfinite(hmin) and hmin > 0.0):
             raise _err("h_min_s", self.h_min_s, "must be finite and > 0")
         if not hmax >= hmin:
