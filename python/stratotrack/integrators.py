@@ -166,7 +166,7 @@ def run(sim: "Simulator", t_final_s: float, dt_s: float, record_every: int, prog
     res = SimulationResult(arrays, sim.scenario, rec_dt, 1, wall, "ok" if err is None else str(err))
     _annotate(res, "adaptive", stats)
     if err is not None:
-        err.partial = res
+        setattr(err, "partial", res)
         raise err
     return res
 
@@ -190,8 +190,8 @@ def run_batch(sims: Sequence["Simulator"], scenarios: Sequence["Scenario"], t_fi
     for scn, (arrays, err, stats) in zip(scenarios, raw):
         res = SimulationResult(arrays, scn, rec_dt, 1, wall, "ok" if err is None else str(err))
         _annotate(res, "adaptive", stats)
-        res.error = err
+        setattr(res, "error", err)
         if err is not None:
-            err.partial = res
+            setattr(err, "partial", res)
         out.append(res)
     return out
