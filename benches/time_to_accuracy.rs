@@ -52,7 +52,14 @@ fn main() {
         AdaptiveGains::PAPER_A,
     )))
     .unwrap();
-    println!("simd build: {}", if stratotrack::simd::avx2_enabled() { "avx2" } else { "baseline" });
+    println!(
+        "simd build: {}",
+        if stratotrack::simd::avx2_enabled() {
+            "avx2"
+        } else {
+            "baseline"
+        }
+    );
     for t_final in [100.0, 1000.0] {
         let t0 = Instant::now();
         let reference = sim.run(&rk4_cfg(t_final, 1.25e-4));
@@ -80,11 +87,12 @@ fn main() {
                 break;
             }
         }
-        let (dt, rk4_wall, rk4_steps, rk4_evals, rk4_err) = rk4_best.expect("some RK4 step meets it");
+        let (dt, rk4_wall, rk4_steps, rk4_evals, rk4_err) =
+            rk4_best.expect("some RK4 step meets it");
         // Adaptive: the loosest rtol that meets the criterion.
         let mut ad_best = None;
         for rtol in [
-            1e-7, 5e-8, 2e-8, 1e-8, 5e-9, 2e-9, 1e-9, 5e-10, 2e-10, 1e-10, 5e-11, 2e-11, 1e-11,
+            1e-4, 5e-5, 2e-5, 1e-5, 5e-6, 2e-6, 1e-6, 5e-7, 2e-7, 1e-7, 5e-8, 2e-8, 1e-8, 1e-9,
         ] {
             let c = AdaptiveConfig::new(t_final, RECORD_DT_S, rtol);
             let r = sim.run_adaptive(&c);

@@ -32,8 +32,8 @@ fn slope(tols: &[f64], errs: &[f64]) -> f64 {
 /// `zf1' = zf2` and `z1 = zf1' + k_z zf1 = zf2 + k_z zf1`; zf1(0), zf2(0) follow from the
 /// recorded z1(0), z2(0) (equation 16), so every recorded z1 has a closed form. The largest
 /// error over 0-20 s (relative to max|z1(0)|) shrinks like rtol^(4/5)..rtol^(5/5) over three
-/// decades of rtol. Measured: 9.5e-9, 1.0e-9, 9.2e-11, 8.1e-12 at rtol 1e-4..1e-7 (slope
-/// 1.03; 210..740 steps); below rtol ~1e-8 the error reaches round-off (~1e-13).
+/// decades of rtol. Measured: 5.2e-8, 5.9e-9, 5.9e-11 at rtol 1e-4, 1e-5, 1e-7 (slope
+/// 0.99; 107..328 steps); below rtol ~1e-8 the error reaches round-off (~1e-13).
 #[test]
 fn known_parameter_run_error_scales_with_tolerance() {
     let mut scn = adaptive(A);
@@ -97,9 +97,10 @@ fn record_diff(a: &Record, b: &Record) -> (f64, f64, f64) {
 
 /// Paper scenario, gain sets A and B, 0-20 s (the transient and the start of the helix):
 /// adaptive runs at rtol 1e-6, 1e-8, 1e-10 agree with RK4 at dt = 2.5e-4 s (itself ~1e-10 m
-/// accurate) within a small multiple of rtol times the block scale (100 m, 1 rad, relative
-/// estimates). Measured (A / B): position 1.2e-7 / 3.8e-7 m at 1e-6, 2.8e-9 / 5.1e-9 m at
-/// 1e-8, 2.8e-9 / 2.0e-10 m at 1e-10 (A: the RK4 reference's own error); bound 20 rtol.
+/// accurate) within the tolerance itself, rtol times the block scale (100 m, 1 rad, relative
+/// estimates), plus the reference's own error (5e-9 m). Measured (A / B): position
+/// 3.6e-7 / 1.3e-6 m at rtol 1e-6, 3.2e-9 / 1.3e-8 m at 1e-8, 2.8e-9 / 1.9e-10 m at 1e-10
+/// (A: the RK4 reference's own error); attitude <= 1.7e-8 rad, estimates <= 2.9e-8.
 #[test]
 fn paper_scenario_agrees_with_fine_rk4() {
     for g in [A, B] {
@@ -114,9 +115,8 @@ fn paper_scenario_agrees_with_fine_rk4() {
                 "k_z = {}: rtol {rtol:e}: position {dpos:.2e} m, attitude {datt:.2e} rad, estimates {dest:.2e}; {:?}",
                 g.k_z, r.stats
             );
-            let k = 20.0 * rtol;
             assert!(
-                dpos <= k * 100.0 + 1e-9 && datt <= k + 1e-11 && dest <= k + 1e-11,
+                dpos <= rtol * 100.0 + 5e-9 && datt <= rtol + 1e-11 && dest <= rtol + 1e-11,
                 "rtol {rtol}: {dpos:e} m {datt:e} rad {dest:e}"
             );
         }

@@ -162,7 +162,7 @@ pub struct AdaptiveRunResult {
 /// | body rates p, q, r | rad/s | 0.01 |
 /// | body velocities u, v, w | m/s | 1 |
 /// | zf1, zf2 (rows 0-2 / 3-5), adaptive | like z1 / z2 | 0.01 / 1 |
-/// | Yf, adaptive | (N or N m) / theta_j | 1e-3 |
+/// | Yf, adaptive | (N or N m) / theta_j | 1 |
 /// | thetahat_j, adaptive | units of theta_j | |thetahat_j(0)| (1e4 if 0) |
 /// | int z1 dt, PID (rows 0-2 / 3-5) | rad s / m s | 1 / 100 |
 ///
@@ -171,7 +171,11 @@ pub struct AdaptiveRunResult {
 /// rows 0-2 1e-2..1e-1 and rows 3-5 20-160, Yf entries up to 1e-2..90 (decaying to 1e-10
 /// after the transient), thetahat 6e4..3e8. The scales set a floor below which a block's
 /// error is not resolved (a decayed Yf entry need not be integrated to 1e-9 of itself);
-/// above it `rtol` alone controls (the norm's `rtol * |y|` term).
+/// above it `rtol` alone controls (the norm's `rtol * |y|` term). Yf is the block that sets
+/// the step on the helix: with scale 1e-3 instead of 1 a 100 s run of gain set A needs 3x
+/// the steps (2157 vs 730 at rtol 1e-6) for a 3x smaller position error (1.2e-7 vs
+/// 4.2e-7 m), i.e. no gain in time to accuracy; every other block changes the step count by
+/// < 1 % when its scale is raised 1000x (docs/step-size.md).
 pub fn default_scales_full(sim: &Simulator) -> Vec<f64> {
     let mut v = vec![1.0, 1.0, 1.0, 100.0, 100.0, 100.0];
     v.extend([0.01; 3]);
@@ -180,7 +184,7 @@ pub fn default_scales_full(sim: &Simulator) -> Vec<f64> {
         LoopKind::Adaptive(l) => {
             v.extend([0.01, 0.01, 0.01, 1.0, 1.0, 1.0]);
             v.extend([0.01, 0.01, 0.01, 1.0, 1.0, 1.0]);
-            v.extend([1e-3; 48]);
+            v.extend([1.0; 48]);
             v.extend(
                 l.theta_hat0
                     .iter()
