@@ -124,6 +124,20 @@ fn main() {
             }
         }
         let (rtol, ad_wall, st, ad_err) = ad_best.expect("some rtol meets it");
+        // The part of the wall time spent on the 0.1 s samples (dense output, reference,
+        // outputs, checks): the same run recording every 10 s.
+        let sparse = AdaptiveConfig::new(t_final, 10.0, rtol);
+        let sparse_wall = best_of(5, || {
+            std::hint::black_box(sim.run_adaptive(&sparse));
+        });
+        let sparse_rk4 = RunConfig {
+            t_final_s: t_final,
+            dt_s: dt,
+            record_every: (10.0 / dt).round() as usize,
+        };
+        let sparse_rk4_wall = best_of(3, || {
+            std::hint::black_box(sim.run(&sparse_rk4));
+        });
         println!("RESULT 0-{t_final} s, criterion {CRITERION_M:e} m run-max position error:");
         println!(
             "  RK4 dt = {dt:e} s: {rk4_steps} steps, {rk4_evals} rhs evals, {:.2} ms, error {rk4_err:.2e} m",
@@ -140,6 +154,12 @@ fn main() {
             "  speed-up: {:.1}x wall time, {:.1}x rhs evals",
             rk4_wall / ad_wall,
             rk4_evals as f64 / st.rhs_evals as f64
+        );
+        println!(
+            "  recording every 10 s instead of 0.1 s: RK4 {:.2} ms, Tsit5 {:.2} ms ({:.1}x)",
+            sparse_rk4_wall * 1e3,
+            sparse_wall * 1e3,
+            sparse_rk4_wall / sparse_wall
         );
     }
 }

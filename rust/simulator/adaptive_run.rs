@@ -26,7 +26,7 @@ use crate::control::regressor::REG_LEN;
 use crate::error::{check_finite, SimError};
 use crate::integrator::tsit5::{StepControl, StepError, StepStats, Tolerances, Tsit5};
 use crate::integrator::{Rhs, StageRhs};
-use crate::reference::{ReferenceGenerator, XRef};
+use crate::reference::{Desired, ReferenceGenerator, XRef};
 use crate::scenario::Limits;
 use crate::simulator::build::{Avx2, Baseline, Build};
 
@@ -287,20 +287,18 @@ struct Sink<'h> {
     hook: Hook<'h>,
 }
 
-/// Record sample `t_s` of state `s` (reference evaluated there, outputs checked).
+/// Record sample `t_s` of state `s` (reference `d` at `t_s`, outputs checked).
 #[inline(always)]
 fn record_sample<const N: usize, L: ClosedLoop<N>>(
     l: &L,
-    refgen: &ReferenceGenerator,
     t_s: f64,
     s: &SVector<f64, N>,
-    psi_hint: f64,
+    d: &Desired,
     rec: &mut Record,
 ) -> Result<(), SimError> {
-    let d = refgen.eval(t_s, psi_hint)?;
-    let out = l.outputs(t_s, s, &d)?;
-    check_outputs(t_s, &out, &d)?;
-    rec.push(t_s, s.as_slice(), &d, &out);
+    let out = l.outputs(t_s, s, d)?;
+    check_outputs(t_s, &out, d)?;
+    rec.push(t_s, s.as_slice(), d, &out);
     Ok(())
 }
 
@@ -339,13 +337,14 @@ fn adaptive_steps<const N: usize, L: ClosedLoop<N>, B: Build>(
                 if tj > t {
                     break;
                 }
+                // The full desired state (body rates, R_c) only where it is recorded.
+                let d = p.refgen.eval(tj, psi)?;
                 if tj == t {
-                    record_sample(l, p.refgen, tj, s, psi, &mut sink.rec)?;
+                    record_sample(l, tj, s, &d, &mut sink.rec)?;
                 } else {
                     it.dense_into(tj, &mut buf);
-                    let xr = p.refgen.eval_x(tj, psi)?;
-                    check_state(l, tj, &buf, &xr, p.lim)?;
-                    record_sample(l, p.refgen, tj, &buf, psi, &mut sink.rec)?;
+                    check_state(l, tj, &buf, &d.xref(), p.lim)?;
+                    record_sample(l, tj, &buf, &d, &mut sink.rec)?;
                 }
                 j += 1;
             }
@@ -393,7 +392,8 @@ fn run_adaptive_loop<const N: usize, L: ClosedLoop<N>>(
         let d0 = sim.refgen.eval_x(0.0, x0[2])?;
         let s0 = l.initial_state(&x0, &y0, &d0);
         check_state(l, 0.0, &s0, &d0, &scn.limits)?;
-        record_sample(l, &sim.refgen, 0.0, &s0, d0.x_c[2], &mut sink.rec)?;
+        let d = sim.refgen.eval(0.0, x0[2])?;
+        record_sample(l, 0.0, &s0, &d, &mut sink.rec)?;
         if n_rec == 0 {
             return Ok(());
         }
