@@ -83,7 +83,7 @@ pub const B: [f64; 7] = [A[6][0], A[6][1], A[6][2], A[6][3], A[6][4], A[6][5], 0
 
 /// `b_i - bhat_i`: weights of the error estimate (5th minus embedded 4th-order solution).
 pub const BTILDE: [f64; 7] = [
-    -0.001_780_011_052_225_777_14,
+    -0.001_780_011_052_225_777,
     -0.000_816_434_459_656_746_9,
     0.007_880_878_010_261_995,
     -0.144_711_007_173_262_9,
@@ -433,8 +433,8 @@ impl<const N: usize, Ctx: Clone> Tsit5<N, Ctx> {
         let b = &A[6];
         for n in 0..N {
             let mut acc = 0.0;
-            for j in 0..6 {
-                acc += b[j] * self.k[j][n];
+            for (bj, kj) in b.iter().zip(&self.k[..6]) {
+                acc += bj * kj[n];
             }
             self.y_new[n] = self.y[n] + h * acc;
         }
@@ -442,8 +442,8 @@ impl<const N: usize, Ctx: Clone> Tsit5<N, Ctx> {
         self.stats.rhs_evals += 6;
         for n in 0..N {
             let mut acc = 0.0;
-            for j in 0..7 {
-                acc += BTILDE[j] * self.k[j][n];
+            for (ej, kj) in BTILDE.iter().zip(&self.k) {
+                acc += ej * kj[n];
             }
             self.stage[n] = h * acc;
         }
@@ -461,8 +461,8 @@ impl<const N: usize, Ctx: Clone> Tsit5<N, Ctx> {
         let w = dense_weights((t_s - self.t_old) / self.h_old);
         for n in 0..N {
             let mut acc = 0.0;
-            for j in 0..7 {
-                acc += w[j] * self.k[j][n];
+            for (wj, kj) in w.iter().zip(&self.k) {
+                acc += wj * kj[n];
             }
             out[n] = self.y_old[n] + self.h_old * acc;
         }

@@ -253,7 +253,7 @@ pub fn run_batch_adaptive<'py>(
                 }
                 std::thread::sleep(std::time::Duration::from_millis(20));
             }
-            worker.join().unwrap_or_else(|p| Err(p))
+            worker.join().unwrap_or_else(Err)
         })
     });
     let results = match outcome {
