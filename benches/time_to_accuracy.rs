@@ -106,7 +106,9 @@ fn main() {
                 r.stats
             );
             if e <= CRITERION_M {
-                let wall = best_of(5, || {
+                // Best of 15: a run takes milliseconds, so single load spikes of the shared
+                // machine would dominate fewer repeats.
+                let wall = best_of(15, || {
                     std::hint::black_box(sim.run_adaptive(&c));
                 });
                 ad_best = Some((rtol, wall, r.stats, e));
@@ -127,7 +129,7 @@ fn main() {
         // The part of the wall time spent on the 0.1 s samples (dense output, reference,
         // outputs, checks): the same run recording every 10 s.
         let sparse = AdaptiveConfig::new(t_final, 10.0, rtol);
-        let sparse_wall = best_of(5, || {
+        let sparse_wall = best_of(15, || {
             std::hint::black_box(sim.run_adaptive(&sparse));
         });
         let sparse_rk4 = RunConfig {
@@ -154,6 +156,14 @@ fn main() {
             "  speed-up: {:.1}x wall time, {:.1}x rhs evals",
             rk4_wall / ad_wall,
             rk4_evals as f64 / st.rhs_evals as f64
+        );
+        let n25 = (t_final / 2.5e-3).round();
+        println!(
+            "  vs RK4 dt = 2.5e-3 s ({n25} steps, {} rhs evals, {:.2} ms): {:.1}x wall time, {:.1}x rhs evals",
+            4.0 * n25,
+            rk4_25_wall * 1e3,
+            rk4_25_wall / ad_wall,
+            4.0 * n25 / st.rhs_evals as f64
         );
         println!(
             "  recording every 10 s instead of 0.1 s: RK4 {:.2} ms, Tsit5 {:.2} ms ({:.1}x)",
