@@ -89,6 +89,10 @@ fn main() {
         }
         let (dt, rk4_wall, rk4_steps, rk4_evals, rk4_err) =
             rk4_best.expect("some RK4 step meets it");
+        // The step the issue names (2.5e-3 s, at the criterion's edge: docs/step-size.md).
+        let rk4_25_wall = best_of(3, || {
+            std::hint::black_box(sim.run(&rk4_cfg(t_final, 2.5e-3)));
+        });
         // Adaptive: the loosest rtol that meets the criterion.
         let mut ad_best = None;
         for rtol in [
