@@ -3,7 +3,9 @@
 //! (run-max over samples every 0.1 s), adaptive Tsitouras 5(4) vs RK4 at its largest step
 //! meeting the same criterion, for 0-100 s and 0-1000 s, measured in one run.
 //!
-//! `cargo bench --bench time_to_accuracy` (fat-LTO release). Writes the adaptive run's step
+//! `cargo bench --bench time_to_accuracy` (fat-LTO release). Times are CPU time per run
+//! (mean over repeats of >= 0.5 s; the machine is shared, and wall time would count other
+//! processes' turns on the cores, more for long runs than for short ones). Writes the adaptive run's step
 //! history (t, h) to `target/step_history_<T>s.csv` for docs/img/step_size_history.png.
 //! The reference is RK4 at dt = 1.25e-4 s (error ~1e-11 m, 160x below the criterion's RK4).
 
@@ -29,14 +31,34 @@ fn max_pos_err(a: &Record, b: &Record) -> f64 {
     worst
 }
 
+/// CPU time of this thread (ns, Linux `/proc/thread-self/schedstat`): unlike wall time it
+/// does not count the time the shared machine's other processes hold the cores.
+fn cpu_ns() -> Option<u64> {
+    let s = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    s.split_whitespace().next()?.parse().ok()
+}
+
+/// Mean CPU time (s) of one call over repeats totalling >= 0.5 s of CPU time (at least `n`),
+/// falling back to the best wall time where schedstat is not available.
 fn best_of<F: FnMut()>(n: usize, mut f: F) -> f64 {
     let mut best = f64::INFINITY;
-    for _ in 0..n {
+    let c0 = cpu_ns();
+    let mut k = 0u64;
+    loop {
         let t0 = Instant::now();
         f();
         best = best.min(t0.elapsed().as_secs_f64());
+        k += 1;
+        let used = match (c0, cpu_ns()) {
+            (Some(a), Some(b)) => Some((b - a) as f64 * 1e-9),
+            _ => None,
+        };
+        match used {
+            Some(cpu) if k as usize >= n && cpu >= 0.5 => return cpu / k as f64,
+            None if k as usize >= n => return best,
+            _ => {}
+        }
     }
-    best
 }
 
 fn rk4_cfg(t: f64, dt: f64) -> RunConfig {
