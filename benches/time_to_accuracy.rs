@@ -74,6 +74,27 @@ fn main() {
         AdaptiveGains::PAPER_A,
     )))
     .unwrap();
+    // `--callgrind none|rk4|tsit5`: one run only, baseline build (valgrind 3.19 cannot decode
+    // the AVX2 build), for instruction counts: 0-100 s, RK4 at dt = 2e-3 s or Tsit5 at
+    // rtol = 2e-6, both recording every 0.1 s.
+    let args: Vec<String> = std::env::args().collect();
+    if let Some(i) = args.iter().position(|a| a == "--callgrind") {
+        stratotrack::simd::set_baseline_only(true);
+        match args.get(i + 1).map(String::as_str) {
+            Some("rk4") => {
+                std::hint::black_box(sim.run(&rk4_cfg(100.0, 2e-3)));
+            }
+            Some("tsit5") => {
+                std::hint::black_box(sim.run_adaptive(&AdaptiveConfig::new(
+                    100.0,
+                    RECORD_DT_S,
+                    2e-6,
+                )));
+            }
+            _ => {}
+        }
+        return;
+    }
     println!(
         "simd build: {}",
         if stratotrack::simd::avx2_enabled() {

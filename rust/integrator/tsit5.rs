@@ -360,7 +360,9 @@ impl<const N: usize, Ctx: Clone> Tsit5<N, Ctx> {
 
     /// Take one accepted step (retrying with smaller steps after rejections), never past
     /// `t_end_s`; a step that would end within 1% of a step before `t_end_s` is stretched to
-    /// end on it exactly. On an error the state stays at the start of the step.
+    /// end on it exactly. On an error the state stays at the start of the step. Inlined so
+    /// that it is compiled with the caller's instruction set (the simulator's AVX2 build).
+    #[inline(always)]
     pub fn step<F: StageRhs<N, Ctx = Ctx>>(
         &mut self,
         f: &F,
@@ -457,6 +459,7 @@ impl<const N: usize, Ctx: Clone> Tsit5<N, Ctx> {
 
     /// The dense output at `t_s` in the last accepted step `[t_old, t]` (the free interpolant;
     /// exact end values at its two ends up to round-off) into `out`.
+    #[inline(always)]
     pub fn dense_into(&self, t_s: f64, out: &mut SVector<f64, N>) {
         if self.h_old == 0.0 {
             out.copy_from(&self.y);
