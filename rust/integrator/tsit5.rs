@@ -229,26 +229,6 @@ pub struct Tsit5<const N: usize, Ctx> {
     stats: StepStats,
 }
 
-/// `out = sum_j w_j k_j`, element by element in the order j = 0, 1, ... (the loop over the
-/// elements innermost, so that it vectorizes).
-#[inline(always)]
-fn lincomb<const N: usize>(out: &mut SVector<f64, N>, w: &[f64], ks: &[SVector<f64, N>]) {
-    out.fill(0.0);
-    for (wj, kj) in w.iter().zip(ks) {
-        for (o, k) in out.as_mut_slice().iter_mut().zip(kj.as_slice()) {
-            *o += wj * k;
-        }
-    }
-}
-
-/// `v = y + h v`.
-#[inline(always)]
-fn axpy_self<const N: usize>(v: &mut SVector<f64, N>, y: &SVector<f64, N>, h: f64) {
-    for (o, yn) in v.as_mut_slice().iter_mut().zip(y.as_slice()) {
-        *o = yn + h * *o;
-    }
-}
-
 /// `sqrt(mean((e_i / (atol_i + rtol max(|a_i|, |b_i|)))^2))`.
 #[inline(always)]
 fn scaled_rms<const N: usize>(
@@ -443,16 +423,32 @@ impl<const N: usize, Ctx: Clone> Tsit5<N, Ctx> {
             let i = s + 1;
             let a = &A[i];
             let (done, rest) = self.k.split_at_mut(i);
-            lincomb(&mut self.stage, &a[..i], done);
-            axpy_self(&mut self.stage, &self.y, h);
+            for n in 0..N {
+                let mut acc = 0.0;
+                for (j, kj) in done.iter().enumerate() {
+                    acc += a[j] * kj[n];
+                }
+                self.stage[n] = self.y[n] + h * acc;
+            }
             f.eval(c, &self.stage, &mut rest[0])?;
         }
-        lincomb(&mut self.y_new, &A[6], &self.k[..6]);
-        axpy_self(&mut self.y_new, &self.y, h);
+        let b = &A[6];
+        for n in 0..N {
+            let mut acc = 0.0;
+            for (bj, kj) in b.iter().zip(&self.k[..6]) {
+                acc += bj * kj[n];
+            }
+            self.y_new[n] = self.y[n] + h * acc;
+        }
         f.eval(&c6, &self.y_new, &mut self.k[6])?;
         self.stats.rhs_evals += 6;
-        lincomb(&mut self.stage, &BTILDE, &self.k);
-        self.stage *= h;
+        for n in 0..N {
+            let mut acc = 0.0;
+            for (ej, kj) in BTILDE.iter().zip(&self.k) {
+                acc += ej * kj[n];
+            }
+            self.stage[n] = h * acc;
+        }
         let err = scaled_rms(&self.stage, &self.y, &self.y_new, &self.tol);
         Ok((if err.is_nan() { f64::INFINITY } else { err }, c6))
     }
@@ -466,8 +462,13 @@ impl<const N: usize, Ctx: Clone> Tsit5<N, Ctx> {
             return;
         }
         let w = dense_weights((t_s - self.t_old) / self.h_old);
-        lincomb(out, &w, &self.k);
-        axpy_self(out, &self.y_old, self.h_old);
+        for n in 0..N {
+            let mut acc = 0.0;
+            for (wj, kj) in w.iter().zip(&self.k) {
+                acc += wj * kj[n];
+            }
+            out[n] = self.y_old[n] + self.h_old * acc;
+        }
     }
 }
 
