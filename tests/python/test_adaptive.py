@@ -98,6 +98,17 @@ def test_divergence_keeps_partial_record():
     assert e.value.partial.n > 250
 
 
+def test_step_below_minimum_is_simulation_error(sim):
+    """A minimum step above what the transient needs stops the run with a SimulationError
+    (the base class: not a divergence) carrying the step and the limit."""
+    with pytest.raises(st.SimulationError) as e:
+        sim.run(t_final_s=1.0, integrator=st.Adaptive(rtol=1e-8, h_min_s=0.05))
+    err = e.value
+    assert type(err) is st.SimulationError
+    assert err.value < err.limit == 0.05
+    assert err.t_s < 1.0 and err.partial.n >= 1
+
+
 def test_batch_matches_single_and_threads():
     scns = st.monte_carlo(st.paper_scenario("A"), n=3, seed=2)
     integ = st.Adaptive(rtol=1e-8, record_dt_s=0.5)
