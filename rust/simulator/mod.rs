@@ -8,6 +8,7 @@
 //!
 //! A failing run keeps what it recorded so far ([`RunResult::error`] says why it stopped).
 
+pub mod adaptive_config;
 pub mod adaptive_run;
 pub mod build;
 mod checks;
@@ -20,7 +21,8 @@ use std::sync::Arc;
 
 use nalgebra::SVector;
 
-pub use adaptive_run::{run_batch_adaptive, AdaptiveConfig, AdaptiveRunResult};
+pub use adaptive_config::AdaptiveConfig;
+pub use adaptive_run::{run_batch_adaptive, AdaptiveRunResult};
 pub use loops::{AdaptiveLoop, ClosedLoop, Outputs, PidLoop, ADAPTIVE_FULL_N, ADAPTIVE_N, PID_N};
 pub use plant::Plant;
 pub use record::Record;
