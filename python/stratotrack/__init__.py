@@ -44,6 +44,7 @@ from .scenario import (
 from .simulator import DEFAULT_DT_S, Simulator
 from .stratosphere import STRATOSPHERE_GAINS, stratosphere_scenario
 from .realism import ADAPT_MODES, Actuators, Dryden, Wind, WindSinusoids
+from .integrators import RK4, Adaptive
 from .batch import DEFAULT_SPREAD, monte_carlo, run_batch
 from .study import StudyPlan, load_scenario, run_study, sweep
 from .study.spec import Study, load_study
@@ -56,6 +57,8 @@ __all__ = [
     "ControllerGains",
     "CONTROLLER_TYPES",
     "Simulator",
+    "RK4",
+    "Adaptive",
     "run_batch",
     "monte_carlo",
     "DEFAULT_SPREAD",

@@ -65,12 +65,14 @@ def _results(scenarios: Sequence[Scenario], raw: Sequence[Any], t_final_s: float
 
 
 def run_batch(scenarios: Sequence[Scenario], t_final_s: float = 100.0, dt_s: float = DEFAULT_DT_S,
-              record_every: int = 100, threads: Optional[int] = None, progress: Any = False) -> List[SimulationResult]:
+              record_every: int = 100, threads: Optional[int] = None, progress: Any = False,
+              integrator: Any = None) -> List[SimulationResult]:
     """Run every scenario (in parallel on ``threads`` threads, all cores by default) and return
     one :class:`SimulationResult` per scenario, in order. A run that fails does not raise: its
     result has ``success == False``, ``status`` (the message), ``error`` (the exception) and the
     samples recorded up to the failure. Results are bit-identical to single runs.
     ``progress``: ``True`` for a progress bar, or a callable ``f(runs_done, runs_total)``.
+    ``integrator``: as in :meth:`Simulator.run` (``stratotrack.RK4`` or ``stratotrack.Adaptive``).
 
     Before anything runs, the batch's total recording is checked against
     ``MAX_BATCH_SAMPLES`` and the machine's available memory. Ctrl-C (or an exception of
@@ -86,6 +88,10 @@ def run_batch(scenarios: Sequence[Scenario], t_final_s: float = 100.0, dt_s: flo
     for i, s in enumerate(scenarios):
         if not isinstance(s, Scenario):
             raise _err(f"scenarios[{i}]", s, "must be a stratotrack.Scenario")
+    from . import integrators
+
+    if integrator is not None and isinstance(integrators._check(integrator), integrators.RK4):
+        dt_s, integrator = integrator.dt_s, None
     t_final_s, dt_s, record_every = check_run_args(t_final_s, dt_s, record_every)
     if threads is not None:
         if isinstance(threads, (bool, np.bool_)) or not isinstance(threads, (int, np.integer)):
@@ -96,6 +102,9 @@ def run_batch(scenarios: Sequence[Scenario], t_final_s: float = 100.0, dt_s: flo
     cb = ProgressBar("batch") if progress is True else (progress or None)
     if cb is not None and not callable(cb):
         raise _err("progress", progress, "must be a bool or a callable")
+    if integrator is not None:
+        return integrators.run_batch([s._core_simulator() for s in scenarios], scenarios, t_final_s, dt_s,
+                                     record_every, threads, progress, integrator)
     check_memory(len(scenarios), t_final_s, dt_s, record_every)
     sims = [s._core_simulator() for s in scenarios]
     start = time.perf_counter()

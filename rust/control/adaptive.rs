@@ -301,6 +301,38 @@ impl Controller for AdaptiveController {
         }
     }
 
+    /// The compact Yf: rows 0-2 full (8 columns), rows 3-5 columns 4-7; Yf column-major in the
+    /// documented layout.
+    fn full_index(&self, i: usize) -> usize {
+        match i {
+            _ if i < YF => i,
+            _ if i < TH => {
+                let k = i - YF;
+                let (r, c) = if k < 24 {
+                    (k / 8, k % 8)
+                } else {
+                    (3 + (k - 24) / 4, 4 + (k - 24) % 4)
+                };
+                YF + 6 * c + r
+            }
+            _ => i + (Self::FULL_N - Self::N),
+        }
+    }
+
+    /// zf1, zf2: like z1 / z2 (0.01 rad-ish rows, 1 m rows); Yf: 1 ((N or N m) / theta_j);
+    /// thetahat_j: |thetahat_j(0)| (1e4 if 0). Chosen from the magnitudes on the paper
+    /// scenario; Yf sets the step on the helix (docs/step-size.md).
+    fn state_scales(&self, out: &mut [f64]) {
+        for k in 0..2 {
+            out[6 * k..6 * k + 3].fill(0.01);
+            out[6 * k + 3..6 * k + 6].fill(1.0);
+        }
+        out[YF..YF + 48].fill(1.0);
+        for (o, t) in out[YF + 48..].iter_mut().zip(self.theta_hat0.iter()) {
+            *o = if *t == 0.0 { 1e4 } else { t.abs() };
+        }
+    }
+
     fn full_state(&self, s: &[f64], out: &mut [f64]) {
         out[..YF].copy_from_slice(&s[..YF]);
         let yf = Reg::read(&s[YF..TH]).to_mat68();

@@ -217,3 +217,32 @@ fn paper_initial_filters() {
         );
     }
 }
+
+/// The compact-to-documented index map is a bijection onto the nonzero entries of Yf.
+#[test]
+fn compact_to_full_index_is_a_bijection_onto_the_nonzero_entries() {
+    use crate::control::controller::Controller;
+    let c = AdaptiveController {
+        gains: AdaptiveGains::PAPER_A,
+        theta_hat0: Vec8::from(crate::scenario::PAPER_THETA_HAT0),
+    };
+    let full = AdaptiveController::FULL_N;
+    let mut seen = vec![false; full];
+    for i in 0..AdaptiveController::N {
+        let k = c.full_index(i);
+        assert!(!seen[k], "index {k} twice");
+        seen[k] = true;
+    }
+    // The 12 zero entries of Yf: rows 3-5, columns 0-3 (documented index 12 + 6 c + r).
+    for col in 0..4 {
+        for r in 3..6 {
+            assert!(!seen[YF + 6 * col + r]);
+        }
+    }
+    assert_eq!(seen.iter().filter(|s| !**s).count(), 12);
+    assert_eq!(c.full_index(TH), YF + 48);
+    let mut scales = vec![0.0; full];
+    c.state_scales(&mut scales);
+    assert_eq!(scales[YF + 48], 5e7);
+    assert!(scales.iter().all(|s| *s > 0.0));
+}

@@ -70,4 +70,11 @@ impl Controller for CeController {
     fn state_label(&self, i: usize) -> String {
         format!("thetahat[{i}]")
     }
+
+    /// thetahat_j: |thetahat_j(0)| (1e4 if 0).
+    fn state_scales(&self, out: &mut [f64]) {
+        for (o, t) in out.iter_mut().zip(self.theta_hat0.iter()) {
+            *o = if *t == 0.0 { 1e4 } else { t.abs() };
+        }
+    }
 }

@@ -66,4 +66,17 @@ pub trait Controller: Debug + Clone + Send + Sync {
     fn full_state(&self, s: &[f64], out: &mut [f64]) {
         out.copy_from_slice(s);
     }
+
+    /// Index in the documented layout of integrated state `i` (the identity unless the
+    /// integrated layout leaves structural zeros out).
+    fn full_index(&self, i: usize) -> usize {
+        i
+    }
+
+    /// Natural magnitudes (SI) of the states in the documented layout ([`Controller::FULL_N`]
+    /// numbers into `out`): the default absolute tolerances of an adaptive run are `rtol`
+    /// times these. Default 1.
+    fn state_scales(&self, out: &mut [f64]) {
+        out.fill(1.0);
+    }
 }

@@ -163,6 +163,12 @@ impl Controller for PidController {
     fn state_label(&self, i: usize) -> String {
         format!("int_z1[{i}]")
     }
+
+    /// int z1 dt: 1 rad s (attitude rows), 100 m s (position rows).
+    fn state_scales(&self, out: &mut [f64]) {
+        out[..3].fill(1.0);
+        out[3..].fill(100.0);
+    }
 }
 
 #[cfg(test)]

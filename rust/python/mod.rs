@@ -7,6 +7,7 @@
 //! boundary: every entry point runs inside `catch_unwind` and turns a panic into
 //! `stratotrack.errors.InternalError`.
 
+mod adaptive;
 mod cancel;
 mod config;
 mod errors;
@@ -17,6 +18,8 @@ use pyo3::prelude::*;
 
 #[pymodule]
 mod _core {
+    #[pymodule_export]
+    use super::adaptive::{default_atol, run_adaptive, run_batch_adaptive, time_run_adaptive};
     #[pymodule_export]
     use super::realism::{check_actuators, dryden_sinusoids, wind_eval};
     #[pymodule_export]

@@ -26,7 +26,7 @@ type RunOutput<'py> = (Bound<'py, PyDict>, Option<Py<PyAny>>);
 
 #[pyclass(frozen, name = "Simulator", module = "stratotrack._core")]
 pub struct PySimulator {
-    inner: Simulator,
+    pub(super) inner: Simulator,
 }
 
 fn array2<'py>(
@@ -39,7 +39,7 @@ fn array2<'py>(
 }
 
 /// The record as a dict of numpy arrays (time-major).
-fn record_dict<'py>(py: Python<'py>, r: Record) -> PyResult<Bound<'py, PyDict>> {
+pub(super) fn record_dict<'py>(py: Python<'py>, r: Record) -> PyResult<Bound<'py, PyDict>> {
     let n = r.n;
     let d = PyDict::new(py);
     d.set_item("t", PyArray1::from_vec(py, r.t))?;
@@ -151,6 +151,7 @@ fn failure_at_t0(e: SimError) -> SimError {
             (p, format!("{state} = {value:?}"))
         }
         SimError::SingularInput { matrix, .. } => ("model", format!("matrix {matrix}")),
+        SimError::StepTooSmall { h_s, .. } => ("scenario", format!("step {h_s:e} s")),
         SimError::Interrupted { .. } => ("scenario", "interrupted".to_string()),
     };
     SimError::config(

@@ -83,6 +83,11 @@ pub trait Actuation: Debug + Clone + Send + Sync {
     fn state_label(&self, i: usize) -> String {
         format!("actuator[{i}]")
     }
+
+    /// Natural magnitudes (SI) of its states (for the adaptive integrator's tolerances).
+    fn state_scales(&self, out: &mut [f64]) {
+        out.fill(1.0);
+    }
 }
 
 /// Ideal actuators: the command is realised exactly and at once (no states).

@@ -103,6 +103,13 @@ pub trait ClosedLoop<const N: usize>: Sync {
     fn state_label(&self, i: usize) -> String;
     /// The state in the documented layout (identity except for the adaptive loop's Yf).
     fn full_state(&self, s: &SVector<f64, N>) -> Vec<f64>;
+    /// Index in the documented layout of integrated state `i`.
+    fn full_index(&self, i: usize) -> usize;
+    /// Natural magnitudes (SI) of the states in the documented layout, one scale per block:
+    /// attitude 1 rad, position 100 m, body rates 0.01 rad/s, body velocities 1 m/s, then the
+    /// controller's and the actuation's. The default absolute tolerances of an adaptive run are
+    /// `rtol` times these (docs/step-size.md).
+    fn state_scales(&self) -> Vec<f64>;
 }
 
 /// Plant + controller `C` + actuation `A` + environment `E`, with `N = 12 + C::N + A::N`
@@ -288,5 +295,25 @@ impl<const N: usize, C: Controller, A: Actuation, E: Environment> ClosedLoop<N>
             .full_state(Self::ctrl(sl), &mut out[PLANT_N..PLANT_N + C::FULL_N]);
         out[PLANT_N + C::FULL_N..].copy_from_slice(Self::act(sl));
         out
+    }
+
+    fn full_index(&self, i: usize) -> usize {
+        if i < CONTROLLER {
+            i
+        } else if i < Self::ACT {
+            CONTROLLER + self.controller.full_index(i - CONTROLLER)
+        } else {
+            i - Self::ACT + PLANT_N + C::FULL_N
+        }
+    }
+
+    fn state_scales(&self) -> Vec<f64> {
+        let mut v = vec![1.0; PLANT_N + C::FULL_N + A::N];
+        v[X + 3..X + 6].fill(100.0);
+        v[Y..Y + 3].fill(0.01);
+        self.controller
+            .state_scales(&mut v[PLANT_N..PLANT_N + C::FULL_N]);
+        self.actuation.state_scales(&mut v[PLANT_N + C::FULL_N..]);
+        v
     }
 }

@@ -9,6 +9,7 @@
 //! A failing run keeps what it recorded so far ([`RunResult::error`] says why it stopped).
 
 pub mod actuation;
+pub mod adaptive_config;
 pub mod build;
 mod checks;
 pub mod environment;
@@ -26,6 +27,8 @@ use nalgebra::SVector;
 pub use crate::dynamics::Plant;
 use crate::environment::Wind;
 pub use actuation::{Actuation, Flags, Ideal};
+pub use adaptive_config::AdaptiveConfig;
+pub use adaptive_run::{run_batch_adaptive, AdaptiveRunResult};
 pub use environment::{Environment, StillAir};
 pub use loops::{ClosedLoop, Loop, Outputs, StageCtx};
 use physical::Physical;
@@ -191,10 +194,10 @@ enum LoopKind {
 macro_rules! with_world {
     ($w:expr, $l:ident => $body:expr) => {
         match $w {
-            Worlds::Ideal($l) => $body,
-            Worlds::IdealWind($l) => $body,
-            Worlds::Physical($l) => $body,
-            Worlds::PhysicalWind($l) => $body,
+            $crate::simulator::Worlds::Ideal($l) => $body,
+            $crate::simulator::Worlds::IdealWind($l) => $body,
+            $crate::simulator::Worlds::Physical($l) => $body,
+            $crate::simulator::Worlds::PhysicalWind($l) => $body,
         }
     };
 }
@@ -203,13 +206,16 @@ macro_rules! with_world {
 macro_rules! with_loop {
     ($kind:expr, $l:ident => $body:expr) => {
         match $kind {
-            LoopKind::Adaptive(w) => with_world!(w, $l => $body),
-            LoopKind::Pid(w) => with_world!(w, $l => $body),
-            LoopKind::Ce(w) => with_world!(w, $l => $body),
-            LoopKind::Open(w) => with_world!(w, $l => $body),
+            $crate::simulator::LoopKind::Adaptive(w) => with_world!(w, $l => $body),
+            $crate::simulator::LoopKind::Pid(w) => with_world!(w, $l => $body),
+            $crate::simulator::LoopKind::Ce(w) => with_world!(w, $l => $body),
+            $crate::simulator::LoopKind::Open(w) => with_world!(w, $l => $body),
         }
     };
 }
+
+// After the loop macros (textual scope).
+pub mod adaptive_run;
 
 /// The closed loop of a validated scenario.
 fn loop_kind(scn: &Scenario, plant: Plant) -> Result<LoopKind, SimError> {

@@ -107,6 +107,12 @@ impl Actuation for Physical {
         self.model.adapt_when_saturated() == AdaptWhenSaturated::Freeze
     }
 
+    /// Thrusts 10 N, angles 1e-3 rad.
+    fn state_scales(&self, out: &mut [f64]) {
+        out[..2].fill(10.0);
+        out[2..].fill(1e-3);
+    }
+
     fn state_label(&self, i: usize) -> String {
         format!("actuator {} (lag state)", CHANNEL_NAMES[i])
     }

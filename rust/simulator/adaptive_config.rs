@@ -1,0 +1,121 @@
+//! Configuration of an adaptive run ([`super::adaptive_run`]): horizon, sample grid,
+//! tolerances, step limits and their validation. The default absolute tolerances are `rtol`
+//! times the closed loop's natural scales ([`super::ClosedLoop::state_scales`]: one scale per
+//! block of the state, SI units, given by the plant, the controller and the actuation).
+
+use super::MAX_RECORDS;
+use crate::error::{check_finite, SimError};
+use crate::integrator::tsit5::StepControl;
+
+/// Horizon, recording grid, tolerances and step limits of one adaptive run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AdaptiveConfig {
+    pub t_final_s: f64,
+    /// Interval of the recorded samples (the dense output is sampled there).
+    pub record_dt_s: f64,
+    /// Relative tolerance (> 0).
+    pub rtol: f64,
+    /// Absolute tolerances in the spec layout (`Simulator::n_states()` numbers, SI units of
+    /// each state); `None`: `rtol * scale` with the block scales of
+    /// [`super::ClosedLoop::state_scales`].
+    /// The adaptive loop's 12 structurally zero Yf entries are not integrated: their values
+    /// are ignored.
+    pub atol: Option<Vec<f64>>,
+    /// Smallest step (s) before the run stops with [`SimError::StepTooSmall`].
+    pub h_min_s: f64,
+    /// Largest step (s).
+    pub h_max_s: f64,
+    /// Keep the (t, h) of every accepted step in the result (for step-size plots).
+    pub keep_steps: bool,
+}
+
+impl AdaptiveConfig {
+    /// Defaults: h_min = 1e-10 s, no step limit, no step history.
+    pub fn new(t_final_s: f64, record_dt_s: f64, rtol: f64) -> Self {
+        AdaptiveConfig {
+            t_final_s,
+            record_dt_s,
+            rtol,
+            atol: None,
+            h_min_s: StepControl::default().h_min_s,
+            h_max_s: f64::INFINITY,
+            keep_steps: false,
+        }
+    }
+
+    /// Validate against a simulator with `n_states` states; returns the number of record
+    /// intervals (samples - 1).
+    pub fn n_records(&self, n_states: usize) -> Result<usize, SimError> {
+        let (t, dt) = (self.t_final_s, self.record_dt_s);
+        if !t.is_finite() || t < 0.0 {
+            return Err(SimError::config("t_final_s", t, "must be finite and >= 0"));
+        }
+        if !dt.is_finite() || dt <= 0.0 {
+            return Err(SimError::config(
+                "record_dt_s",
+                dt,
+                "must be finite and > 0",
+            ));
+        }
+        if !self.rtol.is_finite() || self.rtol <= 0.0 {
+            return Err(SimError::config(
+                "rtol",
+                self.rtol,
+                "must be finite and > 0",
+            ));
+        }
+        if self.rtol < 1e-14 {
+            return Err(SimError::config(
+                "rtol",
+                self.rtol,
+                "must be >= 1e-14 (tighter is below double-precision round-off)",
+            ));
+        }
+        if let Some(a) = &self.atol {
+            if a.len() != n_states {
+                return Err(SimError::config(
+                    "atol",
+                    format!("{} values", a.len()),
+                    format!("must have one value per state ({n_states})"),
+                ));
+            }
+            if let Some(i) = a.iter().position(|v| !v.is_finite() || *v < 0.0) {
+                return Err(SimError::config(
+                    format!("atol[{i}]"),
+                    a[i],
+                    "must be finite and >= 0",
+                ));
+            }
+        }
+        check_finite("h_min_s", self.h_min_s)?;
+        if !(self.h_min_s > 0.0) {
+            return Err(SimError::config("h_min_s", self.h_min_s, "must be > 0"));
+        }
+        if !(self.h_max_s >= self.h_min_s) {
+            return Err(SimError::config(
+                "h_max_s",
+                self.h_max_s,
+                format!("must be >= h_min_s = {}", self.h_min_s),
+            ));
+        }
+        let n = (t / dt).round();
+        if (n * dt - t).abs() > 1e-9 * t.max(dt) {
+            return Err(SimError::config(
+                "t_final_s",
+                t,
+                format!(
+                    "must be a whole number of record_dt_s = {dt} (nearest: {} s)",
+                    n * dt
+                ),
+            ));
+        }
+        if n + 1.0 > MAX_RECORDS as f64 {
+            return Err(SimError::config(
+                "record_dt_s",
+                dt,
+                format!("would record {} samples (limit {MAX_RECORDS})", n + 1.0),
+            ));
+        }
+        Ok(n as usize)
+    }
+}

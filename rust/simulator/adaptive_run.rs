@@ -1,0 +1,379 @@
+//! Running a closed loop with the adaptive Tsitouras 5(4) integrator
+//! ([`crate::integrator::tsit5`]) instead of fixed-step RK4.
+//!
+//! * Steps are chosen by the error controller; samples are recorded on the fixed grid
+//!   `t_j = j record_dt_s` (j = 0..n, `t_n = t_final_s`) from the dense output, so a result
+//!   looks like an RK4 result recorded every `record_dt_s`.
+//! * The run-time checks of the RK4 loop ([`super::checks`]) run after every accepted step and
+//!   on every interpolated sample; the reference is evaluated at each stage time (the closed
+//!   loop as a [`StageRhs`]), with the 2 pi branch of psi_c taken nearest the step's start.
+//! * Tolerances: scalar `rtol`, per-component `atol` in the state's SI units. By default
+//!   `atol_i = rtol * scale_i` with a scale per block
+//!   ([`super::adaptive_config::default_scales_full`]), so that one
+//!   number sets the accuracy of every block relative to its natural size.
+//! * The hook is called every `chunk` accepted steps with (samples recorded, samples in total).
+//!
+//! Counts of accepted/rejected steps and right-hand-side evaluations come with the result.
+
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+
+use nalgebra::SVector;
+
+use super::adaptive_config::AdaptiveConfig;
+use super::build::{Ctx, LoopRhs};
+use super::checks::{check_outputs, check_state};
+use super::environment::Environment;
+use super::loops::{ClosedLoop, StageCtx};
+use super::{Hook, Record, Simulator};
+use crate::error::SimError;
+use crate::integrator::tsit5::{StepControl, StepError, StepStats, Tolerances, Tsit5};
+use crate::integrator::{Rhs, StageRhs};
+use crate::reference::{Desired, ReferenceGenerator};
+use crate::scenario::Limits;
+use crate::simd::isa::{self, Isa, Kernel};
+
+/// The recorded part of an adaptive run, why it stopped early (if it did) and its work.
+#[derive(Debug, Clone)]
+pub struct AdaptiveRunResult {
+    pub record: Record,
+    pub error: Option<SimError>,
+    pub stats: StepStats,
+    /// (end time, size) of every accepted step if [`AdaptiveConfig::keep_steps`].
+    pub steps: Vec<(f64, f64)>,
+}
+
+/// A closed loop as a right-hand side whose contexts (time, reference, environment) can be
+/// built at any stage time, in build `I` (the environment's time part is evaluated exactly at
+/// each stage time: an adaptive step has no fixed half step to rotate phasors by).
+struct StageLoop<'a, L, I> {
+    f: LoopRhs<'a, L, I>,
+    refgen: &'a ReferenceGenerator,
+}
+
+impl<const N: usize, L: ClosedLoop<N>, I: Isa> Rhs<N> for StageLoop<'_, L, I> {
+    type Ctx = Ctx<L, N>;
+    type Error = SimError;
+    #[inline(always)]
+    fn eval(
+        &self,
+        c: &Ctx<L, N>,
+        x: &SVector<f64, N>,
+        ds: &mut SVector<f64, N>,
+    ) -> Result<(), SimError> {
+        self.f.eval(c, x, ds)
+    }
+}
+
+impl<const N: usize, L: ClosedLoop<N>, I: Isa> StageRhs<N> for StageLoop<'_, L, I> {
+    #[inline(always)]
+    fn context_at(&self, t_s: f64, near: &Ctx<L, N>) -> Result<Ctx<L, N>, SimError> {
+        Ok(StageCtx {
+            t_s,
+            xref: self.refgen.eval_x_on(self.f.1, t_s, near.xref.x_c[2])?,
+            env: self.f.0.environment().stage_at(t_s),
+        })
+    }
+    #[inline(always)]
+    fn context_pair(
+        &self,
+        t_a_s: f64,
+        t_b_s: f64,
+        near: &Ctx<L, N>,
+    ) -> Result<(Ctx<L, N>, Ctx<L, N>), SimError> {
+        let (a, b) = self
+            .refgen
+            .eval_x2_on(self.f.1, t_a_s, t_b_s, near.xref.x_c[2])?;
+        let env = self.f.0.environment();
+        Ok((
+            StageCtx {
+                t_s: t_a_s,
+                xref: a,
+                env: env.stage_at(t_a_s),
+            },
+            StageCtx {
+                t_s: t_b_s,
+                xref: b,
+                env: env.stage_at(t_b_s),
+            },
+        ))
+    }
+}
+
+fn step_error(e: StepError<SimError>) -> SimError {
+    match e {
+        StepError::Rhs(e) => e,
+        StepError::StepTooSmall { t_s, h_s, h_min_s } => {
+            SimError::StepTooSmall { t_s, h_s, h_min_s }
+        }
+    }
+}
+
+/// What one adaptive run needs besides the loop.
+struct Plan<'a, const N: usize, L: ClosedLoop<N>> {
+    refgen: &'a ReferenceGenerator,
+    lim: &'a Limits,
+    s0: SVector<f64, N>,
+    c0: Ctx<L, N>,
+    t_final_s: f64,
+    record_dt_s: f64,
+    n_rec: usize,
+    tol: Tolerances<N>,
+    ctl: StepControl,
+}
+
+/// Mutable outputs of a run.
+struct Sink<'h> {
+    rec: Record,
+    stats: StepStats,
+    steps: Option<Vec<(f64, f64)>>,
+    chunk: usize,
+    hook: Hook<'h>,
+}
+
+/// Record sample `t_s` of state `s` (reference `d` at `t_s`, outputs checked).
+#[inline(always)]
+fn record_sample<const N: usize, L: ClosedLoop<N>>(
+    l: &L,
+    t_s: f64,
+    s: &SVector<f64, N>,
+    d: &Desired,
+    rec: &mut Record,
+) -> Result<(), SimError> {
+    let out = l.outputs(t_s, s, d)?;
+    check_outputs(t_s, &out, d)?;
+    rec.push(t_s, s.as_slice(), d, &out);
+    Ok(())
+}
+
+/// The adaptive step loop as a kernel (compiled for the baseline and for AVX2 like the RK4
+/// loop, the build chosen once per run; same operations in the same order in both).
+struct AdaptiveSteps<'a, 'b, 'h, const N: usize, L: ClosedLoop<N>> {
+    l: &'a L,
+    p: &'a Plan<'a, N, L>,
+    sink: &'b mut Sink<'h>,
+}
+
+impl<const N: usize, L: ClosedLoop<N>> Kernel for AdaptiveSteps<'_, '_, '_, N, L> {
+    type Output = Result<(), SimError>;
+    #[inline(always)]
+    fn run<I: Isa>(self, isa: I) -> Self::Output {
+        let AdaptiveSteps { l, p, sink } = self;
+        let f = StageLoop {
+            f: LoopRhs::new(l, isa),
+            refgen: p.refgen,
+        };
+        adaptive_steps(l, &f, p, sink)
+    }
+}
+
+#[inline(always)]
+fn adaptive_steps<const N: usize, L: ClosedLoop<N>, I: Isa>(
+    l: &L,
+    f: &StageLoop<'_, L, I>,
+    p: &Plan<N, L>,
+    sink: &mut Sink,
+) -> Result<(), SimError> {
+    let t_end = p.t_final_s;
+    let mut it = Tsit5::new(f, 0.0, p.s0, p.c0, p.tol, p.ctl, t_end).map_err(step_error)?;
+    let mut buf = SVector::<f64, N>::zeros();
+    let (mut j, mut next_hook) = (1usize, sink.chunk as u64);
+    let res = (|| {
+        while it.t() < t_end {
+            it.step(f, t_end).map_err(step_error)?;
+            let (t, s, c) = (it.t(), it.y(), it.ctx());
+            check_state(l, t, s, &c.xref, p.lim)?;
+            if let Some(v) = sink.steps.as_mut() {
+                v.push((t, it.last_step_s()));
+            }
+            let psi = c.xref.x_c[2];
+            while j <= p.n_rec {
+                let tj = if j == p.n_rec {
+                    t_end
+                } else {
+                    j as f64 * p.record_dt_s
+                };
+                if tj > t {
+                    break;
+                }
+                // The full desired state (body rates, R_c) only where it is recorded.
+                let d = p.refgen.eval(tj, psi)?;
+                if tj == t {
+                    record_sample(l, tj, s, &d, &mut sink.rec)?;
+                } else {
+                    it.dense_into(tj, &mut buf);
+                    check_state(l, tj, &buf, &d.xref(), p.lim)?;
+                    record_sample(l, tj, &buf, &d, &mut sink.rec)?;
+                }
+                j += 1;
+            }
+            if it.stats().accepted >= next_hook {
+                next_hook += sink.chunk as u64;
+                (sink.hook)(j - 1, p.n_rec)?;
+            }
+        }
+        Ok(())
+    })();
+    sink.stats = it.stats();
+    res
+}
+
+fn run_adaptive_loop<const N: usize, L: ClosedLoop<N>>(
+    l: &L,
+    sim: &Simulator,
+    cfg: &AdaptiveConfig,
+    n_rec: usize,
+    atol_full: &[f64],
+    chunk: usize,
+    hook: Hook,
+) -> AdaptiveRunResult {
+    let mut sink = Sink {
+        rec: Record::default(),
+        stats: StepStats::default(),
+        steps: cfg.keep_steps.then(Vec::new),
+        chunk: chunk.max(1),
+        hook,
+    };
+    let res = (|| {
+        sink.rec = Record::try_with_capacity(n_rec + 1)?;
+        let scn = &sim.scenario;
+        let (x0, y0) = (scn.initial.x(), scn.initial.y());
+        let c0 = StageCtx {
+            t_s: 0.0,
+            xref: sim.refgen.eval_x(0.0, x0[2])?,
+            env: l.environment().stage_at(0.0),
+        };
+        let s0 = l.initial_state(&x0, &y0, &c0)?;
+        check_state(l, 0.0, &s0, &c0.xref, &scn.limits)?;
+        let d = sim.refgen.eval(0.0, x0[2])?;
+        record_sample(l, 0.0, &s0, &d, &mut sink.rec)?;
+        if n_rec == 0 {
+            return Ok(());
+        }
+        let mut atol = SVector::<f64, N>::zeros();
+        for i in 0..N {
+            atol[i] = atol_full[l.full_index(i)];
+        }
+        let plan = Plan {
+            refgen: &sim.refgen,
+            lim: &scn.limits,
+            s0,
+            c0,
+            t_final_s: cfg.t_final_s,
+            record_dt_s: cfg.record_dt_s,
+            n_rec,
+            tol: Tolerances {
+                rtol: cfg.rtol,
+                atol,
+            },
+            ctl: StepControl {
+                h_min_s: cfg.h_min_s,
+                h_max_s: cfg.h_max_s,
+                ..StepControl::default()
+            },
+        };
+        isa::select(AdaptiveSteps {
+            l,
+            p: &plan,
+            sink: &mut sink,
+        })
+    })();
+    AdaptiveRunResult {
+        record: sink.rec,
+        error: res.err(),
+        stats: sink.stats,
+        steps: sink.steps.unwrap_or_default(),
+    }
+}
+
+impl Simulator {
+    /// The absolute tolerances an adaptive run uses by default: `rtol` times the loop's
+    /// natural scales ([`ClosedLoop::state_scales`], documented layout).
+    pub fn default_atol(&self, rtol: f64) -> Vec<f64> {
+        with_loop!(&self.kind, l => l.state_scales())
+            .iter()
+            .map(|s| rtol * s)
+            .collect()
+    }
+
+    /// Run with the adaptive integrator, calling `hook(samples done, samples total)` every
+    /// `chunk` accepted steps.
+    pub fn run_adaptive_with(
+        &self,
+        cfg: &AdaptiveConfig,
+        chunk: usize,
+        hook: Hook,
+    ) -> AdaptiveRunResult {
+        let n_rec = match cfg.n_records(self.n_states()) {
+            Ok(n) => n,
+            Err(e) => {
+                return AdaptiveRunResult {
+                    record: Record::default(),
+                    error: Some(e),
+                    stats: StepStats::default(),
+                    steps: Vec::new(),
+                }
+            }
+        };
+        let atol = cfg
+            .atol
+            .clone()
+            .unwrap_or_else(|| self.default_atol(cfg.rtol));
+        with_loop!(&self.kind, l => run_adaptive_loop(l, self, cfg, n_rec, &atol, chunk, hook))
+    }
+
+    /// Run to the end with the adaptive integrator (no hook).
+    pub fn run_adaptive(&self, cfg: &AdaptiveConfig) -> AdaptiveRunResult {
+        self.run_adaptive_with(cfg, usize::MAX, &mut |_, _| Ok(()))
+    }
+}
+
+/// Accepted steps between two looks at the cancel flag of a batch run.
+pub const ADAPTIVE_CANCEL_CHECK_STEPS: usize = 256;
+
+/// [`super::run_batch`] with the adaptive integrator: results in input order, identical to
+/// single runs; `cancel` stops every run within [`ADAPTIVE_CANCEL_CHECK_STEPS`] steps.
+pub fn run_batch_adaptive(
+    sims: &[&Simulator],
+    cfg: &AdaptiveConfig,
+    threads: Option<usize>,
+    cancel: &AtomicBool,
+    done: &AtomicUsize,
+) -> Result<Vec<AdaptiveRunResult>, SimError> {
+    use rayon::prelude::*;
+    let mut builder = rayon::ThreadPoolBuilder::new();
+    if let Some(n) = threads {
+        builder = builder.num_threads(n);
+    }
+    let pool = builder.build().map_err(|e| {
+        SimError::config(
+            "threads",
+            format!("{threads:?}"),
+            format!("cannot start the thread pool: {e}"),
+        )
+    })?;
+    let interrupted = |t_s: f64| SimError::Interrupted { t_s };
+    Ok(pool.install(|| {
+        sims.par_iter()
+            .map(|sim| {
+                let res = if cancel.load(Ordering::Relaxed) {
+                    AdaptiveRunResult {
+                        record: Record::default(),
+                        error: Some(interrupted(0.0)),
+                        stats: StepStats::default(),
+                        steps: Vec::new(),
+                    }
+                } else {
+                    sim.run_adaptive_with(cfg, ADAPTIVE_CANCEL_CHECK_STEPS, &mut |k, _| {
+                        if cancel.load(Ordering::Relaxed) {
+                            Err(interrupted(k as f64 * cfg.record_dt_s))
+                        } else {
+                            Ok(())
+                        }
+                    })
+                };
+                done.fetch_add(1, Ordering::Relaxed);
+                res
+            })
+            .collect()
+    }))
+}
