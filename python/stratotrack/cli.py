@@ -153,7 +153,7 @@ def _paper(args) -> int:
     start = time.perf_counter()
     try:
         integrator = None
-        if args.integrator == "adaptive":
+        if args.integrator != "rk4":  # "adaptive"
             from .integrators import Adaptive
 
             integrator = Adaptive(rtol=args.rtol, record_dt_s=args.record_dt)
