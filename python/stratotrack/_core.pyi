@@ -17,6 +17,13 @@ __all__ = [
     "__version__",
     "ADAPTIVE_STATES",
     "PID_STATES",
+    "check_actuators",
+    "dryden_sinusoids",
+    "wind_eval",
+    "run_adaptive",
+    "run_batch_adaptive",
+    "default_atol",
+    "time_run_adaptive",
 ]
 
 __version__: str

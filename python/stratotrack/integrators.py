@@ -166,7 +166,7 @@ def run(sim: "Simulator", t_final_s: float, dt_s: float, record_every: int, prog
     res = SimulationResult(arrays, sim.scenario, rec_dt, 1, wall, "ok" if err is None else str(err))
     _annotate(res, "adaptive", stats)
     if err is not None:
-        setattr(err, "partial", res)
+        err.partial = res  # type: ignore[attr-defined]
         raise err
     return res
 
@@ -190,8 +190,8 @@ def run_batch(sims: Sequence[_core.Simulator], scenarios: Sequence["Scenario"], 
     for scn, (arrays, err, stats) in zip(scenarios, raw):
         res = SimulationResult(arrays, scn, rec_dt, 1, wall, "ok" if err is None else str(err))
         _annotate(res, "adaptive", stats)
-        setattr(res, "error", err)
+        res.error = err
         if err is not None:
-            setattr(err, "partial", res)
+            err.partial = res  # type: ignore[attr-defined]
         out.append(res)
     return out

@@ -37,7 +37,6 @@ from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple
 import numpy as np
 
 from .result import ARRAY_NAMES, COUNT_NAMES, SimulationResult
-from .scenario import AdaptiveGains, CEGains
 
 __all__ = [
     "plot_path_3d",

@@ -97,7 +97,7 @@ def _union_args(hint) -> Optional[Tuple[Any, ...]]:
         return typing.get_args(hint)
     if isinstance(hint, type) and not _is_dc(hint) and hint.__subclasses__():
         subs: List[type] = []
-        todo = list(hint.__subclasses__())
+        todo: List[type] = list(hint.__subclasses__())
         while todo:
             c = todo.pop(0)
             todo.extend(c.__subclasses__())
