@@ -30,10 +30,12 @@ def add_subcommands(sub) -> None:
     p.add_argument("--no-figures", action="store_true", help="write no figure")
     p.add_argument("-q", "--quiet", action="store_true", help="print nothing but errors")
 
-    p = sub.add_parser("study", help="run a study file (sweep or Monte-Carlo), locally or on Dask",
+    p = sub.add_parser("study", help="run a study file (sweep or Monte-Carlo), locally or on Dask, or a "
+                                     "built-in study (stratosphere)",
                        description="Run a study (TOML) and write its dataset, summary.md, summary.json and "
-                                   "plots to DIR.")
-    p.add_argument("study", metavar="STUDY.toml")
+                                   "plots to DIR. A name that is not an existing file and names a built-in "
+                                   f"study ({', '.join(BUILTIN_STUDIES)}) runs that study instead.")
+    p.add_argument("study", metavar="STUDY.toml|NAME")
     p.add_argument("--out", required=True, metavar="DIR", help="output folder (created if missing)")
     g = p.add_mutually_exclusive_group()
     g.add_argument("--scheduler", metavar="ADDRESS", help="address of a running Dask scheduler (tcp://host:8786)")
@@ -41,6 +43,45 @@ def add_subcommands(sub) -> None:
     p.add_argument("--no-plots", action="store_true", help="write no figure (overrides outputs.plots)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.add_argument("-q", "--quiet", action="store_true", help="print nothing but errors")
+    b = p.add_argument_group("built-in studies only")
+    b.add_argument("--t-final", type=float, default=None, metavar="S",
+                   help="simulated horizon in s (stratosphere: 600)")
+    b.add_argument("--dt", type=float, default=None, metavar="S", help="RK4 step in s (stratosphere: 0.02)")
+    b.add_argument("--seed", type=int, default=None, metavar="N", help="turbulence seed (stratosphere: 0)")
+
+
+#: Studies that ``stratotrack study NAME`` runs without a file: name -> description.
+BUILTIN_STUDIES = {"stratosphere": "every controller on the stratosphere scenario: ideal vs limits vs limits + wind"}
+
+
+def _builtin(args) -> int:
+    from ..errors import ConfigurationError
+    from ..stratosphere_study import DEFAULT_DT_S, DEFAULT_T_FINAL_S, run_stratosphere_study
+
+    say = _say(args)
+    if args.scheduler or args.workers:
+        print(f"stratotrack study: error: the built-in study {args.study} runs locally (no --scheduler/--workers)",
+              file=sys.stderr)
+        return 2
+    t_final = DEFAULT_T_FINAL_S if args.t_final is None else args.t_final
+    dt = DEFAULT_DT_S if args.dt is None else args.dt
+    seed = 0 if args.seed is None else args.seed
+    start = time.perf_counter()
+    try:
+        s = run_stratosphere_study(args.out, t_final_s=t_final, dt_s=dt, seed=seed, figures=not args.no_plots)
+    except ConfigurationError as e:
+        print(f"stratotrack study: error: {e}", file=sys.stderr)
+        return 2
+    def g(v):
+        return "-" if v is None else f"{v:.4g}"
+
+    for c, case in s["cases"].items():
+        for k in s["configurations"]:
+            m = case[k]
+            say(f"{c:<4} {k:<12} {m['status'][:30]:<30} final {g(m['final_position_error_m'])} m, "
+                f"RMS 2nd half {g(m['rms_position_error_second_half_m'])} m, peak {g(m['peak_position_error_m'])} m")
+    say(f"stratosphere: wrote {len(s['files'])} files to {args.out} in {time.perf_counter() - start:.1f} s")
+    return 0
 
 
 def _say(args):
@@ -152,6 +193,12 @@ def _study(args) -> int:
     from .runner import split_traces
     from .spec import load_study
 
+    if not os.path.exists(args.study) and args.study in BUILTIN_STUDIES:
+        return _builtin(args)
+    if args.t_final is not None or args.dt is not None or args.seed is not None:
+        print("stratotrack study: error: --t-final, --dt and --seed apply to built-in studies "
+              f"({', '.join(BUILTIN_STUDIES)}) only; a study file sets its own run settings", file=sys.stderr)
+        return 2
     say = _say(args)
     if args.workers is not None and args.workers < 1:
         print("stratotrack study: error: --workers must be >= 1", file=sys.stderr)
