@@ -28,12 +28,18 @@ SPEED_M_S = 8.0
 ALTITUDE_M = 20000.0
 
 #: Gains per controller for this scenario (``"ii"``: the I&I adaptive controller; ``"ce"``:
-#: certainty equivalence; ``"pid"``: PID in acceleration mode). The I&I set is the untuned
-#: oracle set of docs/model.md section 14; docs/realism.md describes how they are chosen.
+#: certainty equivalence; ``"pid"``: PID in acceleration mode), chosen by the batch sweep of
+#: ``benches/stratosphere_tuning.py`` (docs/realism.md, "Gains for the stratosphere scenario"):
+#: the smallest mean RMS position error over 600-1800 s across a 20-run Monte-Carlo (plant and
+#: turbulence seed) among the five best grid points of the nominal run, none diverging. The
+#: paper's gains (and the CE gains tuned on the paper scenario) saturate and drift off the path
+#: here. PID: per block ``K_p = wn^2``, ``K_d = 2 zeta wn``, ``K_i = 0.1 wn^3`` with
+#: ``zeta = 1``, ``wn = 0.03`` rad/s (attitude) and ``0.05`` rad/s (position).
 STRATOSPHERE_GAINS: Dict[str, ControllerGains] = {
-    "ii": AdaptiveGains(k_p=0.02, k_d=0.4, k_z=1.0, delta=10.0),
-    "ce": CEGains(),
-    "pid": PidGains(mode="acceleration"),
+    "ii": AdaptiveGains(k_p=0.02, k_d=0.8, k_z=1.0, delta=10.0),
+    "ce": CEGains(lambda_per_s=0.2, k_s_per_s=0.05, gamma_per_j=1e-14, damping="inertial"),
+    "pid": PidGains(k_p=(9e-4,) * 3 + (2.5e-3,) * 3, k_i=(2.7e-6,) * 3 + (1.25e-5,) * 3,
+                    k_d=(0.06,) * 3 + (0.1,) * 3, mode="acceleration"),
 }
 
 

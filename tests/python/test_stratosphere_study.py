@@ -22,14 +22,14 @@ def _direct(controller, wind, actuators, t_final_s, record_every=50):
 
 @pytest.mark.parametrize("controller", ["ii", "ce", "pid"])
 def test_preset_gains_track_the_stratosphere_path(controller):
-    # 600 s with the section 14 actuators and wind: the tuned gains converge to the path after
-    # the turn-around excursion (documented in docs/realism.md); bounds well inside what the
-    # untuned / paper gains give (next test)
-    res = _direct(controller, True, True, 600.0)
+    # 900 s with the section 14 actuators and wind: the tuned gains bring the airship back to
+    # the path after the turn-around excursion (docs/realism.md: 53-66 m at most after 600 s);
+    # the paper's gains stay hundreds of metres off or diverge (next test)
+    res = _direct(controller, True, True, 900.0)
     assert res.success, res.status
     e = np.linalg.norm(res.z1[:, 3:], axis=1)
-    late = e[res.t >= 300.0]
-    assert late.max() < 150.0, (controller, late.max())
+    late = e[res.t >= 600.0]
+    assert late.max() < 100.0, (controller, late.max())
     assert e.max() < 700.0
 
 
