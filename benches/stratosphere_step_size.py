@@ -1,7 +1,7 @@
 """Step size on the "stratosphere" scenario (docs/realism.md, "Step size with limits").
 
 Each controller of :data:`stratotrack.STRATOSPHERE_GAINS`, limits + wind, 600 s, at RK4 steps
-0.08, 0.04, 0.02, 0.01 and 0.005 s, recorded every 1 s (the same instants at every step):
+0.08, 0.04, 0.02, 0.01 and 0.005 s, recorded every 0.32 s (the same instants at every step):
 the largest position difference over the run and the final one against the 0.0025 s run, and
 the observed order between successive steps. Clamps and rate limits are kinks in the
 right-hand side, so the order drops from RK4's 4 to about 1 wherever a limit is active.
@@ -22,6 +22,7 @@ import stratotrack as st
 
 STEPS_S = (0.08, 0.04, 0.02, 0.01, 0.005)
 REFERENCE_DT_S = 0.0025
+RECORD_DT_S = 0.32  # a multiple of every step
 
 
 def main() -> None:
@@ -34,7 +35,7 @@ def main() -> None:
     for c in st.STRATOSPHERE_GAINS:
         scn = st.stratosphere_scenario(c)
         dts = STEPS_S + (REFERENCE_DT_S,)
-        res = [st.run_batch([scn], args.t_final, dt, int(round(1.0 / dt)), threads=args.threads)[0] for dt in dts]
+        res = [st.run_batch([scn], args.t_final, dt, int(round(RECORD_DT_S / dt)), threads=args.threads)[0] for dt in dts]
         ref = res[-1]
         prev = None
         for dt, r in zip(STEPS_S, res):

@@ -98,7 +98,7 @@ def plot_actuator_limits(res: SimulationResult, ax=None):
             cmd, app = np.degrees(np.angle(np.exp(1j * r.actuators_cmd[:, j]))), \
                 np.degrees(np.angle(np.exp(1j * r.actuators[:, j])))
         peak = float(np.max(np.abs(res.actuators_cmd[:, j]))) * scale if res.n else 0.0
-        a.plot(r.t, cmd, color="C1", ls="--", lw=1.0, label=f"commanded (peak |{peak:.3g}| {unit})")
+        a.plot(r.t, cmd, color="C1", ls="--", lw=1.0, label=f"commanded (largest |value| {peak:.3g} {unit})")
         a.plot(r.t, app, color="C0", lw=1.3, label="applied")
         lim = limits[j]
         if lim is not None:

@@ -36,7 +36,7 @@ __all__ = ["CONFIGURATIONS", "DEFAULT_T_FINAL_S", "DEFAULT_DT_S", "run_runs", "s
 #: The three configurations: name -> (wind, actuators).
 CONFIGURATIONS: Dict[str, Tuple[bool, bool]] = {"ideal": (False, False), "limits": (False, True),
                                                  "limits+wind": (True, True)}
-DEFAULT_T_FINAL_S = 600.0
+DEFAULT_T_FINAL_S = 1800.0
 #: RK4 step: with active limits RK4 is first order (docs/realism.md, step size); 0.02 s and
 #: 0.01 s agree to 1e-3 m on this scenario.
 DEFAULT_DT_S = 0.02

@@ -45,7 +45,7 @@ def add_subcommands(sub) -> None:
     p.add_argument("-q", "--quiet", action="store_true", help="print nothing but errors")
     b = p.add_argument_group("built-in studies only")
     b.add_argument("--t-final", type=float, default=None, metavar="S",
-                   help="simulated horizon in s (stratosphere: 600)")
+                   help="simulated horizon in s (stratosphere: 1800)")
     b.add_argument("--dt", type=float, default=None, metavar="S", help="RK4 step in s (stratosphere: 0.02)")
     b.add_argument("--seed", type=int, default=None, metavar="N", help="turbulence seed (stratosphere: 0)")
 
