@@ -59,6 +59,16 @@ def test_study_command_writes_figures_and_a_consistent_summary(tmp_path):
         wind, act = CONFIGURATIONS[conf]
         want = json.loads(json.dumps(run_metrics(_direct(controller, wind, act, 30.0))))
         assert s["cases"][controller][conf] == want, (controller, conf)
+    # the metrics themselves, recomputed here: trapezoidal RMS over the second half, peak, final
+    r = _direct("ii", True, True, 30.0)
+    e = np.linalg.norm(r.z1[:, 3:], axis=1)
+    k = r.t >= 15.0
+    tk, ek = r.t[k], e[k] ** 2
+    rms = np.sqrt(np.sum(0.5 * (ek[1:] + ek[:-1]) * np.diff(tk)) / (tk[-1] - tk[0]))
+    m = s["cases"]["ii"]["limits+wind"]
+    assert m["rms_position_error_second_half_m"] == pytest.approx(rms, rel=1e-12)
+    assert m["peak_position_error_m"] == e.max() and m["final_position_error_m"] == e[-1]
+    assert m["position_limited_fraction"] == list(r.position_limited_steps / r.steps)
     # the limits are active with actuators, never without
     assert max(s["cases"]["ii"]["limits+wind"]["position_limited_fraction"]) > 0.5
     assert max(s["cases"]["ii"]["ideal"]["position_limited_fraction"]) == 0.0
