@@ -52,7 +52,8 @@ def metrics(r: st.SimulationResult) -> Dict[str, Any]:
             "t_band_1m_s": tb, "peak_F_cmd_n": float(r.actuators_cmd[:, :2].max()),
             "F_limited": float(r.position_limited_steps[:2].max() / steps),
             "surf_limited": float(r.position_limited_steps[4:].max() / steps),
-            "peak_dE_cmd": float(np.abs(r.actuators_cmd[:, 5]).max())}
+            "peak_dE_cmd": float(np.abs(r.actuators_cmd[:, 5]).max()),
+            "min_pitch_deg": float(np.degrees(r.x[:, 1].min()))}
 
 
 def main() -> None:
@@ -63,14 +64,14 @@ def main() -> None:
     scns = scenarios()
     res = st.run_batch(list(scns.values()), args.t_final, DT_S, RECORD_EVERY, threads=args.threads)
     print("| case | configuration | status | t end (s) | final pos. err (m) | peak (m) | final att. err (rad) | "
-          "1 m band from (s) | peak F_cmd (N) | F at limit | surfaces at limit | peak abs dE_cmd |")
-    print("| --- | --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |")
+          "1 m band from (s) | peak F_cmd (N) | F at limit | surfaces at limit | peak abs dE_cmd | min pitch (deg) |")
+    print("| --- | --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |")
     for (name, conf), r in zip(scns, res):
         m = metrics(r)
         tb = "-" if m["t_band_1m_s"] is None else f"{m['t_band_1m_s']:.3g}"
         print(f"| {name} | {conf} | {m['status']} | {m['t_end_s']:.4g} | {m['final_pos_m']:.4g} | {m['peak_pos_m']:.4g} | "
               f"{m['final_att_rad']:.3g} | {tb} | {m['peak_F_cmd_n']:.3g} | {100 * m['F_limited']:.0f} % | "
-              f"{100 * m['surf_limited']:.0f} % | {m['peak_dE_cmd']:.3g} |")
+              f"{100 * m['surf_limited']:.0f} % | {m['peak_dE_cmd']:.3g} | {m['min_pitch_deg']:.3g} |")
 
 
 if __name__ == "__main__":
