@@ -15,7 +15,7 @@ from typing import List, Optional, Sequence, Tuple
 
 import numpy as np
 
-from .plotting import THETA_TEX, Results, _case_items, _mark_stop, _new_axes, _positive, _thin
+from .plotting import THETA_TEX, THETA_UNITS, Results, _case_items, _mark_stop, _new_axes, _positive, _thin
 from .result import SimulationResult
 
 __all__ = ["plot_ground_track", "plot_error_norms", "plot_actuator_limits", "plot_air_data", "plot_estimate_ratios"]
@@ -138,8 +138,8 @@ def plot_air_data(results: Results, ax=None):
 
 def plot_estimate_ratios(results: Results, ax=None):
     """Estimates relative to the true values, ``theta_est / theta`` (-), one panel per run;
-    a parameter whose true value is 0 (``theta_7 = m x_g`` with ``x_g = 0``) is drawn as
-    ``theta_est / |theta_hat0|`` if that is nonzero, else left out (the legend says which).
+    a parameter whose true value is 0 (``theta_7 = m x_g`` with ``x_g = 0``) has no ratio: the
+    panel's title gives its first and last estimate instead.
     ``ax``: one Axes per run or None."""
     items = _items(results)
     if not items:
@@ -147,16 +147,16 @@ def plot_estimate_ratios(results: Results, ax=None):
     fig, axs = _new_axes(ax, len(items), 1, (8, 2.8 * len(items) + 0.6))
     for a, (name, r) in zip(axs, items):
         true = r.theta_true
-        hat0 = r.theta_est[0]
+        notes = []
         for i in range(8):
             if true[i] != 0.0:
                 a.plot(r.t, r.theta_est[:, i] / true[i], lw=1.0, label=THETA_TEX[i])
-            elif hat0[i] != 0.0:
-                a.plot(r.t, r.theta_est[:, i] / abs(hat0[i]), lw=1.0, ls=":",
-                       label=THETA_TEX[i] + r" / $|\hat\vartheta(0)|$ (true 0)")
+            else:
+                notes.append(f"{THETA_TEX[i]}: true 0, estimate {r.theta_est[0, i]:.3g} -> {r.theta_est[-1, i]:.3g} "
+                             f"({THETA_UNITS[i]})")
         a.axhline(1.0, color="k", ls="--", lw=1.0, label="true")
         a.set_ylabel("estimate / true (-)")
-        a.set_title(name, fontsize="small", loc="left")
+        a.set_title("; ".join([name] + notes), fontsize="small", loc="left")
         a.grid(True, alpha=0.3)
         a.legend(loc="upper right", fontsize="x-small", ncol=5)
         _mark_stop(a, r)
