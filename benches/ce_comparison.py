@@ -1,13 +1,13 @@
 """I&I gain set A against the certainty-equivalence (Slotine-Li) baseline and the PID
 (``acceleration`` mode) on the paper scenario, at the operating point chosen by
-``benches/ce_tuning.py`` (spec section 13). Prints the markdown tables of ``docs/comparison.md``
+``benches/ce_tuning.py`` (docs/model.md section 13). Prints the markdown tables of ``docs/comparison.md``
 and writes its figures to ``docs/img/``.
 
 * nominal run: 100 s, dt = 1e-3 s, recorded every 0.01 s: band entry (1 m and 0.01 rad
   together), final errors, E = int_0^10 |u|^2 dt and of tau, peak |u|, peak thrusts F_1, F_2,
   the largest relative estimate error over the eight parameters at chosen times;
 * CE (tuned): the preset ``paper_scenario("ce")`` (inertial K, lambda = 1.5/s, k_s = 2/s,
-  gamma = 1e-12/J); CE (diagonal K): the spec's scaling at the point the protocol picks when the
+  gamma = 1e-12/J); CE (diagonal K): the scaling of docs/model.md section 13 at the point the protocol picks when the
   roll constraint is dropped (lambda = 1/s, k_s = 2/s, gamma = 1e-10/J);
 * Monte-Carlo: ``st.monte_carlo(base, 200, seed=2026)`` for each controller (the plants are the
   same 200 draws for all: same seed, same spread), 100 s, recorded every 0.1 s: success
@@ -35,7 +35,7 @@ from stratotrack.paper import band_entry_time
 CASES = {
     "I&I A": lambda: st.paper_scenario("A"),
     "CE (tuned)": lambda: st.paper_scenario("ce"),
-    # the spec's diagonal K at its protocol point without the roll constraint
+    # the diagonal K of docs/model.md section 13 at its protocol point without the roll constraint
     "CE (diagonal K)": lambda: dataclasses.replace(
         st.paper_scenario("ce"), controller=st.CEGains(1.0, 2.0, 1e-10, "diagonal"), name="ce-diagonal"),
     "PID (acceleration)": lambda: st.paper_scenario("pid", pid_mode="acceleration"),

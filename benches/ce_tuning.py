@@ -1,4 +1,4 @@
-"""Tuning protocol of the certainty-equivalence (Slotine-Li) baseline (spec section 13).
+"""Tuning protocol of the certainty-equivalence (Slotine-Li) baseline (docs/model.md section 13).
 
 A documented batch sweep over ``(lambda_per_s, k_s_per_s, gamma_per_j)`` on the paper
 scenario (100 s, dt = 1e-3 s, recorded every 0.01 s), run with :func:`stratotrack.run_batch`:
@@ -16,7 +16,7 @@ scenario (100 s, dt = 1e-3 s, recorded every 0.01 s), run with :func:`stratotrac
    1 % of that energy count as ties, and the tie with the largest gamma wins (the most adaptive).
    The choice without the roll constraint is printed too.
 
-Both dampings of :class:`stratotrack.CEGains` are swept (``--damping``): the spec's diagonal
+Both dampings of :class:`stratotrack.CEGains` are swept (``--damping``): the diagonal of docs/model.md section 13
 ``K = k_s diag(M(thetahat(0)))`` has no admissible point (it rolls by >= 1.08 rad everywhere),
 the inertial ``K = k_s P^T M(thetahat(0)) P`` has (the preset ``paper_scenario("ce")``).
 

@@ -1,6 +1,6 @@
 //! Criterion benchmarks of the closed loop (`cargo bench --bench closed_loop`).
 //!
-//! For the adaptive loop (80 states in the spec's layout, integrated as `ADAPTIVE_N`, gain set A),
+//! For the adaptive loop (80 states in the documented layout of docs/model.md section 1.1, integrated as `ADAPTIVE_N`, gain set A),
 //! the PID loop in acceleration mode (18 states) and the certainty-equivalence loop (20 states,
 //! the tuned preset `CeGains::TUNED`), on the paper's helix scenario:
 //! * `rhs_avx2` (`rhs_baseline` on a CPU without AVX2): one right-hand-side evaluation

@@ -1,4 +1,4 @@
-"""Self-checks of benches/numpy_yardstick.py against the spec (plain script with asserts).
+"""Self-checks of benches/numpy_yardstick.py against docs/model.md (plain script with asserts).
 
 Run:  python3 benches/numpy_selfcheck.py
 """
@@ -53,7 +53,7 @@ theta = ny.THETA_TRUE
 M = ny.mass_matrix(theta)
 
 # ---------------------------------------------------------------- 0. parameters
-report("theta_true vs spec 3.2 printed values",
+report("theta_true vs docs/model.md section 3.2 printed values",
        relerr(theta, [5.0e7, 290034247.2, 290034247.2, -6.0e4, 67196.2, 110663.8, 2.8e5, 8.4e5]),
        1e-12)
 
@@ -101,7 +101,7 @@ for _ in range(50):
 report("P R == I", err_inv, 1e-14)
 report("Rdot exact vs finite difference", err_rd, 1e-9)
 
-# ---------------------------------------------------------------- 4. regressor identity (spec 9.3)
+# ---------------------------------------------------------------- 4. regressor identity (docs/model.md section 9.3)
 k_p, k_d, k_z, delta = 3.0, 3.0, 10.0, 100.0
 err = 0.0
 err_dyn = 0.0
@@ -126,7 +126,7 @@ for trial in range(200):
     lhs = ny.regressor(x, y, z1, z2, b, ref, k_p, k_d) @ theta
     rhs_ = H @ (k_d * z2 + k_p * z1) + Hdot @ b - C1 @ z2 - C2
     err = max(err, relerr(lhs, rhs_))
-    # error dynamics (spec 5): H z2dot + C1 z2 + C2 == tau for the plant M ydot = N12 + R^T tau
+    # error dynamics (docs/model.md section 5): H z2dot + C1 z2 + C2 == tau for the plant M ydot = N12 + R^T tau
     tau = rng.normal(0, 1e5, 6)
     ydot = np.linalg.solve(M, N12 + R.T @ tau)
     z2dot = Rdot @ y + R @ ydot - Rdot_c @ y_c - R_c @ ydot_c
@@ -135,7 +135,7 @@ report("regressor identity Y theta == H(kd z2+kp z1)+Hdot b-C1 z2-C2 (200 random
 report("error dynamics H z2dot + C1 z2 + C2 == tau (corrected C2 sign)", err_dyn, 1e-10)
 
 # ---------------------------------------------------------------- 5. reference generator
-# helix closed form (spec 4)
+# helix closed form (docs/model.md section 4)
 err = 0.0
 for t in (0.0, 17.3, 100.0, 250.0, 299.0):
     r = ny.reference(t)
@@ -189,17 +189,17 @@ report("general curve: omegadot_c (sdot, kappadot, taudot) vs FD", e_od, 1e-8)
 report("general curve: vdot_c vs FD", e_vd, 1e-8)
 report("general curve: Rdot_c vs FD", e_Rd, 1e-9)
 
-# ---------------------------------------------------------------- 6. derived start values (spec 8)
+# ---------------------------------------------------------------- 6. derived start values (docs/model.md section 8)
 X0 = ny.initial_state("A")
 _, aux0 = ny.controller(0.0, X0, "A")
-report("z1(0) == spec 8", np.max(np.abs(aux0["z1"] - [0, -0.3805064, 0, -300, -500, 200])), 1e-7)
-report("z2(0) == spec 8", np.max(np.abs(aux0["z2"] - [0, 0, 0.01, 0, 0, 2])), 1e-12)
+report("z1(0) == docs/model.md section 8", np.max(np.abs(aux0["z1"] - [0, -0.3805064, 0, -300, -500, 200])), 1e-7)
+report("z2(0) == docs/model.md section 8", np.max(np.abs(aux0["z2"] - [0, 0, 0.01, 0, 0, 2])), 1e-12)
 zf1_spec = np.array([0, -0.0364869, -1.36986e-4, -28.76712, -47.94521, 19.15068])
-report("set A zf1(0) == spec 8 (to printed digits)",
+report("set A zf1(0) == docs/model.md section 8 (to printed digits)",
        np.max(np.abs(X0[12:18] - zf1_spec) / np.maximum(np.abs(zf1_spec), 1e-3)), 1e-5)
 report("b(0) == 0 (initial condition 16)", np.max(np.abs(aux0["b"])), 1e-12)
 
-# ---------------------------------------------------------------- 7. known parameters over 5 s (spec 9.4)
+# ---------------------------------------------------------------- 7. known parameters over 5 s (docs/model.md section 9.4)
 t0 = time.perf_counter()
 res = ny.simulate("A", t_final_s=5.0, dt_s=1e-3, record_every=100, theta_hat0=ny.THETA_TRUE)
 wall = time.perf_counter() - t0
@@ -215,7 +215,7 @@ zf_exact = Phi @ np.vstack((X0[12:18], X0[18:24]))
 err = np.max(np.abs(np.vstack((Xf[12:18], Xf[18:24])) - zf_exact)) / np.max(np.abs(zf_exact))
 report("known parameters: zf1, zf2 follow zf1''+kd zf1'+kp zf1=0 at t=5", err, 1e-9)
 
-# ---------------------------------------------------------------- 8. b == -H^-1 Yf z_y (spec 9.5) on the paper run
+# ---------------------------------------------------------------- 8. b == -H^-1 Yf z_y (docs/model.md section 9.5) on the paper run
 for tf in (0.3, 1.0):
     r = ny.simulate("A", t_final_s=tf, dt_s=1e-3, record_every=1000)
     X = r["X_final"]
@@ -227,7 +227,7 @@ for tf in (0.3, 1.0):
     report(f"b == -H^-1 Yf z_y at t = {tf} s (paper run, set A)",
            relerr(aux["b"], -np.linalg.solve(H, Yf @ z_y)), 1e-6)
 
-# ---------------------------------------------------------------- 9. closed loop independent of B, N3 (spec 9.6)
+# ---------------------------------------------------------------- 9. closed loop independent of B, N3 (docs/model.md section 9.6)
 rA = ny.simulate("A", t_final_s=0.2, dt_s=1e-3, record_every=200)
 old = ny.PARAMS["y_p"]
 try:
@@ -240,7 +240,7 @@ e = max(relerr(rA["X_final"][0:12], rB["X_final"][0:12]),
 report("closed-loop states unchanged for y_p = 3 vs 10", e, 1e-12)
 assert relerr(rA["u"][-1], rB["u"][-1]) > 1e-6, "u should depend on y_p"
 
-# ---------------------------------------------------------------- 10. RK4 convergence (spec 9.8)
+# ---------------------------------------------------------------- 10. RK4 convergence (docs/model.md section 9.8)
 T_conv = 0.5
 ref_run = ny.simulate("A", t_final_s=T_conv, dt_s=T_conv / 4000, record_every=4000)["X_final"]
 errs = []

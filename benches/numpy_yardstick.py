@@ -6,7 +6,7 @@ the right-hand side of the 80-state closed loop and a hand-written fixed-step cl
 No numba, no scipy.  It is used (a) as the timing baseline in the benchmark and (b) as the
 reference in the parity test against the Rust core.
 
-Spec: /work/shared/spec/model.md, sections 2-6 and 8.
+Model: docs/model.md, sections 2-6, 8 and 13.
 
 Closed-loop state vector X (80 numbers), in this order:
     x        = [phi, theta, psi, xN, yE, zD]          X[0:6]
@@ -23,10 +23,10 @@ Public API
     THETA_TRUE, PARAMS, GAINS
     helpers: R_gamma, R_gamma_inv, R_g, S, kin_R, kin_P, kin_Rdot, Rdot_gamma, L_matrix,
              mass_matrix, T_matrix, aero, B_matrix, helix, reference, regressor, controller
-    certainty-equivalence baseline (spec 13, 20 states x, y, thetahat):
+    certainty-equivalence baseline (docs/model.md section 13, 20 states x, y, thetahat):
     simulate_ce(gains="tuned", ...), ce_controller, ce_regressor, error_dynamics_terms, CE_GAINS
 
-Unwrapping of psi_c (spec 4): ``reference(t, psi_prev)`` returns the 2*pi branch of
+Unwrapping of psi_c (docs/model.md section 4): ``reference(t, psi_prev)`` returns the 2*pi branch of
 atan2(r21, r11) nearest to ``psi_prev``; ``simulate`` passes the psi_c accepted at the start of the
 current RK4 step to all four stages and updates it after each step.  ``psi_prev=None`` returns the
 principal value (for the paper helix psi_c = -0.01 t, which stays in (-pi, pi] for t < 314 s, so
@@ -39,7 +39,7 @@ import time
 import numpy as np
 
 # --------------------------------------------------------------------------------------------
-# Parameters (spec 3.1) and the true parameter vector (spec 3.2)
+# Parameters (docs/model.md section 3.1) and the true parameter vector (docs/model.md section 3.2)
 # --------------------------------------------------------------------------------------------
 PARAMS = dict(
     m=5.6e4, Vol=7.4e5, rho=0.089, x_g=5.0, z_g=15.0,
@@ -100,7 +100,7 @@ def _gains(gains):
 
 
 # --------------------------------------------------------------------------------------------
-# Kinematics (spec 2)
+# Kinematics (docs/model.md section 2)
 # --------------------------------------------------------------------------------------------
 def S(a):
     """Skew matrix, S(a) b = a x b."""
@@ -173,10 +173,10 @@ def kin_Rdot(gamma, omega):
 
 
 # --------------------------------------------------------------------------------------------
-# Dynamics (spec 3)
+# Dynamics (docs/model.md section 3)
 # --------------------------------------------------------------------------------------------
 def L_matrix(a):
-    """6x8 matrix with M a = L(a) theta (spec 3.3)."""
+    """6x8 matrix with M a = L(a) theta (docs/model.md section 3.3)."""
     a1, a2, a3, a4, a5, a6 = a
     return np.array([
         [a1, 0.0, 0.0, -a3, 0.0, 0.0, 0.0, -a5],
@@ -201,7 +201,7 @@ M_TRUE = mass_matrix(THETA_TRUE)
 
 
 def T_matrix(gamma, y, g=PARAMS["g"]):
-    """N1 + N2 = T(gamma, y) theta (spec 3.4, paper form without Munk terms)."""
+    """N1 + N2 = T(gamma, y) theta (docs/model.md section 3.4, paper form without Munk terms)."""
     phi, th = gamma[0], gamma[1]
     sphi, cphi = math.sin(phi), math.cos(phi)
     sth, cth = math.sin(th), math.cos(th)
@@ -224,7 +224,7 @@ def dynamic_pressure(y, p=PARAMS):
 
 
 def aero(y, p=PARAMS):
-    """N3 = [L_a, M_a, N_a, X_a, Y_a, Z_a] (spec 3.5)."""
+    """N3 = [L_a, M_a, N_a, X_a, Y_a, Z_a] (docs/model.md section 3.5)."""
     u, v, w = y[3], y[4], y[5]
     Q = dynamic_pressure(y, p)
     alpha = math.atan2(w, u)
@@ -243,7 +243,7 @@ def aero(y, p=PARAMS):
 
 
 def B_matrix(y, p=PARAMS, y_p=None):
-    """Input matrix B (spec 3.6); default y_p = 10 m (choice)."""
+    """Input matrix B (docs/model.md section 3.6); default y_p = 10 m (choice)."""
     x_p, z_p = p["x_p"], p["z_p"]
     yp = p["y_p"] if y_p is None else y_p
     s, c = math.sin(p["xi"]), math.cos(p["xi"])
@@ -259,7 +259,7 @@ def B_matrix(y, p=PARAMS, y_p=None):
 
 
 # --------------------------------------------------------------------------------------------
-# Reference (spec 4): paper helix and Frenet-Serret desired states
+# Reference (docs/model.md section 4): paper helix and Frenet-Serret desired states
 # --------------------------------------------------------------------------------------------
 def helix(t):
     """Paper helix zeta_c = [500 sin(0.01t), 500 cos(0.01t), -2t - 20000] and 4 derivatives."""
@@ -281,7 +281,7 @@ def _cross(a, b):
 
 
 def reference(t, psi_prev=None, traj=helix):
-    """Desired states at time t (spec 4), rates by the Frenet-Serret route.
+    """Desired states at time t (docs/model.md section 4), rates by the Frenet-Serret route.
 
     Returns dict with x_c, y_c, ydot_c (6,), R_c, Rdot_c (6x6), gamma_c, gammadot_c, sigma.
     """
@@ -335,10 +335,10 @@ def reference(t, psi_prev=None, traj=helix):
 
 
 # --------------------------------------------------------------------------------------------
-# Controller (spec 5-6)
+# Controller (docs/model.md section 5-6)
 # --------------------------------------------------------------------------------------------
 def regressor(x, y, z1, z2, b, ref, k_p, k_d, kin=None, T=None):
-    """Y(6x8), written term by term as in spec section 6.
+    """Y(6x8), written term by term as in docs/model.md section 6.
 
     kin = (R, P, Rdot) and T = T_matrix(gamma, y) may be passed to avoid recomputation.
     """
@@ -427,7 +427,7 @@ def rhs(t, X, psi_prev=None, gains="A"):
 
 
 def initial_state(gains="A", theta_hat0=None):
-    """Spec 8 initial state; zf1(0), zf2(0) from (16), Yf(0) = 0."""
+    """docs/model.md section 8 initial state; zf1(0), zf2(0) from (16), Yf(0) = 0."""
     k_p, k_d, k_z, delta = _gains(gains)
     x0 = np.array([0.0, 0.0, 0.0, -300.0, 0.0, -19800.0])
     y0 = np.array([0.0, 0.0, 0.0, 5.0, 0.0, 0.0])
@@ -497,10 +497,10 @@ def simulate(gains="A", t_final_s=1.0, dt_s=1e-3, record_every=1, theta_hat0=Non
 
 
 # --------------------------------------------------------------------------------------------
-# Certainty-equivalence (Slotine-Li) baseline (spec 13), closed-loop state X (20 numbers):
+# Certainty-equivalence (Slotine-Li) baseline (docs/model.md section 13), closed-loop state X (20 numbers):
 #     x X[0:6], y X[6:12], thetahat X[12:20]
 # W is built column by column from its definition W theta = H Lambda z2 - C1 z2 - C2 + Hdot s / 2
-# with H, Hdot, C1, C2 written out densely (spec 5; all four are linear in theta), independently
+# with H, Hdot, C1, C2 written out densely (docs/model.md section 5; all four are linear in theta), independently
 # of the factored form the Rust core uses.
 # --------------------------------------------------------------------------------------------
 CE_GAINS = {
@@ -520,7 +520,7 @@ def _ce_gains(gains):
 
 
 def error_dynamics_terms(theta, ref, kin, T):
-    """H, Hdot, C1, C2 of spec 5 for the parameter vector theta (dense)."""
+    """H, Hdot, C1, C2 of docs/model.md section 5 for the parameter vector theta (dense)."""
     R, P, Rdot = kin
     R_c, Rdot_c, y_c, ydot_c = ref["R_c"], ref["Rdot_c"], ref["y_c"], ref["ydot_c"]
     M = mass_matrix(theta)
@@ -580,7 +580,7 @@ def ce_controller(t, X, gains="tuned", psi_prev=None, theta_hat0=None):
 
 
 def simulate_ce(gains="tuned", t_final_s=1.0, dt_s=1e-3, record_every=1, theta_hat0=None):
-    """Fixed-step classic RK4 of the CE closed loop from the spec 8 initial state, thetahat(0) =
+    """Fixed-step classic RK4 of the CE closed loop from the docs/model.md section 8 initial state, thetahat(0) =
     theta_hat0 (default: the paper's). Returns the arrays of ``simulate`` plus ``s`` (n, 6)."""
     _ce_gains(gains)
     th0 = THETA_HAT0_PAPER if theta_hat0 is None else np.asarray(theta_hat0, dtype=float)

@@ -1,7 +1,7 @@
 """Gains for the "stratosphere" scenario (docs/model.md section 14) by a documented batch sweep.
 
 For each controller (I&I adaptive, certainty equivalence, PID in acceleration mode) on the
-full scenario (spec 14 actuators, mean wind + shear + Dryden turbulence), horizon
+full scenario (docs/model.md section 14 actuators, mean wind + shear + Dryden turbulence), horizon
 ``T_FINAL_S`` = 1800 s, RK4 step ``DT_S`` = 0.02 s (docs/realism.md, "step size with limits"),
 recorded every 1 s, with :func:`stratotrack.run_batch`:
 

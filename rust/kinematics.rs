@@ -1,4 +1,4 @@
-//! Kinematics of spec section 2: `xdot = R(gamma) y` with `R = blockdiag(R_gamma, R_g)`.
+//! Kinematics of docs/model.md section 2: `xdot = R(gamma) y` with `R = blockdiag(R_gamma, R_g)`.
 //!
 //! * `gamma = [phi, theta, psi]` are Z-Y-X Euler angles (roll, pitch, yaw) in rad of the body
 //!   frame (x forward, y right, z down) relative to the NED Earth frame.

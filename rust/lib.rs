@@ -1,7 +1,7 @@
 //! stratotrack: closed-loop simulation of stratospheric-airship trajectory tracking with the
 //! immersion-and-invariance (non-certainty-equivalence) adaptive controller and a PID baseline.
 //!
-//! Conventions (spec `model.md` section 1): Earth frame NED (x north, y east, z down), body frame
+//! Conventions (`docs/model.md` section 1): Earth frame NED (x north, y east, z down), body frame
 //! at the centre of volume (x forward, y right, z down), SI units, angles in radians.
 //! `x = [phi, theta, psi, xN, yE, zD]`, `y = [p, q, r, u, v, w]`; every 6-vector and 6x6 matrix
 //! uses this order (attitude / angular part first).

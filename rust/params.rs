@@ -1,5 +1,5 @@
-//! Airship parameters (spec section 3.1, Table 1 reconstructed) and the unknown parameter
-//! vector theta (spec 3.2).
+//! Airship parameters (docs/model.md section 3.1, Table 1 reconstructed) and the unknown parameter
+//! vector theta (docs/model.md section 3.2).
 //!
 //! SI units: masses kg, lengths m, inertias kg m^2, density kg/m^3, angles rad. The aerodynamic
 //! coefficients are dimensional (they include reference area and length): forces are
@@ -39,7 +39,7 @@ pub struct AirshipParams {
 }
 
 impl Default for AirshipParams {
-    /// Table 1 of the paper, with the spec's choice y_p = 10 m.
+    /// Table 1 of the paper, with the choice y_p = 10 m (docs/model.md section 3.1).
     fn default() -> Self {
         AirshipParams {
             mass_kg: 5.6e4,

@@ -1,5 +1,5 @@
 //! A complete simulation scenario: plant, controller model, reference, controller, initial
-//! state and run-time safety limits. `Scenario::paper` is the paper's helix (spec section 8).
+//! state and run-time safety limits. `Scenario::paper` is the paper's helix (docs/model.md section 8).
 
 use std::sync::Arc;
 
@@ -24,7 +24,7 @@ pub enum ControllerConfig {
     Ce(CeGains),
 }
 
-/// Initial plant state (spec order: attitude, position, body rates, body velocity).
+/// Initial plant state (the order of docs/model.md section 1: attitude, position, body rates, body velocity).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct InitialState {
     pub gamma_rad: Vec3,

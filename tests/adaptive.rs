@@ -1,5 +1,5 @@
 //! The adaptive Tsitouras 5(4) integrator on the closed loop (rust/simulator/adaptive_run.rs):
-//! convergence order on the known-parameter run (spec 9.4), agreement with fine RK4 on the
+//! convergence order on the known-parameter run (docs/model.md section 9.4), agreement with fine RK4 on the
 //! paper scenario (gain sets A and B), the PID modes' behaviour (including divergence times),
 //! determinism (reruns, threads, batch vs single), configuration errors and cancellation.
 //!
@@ -28,7 +28,7 @@ fn slope(tols: &[f64], errs: &[f64]) -> f64 {
     sxy / sxx
 }
 
-/// Spec 9.4: with thetahat(0) = theta_true, `zf1'' + k_d zf1' + k_p zf1 = 0` exactly, with
+/// docs/model.md section 9.4: with thetahat(0) = theta_true, `zf1'' + k_d zf1' + k_p zf1 = 0` exactly, with
 /// `zf1' = zf2` and `z1 = zf1' + k_z zf1 = zf2 + k_z zf1`; zf1(0), zf2(0) follow from the
 /// recorded z1(0), z2(0) (equation 16), so every recorded z1 has a closed form. The largest
 /// error over 0-20 s (relative to max|z1(0)|) shrinks like rtol^(4/5)..rtol^(5/5) over three

@@ -64,7 +64,7 @@ fn energies(r: &Record, scn: &Scenario, g: &CeGains) -> Energies {
 /// `V(t) + int_0^t s^T K s dt = V(0)` holds (trapezoidal quadrature over every step): this is
 /// `Vdot = -s^T K s`, which fails for any error in W, the control law or the adaptive law.
 /// Measured over 20 s, dt = 1e-3, for the tuned gains, gamma = 1e-9 (1000x theirs) and the
-/// spec's diagonal K: largest step-to-step increase 0 (V strictly decreasing), balance residual
+/// the diagonal K of docs/model.md section 13: largest step-to-step increase 0 (V strictly decreasing), balance residual
 /// 1.6e-12, 3.5e-10 and 9.2e-12 V(0) (bound 1e-9; RK4 error, larger with fast adaptation), the
 /// sliding part at 20 s 1.4e-9, 7.5e-9, 1.3e-9 V(0) (bound 1e-6).
 #[test]

@@ -1,4 +1,4 @@
-//! Closed-loop identities of spec section 9 (9.4, 9.5, 9.6, 9.8) and the model-mismatch path.
+//! Closed-loop identities of docs/model.md section 9 (9.4, 9.5, 9.6, 9.8) and the model-mismatch path.
 //!
 //! Run with `cargo test --release` (the runs are long in debug builds). Every tolerance is stated
 //! next to the measured value it guards (release build); the bounds are rounded, never copied
@@ -8,18 +8,18 @@ mod common;
 use common::*;
 
 // ---------------------------------------------------------------------------------------------
-// Spec 9.4: known parameters
+// docs/model.md section 9.4: known parameters
 // ---------------------------------------------------------------------------------------------
 
-/// Spec 9.4. With `thetahat(0) = theta_true` the estimation error `z_y` starts at 0 and (by
+/// docs/model.md section 9.4. With `thetahat(0) = theta_true` the estimation error `z_y` starts at 0 and (by
 /// `z_ydot = -delta Yf^T H^-1 Yf z_y`) stays there, so
 /// (a) `thetahat + kappa == theta_true` for every recorded t, and
 /// (b) `zf1'' + k_d zf1' + k_p zf1 = 0` with `zf1' = zf2`: zf1 and zf2 equal the closed-form
 ///     solution of that linear ODE (k_p = k_d = 3: roots -1.5 +- i sqrt(3)/2) from zf1(0), zf2(0).
 /// This proves that the implemented regressor, adaptive law, control law and plant are mutually
-/// consistent with the error dynamics of spec section 5 (any inconsistency makes z_y drift).
+/// consistent with the error dynamics of docs/model.md section 5 (any inconsistency makes z_y drift).
 /// Measured over 40 s at dt = 1e-3 (every step): estimate 5.5e-10 relative, filters 1.3e-10 of
-/// the initial magnitude max|zf(0)| = 47.9 m; the bound 1e-9 is the spec's figure.
+/// the initial magnitude max|zf(0)| = 47.9 m; the bound 1e-9 is the figure of docs/model.md section 9.4.
 #[test]
 fn known_parameters_estimate_constant_and_filters_follow_linear_ode() {
     let th = theta_true();
@@ -75,7 +75,7 @@ fn known_parameters_estimate_constant_and_filters_follow_linear_ode() {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Spec 9.5: b == -H^-1 Yf z_y
+// docs/model.md section 9.5: b == -H^-1 Yf z_y
 // ---------------------------------------------------------------------------------------------
 
 /// Worst of `|b + H^-1 Yf z_y| / scale` over a run, with `scale` the largest of |b| and its three
@@ -121,7 +121,7 @@ fn identity_95_worst(dt: f64, tf: f64) -> (f64, f64) {
     (worst, t_worst)
 }
 
-/// Spec 9.5 along a closed-loop run with the paper's uncertain thetahat(0) (the componentwise
+/// docs/model.md section 9.5 along a closed-loop run with the paper's uncertain thetahat(0) (the componentwise
 /// relative estimation error |z_y ./ theta| is 0.117 at t = 0 and still 0.112 at 20 s): `b = (k_d - k_z) zf2 + k_p zf1 + z2 == -H^-1 Yf z_y` with `H = P^T M P`
 /// from the kinematics at the state and the *true* M. The identity holds exactly for the ODE
 /// (b = 0 = Yf z_y at t = 0 and both sides obey the same dynamics), so on the RK4 solution it
@@ -142,10 +142,10 @@ fn b_equals_minus_hinv_yf_zy_along_uncertain_run() {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Spec 9.6: the closed loop does not depend on B and N3
+// docs/model.md section 9.6: the closed loop does not depend on B and N3
 // ---------------------------------------------------------------------------------------------
 
-/// Spec 9.6. Changing the propeller offset y_p (10 -> 3 m, plant and model alike) changes B but
+/// docs/model.md section 9.6. Changing the propeller offset y_p (10 -> 3 m, plant and model alike) changes B but
 /// not the closed-loop states, while the actuator vector u changes. Checked twice:
 /// * the matched path (plant == model, the solve is skipped): states identical (measured: 0);
 /// * the non-matched path (model y_p = 3 (1 + 1e-15), which forces the plant to realise the
@@ -215,7 +215,7 @@ fn states_do_not_depend_on_input_matrix_but_u_does() {
 
 /// The controller's model density is 10 % off (0.9 rho and 1.1 rho): the plant then realises
 /// `N3_plant + B_plant B_model^-1 (F - N3_model) != F` (the non-matched path of plant.rs, which
-/// spec 3.6 says breaks the B/N3 independence). The run must still complete, the states must
+/// docs/model.md section 3.6 says breaks the B/N3 independence). The run must still complete, the states must
 /// differ from the matched run (measured 0.42 and 0.38 block-relative over 20 s; bound > 0.05)
 /// and the adaptive loop must still track (measured at 100 s: |attitude error| <= 1.1e-3 rad,
 /// |position error| <= 0.022 m; bounds 5e-3 rad and 0.1 m).
@@ -244,10 +244,10 @@ fn model_mismatch_runs_and_changes_states() {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Spec 9.8: RK4 order on the full closed loop
+// docs/model.md section 9.8: RK4 order on the full closed loop
 // ---------------------------------------------------------------------------------------------
 
-/// Spec 9.8 on the full 80-state closed loop with the paper's gain set A over the first 2 s
+/// docs/model.md section 9.8 on the full 80-state closed loop with the paper's gain set A over the first 2 s
 /// (the violent transient, |u| ~ 5e8): the largest block-relative deviation from a dt = 1.25e-4
 /// reference, over samples every 0.02 s, falls by ~16 per halving. Measured errors
 /// 1.94e-6, 1.20e-7, 7.45e-9, 4.63e-10 for dt = 4e-3 .. 5e-4: orders 4.02, 4.01, 4.01.

@@ -1,4 +1,4 @@
-//! The paper's scenario (spec section 8): start values, convergence of gain sets A and B, the
+//! The paper's scenario (docs/model.md section 8): start values, convergence of gain sets A and B, the
 //! PID baseline's three output modes, configuration errors, and the documented step size.
 //!
 //! Run with `cargo test --release` (the runs are long in debug builds). Every tolerance is stated
@@ -9,10 +9,10 @@ mod common;
 use common::*;
 
 // ---------------------------------------------------------------------------------------------
-// Spec 8: the paper's scenario
+// docs/model.md section 8: the paper's scenario
 // ---------------------------------------------------------------------------------------------
 
-/// Spec section 8 self-check: the derived start values z1(0), z2(0) (both gain sets) and, for
+/// docs/model.md section 8 self-check: the derived start values z1(0), z2(0) (both gain sets) and, for
 /// gain set A (D = 73), zf1(0) to the printed precision; zf2(0) and Yf(0) = 0, thetahat(0) from
 /// equation (16). Read from the simulator's own initial state and t = 0 record.
 #[test]
@@ -120,7 +120,7 @@ fn convergence(g: AdaptiveGains, tf: f64, t_settle: f64) -> Convergence {
     c
 }
 
-/// Spec 8, gain set A over 100 s. From |z1(0)| = 616 m the errors collapse within ~10 s. They
+/// docs/model.md section 8, gain set A over 100 s. From |z1(0)| = 616 m the errors collapse within ~10 s. They
 /// then settle on a small constant offset (in the body frame) rather than decaying to zero:
 /// the estimate keeps its error (the I&I law only guarantees `Yf z_y -> 0`, and with
 /// H ~ 3e8 kg m^2 the remaining mode `z_ydot = -delta Yf^T H^-1 Yf z_y` decays extremely slowly;
@@ -149,11 +149,11 @@ fn paper_gain_set_a_converges() {
         "control after the transient {:e}",
         c.u_after
     );
-    // The transient demands forces of order 1e8 N (spec 7: the paper's energy is not reproducible).
+    // The transient demands forces of order 1e8 N (docs/model.md section 7: the paper's energy is not reproducible).
     assert!(c.u_max > 1e8, "{:e}", c.u_max);
 }
 
-/// Spec 8, gain set B (softer) over 100 s: same picture with larger offsets. Measured after
+/// docs/model.md section 8, gain set B (softer) over 100 s: same picture with larger offsets. Measured after
 /// 30 s: attitude error <= 1.40e-3 rad, position error <= 0.0196 m (0.0195 at 100 s), estimates
 /// within 7.14 % of theta. Bounds: 3e-3 rad, 0.05 m, 10 %. At 10 s the position error is still
 /// 1.21 m (gain set A: 6.4e-3 m): set B is the slower one, as in the paper's Figs. 8-9.
@@ -177,7 +177,7 @@ fn paper_gain_set_b_converges() {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Spec 7: the PID baseline's three output modes
+// docs/model.md section 7: the PID baseline's three output modes
 // ---------------------------------------------------------------------------------------------
 
 /// `actuator` mode (u = u_pid, the paper read literally): diverges almost at once. Measured:

@@ -58,7 +58,7 @@ class Adaptive:
 
     ``rtol``: relative tolerance (finite, >= 1e-14). ``atol``: ``None`` (``rtol`` times the
     block scales), one number for every state, or one per state (``Simulator.n_states``
-    numbers, spec layout, SI units of each state). ``record_dt_s``: sample interval (``None``:
+    numbers, documented layout, SI units of each state). ``record_dt_s``: sample interval (``None``:
     ``dt_s * record_every`` of :meth:`Simulator.run`, 0.1 s by default). ``h_min_s``: steps
     below it stop the run with a :class:`~stratotrack.errors.SimulationError`. ``h_max_s``:
     largest step. ``keep_steps``: keep every step's end time and size (``result.step_t``,
@@ -119,7 +119,7 @@ class Adaptive:
 
     @staticmethod
     def default_atol(sim: "Simulator", rtol: float = 1e-8) -> np.ndarray:
-        """The absolute tolerances used when ``atol`` is None (spec layout)."""
+        """The absolute tolerances used when ``atol`` is None (documented layout)."""
         return np.asarray(_core.default_atol(sim._core, float(rtol)))
 
 

@@ -10,9 +10,9 @@ compute the summary, write figures, ``summary.json`` and ``summary.md``.
     paper.write_outputs(runs, summary, "out/")       # figures, summary.json, summary.md
 
 Cases (:data:`CASES`): the adaptive controller with gain set A (Figs. 2-7) and B (Figs. 8-9),
-the PID baseline (Figs. 10-11) in each output mode of spec section 7 (the paper's figures
+the PID baseline (Figs. 10-11) in each output mode of docs/model.md section 7 (the paper's figures
 are reproduced with the default mode, ``"acceleration"``), and the certainty-equivalence
-(Slotine-Li) baseline of spec section 13 with its tuned gains (case ``"ce"``; the summary's
+(Slotine-Li) baseline of docs/model.md section 13 with its tuned gains (case ``"ce"``; the summary's
 ``ce_comparison`` sets it against each I&I case). A run that stops early (a
 :class:`~stratotrack.SimulationError`) is kept with its partial result and reported as
 "diverged at t = ...".

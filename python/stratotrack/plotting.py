@@ -50,7 +50,7 @@ __all__ = [
     "THETA_TEX",
 ]
 
-#: Units of the eight entries of theta (spec 3.2).
+#: Units of the eight entries of theta (docs/model.md section 3.2).
 THETA_UNITS: Tuple[str, ...] = ("kg m²", "kg m²", "kg m²", "kg m²", "kg", "kg", "kg m", "kg m")
 #: Mathtext names of the eight parameters (the paper's vartheta_1..8).
 THETA_TEX: Tuple[str, ...] = tuple(rf"$\vartheta_{i + 1}$" for i in range(8))

@@ -1,4 +1,4 @@
-"""Real-world operation: actuators with limits and lag, and wind (spec sections 10, 11, 11.1).
+"""Real-world operation: actuators with limits and lag, and wind (docs/model.md sections 10, 11, 11.1).
 
 Frozen, validated dataclasses; units in the names, angles in rad, vectors NED (north, east,
 down). Every option defaults to "off": ``Actuators()`` is the ideal actuator of the paper,
@@ -120,7 +120,7 @@ def _set(obj: Any, name: str, value: Any) -> None:
 
 @dataclass(frozen=True)
 class Actuators:
-    """Physical actuators ``a = [F_1, F_2, mu_1, mu_2, delta_R, delta_E]`` (spec section 10).
+    """Physical actuators ``a = [F_1, F_2, mu_1, mu_2, delta_R, delta_E]`` (docs/model.md section 10).
 
     Every limit is optional (``None`` = unlimited) and must be finite and > 0 when set:
     ``0 <= F_i <= thrust_max_n`` (N); ``mu_i`` in ``vectoring_range_rad = (min, max)``
@@ -277,7 +277,7 @@ class WindSinusoids:
 @dataclass(frozen=True)
 class Dryden:
     """Dryden turbulence (MIL-F-8785C spectra) realised as a seeded sum of sinusoids
-    (spec section 11.1).
+    (docs/model.md section 11.1).
 
     ``sigma_m_s`` (>= 0) and ``length_m`` (> 0) are one number for the three axes or a triple
     ``(u, v, w)``: u along the mean wind's horizontal direction (north without one), v across
@@ -286,7 +286,7 @@ class Dryden:
     ``n_per_axis`` frequencies per axis are spread logarithmically over ``band_v_per_l`` (in
     units of ``v_ref / L``), jittered in their bins, with seeded phases; the amplitudes of each
     axis are rescaled so that its variance is ``sigma^2`` exactly. Defaults: the stratosphere
-    values of the spec (sigma 0.9 m/s, L = 533 m, N = 64, band [1e-2, 1e2]).
+    values of docs/model.md section 11.1 (sigma 0.9 m/s, L = 533 m, N = 64, band [1e-2, 1e2]).
     """
 
     sigma_m_s: Union[float, Tuple[float, float, float]] = 0.9
@@ -342,7 +342,7 @@ class Dryden:
 @dataclass(frozen=True)
 class Wind:
     """The wind ``w(t, zeta) = mean_m_s + shear_per_m * (h - h_ref_m) + turbulence(t)`` (NED,
-    m/s) with altitude ``h = -zeta_D`` (m), evaluated at the centre of volume (spec section 11).
+    m/s) with altitude ``h = -zeta_D`` (m), evaluated at the centre of volume (docs/model.md section 11).
 
     ``shear_per_m`` is the change of the wind per metre of altitude (m/s per m, NED
     components). ``turbulence``: ``None``, :class:`WindSinusoids` or :class:`Dryden`.

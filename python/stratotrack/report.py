@@ -58,7 +58,7 @@ def summary_markdown(summary: Dict[str, Any]) -> str:
         w("")
 
     w("# stratotrack: reproduction of the paper's simulation section\n")
-    w(f"stratotrack {summary['stratotrack_version']}; paper helix scenario (spec section 8); "
+    w(f"stratotrack {summary['stratotrack_version']}; paper helix scenario (docs/model.md section 8); "
       f"RK4 with dt = {s['dt_s']:g} s over 0-{s['t_final_s']:g} s, recorded every {s['sample_dt_s']:g} s. "
       f"Position error = {s['position_error']}; attitude error = {s['attitude_error']}. "
       f"Band entry = {s['band_entry']}.\n")
@@ -119,7 +119,7 @@ def summary_markdown(summary: Dict[str, Any]) -> str:
         unit = cases[names[0]]["peak"]["actuator_units"][lab]
         rows.append((f"peak \\|{lab}\\| ({unit})", [_sci(cases[n]["peak"]["actuators"][lab]) for n in names]))
     table("Peak actuator values", rows,
-          "u = [F_1 cos mu_1, F_2 cos mu_2, F_1 sin mu_1, F_2 sin mu_2, delta_R, delta_E] (spec 3.6); "
+          "u = [F_1 cos mu_1, F_2 cos mu_2, F_1 sin mu_1, F_2 sin mu_2, delta_R, delta_E] (docs/model.md section 3.6); "
           "thrusts in N, vectoring angles in rad, deflections as the model's dimensionless inputs.")
 
     rows = []

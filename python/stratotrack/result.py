@@ -6,7 +6,7 @@ Arrays (n samples, t starting at 0 s):
 
 * ``t`` (n,) s; ``x``, ``x_ref`` (n, 6) ``[phi, theta, psi (rad), x_n, y_e, z_d (m)]``;
   ``y``, ``y_ref`` (n, 6) ``[p, q, r (rad/s), u, v, w (m/s)]``;
-* ``z1 = x - x_ref`` and ``z2 = R y - R_c y_c`` (n, 6) tracking errors (spec section 5);
+* ``z1 = x - x_ref`` and ``z2 = R y - R_c y_c`` (n, 6) tracking errors (docs/model.md section 5);
 * ``theta_est`` (n, 8) thetahat + kappa (the certainty-equivalence controller: thetahat; the PID
   holds the nominal thetahat(0)); ``sliding`` (n, 6) ``s = z2 + lambda z1`` of the
   certainty-equivalence controller (``None`` for the others);

@@ -1,8 +1,8 @@
 """Scenario configuration: frozen, documented dataclasses.
 
 Units are SI and in the field names (``mass_kg``, ``rho_kg_m3``, ``dt_s``); angles in rad.
-Frames (spec section 1): Earth frame NED (x north, y east, z down), body frame at the centre of
-volume (x forward, y right, z down). Vectors of the plant state use the spec order
+Frames (docs/model.md section 1): Earth frame NED (x north, y east, z down), body frame at the centre of
+volume (x forward, y right, z down). Vectors of the plant state use the order of docs/model.md section 1
 ``x = [phi, theta, psi, x_n, y_e, z_d]``, ``y = [p, q, r, u, v, w]``.
 
 Make variants with :func:`dataclasses.replace`::
@@ -65,7 +65,7 @@ THETA_LABELS: Tuple[str, ...] = (
 
 @dataclass(frozen=True)
 class AirshipParams:
-    """Physical parameters (Table 1 of the paper, spec section 3.1; y_p = 10 m by choice,
+    """Physical parameters (Table 1 of the paper, docs/model.md section 3.1; y_p = 10 m by choice,
     because B is singular for the printed y_p = 0). Aerodynamic coefficients are dimensional."""
 
     mass_kg: float = 5.6e4
@@ -100,7 +100,7 @@ class AirshipParams:
         _coerce(self, "airship", self._SCALARS, self._VECTORS)
 
     def theta(self) -> Tuple[float, ...]:
-        """The parameter vector theta of spec 3.2 (the 'true values' of the estimates)."""
+        """The parameter vector theta of docs/model.md section 3.2 (the 'true values' of the estimates)."""
         rv = self.rho_kg_m3 * self.volume_m3
         m = self.mass_kg
         return (
@@ -211,7 +211,7 @@ class Fourier:
 @dataclass(frozen=True)
 class InitialState:
     """Initial plant state: attitude (rad), position (m, NED), body rates (rad/s), body
-    velocity (m/s). Defaults: the paper's (spec section 8)."""
+    velocity (m/s). Defaults: the paper's (docs/model.md section 8)."""
 
     gamma_rad: Tuple[float, float, float] = (0.0, 0.0, 0.0)
     zeta_m: Tuple[float, float, float] = (-300.0, 0.0, -19800.0)
@@ -366,12 +366,12 @@ def _path_speed_m_s(traj: Trajectory) -> float:
 
 
 def paper_scenario(controller: str = "A", pid_mode: str = "acceleration") -> Scenario:
-    """The paper's helix scenario (spec section 8).
+    """The paper's helix scenario (docs/model.md section 8).
 
     ``controller``: ``"A"`` (k_p = 3, k_d = 3, k_z = 10, delta = 100; Figs. 2-7), ``"B"``
     (k_p = 1, k_d = 1, k_z = 3, delta = 10; Figs. 8-9) or ``"pid"`` (Figs. 10-11) with
     ``pid_mode`` one of ``"actuator"``, ``"force"``, ``"acceleration"`` (default), or ``"ce"``
-    (the certainty-equivalence baseline of spec section 13 with the tuned :class:`CEGains`).
+    (the certainty-equivalence baseline of docs/model.md section 13 with the tuned :class:`CEGains`).
     """
     key = str(controller).upper()
     if key == "A":

@@ -1,8 +1,8 @@
-//! Non-certainty-equivalence (immersion and invariance) adaptive controller, spec section 6.
+//! Non-certainty-equivalence (immersion and invariance) adaptive controller, docs/model.md section 6.
 //!
 //! * Filters: `zf1dot = -k_z zf1 + z1`, `zf2dot = -k_z zf2 + z2`, `Yfdot = -k_z Yf + Y`.
 //! * Regressor `Y` (6x8), defined by `Y theta = H (k_d z2 + k_p z1) + Hdot b - C1 z2 - C2` with
-//!   `b = (k_d - k_z) zf2 + k_p zf1 + z2`. The spec's eight-term sum is evaluated in the
+//!   `b = (k_d - k_z) zf2 + k_p zf1 + z2`. The eight-term sum of docs/model.md section 6.3 is evaluated in the
 //!   equivalent factored form
 //!   `Y = P^T [ L(a) - (P Rdot)^T L(P b) + T ]`,
 //!   `a = P (k_d z2 + k_p z1) + w - P Rdot P b` (w from [`TrackingContext`]), which needs two
@@ -52,7 +52,7 @@ impl AdaptiveGains {
         self.k_z * (self.k_z - self.k_d) + self.k_p
     }
 
-    /// The spec's conditions: `k_p, k_d, k_z > 0`, `delta >= 1/k_d`, `D != 0`.
+    /// The conditions of docs/model.md section 6.1: `k_p, k_d, k_z > 0`, `delta >= 1/k_d`, `D != 0`.
     pub fn validate(&self) -> Result<(), SimError> {
         check_positive("gains.k_p", self.k_p)?;
         check_positive("gains.k_d", self.k_d)?;

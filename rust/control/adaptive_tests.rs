@@ -108,7 +108,7 @@ fn regressor_identity_at_random_states() {
 }
 
 /// The factored evaluation (wrench = inner theta_est + ..., tau = P^T wrench, the merged
-/// adaptive law) equals the spec's formulas written out with dense matrices.
+/// adaptive law) equals the formulas of docs/model.md section 6.4 written out with dense matrices.
 #[test]
 fn evaluate_matches_spec_formulas() {
     let prm = AirshipParams::default();

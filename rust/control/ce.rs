@@ -18,7 +18,7 @@
 //! 1/J: `W^T s` is a power per unit of theta, so `gamma` is the relative adaptation rate per
 //! joule of "sliding power", the same number for every parameter whatever its magnitude), and
 //! one of two dampings ([`CeDamping`]), `k_s` in 1/s:
-//! * [`CeDamping::Diagonal`], the spec's: `K = k_s diag(M(thetahat(0)))` (kg m^2/s, kg/s);
+//! * [`CeDamping::Diagonal`], docs/model.md section 13's: `K = k_s diag(M(thetahat(0)))` (kg m^2/s, kg/s);
 //! * [`CeDamping::Inertial`]: `K(t) = k_s H(thetahat(0)) = k_s P^T M(thetahat(0)) P`, positive
 //!   definite at every instant, so `Vdot = -s^T K s <= 0` still holds; the body wrench of
 //!   `-K s` is `-k_s M(thetahat(0)) (P s)` (no `R^T` product). With it `s` decays at about
@@ -326,7 +326,7 @@ mod tests {
         eprintln!("CE regressor identity: worst relative error {worst:e}");
     }
 
-    /// The factored evaluation equals the spec's formulas with dense matrices:
+    /// The factored evaluation equals the formulas of docs/model.md section 13 with dense matrices:
     /// `tau = -W thetahat - K s` (wrench `R^T tau`), `thetahat_dot = Gamma W^T s`; and the
     /// scaling `K = k_s diag(M(thetahat(0)))`, `Gamma = gamma diag(thetahat(0))^2`.
     #[test]

@@ -1,4 +1,4 @@
-//! PID baseline, spec section 7: `u_pid = -K_p x_e - K_i int(x_e) dt - K_d xdot_e` with
+//! PID baseline, docs/model.md section 7: `u_pid = -K_p x_e - K_i int(x_e) dt - K_d xdot_e` with
 //! `x_e = z1`, `xdot_e = z2` (attitude block first). The paper does not say how u_pid drives
 //! the airship (read literally it is unstable on this model), so the output is selectable:
 //!

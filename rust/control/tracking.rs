@@ -1,4 +1,4 @@
-//! Tracking errors and the error dynamics of spec section 5,
+//! Tracking errors and the error dynamics of docs/model.md section 5,
 //! `H(z1) z2dot + C1 z2 + C2 = tau`, `tau = P^T (N3 + B u)`, with `z1 = x - x_c`,
 //! `z2 = R y - R_c y_c`, `H = P^T M P`, `C1 = -P^T M P Rdot P`,
 //! `C2 = P^T M P Rdot P (R - R_c) y_c - P^T M P [(Rdot - Rdot_c) y_c + (R - R_c) ydot_c]
@@ -28,7 +28,7 @@ pub struct TrackingContext<V = F4> {
     pub p_rdot: Blk,
     /// `T(gamma, y)` with `N1 + N2 = T theta`, as rows.
     pub t_rows: Rows<V>,
-    /// `xdot = R y` (the kinematics, spec (1)).
+    /// `xdot = R y` (the kinematics, docs/model.md (1)).
     pub xdot: Vec6,
     pub z1: Vec6,
     pub z2: Vec6,
@@ -102,7 +102,7 @@ fn p_rdot_gamma(kin: &Kinematics) -> Mat3 {
 
 #[cfg(test)]
 pub(crate) mod dense {
-    //! Direct (dense, unoptimized) H, Hdot, C1, C2 of spec section 5 for the identity tests.
+    //! Direct (dense, unoptimized) H, Hdot, C1, C2 of docs/model.md section 5 for the identity tests.
     use super::*;
     use crate::reference::Desired;
     use crate::{Mat6, Vec3};

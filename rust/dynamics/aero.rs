@@ -1,4 +1,4 @@
-//! Aerodynamic forces and moments `N3 = [L_a, M_a, N_a, X_a, Y_a, Z_a]` (spec 3.5), in the body
+//! Aerodynamic forces and moments `N3 = [L_a, M_a, N_a, X_a, Y_a, Z_a]` (docs/model.md section 3.5), in the body
 //! frame (N m, N). Still air: the airspeed is the body velocity `[u, v, w]` (m/s).
 //! `alpha = atan2(w, u)` (angle of attack), `beta = atan2(v cos(alpha), u)` (sideslip), rad.
 

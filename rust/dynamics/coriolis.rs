@@ -1,4 +1,4 @@
-//! Coriolis/centripetal and gravity-buoyancy terms (spec 3.4, row 5 reconstructed):
+//! Coriolis/centripetal and gravity-buoyancy terms (docs/model.md section 3.4, row 5 reconstructed):
 //! `N1 + N2 = T(gamma, y) theta`.
 //!
 //! N1 is the Kirchhoff rigid-body term `-[omega x h + nu x p; omega x p]` with `[h; p] = M y`,

@@ -1,4 +1,4 @@
-//! Input matrix B (spec 3.6, reconstructed) and actuator outputs (Remark 3).
+//! Input matrix B (docs/model.md section 3.6, reconstructed) and actuator outputs (Remark 3).
 //!
 //! `u = [F_1 cos mu_1, F_2 cos mu_2, F_1 sin mu_1, F_2 sin mu_2, delta_R, delta_E]`.
 //! Propeller 1 (u1, u3) sits at (x_p, +y_p, z_p), propeller 2 (u2, u4) at (x_p, -y_p, z_p) in the

@@ -1,4 +1,4 @@
-//! Generalized mass matrix (spec 3.3, reconstructed): `M a = L(a) theta` for every 6-vector `a`.
+//! Generalized mass matrix (docs/model.md section 3.3, reconstructed): `M a = L(a) theta` for every 6-vector `a`.
 //! Column j of M is `L(e_j) theta`. Includes added mass/inertia through theta_2, theta_3
 //! (`rho Vol k3`) and theta_5, theta_6 (`rho Vol k1`, `rho Vol k2`).
 

@@ -62,7 +62,7 @@ pub fn store<V: Lane4>(r: &Rows<V>, s: &mut [f64; REG_LEN]) {
     }
 }
 
-/// `T(gamma, y)` of spec 3.4 (`N1 + N2 = T theta`), optionally with the Munk moment, built
+/// `T(gamma, y)` of docs/model.md section 3.4 (`N1 + N2 = T theta`), optionally with the Munk moment, built
 /// directly as rows (in registers: no scalar stores reloaded as vectors).
 #[inline(always)]
 pub fn coriolis<V: Lane4>(trig: &Trig, y: &Vec6, g_m_s2: f64, munk: bool) -> Rows<V> {
@@ -85,7 +85,7 @@ pub fn coriolis<V: Lane4>(trig: &Trig, y: &Vec6, g_m_s2: f64, munk: bool) -> Row
     ]
 }
 
-/// The rows of `L(v)` (spec 3.3, `M v = L(v) theta`).
+/// The rows of `L(v)` (docs/model.md section 3.3, `M v = L(v) theta`).
 #[inline(always)]
 pub fn l_rows<V: Lane4>(v: &Vec6) -> Rows<V> {
     let z = 0.0;

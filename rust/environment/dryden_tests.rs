@@ -221,7 +221,7 @@ fn dryden_frame_follows_the_mean_wind_and_replays_as_ned_terms() {
 }
 
 /// Time-domain standard deviation of single realisations over 2e4 L/V (V/L = 1 s^-1 here, so
-/// the lowest frequency, 1e-2 rad/s, has 32 periods in the window; the spec's 1800 s at
+/// the lowest frequency, 1e-2 rad/s, has 32 periods in the window; docs/model.md section 11.1's 1800 s at
 /// V/L = 10/533 is only 34 L/V, hence its 0.8 to 1.1 sigma scatter), averaged over 4 seeds
 /// (root mean square of the four): within 5 % of sigma on each axis.
 #[test]

@@ -138,7 +138,7 @@ pub fn run_adaptive<'py>(
     }
 }
 
-/// The default absolute tolerances of `sim` for `rtol` (spec layout, `n_states` numbers).
+/// The default absolute tolerances of `sim` for `rtol` (documented layout, `n_states` numbers).
 #[pyfunction]
 pub fn default_atol(sim: PyRef<'_, PySimulator>, rtol: f64) -> Vec<f64> {
     sim.inner.default_atol(rtol)

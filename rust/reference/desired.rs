@@ -1,4 +1,4 @@
-//! Desired states from a position reference (spec section 4).
+//! Desired states from a position reference (docs/model.md section 4).
 //!
 //! Frames: `zeta_c` in the NED Earth frame (x north, y east, z down), m. The desired body frame
 //! (x forward, y right, z down) has the Earth-frame axes `R_g^c = [e_t, sigma e_n, sigma e_b]`
@@ -230,7 +230,7 @@ impl ReferenceGenerator {
     }
 
     /// Desired states at `t_s` (s): [`eval_x`](Self::eval_x) plus the body-frame rates
-    /// `y_c`, `ydot_c` of spec (4) and `R_c`, `Rdot_c` (same errors as `eval_x`).
+    /// `y_c`, `ydot_c` of docs/model.md (4) and `R_c`, `Rdot_c` (same errors as `eval_x`).
     pub fn eval(&self, t_s: f64, psi_hint_rad: f64) -> Result<Desired, SimError> {
         let xr = self.eval_x(t_s, psi_hint_rad)?;
         let zd = Vec3::new(xr.xdot_c[3], xr.xdot_c[4], xr.xdot_c[5]);

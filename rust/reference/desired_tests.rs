@@ -1,4 +1,4 @@
-//! Tests of the desired-state generator (spec section 4 and identity 7 of section 9).
+//! Tests of the desired-state generator (docs/model.md section 4 and identity 7 of section 9).
 //! NED Earth frame, body x fwd / y right / z down, SI units.
 
 use super::*;
@@ -107,7 +107,7 @@ fn paper_helix_closed_form() {
     assert_eq!(g.sigma(), -1.0);
     assert_eq!(g.mode(), AttitudeMode::Frenet);
     let s29 = 29f64.sqrt();
-    // s tau = sqrt(29) / 1450, s kappa = 1 / (20 sqrt(29)) (spec: 0.0037139, -0.0092848).
+    // s tau = sqrt(29) / 1450, s kappa = 1 / (20 sqrt(29)) (docs/model.md section 4: 0.0037139, -0.0092848).
     let omega = Vec3::new(s29 / 1450.0, 0.0, -1.0 / (20.0 * s29));
     assert!((omega.x - 0.0037139).abs() < 5e-8 && (omega.z + 0.0092848).abs() < 5e-8);
     let theta = 0.4f64.atan();

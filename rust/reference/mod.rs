@@ -1,4 +1,4 @@
-//! Reference trajectory and desired states (spec `model.md` section 4).
+//! Reference trajectory and desired states (`docs/model.md` section 4).
 //!
 //! Frames and units: positions in the NED Earth frame (x north, y east, z down) in m, time in s;
 //! desired attitudes are Z-Y-X Euler angles `gamma_c = [phi_c, theta_c, psi_c]` (rad) of the

@@ -1,4 +1,4 @@
-//! Position reference trajectories `zeta_c(t)` (spec section 4).
+//! Position reference trajectories `zeta_c(t)` (docs/model.md section 4).
 //!
 //! Frame and units: `zeta_c` is the desired position of the body origin (centre of volume) in the
 //! NED Earth frame (x north, y east, z down), in m; time `t` in s. Altitude is `-z`, so a climbing

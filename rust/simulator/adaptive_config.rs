@@ -15,7 +15,7 @@ pub struct AdaptiveConfig {
     pub record_dt_s: f64,
     /// Relative tolerance (> 0).
     pub rtol: f64,
-    /// Absolute tolerances in the spec layout (`Simulator::n_states()` numbers, SI units of
+    /// Absolute tolerances in the documented layout (docs/model.md section 1.1) (`Simulator::n_states()` numbers, SI units of
     /// each state); `None`: `rtol * scale` with the block scales of
     /// [`super::ClosedLoop::state_scales`].
     /// The adaptive loop's 12 structurally zero Yf entries are not integrated: their values

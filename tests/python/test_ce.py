@@ -1,4 +1,4 @@
-"""The certainty-equivalence (Slotine-Li) baseline of spec section 13 from Python: parity with
+"""The certainty-equivalence (Slotine-Li) baseline of docs/model.md section 13 from Python: parity with
 the numpy yardstick, the gains dataclass and its errors, results (theta_est, sliding), batch
 and Monte-Carlo runs."""
 

@@ -31,7 +31,7 @@ def test_shapes_labels_and_time(paper_a):
 
 
 def test_paper_start_values(paper_a):
-    # Spec section 8 derived start values (printed to 7 significant digits).
+    # docs/model.md section 8 derived start values (printed to 7 significant digits).
     np.testing.assert_allclose(paper_a.z1[0], [0, -0.3805064, 0, -300, -500, 200], rtol=2e-7, atol=1e-12)
     np.testing.assert_allclose(paper_a.z2[0], [0, 0, 0.01, 0, 0, 2], rtol=1e-12, atol=1e-15)
     np.testing.assert_allclose(paper_a.theta_est[0], st.PAPER_THETA_HAT0, rtol=1e-15)
@@ -70,7 +70,7 @@ def test_gain_set_b_converges():
 
 
 def test_known_parameters_keep_estimate_and_filter_dynamics():
-    """Spec 9.4: thetahat(0) = theta_true keeps thetahat + kappa = theta_true and
+    """docs/model.md section 9.4: thetahat(0) = theta_true keeps thetahat + kappa = theta_true and
     zf1'' + k_d zf1' + k_p zf1 = 0 (k_p = k_d = 3, closed form)."""
     base = st.paper_scenario("A")
     scn = dataclasses.replace(base, theta_hat0=base.plant.theta())
@@ -94,7 +94,7 @@ def test_known_parameters_keep_estimate_and_filter_dynamics():
 
 
 def test_states_independent_of_input_matrix():
-    """Spec 9.6: another y_p (plant and model) leaves every closed-loop state unchanged."""
+    """docs/model.md section 9.6: another y_p (plant and model) leaves every closed-loop state unchanged."""
     base = st.paper_scenario("A")
     other = dataclasses.replace(base, plant=dataclasses.replace(base.plant, y_p_m=3.0))
     r1 = st.Simulator(base).run(t_final_s=10.0, dt_s=1e-3, record_every=50)
@@ -106,7 +106,7 @@ def test_states_independent_of_input_matrix():
 
 def test_parity_with_numpy_yardstick():
     """The Rust core and the independent numpy implementation (benches/numpy_yardstick.py,
-    Frenet-Serret route for the reference, the spec's term-by-term regressor) agree to
+    Frenet-Serret route for the reference, the term-by-term regressor of docs/model.md section 6.3) agree to
     round-off on a short run (observed ~1e-14 relative)."""
     ny = pytest.importorskip("numpy_yardstick")
     ref = ny.simulate(gains="A", t_final_s=0.5, dt_s=1e-3, record_every=50)

@@ -276,7 +276,7 @@ def test_summary_ce_comparison(full_summary):
 
 
 def test_summary_energy_is_far_from_the_paper(full_summary):
-    """The paper's E = 4.334e9 is not reproducible with its gains (spec section 7): the
+    """The paper's E = 4.334e9 is not reproducible with its gains (docs/model.md section 7): the
     actuator energy of gain set A is millions of times larger."""
     e = full_summary["cases"]["adaptive-A"]["energy"]
     assert e["complete"] and e["t_end_s"] == 10.0

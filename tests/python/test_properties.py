@@ -234,7 +234,7 @@ def _log_gain():
 @settings(max_examples=100, **SETTINGS)
 @given(_log_gain(), _log_gain(), _log_gain(), _log_gain(), hs.sampled_from([1e-3, 0.01, 0.1, 0.5]))
 def test_extreme_adaptive_gains(k_p, k_d, k_z, delta, dt):
-    """The spec's gain conditions are enforced exactly; accepted gains run finite or raise."""
+    """The gain conditions of docs/model.md section 6.1 are enforced exactly; accepted gains run finite or raise."""
     gains, err = outcome(lambda: st.AdaptiveGains(k_p, k_d, k_z, delta))
     if err is not None:  # non-finite values are rejected by the dataclass
         assert not all(map(math.isfinite, (k_p, k_d, k_z, delta)))
