@@ -85,6 +85,8 @@ pub struct Actuators {
     arc: Option<Arc>,
     surface_max_rad: [f64; 2],
     lagged: [bool; 6],
+    /// Every channel lagged: the applied input is a function of the lag states alone.
+    all_lagged: bool,
     inv_tau: [f64; 6],
     rate: [f64; 6],
     f_eps_n: f64,
@@ -119,6 +121,7 @@ impl Actuators {
                 config.elevator_max_rad.unwrap_or(f64::INFINITY),
             ],
             lagged,
+            all_lagged: lagged == [true; 6],
             inv_tau,
             rate,
             f_eps_n: config
@@ -139,6 +142,13 @@ impl Actuators {
     #[inline]
     pub fn any_lagged(&self) -> bool {
         self.lagged.iter().any(|&l| l)
+    }
+
+    /// Whether every channel has a lag (then the applied input is [`Self::lagged_input`], a
+    /// function of the lag states alone).
+    #[inline]
+    pub fn all_lagged(&self) -> bool {
+        self.all_lagged
     }
 
     /// Whether channel `j` has a lag.
@@ -337,6 +347,39 @@ impl Actuators {
         let (u, mut flags) = self.applied_from(&p, u_cmd, lag);
         flags.rate = self.derivs_from(&p, u_cmd, lag, out);
         (u, flags)
+    }
+
+    /// With every channel lagged ([`Self::all_lagged`]): the applied input `u(a)` of the lag
+    /// states, the same bits as the `u` of [`Self::eval`] (which then does not depend on the
+    /// command). Meaningless otherwise.
+    #[inline(always)]
+    pub fn lagged_input(&self, lag: &[f64; 6]) -> Vec6 {
+        let [(s1, c1), (s2, c2)] = sin_cos_pair([lag[MU1], lag[MU2]]);
+        Vec6::new(
+            lag[F1] * c1,
+            lag[F2] * c2,
+            lag[F1] * s1,
+            lag[F2] * s2,
+            lag[RUDDER],
+            lag[ELEVATOR],
+        )
+    }
+
+    /// The lag derivatives into `out` with the flags of [`Self::eval`] (position flags of the
+    /// propellers and of the surfaces, rate flags), without the applied input.
+    #[inline]
+    pub fn derivs_and_flags(&self, u_cmd: &Vec6, lag: &[f64; 6], out: &mut [f64; 6]) -> Flags {
+        let p = self.props(u_cmd, false);
+        let mut position = Self::position_bits(&p);
+        for k in 0..2 {
+            if self.surface_sat(k, u_cmd[RUDDER + k]).1 {
+                position |= 1 << (RUDDER + k);
+            }
+        }
+        Flags {
+            position,
+            rate: self.derivs_from(&p, u_cmd, lag, out),
+        }
     }
 
     /// The commanded actuators `a(u_cmd)` (mu in [-pi, pi]).

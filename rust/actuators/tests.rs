@@ -391,3 +391,57 @@ fn paired_transcendentals_match_the_scalar_ones() {
         assert_eq!(bits(&a), bits(&input_of(&Vec6::from(state))), "case {k}");
     }
 }
+
+/// With every channel lagged, `lagged_input` is the applied `u` of `eval` bit for bit (for
+/// any command), and `derivs_and_flags` gives `eval`'s derivatives and flags, at and away
+/// from every limit (thrust, arc, surfaces, rates).
+#[test]
+fn all_lagged_split_equals_eval() {
+    let cfg = ActuatorConfig {
+        thrust: lag_rate(2.0, 2.0e3),
+        vectoring_dynamics: lag_rate(2.0, 0.5),
+        rudder: lag_rate(0.5, 0.2),
+        elevator: lag_rate(0.5, 0.2),
+        ..limited()
+    };
+    let whole = ActuatorConfig {
+        vectoring: VectoringRange::WholeCircle,
+        ..cfg
+    };
+    for c in [cfg, whole] {
+        let act = Actuators::new(c).unwrap();
+        assert!(act.all_lagged());
+        let (mut saw_pos, mut saw_rate) = (0u8, 0u8);
+        for k in 0..400 {
+            let x = k as f64;
+            let u = u_of(
+                9000.0 * (0.37 * x).sin().abs(),
+                10.0 + 8000.0 * (0.11 * x).cos().abs(),
+                -3.0 + 6.0 * (0.5 + 0.5 * (1.3 * x).sin()),
+                -3.0 + 6.0 * (0.5 + 0.5 * (0.7 * x).cos()),
+                0.8 * (0.3 * x).sin(),
+                -0.6 * (0.9 * x).cos(),
+            );
+            let lag = [
+                6000.0 * (0.21 * x).cos().abs(),
+                7000.0 * (0.17 * x).sin().abs(),
+                2.9 * (0.13 * x).sin(),
+                -2.9 * (0.19 * x).cos(),
+                0.39 * (0.23 * x).cos(),
+                -0.29 * (0.29 * x).sin(),
+            ];
+            let mut d_eval = [7.0; 6];
+            let (u_eval, fl_eval) = act.eval(&u, &lag, &mut d_eval);
+            assert_eq!(bits(&act.lagged_input(&lag)), bits(&u_eval), "case {k}");
+            let mut d = [-7.0; 6];
+            let fl = act.derivs_and_flags(&u, &lag, &mut d);
+            assert_eq!(fl, fl_eval, "case {k}");
+            assert_eq!(d.map(f64::to_bits), d_eval.map(f64::to_bits), "case {k}");
+            saw_pos |= fl.position;
+            saw_rate |= fl.rate;
+        }
+        // The cases reach every limit (the comparison is not vacuous).
+        assert_eq!(saw_pos | (0b1100 * u8::from(c == whole)), 0b11_1111);
+        assert_eq!(saw_rate, 0b11_1111);
+    }
+}

@@ -113,19 +113,48 @@ impl Plant {
     /// `u = B_model^-1 (F - N3_model)`.
     #[inline(always)]
     pub fn u_for_wrench_at(&self, ad: &AirData, wrench: &Vec6, t_s: f64) -> Result<Vec6, SimError> {
+        self.u_for_wrench_with(ad, &aero_forces(&self.model, ad), wrench, t_s)
+    }
+
+    /// [`Self::u_for_wrench_at`] with `N3_model` at `ad` given (`n3_model`).
+    #[inline(always)]
+    pub fn u_for_wrench_with(
+        &self,
+        ad: &AirData,
+        n3_model: &Vec6,
+        wrench: &Vec6,
+        t_s: f64,
+    ) -> Result<Vec6, SimError> {
         let q = self.check_dynamic_pressure(ad, t_s)?;
-        let mut u = self.b1_inv_model * (wrench - aero_forces(&self.model, ad));
+        let mut u = self.b1_inv_model * (wrench - n3_model);
         u[4] /= q;
         u[5] /= q;
         Ok(u)
     }
 
+    /// `N3_plant` at `ad` from `N3_model` at `ad`: the same bits when [`Plant::matched`] (the
+    /// same coefficients and density), else evaluated.
+    #[inline(always)]
+    pub fn n3_plant_from_model(&self, ad: &AirData, n3_model: &Vec6) -> Vec6 {
+        if self.matched {
+            *n3_model
+        } else {
+            aero_forces(&self.prm, ad)
+        }
+    }
+
     /// `N3_plant + B_plant u`.
     #[inline(always)]
     pub fn wrench_of_u_at(&self, ad: &AirData, u: &Vec6) -> Vec6 {
+        self.wrench_of_u_with(ad, &aero_forces(&self.prm, ad), u)
+    }
+
+    /// [`Self::wrench_of_u_at`] with `N3_plant` at `ad` given (`n3_plant`).
+    #[inline(always)]
+    pub fn wrench_of_u_with(&self, ad: &AirData, n3_plant: &Vec6, u: &Vec6) -> Vec6 {
         let q = ad.q_pa(self.prm.rho_kg_m3);
         let scaled = Vec6::new(u[0], u[1], u[2], u[3], q * u[4], q * u[5]);
-        aero_forces(&self.prm, ad) + self.b1_plant * scaled
+        n3_plant + self.b1_plant * scaled
     }
 
     /// `B_plant(Q) du` at air data `ad` (the change of the wrench when the input changes by

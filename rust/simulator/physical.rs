@@ -8,14 +8,18 @@
 //! clipped the applied `u` is the command bit for bit, and the wrench is taken exactly as the
 //! ideal actuation takes it, so limits that are never reached change nothing (bit-identical).
 //! Otherwise, when plant and model share aerodynamics and propellers, the wrench is
-//! `F + B (u - u_cmd)` (= `N3 + B u`, one aerodynamics evaluation less).
+//! `F + B (u - u_cmd)` (= `N3 + B u`, one aerodynamics evaluation less). With every channel
+//! lagged the applied `u` is the lag states' `u(a)` alone, and the wrench is
+//! `N3_plant + B_plant u` directly (sharing `N3` with the solve for `u_cmd`): it does not wait
+//! for the controller, whose command then only feeds the lag derivatives (equal to the
+//! `F + B (u - u_cmd)` form to round-off).
 //!
 //! States: six lag states in channel order `[F_1, F_2, mu_1, mu_2, delta_R, delta_E]` (N, rad),
 //! integrated after the controller's; channels without a lag keep derivative 0.
 
 use crate::actuators::{Actuators, AdaptWhenSaturated, Flags, CHANNEL_NAMES};
 use crate::control::Command;
-use crate::dynamics::{AirData, Plant};
+use crate::dynamics::{aero_forces, AirData, Plant};
 use crate::error::SimError;
 use crate::simulator::actuation::{Actuated, Actuation, Ideal, Inputs};
 use crate::Vec6;
@@ -68,8 +72,28 @@ impl Actuation for Physical {
         t_s: f64,
     ) -> Result<Actuated, SimError> {
         let ad = AirData::new(y_air);
-        let u_cmd = Self::u_cmd(plant, cmd, &ad, t_s)?;
         let out: &mut [f64; 6] = ds.try_into().expect("six lag states");
+        if self.model.all_lagged() {
+            // The applied input is the lag states' `u(a)`: the wrench `N3_plant + B_plant u`
+            // does not wait for the controller (only the lag derivatives need `u_cmd`).
+            let u = self.model.lagged_input(lag(s));
+            let (u_cmd, n3_plant) = match cmd {
+                Command::Wrench(f) => {
+                    let n3_model = aero_forces(&plant.model, &ad);
+                    (
+                        plant.u_for_wrench_with(&ad, &n3_model, f, t_s)?,
+                        plant.n3_plant_from_model(&ad, &n3_model),
+                    )
+                }
+                Command::Actuator(u_cmd) => (*u_cmd, aero_forces(&plant.prm, &ad)),
+            };
+            let flags = self.model.derivs_and_flags(&u_cmd, lag(s), out);
+            return Ok(Actuated {
+                wrench: plant.wrench_of_u_with(&ad, &n3_plant, &u),
+                flags,
+            });
+        }
+        let u_cmd = Self::u_cmd(plant, cmd, &ad, t_s)?;
         let (u, flags) = self.model.eval(&u_cmd, lag(s), out);
         let wrench = if u == u_cmd {
             Ideal::wrench(plant, cmd, y_air, t_s)?
@@ -109,5 +133,77 @@ impl Actuation for Physical {
 
     fn state_label(&self, i: usize) -> String {
         format!("actuator {} (lag state)", CHANNEL_NAMES[i])
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::control::AdaptiveGains;
+    use crate::params::AirshipParams;
+    use crate::scenario::{ControllerConfig, Scenario};
+
+    /// With every channel lagged the wrench `N3 + B u(a)` equals the `F + B (u - u_cmd)` form
+    /// of a matched plant to round-off, and is `N3_plant + B_plant u(a)` for a mismatched one;
+    /// the derivatives and flags are the model's `eval`.
+    #[test]
+    fn all_lagged_wrench_is_n3_plus_b_u() {
+        let g = AdaptiveGains {
+            k_p: 0.02,
+            k_d: 0.4,
+            k_z: 1.0,
+            delta: 10.0,
+        };
+        let model = Scenario::stratosphere(ControllerConfig::Adaptive(g), 0)
+            .unwrap()
+            .actuators
+            .unwrap();
+        assert!(model.all_lagged());
+        let phys = Physical { model };
+        let prm = AirshipParams::default();
+        let matched = Plant::new(prm, prm, true).unwrap();
+        let other = AirshipParams {
+            rho_kg_m3: 0.95 * prm.rho_kg_m3,
+            ..prm
+        };
+        let mismatched = Plant::new(other, prm, true).unwrap();
+        for k in 0..50 {
+            let x = k as f64;
+            let y = Vec6::new(0.01, -0.02, 0.03, 6.0 + (0.3 * x).sin(), 0.5, -0.2);
+            let f = Vec6::new(
+                1e5 * (0.7 * x).cos(),
+                -2e5,
+                3e4 * (0.2 * x).sin(),
+                4e3,
+                -5e3 * (0.9 * x).cos(),
+                6e3,
+            );
+            let lag = [
+                5e3,
+                4e3 * (0.5 * x).cos().abs(),
+                0.3,
+                -1.2 + 0.1 * x,
+                0.1,
+                -0.2,
+            ];
+            let ad = AirData::new(&y);
+            for plant in [&matched, &mismatched] {
+                let mut ds = [0.0; 6];
+                let a = phys
+                    .actuate(plant, &Command::Wrench(f), &y, &lag, &mut ds, 0.0)
+                    .unwrap();
+                let u_cmd = plant.u_for_wrench_at(&ad, &f, 0.0).unwrap();
+                let mut d_eval = [0.0; 6];
+                let (u, flags) = phys.model.eval(&u_cmd, &lag, &mut d_eval);
+                assert_eq!(a.flags, flags);
+                assert_eq!(ds, d_eval);
+                let want = plant.wrench_of_u_at(&ad, &u);
+                assert_eq!(a.wrench, want, "N3_plant + B_plant u, bit for bit");
+                if plant.matched {
+                    let diff = f + plant.b_mul_at(&ad, &(u - u_cmd));
+                    assert!((a.wrench - diff).amax() <= 1e-12 * f.amax(), "case {k}");
+                }
+            }
+        }
     }
 }
