@@ -30,7 +30,7 @@ from typing import Any, Dict, Optional, Sequence, Tuple, Union
 import numpy as np
 import numpy.typing as npt
 
-from .errors import ConfigurationError
+from ._checks import _err, _real, _vec
 
 __all__ = [
     "Actuators",
@@ -48,52 +48,11 @@ MAX_WIND_SINUSOIDS = 3 * 1024
 MAX_DRYDEN_PER_AXIS = 1024
 
 
-def _repr(value: Any) -> str:
-    try:
-        r = repr(value)
-    except Exception:
-        r = f"<unprintable {type(value).__name__}>"
-    return r if len(r) <= 100 else r[:97] + "..."
-
-
-def _err(param: str, value: Any, reason: str) -> ConfigurationError:
-    text = _repr(value)
-    e = ConfigurationError(f"invalid {param} = {text}: {reason}")
-    e.param, e.value, e.reason = param, text, reason
-    return e
-
-
-def _real(param: str, v: Any) -> float:
-    if isinstance(v, (str, bytes, bool)):
-        raise _err(param, v, "must be a real number")
-    try:
-        f = float(v)
-    except (TypeError, ValueError):
-        raise _err(param, v, "must be a real number") from None
-    except OverflowError:
-        raise _err(param, v, "must be finite (too large for a float)") from None
-    if not math.isfinite(f):
-        raise _err(param, v, "must be finite")
-    return f
-
-
 def _positive(param: str, v: Any) -> float:
     f = _real(param, v)
     if not f > 0.0:
         raise _err(param, v, "must be > 0")
     return f
-
-
-def _vec(param: str, v: Any, n: int) -> Tuple[float, ...]:
-    if isinstance(v, (str, bytes)):
-        raise _err(param, v, f"must be a sequence of {n} numbers")
-    try:
-        items = list(v)
-    except TypeError:
-        raise _err(param, v, f"must be a sequence of {n} numbers") from None
-    if len(items) != n:
-        raise _err(param, v, f"must have exactly {n} entries, got {len(items)}")
-    return tuple(_real(f"{param}[{i}]", x) for i, x in enumerate(items))
 
 
 def _per_axis(param: str, v: Any) -> Tuple[float, float, float]:

@@ -339,41 +339,22 @@ pub fn run_batch_adaptive(
     cancel: &AtomicBool,
     done: &AtomicUsize,
 ) -> Result<Vec<AdaptiveRunResult>, SimError> {
-    use rayon::prelude::*;
-    let mut builder = rayon::ThreadPoolBuilder::new();
-    if let Some(n) = threads {
-        builder = builder.num_threads(n);
-    }
-    let pool = builder.build().map_err(|e| {
-        SimError::config(
-            "threads",
-            format!("{threads:?}"),
-            format!("cannot start the thread pool: {e}"),
-        )
-    })?;
     let interrupted = |t_s: f64| SimError::Interrupted { t_s };
-    Ok(pool.install(|| {
-        sims.par_iter()
-            .map(|sim| {
-                let res = if cancel.load(Ordering::Relaxed) {
-                    AdaptiveRunResult {
-                        record: Record::default(),
-                        error: Some(interrupted(0.0)),
-                        stats: StepStats::default(),
-                        steps: Vec::new(),
-                    }
-                } else {
-                    sim.run_adaptive_with(cfg, ADAPTIVE_CANCEL_CHECK_STEPS, &mut |k, _| {
-                        if cancel.load(Ordering::Relaxed) {
-                            Err(interrupted(k as f64 * cfg.record_dt_s))
-                        } else {
-                            Ok(())
-                        }
-                    })
-                };
-                done.fetch_add(1, Ordering::Relaxed);
-                res
-            })
-            .collect()
-    }))
+    super::par_runs(sims, threads, done, |sim| {
+        if cancel.load(Ordering::Relaxed) {
+            return AdaptiveRunResult {
+                record: Record::default(),
+                error: Some(interrupted(0.0)),
+                stats: StepStats::default(),
+                steps: Vec::new(),
+            };
+        }
+        sim.run_adaptive_with(cfg, ADAPTIVE_CANCEL_CHECK_STEPS, &mut |k, _| {
+            if cancel.load(Ordering::Relaxed) {
+                Err(interrupted(k as f64 * cfg.record_dt_s))
+            } else {
+                Ok(())
+            }
+        })
+    })
 }

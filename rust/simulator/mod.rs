@@ -418,17 +418,14 @@ fn states_loop<const N: usize, L: ClosedLoop<N>>(
 /// Steps between two looks at the cancel flag of a batch run.
 pub const CANCEL_CHECK_STEPS: usize = 2048;
 
-/// Run many simulators on `threads` worker threads (rayon; `None`: all cores). Results are in
-/// input order and identical to single runs. `done` counts finished runs (for progress
-/// reports from another thread); setting `cancel` stops every run within
-/// [`CANCEL_CHECK_STEPS`] steps (their results end with [`SimError::Interrupted`]).
-pub fn run_batch(
+/// `run(sim)` for every simulator on `threads` worker threads (rayon; `None`: all cores), in
+/// input order; `done` counts finished runs (for progress reports from another thread).
+pub(crate) fn par_runs<T: Send>(
     sims: &[&Simulator],
-    cfg: &RunConfig,
     threads: Option<usize>,
-    cancel: &AtomicBool,
     done: &AtomicUsize,
-) -> Result<Vec<RunResult>, SimError> {
+    run: impl Fn(&Simulator) -> T + Sync,
+) -> Result<Vec<T>, SimError> {
     use rayon::prelude::*;
     let mut builder = rayon::ThreadPoolBuilder::new();
     if let Some(n) = threads {
@@ -441,27 +438,42 @@ pub fn run_batch(
             format!("cannot start the thread pool: {e}"),
         )
     })?;
-    let interrupted = |t_s: f64| SimError::Interrupted { t_s };
     Ok(pool.install(|| {
         sims.par_iter()
             .map(|sim| {
-                let res = if cancel.load(Ordering::Relaxed) {
-                    RunResult {
-                        record: Record::default(),
-                        error: Some(interrupted(0.0)),
-                    }
-                } else {
-                    sim.run_with(cfg, CANCEL_CHECK_STEPS, &mut |k, _| {
-                        if cancel.load(Ordering::Relaxed) {
-                            Err(interrupted(k as f64 * cfg.dt_s))
-                        } else {
-                            Ok(())
-                        }
-                    })
-                };
+                let res = run(sim);
                 done.fetch_add(1, Ordering::Relaxed);
                 res
             })
             .collect()
     }))
+}
+
+/// Run many simulators on `threads` worker threads (rayon; `None`: all cores). Results are in
+/// input order and identical to single runs. `done` counts finished runs (for progress
+/// reports from another thread); setting `cancel` stops every run within
+/// [`CANCEL_CHECK_STEPS`] steps (their results end with [`SimError::Interrupted`]).
+pub fn run_batch(
+    sims: &[&Simulator],
+    cfg: &RunConfig,
+    threads: Option<usize>,
+    cancel: &AtomicBool,
+    done: &AtomicUsize,
+) -> Result<Vec<RunResult>, SimError> {
+    let interrupted = |t_s: f64| SimError::Interrupted { t_s };
+    par_runs(sims, threads, done, |sim| {
+        if cancel.load(Ordering::Relaxed) {
+            return RunResult {
+                record: Record::default(),
+                error: Some(interrupted(0.0)),
+            };
+        }
+        sim.run_with(cfg, CANCEL_CHECK_STEPS, &mut |k, _| {
+            if cancel.load(Ordering::Relaxed) {
+                Err(interrupted(k as f64 * cfg.dt_s))
+            } else {
+                Ok(())
+            }
+        })
+    })
 }
