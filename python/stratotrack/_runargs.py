@@ -3,7 +3,7 @@ a run or a batch will record, shared by :class:`~stratotrack.Simulator` and
 :func:`~stratotrack.run_batch`.
 
 Memory: every recorded sample holds :data:`BYTES_PER_SAMPLE` bytes (t, x, y, x_ref, y_ref, z1,
-z2, theta_est, u, tau: 57 float64). One run records at most 1e7 samples (the core's limit); a
+z2, theta_est, u, u_cmd, tau, actuators, actuators_cmd, wind, air: 81 float64). One run records at most 1e7 samples (the core's limit); a
 batch at most :data:`MAX_BATCH_SAMPLES` in total, and neither more than the memory the
 machine has available when it starts (``MemAvailable`` of ``/proc/meminfo`` on Linux).
 """
@@ -26,9 +26,10 @@ DEFAULT_DT_S = 1e-3
 
 #: Largest accepted ``record_every`` (the core takes a signed 64-bit integer).
 MAX_RECORD_EVERY = 2**63 - 1
-#: Bytes one recorded sample takes: 57 float64 (t 1, six (n, 6) arrays, theta_est 8, u 6, tau 6).
-BYTES_PER_SAMPLE = 8 * (1 + 6 * 6 + 8 + 6 + 6)
-#: Most samples one batch may record in total (about 45.6 GB); ten runs at the per-run limit.
+#: Bytes one recorded sample takes: 81 float64 (t 1, six (n, 6) states and errors, theta_est 8,
+#: u, u_cmd, tau, actuators, actuators_cmd 6 each, wind 3, air data 3).
+BYTES_PER_SAMPLE = 8 * (1 + 6 * 6 + 8 + 5 * 6 + 3 + 3)
+#: Most samples one batch may record in total (about 65 GB); ten runs at the per-run limit.
 MAX_BATCH_SAMPLES = 100_000_000
 # The core's per-run limits (rust/simulator/mod.rs MAX_STEPS, MAX_RECORDS); check_memory leaves
 # runs over them to the core's own error (naming dt_s or record_every), the clearer one.

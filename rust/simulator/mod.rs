@@ -45,7 +45,7 @@ use crate::Vec6;
 use build::Steps;
 use checks::{check_outputs, check_state};
 
-/// Most samples one run may record (each sample holds 87 numbers): about 7 GB.
+/// Most samples one run may record (each sample holds 81 numbers): about 6.5 GB.
 pub const MAX_RECORDS: usize = 10_000_000;
 /// Most steps one run may take.
 pub const MAX_STEPS: u64 = 100_000_000_000;

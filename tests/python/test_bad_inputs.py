@@ -91,19 +91,19 @@ def test_batch_total_recording_is_capped_before_anything_runs():
     e = info.value
     assert e.param == "record_every"
     msg = str(e)
-    assert "20 runs x 10000000 samples = 200000000 samples" in msg and "456 B" in msg, msg
-    assert "91.2 GB" in msg and str(_runargs.MAX_BATCH_SAMPLES) in msg, msg
+    assert "20 runs x 10000000 samples = 200000000 samples" in msg and "648 B" in msg, msg
+    assert "130 GB" in msg and str(_runargs.MAX_BATCH_SAMPLES) in msg, msg
 
 
 def test_batch_and_run_are_checked_against_available_memory(monkeypatch):
     monkeypatch.setattr(_runargs, "available_memory_bytes", lambda: 1_000_000_000)
-    # 3 runs x 1e6 + 1 samples x 456 B = 1.37 GB > 1 GB available
+    # 3 runs x 1e6 + 1 samples x 648 B = 1.94 GB > 1 GB available
     with pytest.raises(st.ConfigurationError) as info:
         st.run_batch([PAPER] * 3, t_final_s=1000.0, dt_s=1e-3, record_every=1)
     msg = str(info.value)
     assert info.value.param == "record_every"
-    assert "3 runs x 1000001 samples" in msg and "1.37 GB" in msg and "available now (1 GB)" in msg, msg
-    with pytest.raises(st.ConfigurationError, match=r"2000001 samples x 456 B = 0.912 GB, more than the memory available now \(0.5 GB\)"):
+    assert "3 runs x 1000001 samples" in msg and "1.94 GB" in msg and "available now (1 GB)" in msg, msg
+    with pytest.raises(st.ConfigurationError, match=r"2000001 samples x 648 B = 1.3 GB, more than the memory available now \(0.5 GB\)"):
         monkeypatch.setattr(_runargs, "available_memory_bytes", lambda: 500_000_000)
         st.Simulator(PAPER).run(t_final_s=2000.0, dt_s=1e-3, record_every=1)
     # small runs are unaffected
