@@ -11,12 +11,16 @@
 //! * [`config`]: the configuration (each limit optional, per-channel lag and rate limit,
 //!   `adapt_when_saturated`) and its validation;
 //! * [`limits`]: angle wrapping and the vectoring arc's nearer-bound clamp;
-//! * [`model`]: the validated model: `sat`, the lag derivatives, the applied input, flags.
+//! * [`model`]: the validated model: `sat`, the lag derivatives, the applied input, flags;
+//! * `fast`: the lag derivatives of every channel lagged over the whole circle on two-lane
+//!   values (x86-64; the same bits as the general code).
 //!
 //! Component-wise clamping in physical space is the allocation under saturation (a choice,
 //! see docs/realism.md).
 
 pub mod config;
+#[cfg(target_arch = "x86_64")]
+mod fast;
 pub mod limits;
 pub mod model;
 

@@ -80,16 +80,18 @@ struct Prop {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Actuators {
     config: ActuatorConfig,
-    f_max_n: f64,
+    pub(super) f_max_n: f64,
     thrust_limited: bool,
     arc: Option<Arc>,
-    surface_max_rad: [f64; 2],
+    pub(super) surface_max_rad: [f64; 2],
     lagged: [bool; 6],
     /// Every channel lagged: the applied input is a function of the lag states alone.
     all_lagged: bool,
-    inv_tau: [f64; 6],
-    rate: [f64; 6],
-    f_eps_n: f64,
+    /// Every channel lagged and no vectoring range: the derivatives' two-lane fast path.
+    lagged_circle: bool,
+    pub(super) inv_tau: [f64; 6],
+    pub(super) rate: [f64; 6],
+    pub(super) f_eps_n: f64,
 }
 
 impl Actuators {
@@ -122,6 +124,7 @@ impl Actuators {
             ],
             lagged,
             all_lagged: lagged == [true; 6],
+            lagged_circle: lagged == [true; 6] && arc.is_none(),
             inv_tau,
             rate,
             f_eps_n: config
@@ -367,8 +370,26 @@ impl Actuators {
 
     /// The lag derivatives into `out` with the flags of [`Self::eval`] (position flags of the
     /// propellers and of the surfaces, rate flags), without the applied input.
-    #[inline]
+    #[inline(always)]
     pub fn derivs_and_flags(&self, u_cmd: &Vec6, lag: &[f64; 6], out: &mut [f64; 6]) -> Flags {
+        #[cfg(target_arch = "x86_64")]
+        if self.lagged_circle {
+            if let Some(flags) = self.derivs_lagged_circle(u_cmd, lag, out) {
+                return flags;
+            }
+        }
+        self.derivs_and_flags_general(u_cmd, lag, out)
+    }
+
+    /// [`Self::derivs_and_flags`] for every configuration (out of line: the hot loop inlines
+    /// only the fast path).
+    #[inline(never)]
+    pub(super) fn derivs_and_flags_general(
+        &self,
+        u_cmd: &Vec6,
+        lag: &[f64; 6],
+        out: &mut [f64; 6],
+    ) -> Flags {
         let p = self.props(u_cmd, false);
         let mut position = Self::position_bits(&p);
         for k in 0..2 {

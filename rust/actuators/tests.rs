@@ -445,3 +445,89 @@ fn all_lagged_split_equals_eval() {
         assert_eq!(saw_rate, 0b11_1111);
     }
 }
+
+/// The two-lane fast path of `derivs_and_flags` (every channel lagged, whole circle; x86-64)
+/// gives the general code's derivatives and flags bit for bit, also where it hands over to it
+/// (zero and tiny commands, NaN, angles many turns away, beyond 2^31 turns) and exactly at the
+/// limits (thrust at F_max, surfaces at their bound, rates at r).
+#[test]
+fn fast_lag_derivatives_equal_the_general_code() {
+    let act = Actuators::new(ActuatorConfig {
+        thrust_max_n: Some(1.0e4),
+        rudder_max_rad: Some(0.35),
+        elevator_max_rad: Some(0.35),
+        thrust: lag_rate(2.0, 2.0e3),
+        vectoring_dynamics: lag_rate(2.0, 0.5),
+        rudder: lag_rate(0.5, 0.2),
+        elevator: lag_rate(0.5, 0.2),
+        ..ActuatorConfig::default()
+    })
+    .unwrap();
+    let mut seed = 11u64;
+    let mut r = || {
+        seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        ((seed >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+    };
+    let mut cases: Vec<(Vec6, [f64; 6])> = Vec::new();
+    for k in 0..3000 {
+        let turns = [1.0, 3.0, 40.0, 1e6][k % 4];
+        let u = Vec6::from_fn(|i, _| r() * if i < 4 { 1.2e4 } else { 0.5 });
+        let lag = [
+            1.0e4 * r().abs(),
+            1.0e4 * r().abs(),
+            turns * PI * r(),
+            turns * PI * r(),
+            0.4 * r(),
+            0.4 * r(),
+        ];
+        cases.push((u, lag));
+    }
+    let edge = [
+        Vec6::zeros(),
+        Vec6::new(1e-160, 0.0, 0.0, 1e-170, 0.0, 0.0),
+        Vec6::new(f64::NAN, 1.0, 0.0, 1.0, 0.0, 0.0),
+        Vec6::new(1.0e4, 6.0e3, 0.0, 8.0e3, 0.35, -0.35),
+        Vec6::new(-1.0e4, 0.0, 0.0, -1.0e4, 0.7, -0.7),
+    ];
+    for u in edge {
+        for lag in [
+            [0.0; 6],
+            [1.0e4, 1.0e4, PI, -PI, 0.35, -0.35],
+            [5.0e3, 0.0, 7.0 * PI, -9.5 * PI, 0.0, 0.0],
+            [5.0e3, 0.0, 1e16, -1e10, 0.0, 0.0],
+            [0.0, 0.0, f64::NAN, 0.0, f64::NAN, 0.0],
+        ] {
+            cases.push((u, lag));
+        }
+    }
+    // Differences that wrap onto the bound -pi itself (mu_cmd = pi, lag pi - 3 pi, ...).
+    for lag_mu in [-2.0 * PI, -4.0 * PI, 2.0 * PI, -6.0 * PI, -PI, 3.0 * PI] {
+        cases.push((
+            Vec6::new(-5.0e3, -5.0e3, 0.0, 0.0, 0.0, 0.0),
+            [5.0e3, 5.0e3, lag_mu, -lag_mu, 0.0, 0.0],
+        ));
+    }
+    // Raw rates exactly at the limit: (sat - a) / tau = +-r.
+    cases.push((
+        Vec6::new(5.0e3, 5.0e3, 0.0, 0.0, 0.2, -0.2),
+        [1.0e3, 9.0e3, 0.0, 0.0, 0.1, -0.1],
+    ));
+    let (mut saw_pos, mut saw_rate) = (0u8, 0u8);
+    for (k, (u, lag)) in cases.iter().enumerate() {
+        let (mut d_fast, mut d_gen) = ([7.0; 6], [-7.0; 6]);
+        let fl = act.derivs_and_flags(u, lag, &mut d_fast);
+        let fl_gen = act.derivs_and_flags_general(u, lag, &mut d_gen);
+        assert_eq!(fl, fl_gen, "case {k}: {u:?} {lag:?}");
+        assert_eq!(
+            d_fast.map(f64::to_bits),
+            d_gen.map(f64::to_bits),
+            "case {k}: {u:?} {lag:?}"
+        );
+        saw_pos |= fl.position;
+        saw_rate |= fl.rate;
+    }
+    assert_eq!(saw_pos, 0b11_0011, "thrust and surface limits reached");
+    assert_eq!(saw_rate, 0b11_1111, "every rate limit reached");
+}

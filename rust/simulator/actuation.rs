@@ -52,12 +52,22 @@ pub trait Actuation: Debug + Clone + Send + Sync {
         s: &mut [f64],
     ) -> Result<(), SimError>;
 
+    /// What an evaluation needs of the state alone (air data, aerodynamics, the wrench of
+    /// lagged actuators), computed before the controller runs so that its latency (square
+    /// roots, divisions) overlaps the controller's arithmetic.
+    type Pre: Copy;
+
+    /// [`Self::Pre`] at air-relative body velocity `y_air` and actuation states `s`.
+    fn prepare(&self, plant: &Plant, y_air: &Vec6, s: &[f64]) -> Self::Pre;
+
     /// The wrench on the plant for command `cmd` at air-relative body velocity `y_air` and
-    /// actuation states `s`; writes `ds = d s / dt`.
+    /// actuation states `s` (`pre` prepared at them); writes `ds = d s / dt`.
+    #[allow(clippy::too_many_arguments)]
     fn actuate(
         &self,
         plant: &Plant,
         cmd: &Command,
+        pre: &Self::Pre,
         y_air: &Vec6,
         s: &[f64],
         ds: &mut [f64],
@@ -111,6 +121,10 @@ impl Ideal {
 
 impl Actuation for Ideal {
     const N: usize = 0;
+    type Pre = ();
+
+    #[inline(always)]
+    fn prepare(&self, _: &Plant, _: &Vec6, _: &[f64]) {}
 
     fn initial_state(
         &self,
@@ -127,6 +141,7 @@ impl Actuation for Ideal {
         &self,
         plant: &Plant,
         cmd: &Command,
+        _pre: &(),
         y_air: &Vec6,
         _s: &[f64],
         _ds: &mut [f64],

@@ -46,8 +46,19 @@ fn lag(s: &[f64]) -> &[f64; 6] {
     s.try_into().expect("six lag states")
 }
 
+/// What [`Physical`] computes of the state before the controller runs.
+#[derive(Debug, Clone, Copy)]
+pub struct Pre {
+    ad: AirData,
+    /// With every channel lagged: `N3_model` at `ad` and the wrench `N3_plant + B_plant u(a)`
+    /// (zero otherwise).
+    n3_model: Vec6,
+    wrench: Vec6,
+}
+
 impl Actuation for Physical {
     const N: usize = 6;
+    type Pre = Pre;
 
     fn initial_state(
         &self,
@@ -62,38 +73,52 @@ impl Actuation for Physical {
     }
 
     #[inline(always)]
+    fn prepare(&self, plant: &Plant, y_air: &Vec6, s: &[f64]) -> Pre {
+        let ad = AirData::new(y_air);
+        if !self.model.all_lagged() {
+            return Pre {
+                ad,
+                n3_model: Vec6::zeros(),
+                wrench: Vec6::zeros(),
+            };
+        }
+        // The applied input is the lag states' `u(a)`: the wrench `N3_plant + B_plant u`
+        // does not wait for the controller (only the lag derivatives need `u_cmd`).
+        let n3_model = aero_forces(&plant.model, &ad);
+        let n3_plant = plant.n3_plant_from_model(&ad, &n3_model);
+        let u = self.model.lagged_input(lag(s));
+        Pre {
+            ad,
+            n3_model,
+            wrench: plant.wrench_of_u_with(&ad, &n3_plant, &u),
+        }
+    }
+
+    #[inline(always)]
     fn actuate(
         &self,
         plant: &Plant,
         cmd: &Command,
+        pre: &Pre,
         y_air: &Vec6,
         s: &[f64],
         ds: &mut [f64],
         t_s: f64,
     ) -> Result<Actuated, SimError> {
-        let ad = AirData::new(y_air);
+        let ad = &pre.ad;
         let out: &mut [f64; 6] = ds.try_into().expect("six lag states");
         if self.model.all_lagged() {
-            // The applied input is the lag states' `u(a)`: the wrench `N3_plant + B_plant u`
-            // does not wait for the controller (only the lag derivatives need `u_cmd`).
-            let u = self.model.lagged_input(lag(s));
-            let (u_cmd, n3_plant) = match cmd {
-                Command::Wrench(f) => {
-                    let n3_model = aero_forces(&plant.model, &ad);
-                    (
-                        plant.u_for_wrench_with(&ad, &n3_model, f, t_s)?,
-                        plant.n3_plant_from_model(&ad, &n3_model),
-                    )
-                }
-                Command::Actuator(u_cmd) => (*u_cmd, aero_forces(&plant.prm, &ad)),
+            let u_cmd = match cmd {
+                Command::Wrench(f) => plant.u_for_wrench_with(ad, &pre.n3_model, f, t_s)?,
+                Command::Actuator(u_cmd) => *u_cmd,
             };
             let flags = self.model.derivs_and_flags(&u_cmd, lag(s), out);
             return Ok(Actuated {
-                wrench: plant.wrench_of_u_with(&ad, &n3_plant, &u),
+                wrench: pre.wrench,
                 flags,
             });
         }
-        let u_cmd = Self::u_cmd(plant, cmd, &ad, t_s)?;
+        let u_cmd = Self::u_cmd(plant, cmd, ad, t_s)?;
         let (u, flags) = self.model.eval(&u_cmd, lag(s), out);
         let wrench = if u == u_cmd {
             Ideal::wrench(plant, cmd, y_air, t_s)?
@@ -102,8 +127,8 @@ impl Actuation for Physical {
                 // F = N3 + B u_cmd when plant and model share aerodynamics and propellers, so
                 // N3 + B u = F + B (u - u_cmd): one aerodynamics evaluation less (equal to
                 // round-off).
-                Command::Wrench(f) if plant.matched => f + plant.b_mul_at(&ad, &(u - u_cmd)),
-                _ => plant.wrench_of_u_at(&ad, &u),
+                Command::Wrench(f) if plant.matched => f + plant.b_mul_at(ad, &(u - u_cmd)),
+                _ => plant.wrench_of_u_at(ad, &u),
             }
         };
         Ok(Actuated { wrench, flags })
@@ -195,8 +220,9 @@ mod tests {
             let ad = AirData::new(&y);
             for plant in [&matched, &mismatched] {
                 let mut ds = [0.0; 6];
+                let pre = phys.prepare(plant, &y, &lag);
                 let a = phys
-                    .actuate(plant, &Command::Wrench(f), &y, &lag, &mut ds, 0.0)
+                    .actuate(plant, &Command::Wrench(f), &pre, &y, &lag, &mut ds, 0.0)
                     .unwrap();
                 let u_cmd = plant.u_for_wrench_at(&ad, &f, 0.0).unwrap();
                 let mut d_eval = [0.0; 6];
