@@ -27,6 +27,7 @@ use nalgebra::SVector;
 use stratotrack::control::{
     AdaptiveController, AdaptiveGains, CeController, CeGains, PidController, PidGains, PidMode,
 };
+use stratotrack::environment::{DrydenConfig, Turbulence, Wind, WindConfig};
 use stratotrack::integrator::Rk4Work;
 use stratotrack::reference::{ReferenceGenerator, XRef};
 use stratotrack::scenario::{ControllerConfig, Scenario};
@@ -36,6 +37,7 @@ use stratotrack::simulator::{
     rk4_step_in, AdaptiveLoop, CeLoop, ClosedLoop, Ideal, Loop, PidLoop, Plant, RunConfig,
     Simulator, StageCtx, StillAir, ADAPTIVE_N, CE_N, PID_N,
 };
+use stratotrack::Vec3;
 
 /// The stage context of a still-air loop at `t_s`.
 fn ctx(t_s: f64, xref: XRef) -> StageCtx<()> {
@@ -256,10 +258,32 @@ fn benches(c: &mut Criterion) {
     bench_loop::<CE_N, _>(c, "ce_tuned", &l, scn);
 }
 
+/// The stratosphere scenario's wind with `n_per_axis` Dryden frequencies per axis (its default
+/// is 64; 0: no turbulence).
+fn stratosphere_wind(n_per_axis: usize) -> Wind {
+    let turbulence = if n_per_axis == 0 {
+        Turbulence::None
+    } else {
+        Turbulence::Dryden(DrydenConfig {
+            n_per_axis,
+            ..DrydenConfig::stratosphere(8.0)
+        })
+    };
+    Wind::new(&WindConfig {
+        mean_m_s: Vec3::new(0.0, 3.0, 0.0),
+        shear_per_m: Vec3::new(0.0, 2.0e-3, 0.0),
+        h_ref_m: 20_000.0,
+        turbulence,
+    })
+    .unwrap()
+}
+
 /// The cost of realism: the "stratosphere" scenario (docs/model.md section 14; I&I, every
 /// actuator channel lagged, wind with shear and Dryden turbulence) against the same scenario
-/// with ideal actuators in still air, 60 s simulated at dt = 0.02 s, one after the other in the
-/// same run; prints the ratio of the per-step costs.
+/// with ideal actuators in still air, and its parts (the actuators alone, the mean wind and
+/// shear alone, the wind with turbulence, the whole with 16 and 32 instead of 64 turbulence
+/// frequencies per axis), 60 s simulated at dt = 0.02 s, one after the other in the same run;
+/// prints each per-step cost and its ratio to the ideal loop's.
 fn realism(c: &mut Criterion) {
     let gains = AdaptiveGains {
         k_p: 0.02,
@@ -268,11 +292,24 @@ fn realism(c: &mut Criterion) {
         delta: 10.0,
     };
     let full = Scenario::stratosphere(ControllerConfig::Adaptive(gains), 0).unwrap();
-    let ideal = Scenario {
-        actuators: None,
-        wind: None,
+    let with = |actuators: bool, n_per_axis: Option<usize>| Scenario {
+        actuators: if actuators {
+            full.actuators.clone()
+        } else {
+            None
+        },
+        wind: n_per_axis.map(stratosphere_wind),
         ..full.clone()
     };
+    let cases = [
+        ("ideal", with(false, None)),
+        ("actuators", with(true, None)),
+        ("mean_wind", with(false, Some(0))),
+        ("wind_turbulence", with(false, Some(64))),
+        ("actuators_wind_turbulence", full.clone()),
+        ("actuators_wind_turbulence_n32", with(true, Some(32))),
+        ("actuators_wind_turbulence_n16", with(true, Some(16))),
+    ];
     let cfg = RunConfig {
         t_final_s: 60.0,
         dt_s: 0.02,
@@ -284,12 +321,12 @@ fn realism(c: &mut Criterion) {
         .warm_up_time(Duration::from_millis(500))
         .measurement_time(Duration::from_secs(3))
         .throughput(Throughput::Elements(n_steps));
-    let mut per_step = [0.0; 2];
-    for (i, (name, scn)) in [("ideal", ideal), ("actuators_wind_turbulence", full)]
+    let sims: Vec<_> = cases
         .into_iter()
-        .enumerate()
-    {
-        let sim = Simulator::new(scn).unwrap();
+        .map(|(name, scn)| (name, Simulator::new(scn).unwrap()))
+        .collect();
+    let mut per_step = Vec::new();
+    for &(name, ref sim) in &sims {
         let total = Cell::new((Duration::ZERO, 0u64));
         g.bench_function(name, |b| {
             b.iter_custom(|iters| {
@@ -305,15 +342,33 @@ fn realism(c: &mut Criterion) {
             })
         });
         let (d, it) = total.get();
-        per_step[i] = d.as_secs_f64() / (it * n_steps) as f64;
+        per_step.push((name, d.as_secs_f64() / (it * n_steps) as f64));
     }
     g.finish();
+    // On a shared machine the load drifts between the groups above; runs alternated between
+    // the cases, best of each, compare them under the same conditions.
+    let mut best = vec![f64::INFINITY; sims.len()];
+    for _ in 0..25 {
+        for ((_, sim), b) in sims.iter().zip(&mut best) {
+            let start = Instant::now();
+            let r = sim.run(black_box(&cfg));
+            assert!(r.error.is_none(), "{:?}", r.error);
+            *b = b.min(start.elapsed().as_secs_f64() / n_steps as f64);
+        }
+    }
     println!(
-        "realism: stratosphere scenario, {:.3} us per RK4 step ideal, {:.3} us with lagged actuators, wind and turbulence: {:.2}x",
-        per_step[0] * 1e6,
-        per_step[1] * 1e6,
-        per_step[1] / per_step[0]
+        "realism: stratosphere scenario, cost per RK4 step and ratio to the ideal loop's \
+         (mean over the criterion samples | best of 25 alternated runs):"
     );
+    for ((name, t), b) in per_step.iter().zip(&best) {
+        println!(
+            "  {name:30} {:.3} us {:.2}x | {:.3} us {:.2}x",
+            t * 1e6,
+            t / per_step[0].1,
+            b * 1e6,
+            b / best[0]
+        );
+    }
 }
 
 criterion_group!(closed_loop, benches, realism);
