@@ -294,7 +294,7 @@ fn realism(c: &mut Criterion) {
     let full = Scenario::stratosphere(ControllerConfig::Adaptive(gains), 0).unwrap();
     let with = |actuators: bool, n_per_axis: Option<usize>| Scenario {
         actuators: if actuators {
-            full.actuators.clone()
+            full.actuators
         } else {
             None
         },
