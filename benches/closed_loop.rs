@@ -293,11 +293,7 @@ fn realism(c: &mut Criterion) {
     };
     let full = Scenario::stratosphere(ControllerConfig::Adaptive(gains), 0).unwrap();
     let with = |actuators: bool, n_per_axis: Option<usize>| Scenario {
-        actuators: if actuators {
-            full.actuators
-        } else {
-            None
-        },
+        actuators: if actuators { full.actuators } else { None },
         wind: n_per_axis.map(stratosphere_wind),
         ..full.clone()
     };

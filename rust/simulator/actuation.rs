@@ -52,13 +52,13 @@ pub trait Actuation: Debug + Clone + Send + Sync {
         s: &mut [f64],
     ) -> Result<(), SimError>;
 
-    /// What an evaluation needs of the state alone (air data, aerodynamics, the wrench of
-    /// lagged actuators), computed before the controller runs so that its latency (square
-    /// roots, divisions) overlaps the controller's arithmetic.
+    /// What an evaluation needs of the air-relative velocity alone (air data, aerodynamics),
+    /// computed before the controller runs so that its latency (square roots, divisions)
+    /// overlaps the controller's arithmetic.
     type Pre: Copy;
 
-    /// [`Self::Pre`] at air-relative body velocity `y_air` and actuation states `s`.
-    fn prepare(&self, plant: &Plant, y_air: &Vec6, s: &[f64]) -> Self::Pre;
+    /// [`Self::Pre`] at air-relative body velocity `y_air`.
+    fn prepare(&self, plant: &Plant, y_air: &Vec6) -> Self::Pre;
 
     /// The wrench on the plant for command `cmd` at air-relative body velocity `y_air` and
     /// actuation states `s` (`pre` prepared at them); writes `ds = d s / dt`.
@@ -124,7 +124,7 @@ impl Actuation for Ideal {
     type Pre = ();
 
     #[inline(always)]
-    fn prepare(&self, _: &Plant, _: &Vec6, _: &[f64]) {}
+    fn prepare(&self, _: &Plant, _: &Vec6) {}
 
     fn initial_state(
         &self,

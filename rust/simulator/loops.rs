@@ -222,7 +222,7 @@ impl<const N: usize, C: Controller, A: Actuation, E: Environment> ClosedLoop<N>
         let (sl, dsl) = (s.as_slice(), ds.as_mut_slice());
         let (d_plant, d_rest) = dsl.split_at_mut(PLANT_N);
         let (d_ctrl, d_act) = d_rest.split_at_mut(C::N);
-        let pre = self.actuation.prepare(&self.plant, &y_air, Self::act(sl));
+        let pre = self.actuation.prepare(&self.plant, &y_air);
         let cmd = self.controller.evaluate::<V>(&ctx, Self::ctrl(sl), d_ctrl);
         let a = self.actuation.actuate(
             &self.plant,

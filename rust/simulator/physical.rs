@@ -46,14 +46,15 @@ fn lag(s: &[f64]) -> &[f64; 6] {
     s.try_into().expect("six lag states")
 }
 
-/// What [`Physical`] computes of the state before the controller runs.
+/// What [`Physical`] computes of the state before the controller runs: the air data (square
+/// roots and divisions, whose latency the controller's arithmetic hides) and, with every
+/// channel lagged, `N3_model` (zero otherwise). The lag states themselves are read after the
+/// controller, so the previous stage's lag derivatives (the longest chain of the evaluation:
+/// `u_cmd`, `hypot`, `atan2`, clamps) can still be running while this one starts.
 #[derive(Debug, Clone, Copy)]
 pub struct Pre {
     ad: AirData,
-    /// With every channel lagged: `N3_model` at `ad` and the wrench `N3_plant + B_plant u(a)`
-    /// (zero otherwise).
     n3_model: Vec6,
-    wrench: Vec6,
 }
 
 impl Actuation for Physical {
@@ -73,24 +74,15 @@ impl Actuation for Physical {
     }
 
     #[inline(always)]
-    fn prepare(&self, plant: &Plant, y_air: &Vec6, s: &[f64]) -> Pre {
+    fn prepare(&self, plant: &Plant, y_air: &Vec6) -> Pre {
         let ad = AirData::new(y_air);
-        if !self.model.all_lagged() {
-            return Pre {
-                ad,
-                n3_model: Vec6::zeros(),
-                wrench: Vec6::zeros(),
-            };
-        }
-        // The applied input is the lag states' `u(a)`: the wrench `N3_plant + B_plant u`
-        // does not wait for the controller (only the lag derivatives need `u_cmd`).
-        let n3_model = aero_forces(&plant.model, &ad);
-        let n3_plant = plant.n3_plant_from_model(&ad, &n3_model);
-        let u = self.model.lagged_input(lag(s));
         Pre {
             ad,
-            n3_model,
-            wrench: plant.wrench_of_u_with(&ad, &n3_plant, &u),
+            n3_model: if self.model.all_lagged() {
+                aero_forces(&plant.model, &ad)
+            } else {
+                Vec6::zeros()
+            },
         }
     }
 
@@ -108,15 +100,17 @@ impl Actuation for Physical {
         let ad = &pre.ad;
         let out: &mut [f64; 6] = ds.try_into().expect("six lag states");
         if self.model.all_lagged() {
+            // The applied input is the lag states' `u(a)`: the wrench `N3_plant + B_plant u`
+            // does not wait for the controller (only the lag derivatives need `u_cmd`), and
+            // runs next to them.
+            let n3_plant = plant.n3_plant_from_model(ad, &pre.n3_model);
+            let wrench = plant.wrench_of_u_with(ad, &n3_plant, &self.model.lagged_input(lag(s)));
             let u_cmd = match cmd {
                 Command::Wrench(f) => plant.u_for_wrench_with(ad, &pre.n3_model, f, t_s)?,
                 Command::Actuator(u_cmd) => *u_cmd,
             };
             let flags = self.model.derivs_and_flags(&u_cmd, lag(s), out);
-            return Ok(Actuated {
-                wrench: pre.wrench,
-                flags,
-            });
+            return Ok(Actuated { wrench, flags });
         }
         let u_cmd = Self::u_cmd(plant, cmd, ad, t_s)?;
         let (u, flags) = self.model.eval(&u_cmd, lag(s), out);
@@ -220,7 +214,7 @@ mod tests {
             let ad = AirData::new(&y);
             for plant in [&matched, &mismatched] {
                 let mut ds = [0.0; 6];
-                let pre = phys.prepare(plant, &y, &lag);
+                let pre = phys.prepare(plant, &y);
                 let a = phys
                     .actuate(plant, &Command::Wrench(f), &pre, &y, &lag, &mut ds, 0.0)
                     .unwrap();
