@@ -62,7 +62,7 @@ fn clamp_sym(v: Pd2, r: Pd2) -> (Pd2, Pd2) {
 }
 
 impl Actuators {
-    /// The lag derivatives and flags of [`Actuators::derivs_and_flags`] for a model with every
+    /// The lag derivatives and flags of [`Actuators::lag_derivs`] for a model with every
     /// channel lagged and no vectoring range (not checked here), or `None` outside the fast
     /// ranges (see the module documentation; `out` is then untouched).
     #[inline(always)]

@@ -328,20 +328,6 @@ impl Actuators {
         self.applied_from(&p, u_cmd, lag)
     }
 
-    /// The lag derivatives `adot_j = clamp(w_j (sat(a_cmd)_j - a_j) / tau_j, -r_j, r_j)` into
-    /// `out` (0 for channels without a lag), with the position and rate flags. `w_j = 1`
-    /// except for the vectoring angles: `min(1, F_cmd,i / F_eps)`; their difference is
-    /// wrapped into (-pi, pi] without a range limit.
-    #[inline]
-    pub fn lag_derivs(&self, u_cmd: &Vec6, lag: &[f64; 6], out: &mut [f64; 6]) -> Flags {
-        let p = self.props(u_cmd, false);
-        let rate = self.derivs_from(&p, u_cmd, lag, out);
-        Flags {
-            position: Self::position_bits(&p),
-            rate,
-        }
-    }
-
     /// [`Self::applied_u`] and [`Self::lag_derivs`] in one call (the command is decomposed
     /// once).
     #[inline]
@@ -368,23 +354,26 @@ impl Actuators {
         )
     }
 
-    /// The lag derivatives into `out` with the flags of [`Self::eval`] (position flags of the
-    /// propellers and of the surfaces, rate flags), without the applied input.
+    /// The lag derivatives `adot_j = clamp(w_j (sat(a_cmd)_j - a_j) / tau_j, -r_j, r_j)` into
+    /// `out` (0 for channels without a lag), with the flags of [`Self::eval`] (position flags
+    /// of the propellers and of the surfaces, rate flags), without the applied input. `w_j = 1`
+    /// except for the vectoring angles: `min(1, F_cmd,i / F_eps)`; their difference is
+    /// wrapped into (-pi, pi] without a range limit.
     #[inline(always)]
-    pub fn derivs_and_flags(&self, u_cmd: &Vec6, lag: &[f64; 6], out: &mut [f64; 6]) -> Flags {
+    pub fn lag_derivs(&self, u_cmd: &Vec6, lag: &[f64; 6], out: &mut [f64; 6]) -> Flags {
         #[cfg(target_arch = "x86_64")]
         if self.lagged_circle {
             if let Some(flags) = self.derivs_lagged_circle(u_cmd, lag, out) {
                 return flags;
             }
         }
-        self.derivs_and_flags_general(u_cmd, lag, out)
+        self.lag_derivs_general(u_cmd, lag, out)
     }
 
-    /// [`Self::derivs_and_flags`] for every configuration (out of line: the hot loop inlines
+    /// [`Self::lag_derivs`] for every configuration (out of line: the hot loop inlines
     /// only the fast path).
     #[inline(never)]
-    pub(super) fn derivs_and_flags_general(
+    pub(super) fn lag_derivs_general(
         &self,
         u_cmd: &Vec6,
         lag: &[f64; 6],

@@ -393,7 +393,7 @@ fn paired_transcendentals_match_the_scalar_ones() {
 }
 
 /// With every channel lagged, `lagged_input` is the applied `u` of `eval` bit for bit (for
-/// any command), and `derivs_and_flags` gives `eval`'s derivatives and flags, at and away
+/// any command), and `lag_derivs` gives `eval`'s derivatives and flags, at and away
 /// from every limit (thrust, arc, surfaces, rates).
 #[test]
 fn all_lagged_split_equals_eval() {
@@ -434,7 +434,7 @@ fn all_lagged_split_equals_eval() {
             let (u_eval, fl_eval) = act.eval(&u, &lag, &mut d_eval);
             assert_eq!(bits(&act.lagged_input(&lag)), bits(&u_eval), "case {k}");
             let mut d = [-7.0; 6];
-            let fl = act.derivs_and_flags(&u, &lag, &mut d);
+            let fl = act.lag_derivs(&u, &lag, &mut d);
             assert_eq!(fl, fl_eval, "case {k}");
             assert_eq!(d.map(f64::to_bits), d_eval.map(f64::to_bits), "case {k}");
             saw_pos |= fl.position;
@@ -446,7 +446,7 @@ fn all_lagged_split_equals_eval() {
     }
 }
 
-/// The two-lane fast path of `derivs_and_flags` (every channel lagged, whole circle; x86-64)
+/// The two-lane fast path of `lag_derivs` (every channel lagged, whole circle; x86-64)
 /// gives the general code's derivatives and flags bit for bit, also where it hands over to it
 /// (zero and tiny commands, NaN, angles many turns away, beyond 2^31 turns) and exactly at the
 /// limits (thrust at F_max, surfaces at their bound, rates at r).
@@ -517,8 +517,8 @@ fn fast_lag_derivatives_equal_the_general_code() {
     let (mut saw_pos, mut saw_rate) = (0u8, 0u8);
     for (k, (u, lag)) in cases.iter().enumerate() {
         let (mut d_fast, mut d_gen) = ([7.0; 6], [-7.0; 6]);
-        let fl = act.derivs_and_flags(u, lag, &mut d_fast);
-        let fl_gen = act.derivs_and_flags_general(u, lag, &mut d_gen);
+        let fl = act.lag_derivs(u, lag, &mut d_fast);
+        let fl_gen = act.lag_derivs_general(u, lag, &mut d_gen);
         assert_eq!(fl, fl_gen, "case {k}: {u:?} {lag:?}");
         assert_eq!(
             d_fast.map(f64::to_bits),

@@ -109,7 +109,7 @@ impl Actuation for Physical {
                 Command::Wrench(f) => plant.u_for_wrench_with(ad, &pre.n3_model, f, t_s)?,
                 Command::Actuator(u_cmd) => *u_cmd,
             };
-            let flags = self.model.derivs_and_flags(&u_cmd, lag(s), out);
+            let flags = self.model.lag_derivs(&u_cmd, lag(s), out);
             return Ok(Actuated { wrench, flags });
         }
         let u_cmd = Self::u_cmd(plant, cmd, ad, t_s)?;
