@@ -22,6 +22,8 @@ pub mod reference;
 pub mod scenario;
 pub mod simd;
 pub mod simulator;
+#[cfg(test)]
+mod test_util;
 
 #[cfg(feature = "python")]
 mod python;

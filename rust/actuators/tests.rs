@@ -464,12 +464,7 @@ fn fast_lag_derivatives_equal_the_general_code() {
     })
     .unwrap();
     let mut seed = 11u64;
-    let mut r = || {
-        seed = seed
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        ((seed >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-    };
+    let mut r = || crate::test_util::lcg(&mut seed);
     let mut cases: Vec<(Vec6, [f64; 6])> = Vec::new();
     for k in 0..3000 {
         let turns = [1.0, 3.0, 40.0, 1e6][k % 4];

@@ -215,17 +215,11 @@ mod tests {
     use super::*;
     use crate::control::tracking::dense;
     use crate::dynamics::coriolis_gravity;
-    use crate::kinematics::{Kinematics, Trig};
+    use crate::kinematics::Trig;
     use crate::params::AirshipParams;
-    use crate::reference::Desired;
     use crate::{Mat6, Vec3};
 
-    fn lcg(seed: &mut u64) -> f64 {
-        *seed = seed
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        ((*seed >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-    }
+    use crate::test_util::lcg;
 
     /// The dense damping matrix `K` at the context's attitude.
     fn dense_k(sc: &CeScaled, ctx: &TrackingContext) -> Mat6 {
@@ -238,34 +232,7 @@ mod tests {
         }
     }
 
-    /// A random self-consistent desired state (rates consistent with the attitude).
-    fn random_desired(s: &mut u64) -> Desired {
-        let gamma_c = Vec3::new(lcg(s) * 0.5, lcg(s) * 0.6, lcg(s) * 3.0);
-        let omega_c = Vec3::new(lcg(s) * 0.05, lcg(s) * 0.05, lcg(s) * 0.05);
-        let kc = Kinematics::new(&gamma_c, &omega_c);
-        let zeta = Vec3::new(lcg(s) * 500.0, lcg(s) * 500.0, -20000.0 + lcg(s) * 100.0);
-        let x_c = Vec6::new(gamma_c.x, gamma_c.y, gamma_c.z, zeta.x, zeta.y, zeta.z);
-        let y_c = Vec6::new(
-            omega_c.x,
-            omega_c.y,
-            omega_c.z,
-            5.0 + lcg(s),
-            lcg(s),
-            lcg(s),
-        );
-        let ydot_c = Vec6::from_fn(|_, _| lcg(s) * 0.1);
-        Desired {
-            x_c,
-            y_c,
-            ydot_c,
-            r_c: kc.r,
-            rdot_c: kc.rdot,
-            gammadot_c: kc.r.a * omega_c,
-            gammaddot_c: Vec3::zeros(),
-            xdot_c: kc.r.mul_vec(&y_c),
-            xddot_c: kc.rdot.mul_vec(&y_c) + kc.r.mul_vec(&ydot_c),
-        }
-    }
+    use crate::test_util::random_desired;
 
     fn random_plant_state(s: &mut u64) -> (Vec6, Vec6) {
         let x = Vec6::new(

@@ -122,12 +122,7 @@ mod tests {
     #[test]
     fn air_data_trig_matches_libm() {
         let mut seed = 9u64;
-        let mut r = || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            ((seed >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-        };
+        let mut r = || crate::test_util::lcg(&mut seed);
         let mut cases: Vec<(f64, f64, f64)> = (0..2000)
             .map(|_| (r() * 20.0, r() * 20.0, r() * 20.0))
             .collect();

@@ -58,12 +58,7 @@ mod tests {
     use crate::params::AirshipParams;
     use crate::Vec3;
 
-    fn lcg(seed: &mut u64) -> f64 {
-        *seed = seed
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        ((*seed >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-    }
+    use crate::test_util::lcg;
 
     /// Independent computation: Kirchhoff's equations from the momenta `M y`, minus the Munk
     /// moment unless requested, plus the gravity-buoyancy couple of the paper.

@@ -43,12 +43,7 @@ mod tests {
     use super::*;
     use crate::params::AirshipParams;
 
-    fn lcg(seed: &mut u64) -> f64 {
-        *seed = seed
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        ((*seed >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-    }
+    use crate::test_util::lcg;
 
     #[test]
     fn mass_matrix_symmetric_positive_definite_and_linear() {
