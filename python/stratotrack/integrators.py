@@ -183,15 +183,27 @@ def run_batch(sims: Sequence[_core.Simulator], scenarios: Sequence["Scenario"], 
     atol = integ.atol_for(kinds.pop()) if (integ.atol is not None and kinds) else None
     cb = ProgressBar("batch") if progress is True else (progress or None)
     start = time.perf_counter()
-    out: List[SimulationResult] = []
-    raw = _core.run_batch_adaptive(list(sims), float(t_final_s), rec_dt, integ.rtol, atol,
-                                   integ.h_min_s, integ.h_max_s, threads, cb)
-    wall = (time.perf_counter() - start) / max(len(sims), 1)
-    for scn, (arrays, err, stats) in zip(scenarios, raw):
-        res = SimulationResult(arrays, scn, rec_dt, 1, wall, "ok" if err is None else str(err))
-        _annotate(res, "adaptive", stats)
-        res.error = err
-        if err is not None:
-            err.partial = res  # type: ignore[attr-defined]
-        out.append(res)
-    return out
+
+    def results(raw: Any) -> List[SimulationResult]:
+        wall = (time.perf_counter() - start) / max(len(sims), 1)
+        out: List[SimulationResult] = []
+        for scn, (arrays, err, stats) in zip(scenarios, raw):
+            res = SimulationResult(arrays, scn, rec_dt, 1, wall, "ok" if err is None else str(err))
+            _annotate(res, "adaptive", stats)
+            res.error = err
+            if err is not None:
+                err.partial = res
+            out.append(res)
+        return out
+
+    try:
+        raw = _core.run_batch_adaptive(list(sims), float(t_final_s), rec_dt, integ.rtol, atol,
+                                       integ.h_min_s, integ.h_max_s, threads, cb)
+    except BaseException as e:
+        # Stopped by Ctrl-C, cancel_runs() or the progress callback: every result on .partial.
+        done = getattr(e, "results", None)
+        if isinstance(done, list):
+            e.partial = results(done)  # type: ignore[attr-defined]
+            del e.results  # type: ignore[attr-defined]
+        raise
+    return results(raw)

@@ -5,7 +5,6 @@
 //! record to the exception; `stats` holds the step counters (and the step history on request).
 
 use std::panic::{catch_unwind, AssertUnwindSafe};
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
 use numpy::PyArray1;
 use pyo3::exceptions::PyKeyboardInterrupt;
@@ -14,6 +13,7 @@ use pyo3::types::PyDict;
 
 use super::errors::{internal, panic_text, to_pyerr};
 use super::simulator::{record_dict, PySimulator};
+use super::supervise::{not_interrupted, raise_with_results, run_supervised, threads_arg, RunHook};
 use crate::error::SimError;
 use crate::simulator::{run_batch_adaptive as core_batch, AdaptiveConfig, AdaptiveRunResult};
 
@@ -107,33 +107,16 @@ pub fn run_adaptive<'py>(
     let total = cfg
         .n_records(inner.n_states())
         .map_err(|e| to_pyerr(py, &e))?;
-    let mut py_err: Option<PyErr> = None;
-    let every = (total / 100).max(1);
-    let mut next_progress = every;
+    let mut hook = RunHook::new(py, total, progress);
     let outcome = py.detach(|| {
         catch_unwind(AssertUnwindSafe(|| {
-            let mut hook = |done: usize, n: usize| -> Result<(), SimError> {
-                Python::attach(|py| {
-                    let r = py.check_signals().and_then(|_| match &progress {
-                        Some(cb) if done >= next_progress || done == n => {
-                            next_progress = done + every;
-                            cb.call1(py, (done, n)).map(|_| ())
-                        }
-                        _ => Ok(()),
-                    });
-                    r.map_err(|e| {
-                        py_err = Some(e);
-                        SimError::Interrupted {
-                            t_s: done as f64 * cfg.record_dt_s,
-                        }
-                    })
-                })
-            };
-            inner.run_adaptive_with(&cfg, SIGNAL_CHUNK, &mut hook)
+            let mut check =
+                |done: usize, n: usize| hook.check(done, n, done as f64 * cfg.record_dt_s);
+            inner.run_adaptive_with(&cfg, SIGNAL_CHUNK, &mut check)
         }))
     });
     match outcome {
-        Ok(res) => output(py, res, py_err),
+        Ok(res) => output(py, res, hook.err),
         Err(p) => Err(internal(py, &panic_text(p.as_ref()))),
     }
 }
@@ -198,71 +181,25 @@ pub fn run_batch_adaptive<'py>(
     threads: Option<i64>,
     progress: Option<Py<PyAny>>,
 ) -> PyResult<Vec<Out<'py>>> {
-    let threads = match threads {
-        None => None,
-        Some(n) if (1..=1024).contains(&n) => Some(n as usize),
-        Some(n) => {
-            return Err(to_pyerr(
-                py,
-                &SimError::config(
-                    "threads",
-                    n,
-                    "must be between 1 and 1024 (or None for all cores)",
-                ),
-            ))
-        }
-    };
+    let threads = threads_arg(py, threads)?;
     let cfg = config(t_final_s, record_dt_s, rtol, atol, h_min_s, h_max_s, false);
     let refs: Vec<&crate::simulator::Simulator> = sims.iter().map(|s| &s.get().inner).collect();
     for s in &refs {
         cfg.n_records(s.n_states()).map_err(|e| to_pyerr(py, &e))?;
     }
     let total = refs.len();
-    let cancel = AtomicBool::new(false);
-    let done = AtomicUsize::new(0);
-    let mut py_err: Option<PyErr> = None;
-    let outcome = py.detach(|| {
-        std::thread::scope(|scope| {
-            let worker = scope.spawn(|| {
-                catch_unwind(AssertUnwindSafe(|| {
-                    core_batch(&refs, &cfg, threads, &cancel, &done)
-                }))
-            });
-            let mut reported = usize::MAX;
-            loop {
-                let finished = worker.is_finished();
-                Python::attach(|py| {
-                    if py_err.is_some() {
-                        return;
-                    }
-                    let n = done.load(Ordering::Relaxed);
-                    let r = py.check_signals().and_then(|_| match &progress {
-                        Some(cb) if n != reported => {
-                            reported = n;
-                            cb.call1(py, (n, total)).map(|_| ())
-                        }
-                        _ => Ok(()),
-                    });
-                    if let Err(e) = r {
-                        py_err = Some(e);
-                        cancel.store(true, Ordering::Relaxed);
-                    }
-                });
-                if finished {
-                    break;
-                }
-                std::thread::sleep(std::time::Duration::from_millis(20));
-            }
-            worker.join().unwrap_or_else(Err)
-        })
-    });
-    let results = match outcome {
-        Err(p) => return Err(internal(py, &panic_text(p.as_ref()))),
-        Ok(Err(e)) => return Err(to_pyerr(py, &e)),
-        Ok(Ok(r)) => r,
-    };
-    if let Some(e) = py_err {
-        return Err(e);
+    let (results, py_err) = run_supervised(py, total, progress.as_ref(), |cancel, done| {
+        core_batch(&refs, &cfg, threads, cancel, done)
+    })?;
+    let finished = not_interrupted(results.iter().map(|r| &r.error));
+    let items = results
+        .into_iter()
+        .map(|r| output(py, r, None))
+        .collect::<PyResult<Vec<_>>>()?;
+    match py_err {
+        None => Ok(items),
+        // As `run_batch`: every result (finished runs complete, the others partial) on the
+        // exception.
+        Some(e) => Err(raise_with_results(py, e, items, finished, total)),
     }
-    results.into_iter().map(|r| output(py, r, None)).collect()
 }

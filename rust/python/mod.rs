@@ -13,6 +13,7 @@ mod config;
 mod errors;
 mod realism;
 mod simulator;
+mod supervise;
 
 use pyo3::prelude::*;
 

@@ -5,15 +5,14 @@
 //! failure to the exception it raises.
 
 use std::panic::{catch_unwind, AssertUnwindSafe};
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::exceptions::PyKeyboardInterrupt;
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyList};
+use pyo3::types::PyDict;
 
-use super::cancel::Token;
 use super::errors::{internal, panic_text, to_pyerr};
+use super::supervise::{not_interrupted, raise_with_results, run_supervised, threads_arg, RunHook};
 use crate::error::SimError;
 use crate::simulator::{Record, RunConfig, RunResult, Simulator};
 use crate::Vec6;
@@ -69,49 +68,23 @@ pub(super) fn record_dict<'py>(py: Python<'py>, r: Record) -> PyResult<Bound<'py
     Ok(d)
 }
 
-/// Run one simulator with the GIL released; Ctrl-C and the progress callback are serviced
-/// every `SIGNAL_CHUNK` steps.
+/// Run one simulator with the GIL released; Ctrl-C, `cancel_runs()` and the progress callback
+/// are serviced every `SIGNAL_CHUNK` steps ([`RunHook`]).
 fn run_detached(
     py: Python<'_>,
     sim: &Simulator,
     cfg: RunConfig,
     progress: Option<Py<PyAny>>,
 ) -> PyResult<(RunResult, Option<PyErr>)> {
-    let mut py_err: Option<PyErr> = None;
-    let total = cfg.n_steps().unwrap_or(0);
-    let every = (total / 100).max(1);
-    let mut next_progress = every;
-    let token = Token::new(py);
+    let mut hook = RunHook::new(py, cfg.n_steps().unwrap_or(0), progress);
     let outcome = py.detach(|| {
         catch_unwind(AssertUnwindSafe(|| {
-            let mut hook = |done: usize, n: usize| -> Result<(), SimError> {
-                Python::attach(|py| {
-                    let r = py.check_signals().and_then(|_| {
-                        if token.cancelled(py) {
-                            return Err(PyKeyboardInterrupt::new_err("cancelled"));
-                        }
-                        Ok(())
-                    });
-                    let r = r.and_then(|_| match &progress {
-                        Some(cb) if done >= next_progress || done == n => {
-                            next_progress = done + every;
-                            cb.call1(py, (done, n)).map(|_| ())
-                        }
-                        _ => Ok(()),
-                    });
-                    r.map_err(|e| {
-                        py_err = Some(e);
-                        SimError::Interrupted {
-                            t_s: done as f64 * cfg.dt_s,
-                        }
-                    })
-                })
-            };
-            sim.run_with(&cfg, SIGNAL_CHUNK, &mut hook)
+            let mut check = |done: usize, n: usize| hook.check(done, n, done as f64 * cfg.dt_s);
+            sim.run_with(&cfg, SIGNAL_CHUNK, &mut check)
         }))
     });
     match outcome {
-        Ok(res) => Ok((res, py_err)),
+        Ok(res) => Ok((res, hook.err)),
         Err(p) => Err(internal(py, &panic_text(p.as_ref()))),
     }
 }
@@ -384,20 +357,7 @@ pub fn run_batch<'py>(
             &SimError::config("record_every", record_every, "must be >= 1"),
         ));
     }
-    let threads = match threads {
-        None => None,
-        Some(n) if (1..=1024).contains(&n) => Some(n as usize),
-        Some(n) => {
-            return Err(to_pyerr(
-                py,
-                &SimError::config(
-                    "threads",
-                    n,
-                    "must be between 1 and 1024 (or None for all cores)",
-                ),
-            ))
-        }
-    };
+    let threads = threads_arg(py, threads)?;
     let cfg = RunConfig {
         t_final_s,
         dt_s,
@@ -406,60 +366,10 @@ pub fn run_batch<'py>(
     cfg.n_steps().map_err(|e| to_pyerr(py, &e))?;
     let refs: Vec<&Simulator> = sims.iter().map(|s| &s.get().inner).collect();
     let total = refs.len();
-    let token = Token::new(py);
-    let cancel = AtomicBool::new(false);
-    let done = AtomicUsize::new(0);
-    let mut py_err: Option<PyErr> = None;
-    let outcome = py.detach(|| {
-        std::thread::scope(|scope| {
-            let worker = scope.spawn(|| {
-                catch_unwind(AssertUnwindSafe(|| {
-                    crate::simulator::run_batch(&refs, &cfg, threads, &cancel, &done)
-                }))
-            });
-            let mut reported = usize::MAX;
-            loop {
-                let finished = worker.is_finished();
-                Python::attach(|py| {
-                    if py_err.is_some() {
-                        return;
-                    }
-                    let n = done.load(Ordering::Relaxed);
-                    let r = py.check_signals().and_then(|_| {
-                        if token.cancelled(py) {
-                            return Err(PyKeyboardInterrupt::new_err("cancelled"));
-                        }
-                        Ok(())
-                    });
-                    let r = r.and_then(|_| match &progress {
-                        Some(cb) if n != reported => {
-                            reported = n;
-                            cb.call1(py, (n, total)).map(|_| ())
-                        }
-                        _ => Ok(()),
-                    });
-                    if let Err(e) = r {
-                        py_err = Some(e);
-                        cancel.store(true, Ordering::Relaxed);
-                    }
-                });
-                if finished {
-                    break;
-                }
-                std::thread::sleep(std::time::Duration::from_millis(20));
-            }
-            worker.join().unwrap_or_else(Err)
-        })
-    });
-    let results = match outcome {
-        Err(p) => return Err(internal(py, &panic_text(p.as_ref()))),
-        Ok(Err(e)) => return Err(to_pyerr(py, &e)),
-        Ok(Ok(r)) => r,
-    };
-    let finished = results
-        .iter()
-        .filter(|r| !matches!(r.error, Some(SimError::Interrupted { .. })))
-        .count();
+    let (results, py_err) = run_supervised(py, total, progress.as_ref(), |cancel, done| {
+        crate::simulator::run_batch(&refs, &cfg, threads, cancel, done)
+    })?;
+    let finished = not_interrupted(results.iter().map(|r| &r.error));
     let items = results
         .into_iter()
         .map(|res| {
@@ -470,18 +380,10 @@ pub fn run_batch<'py>(
             Ok((record_dict(py, res.record)?, err))
         })
         .collect::<PyResult<Vec<_>>>()?;
-    let Some(e) = py_err else { return Ok(items) };
-    // Stopped by Ctrl-C, a cancellation or the progress callback: raise, with every result
-    // (finished runs complete, the others partial) on the exception's `results`.
-    let e = if e.is_instance_of::<PyKeyboardInterrupt>(py) {
-        PyKeyboardInterrupt::new_err(format!(
-            "batch interrupted: {finished} of {total} runs had finished (their results are on .partial)"
-        ))
-    } else {
-        e
-    };
-    let list = PyList::new(py, items)?;
-    // An exception type that refuses new attributes is raised without the results.
-    let _ = e.value(py).setattr("results", list);
-    Err(e)
+    match py_err {
+        None => Ok(items),
+        // Stopped by Ctrl-C, a cancellation or the progress callback: raise, with every
+        // result on the exception.
+        Some(e) => Err(raise_with_results(py, e, items, finished, total)),
+    }
 }

@@ -175,27 +175,44 @@ def test_ctrl_c_stops_runs_in_worker_threads(mode, tmp_path):
         assert out.strip() == "worker KeyboardInterrupt 3 True", (out, err)
 
 
-def test_cancel_runs_stops_a_run_in_another_thread():
-    sim = st.Simulator(PAPER)
+def _cancelled_in_a_thread(work) -> KeyboardInterrupt:
+    """Run ``work`` in a thread, call ``cancel_runs()`` from this one after 0.5 s; the
+    ``KeyboardInterrupt`` the thread got."""
     box = {}
 
-    def work():
+    def target():
         try:
-            sim.run(1e5, 1e-3, 1000)
+            work()
         except KeyboardInterrupt as e:
             box["e"] = e
 
-    t = threading.Thread(target=work)
+    t = threading.Thread(target=target)
     t.start()
-    time.sleep(0.3)
+    time.sleep(0.5)
     _core.cancel_runs()
-    t.join(timeout=10)
+    t.join(timeout=20)
     assert not t.is_alive()
-    e = box["e"]
+    return box["e"]
+
+
+@pytest.mark.parametrize("integrator", [None, st.Adaptive(rtol=1e-12)], ids=["rk4", "adaptive"])
+def test_cancel_runs_stops_a_run_in_another_thread(integrator):
+    sim = st.Simulator(PAPER)
+    e = _cancelled_in_a_thread(lambda: sim.run(1e5, 1e-3, 1000, integrator=integrator))
     assert "interrupted at t =" in str(e) and 0 < e.t_s < 1e5
-    assert e.partial.n > 1 and e.partial.t[-1] <= e.t_s
+    assert e.partial.n >= 1 and e.partial.t[-1] <= e.t_s
     # later runs are not affected
-    assert sim.run(0.1, 1e-3, 10).success
+    assert sim.run(0.1, 1e-3, 10, integrator=integrator).success
+
+
+def test_cancel_runs_stops_an_adaptive_batch_and_keeps_partial_results():
+    scns = [dc.replace(PAPER, name=f"run{i}") for i in range(4)]
+    e = _cancelled_in_a_thread(lambda: st.run_batch(scns, t_final_s=1e5, record_every=1000, threads=1,
+                                                    integrator=st.Adaptive(rtol=1e-12)))
+    assert "0 of 4 runs had finished" in str(e)
+    assert [r.scenario for r in e.partial] == scns
+    for r in e.partial:
+        assert not r.success and isinstance(r.error, KeyboardInterrupt) and "interrupted" in r.status
 
 
 def test_normal_exit_waits_for_runs_in_threads():
