@@ -13,7 +13,9 @@ use pyo3::types::PyDict;
 
 use super::errors::{internal, panic_text, to_pyerr};
 use super::simulator::{record_dict, PySimulator};
-use super::supervise::{not_interrupted, raise_with_results, run_supervised, threads_arg, RunHook};
+use super::supervise::{
+    best_wall_time, not_interrupted, raise_with_results, run_supervised, threads_arg, RunHook,
+};
 use crate::error::SimError;
 use crate::simulator::{run_batch_adaptive as core_batch, AdaptiveConfig, AdaptiveRunResult};
 
@@ -138,29 +140,11 @@ pub fn time_run_adaptive(
     rtol: f64,
     repeats: i64,
 ) -> PyResult<f64> {
-    if !(1..=1000).contains(&repeats) {
-        return Err(to_pyerr(
-            py,
-            &SimError::config("repeats", repeats, "must be between 1 and 1000"),
-        ));
-    }
     let cfg = AdaptiveConfig::new(t_final_s, record_dt_s, rtol);
     let inner = &sim.inner;
     cfg.n_records(inner.n_states())
         .map_err(|e| to_pyerr(py, &e))?;
-    let best = py.detach(|| {
-        catch_unwind(AssertUnwindSafe(|| {
-            let mut best = f64::INFINITY;
-            for _ in 0..repeats {
-                let t0 = std::time::Instant::now();
-                let r = inner.run_adaptive(&cfg);
-                best = best.min(t0.elapsed().as_secs_f64());
-                std::hint::black_box(r);
-            }
-            best
-        }))
-    });
-    best.map_err(|p| internal(py, &panic_text(p.as_ref())))
+    best_wall_time(py, repeats, || inner.run_adaptive(&cfg))
 }
 
 /// Many simulators in parallel with the adaptive integrator (GIL released); a list of

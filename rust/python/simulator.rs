@@ -12,7 +12,9 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use super::errors::{internal, panic_text, to_pyerr};
-use super::supervise::{not_interrupted, raise_with_results, run_supervised, threads_arg, RunHook};
+use super::supervise::{
+    best_wall_time, not_interrupted, raise_with_results, run_supervised, threads_arg, RunHook,
+};
 use crate::error::SimError;
 use crate::simulator::{Record, RunConfig, RunResult, Simulator};
 use crate::Vec6;
@@ -277,33 +279,14 @@ impl PySimulator {
                 &SimError::config("record_every", record_every, "must be >= 1"),
             ));
         }
-        if !(1..=1000).contains(&repeats) {
-            return Err(to_pyerr(
-                py,
-                &SimError::config("repeats", repeats, "must be between 1 and 1000"),
-            ));
-        }
-        let (record_every, repeats) = (record_every as usize, repeats as usize);
         let cfg = RunConfig {
             t_final_s,
             dt_s,
-            record_every: record_every.max(1),
+            record_every: record_every as usize,
         };
         cfg.n_steps().map_err(|e| to_pyerr(py, &e))?;
         let sim = &self.inner;
-        let best = py.detach(|| {
-            catch_unwind(AssertUnwindSafe(|| {
-                let mut best = f64::INFINITY;
-                for _ in 0..repeats {
-                    let t0 = std::time::Instant::now();
-                    let r = sim.run(&cfg);
-                    best = best.min(t0.elapsed().as_secs_f64());
-                    std::hint::black_box(r);
-                }
-                best
-            }))
-        });
-        best.map_err(|p| internal(py, &panic_text(p.as_ref())))
+        best_wall_time(py, repeats, || sim.run(&cfg))
     }
 
     fn __repr__(&self) -> String {

@@ -7,6 +7,7 @@
 //!   20 ms; whatever stops it sets the batch's `cancel` flag, and [`raise_with_results`] raises
 //!   with every result (finished runs complete, the others partial) on the exception's
 //!   `results`.
+//! * [`best_wall_time`] times repeated runs for the benchmark helpers.
 
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
@@ -140,6 +141,35 @@ pub fn run_supervised<T: Send>(
         Ok(Err(e)) => Err(to_pyerr(py, &e)),
         Ok(Ok(r)) => Ok((r, py_err)),
     }
+}
+
+/// The shortest wall time (s) of `repeats` (1..=1000) calls of `run`, with the GIL released
+/// (the benchmark helpers).
+pub fn best_wall_time<R>(
+    py: Python<'_>,
+    repeats: i64,
+    run: impl Fn() -> R + Send + Sync,
+) -> PyResult<f64> {
+    if !(1..=1000).contains(&repeats) {
+        return Err(to_pyerr(
+            py,
+            &SimError::config("repeats", repeats, "must be between 1 and 1000"),
+        ));
+    }
+    py.detach(|| {
+        std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            let mut best = f64::INFINITY;
+            for _ in 0..repeats {
+                let t0 = std::time::Instant::now();
+                let r = run();
+                best = best.min(t0.elapsed().as_secs_f64());
+                // Dropped (the record freed) outside the timed part.
+                std::hint::black_box(r);
+            }
+            best
+        }))
+    })
+    .map_err(|p| internal(py, &panic_text(p.as_ref())))
 }
 
 /// How many runs of a batch were not interrupted (finished, or stopped by an error of their

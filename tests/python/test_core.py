@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 import stratotrack as st
+from stratotrack import _core
 
 
 @pytest.fixture(scope="module")
@@ -147,3 +148,14 @@ def test_bad_run_arguments():
         sim.run(t_final_s=1.0005, dt_s=1e-3)
     with pytest.raises(st.ConfigurationError, match="gains.delta"):
         st.Scenario(controller=st.AdaptiveGains(k_p=3, k_d=3, k_z=10, delta=0.1))
+
+
+def test_timing_helpers_time_runs_and_name_a_bad_repeat_count():
+    sim = st.Simulator(st.paper_scenario("A"))
+    assert 0.0 < sim._core.time_run(0.5, 1e-3, 100, 2) < 10.0
+    assert 0.0 < _core.time_run_adaptive(sim._core, 0.5, 0.1, 1e-6, 2) < 10.0
+    for bad in (0, 1001):
+        with pytest.raises(st.ConfigurationError, match="repeats = "):
+            sim._core.time_run(0.5, 1e-3, 100, bad)
+        with pytest.raises(st.ConfigurationError, match="repeats = "):
+            _core.time_run_adaptive(sim._core, 0.5, 0.1, 1e-6, bad)
