@@ -1,12 +1,19 @@
-//! Parsing of the configuration dict (built by `stratotrack.scenario.Scenario.to_config`) into
-//! the core [`Scenario`]. Every failure is a [`SimError::Config`] naming the dotted path of the
-//! offending entry (`plant.rho_kg_m3`, `controller.k_p`, ...), its value and why it is wrong.
+//! The scenario dict (built by `stratotrack.Scenario.to_config`) as derived configuration
+//! types, converted into the core [`Scenario`]. Shape and type are read by derived code
+//! ([`super::convert`]); ranges are checked where the core builds each value
+//! (`AirshipParams::validate`, the trajectories' constructors, `Scenario::validate`). Every
+//! failure is a [`SimError::Config`] naming the dotted path (`plant.rho_kg_m3`,
+//! `controller.k_p`, `trajectory.terms[0].omega_rad_s`), the value and why.
 
 use std::sync::Arc;
 
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
+use serde::Deserialize;
 
+use super::convert::{
+    from_py, reals, reason_error, tagged, vec3, Flag, Keyword, Real, TupleNames, Word,
+};
+use super::realism::{ActuatorsCfg, WindCfg, WIND_TUPLES};
 use crate::actuators::Actuators;
 use crate::control::{AdaptiveGains, CeDamping, CeGains, PidGains, PidMode};
 use crate::error::SimError;
@@ -16,321 +23,275 @@ use crate::reference::{AttitudeMode, Fourier, Helix, Line, Term, Trajectory};
 use crate::scenario::{ControllerConfig, InitialState, Limits, Scenario};
 use crate::{Vec3, Vec6, Vec8};
 
-fn join(path: &str, key: &str) -> String {
-    if path.is_empty() {
-        key.to_string()
-    } else {
-        format!("{path}.{key}")
-    }
-}
+/// Declare a configuration struct whose fields convert one by one (`Into`) into the core
+/// struct of the same field names.
+macro_rules! mirror {
+    ($(#[$m:meta])* $name:ident => $core:path { $($field:ident : $ty:ty),+ $(,)? }) => {
+        $(#[$m])*
+        #[derive(Deserialize)]
+        pub struct $name { $(pub $field: $ty),+ }
 
-fn repr(v: &Bound<'_, PyAny>) -> String {
-    v.repr()
-        .map(|r| r.to_string())
-        .unwrap_or_else(|_| "<unprintable>".into())
-}
-
-fn item<'py>(d: &Bound<'py, PyDict>, key: &str, path: &str) -> Result<Bound<'py, PyAny>, SimError> {
-    match d.get_item(key) {
-        Ok(Some(v)) => Ok(v),
-        Ok(None) => Err(SimError::config(
-            join(path, key),
-            "<missing>",
-            "is required",
-        )),
-        Err(e) => Err(SimError::config(join(path, key), "<error>", e.to_string())),
-    }
-}
-
-fn number(v: &Bound<'_, PyAny>, name: &str) -> Result<f64, SimError> {
-    if v.is_instance_of::<pyo3::types::PyString>() {
-        return Err(SimError::config(
-            name,
-            repr(v),
-            "must be a real number, not a string",
-        ));
-    }
-    v.extract::<f64>()
-        .map_err(|_| SimError::config(name, repr(v), "must be a real number"))
-}
-
-pub fn f64_at(d: &Bound<'_, PyDict>, key: &str, path: &str) -> Result<f64, SimError> {
-    number(&item(d, key, path)?, &join(path, key))
-}
-
-pub fn arr_at<const K: usize>(
-    d: &Bound<'_, PyDict>,
-    key: &str,
-    path: &str,
-) -> Result<[f64; K], SimError> {
-    let name = join(path, key);
-    let v = item(d, key, path)?;
-    let seq = seq(&v, &name, &format!("a sequence of {K} numbers"))?;
-    if seq.len() != K {
-        return Err(SimError::config(
-            &name,
-            repr(&v),
-            format!("must have exactly {K} entries, got {}", seq.len()),
-        ));
-    }
-    let mut out = [0.0; K];
-    for (i, x) in seq.iter().enumerate() {
-        out[i] = number(x, &format!("{name}[{i}]"))?;
-    }
-    Ok(out)
-}
-
-fn dict_at<'py>(
-    d: &Bound<'py, PyDict>,
-    key: &str,
-    path: &str,
-) -> Result<Bound<'py, PyDict>, SimError> {
-    let v = item(d, key, path)?;
-    v.cast_into::<PyDict>().map_err(|e| {
-        SimError::config(
-            join(path, key),
-            repr(e.into_inner().as_any()),
-            "must be a dict",
-        )
-    })
-}
-
-/// An optional sub-dict: absent or `None` is `None`.
-fn optional_dict<'py>(
-    d: &Bound<'py, PyDict>,
-    key: &str,
-) -> Result<Option<Bound<'py, PyDict>>, SimError> {
-    match d.get_item(key) {
-        Ok(None) => Ok(None),
-        Ok(Some(v)) if v.is_none() => Ok(None),
-        Ok(Some(_)) => dict_at(d, key, "").map(Some),
-        Err(e) => Err(SimError::config(key, "<error>", e.to_string())),
-    }
-}
-
-fn str_at(d: &Bound<'_, PyDict>, key: &str, path: &str) -> Result<String, SimError> {
-    let v = item(d, key, path)?;
-    v.extract::<String>()
-        .map_err(|_| SimError::config(join(path, key), repr(&v), "must be a string"))
-}
-
-fn bool_at(d: &Bound<'_, PyDict>, key: &str, path: &str) -> Result<bool, SimError> {
-    let v = item(d, key, path)?;
-    v.extract::<bool>()
-        .map_err(|_| SimError::config(join(path, key), repr(&v), "must be True or False"))
-}
-
-fn vec3(a: [f64; 3]) -> Vec3 {
-    Vec3::new(a[0], a[1], a[2])
-}
-
-/// Airship parameters (field names as in [`AirshipParams`]).
-pub fn airship(d: &Bound<'_, PyDict>, path: &str) -> Result<AirshipParams, SimError> {
-    let f = |k: &str| f64_at(d, k, path);
-    let p = AirshipParams {
-        mass_kg: f("mass_kg")?,
-        volume_m3: f("volume_m3")?,
-        rho_kg_m3: f("rho_kg_m3")?,
-        x_g_m: f("x_g_m")?,
-        z_g_m: f("z_g_m")?,
-        x_p_m: f("x_p_m")?,
-        y_p_m: f("y_p_m")?,
-        z_p_m: f("z_p_m")?,
-        i_x_kg_m2: f("i_x_kg_m2")?,
-        i_y_kg_m2: f("i_y_kg_m2")?,
-        i_z_kg_m2: f("i_z_kg_m2")?,
-        i_xz_kg_m2: f("i_xz_kg_m2")?,
-        xi_rad: f("xi_rad")?,
-        k: arr_at::<3>(d, "k", path)?,
-        c_l1: f("c_l1")?,
-        c_m: arr_at::<4>(d, "c_m", path)?,
-        c_n: arr_at::<4>(d, "c_n", path)?,
-        c_x: arr_at::<2>(d, "c_x", path)?,
-        c_y: arr_at::<4>(d, "c_y", path)?,
-        c_z: arr_at::<4>(d, "c_z", path)?,
-        g_m_s2: f("g_m_s2")?,
+        impl From<$name> for $core {
+            fn from(c: $name) -> Self {
+                Self { $($field: Conv::conv(c.$field)),+ }
+            }
+        }
     };
+}
+
+/// The conversions of the leaf types into the core's field types.
+trait Conv<T> {
+    fn conv(self) -> T;
+}
+impl Conv<f64> for Real {
+    fn conv(self) -> f64 {
+        self.0
+    }
+}
+impl<const K: usize> Conv<[f64; K]> for [Real; K] {
+    fn conv(self) -> [f64; K] {
+        reals(self)
+    }
+}
+impl Conv<Vec3> for [Real; 3] {
+    fn conv(self) -> Vec3 {
+        vec3(self)
+    }
+}
+impl Conv<Vec6> for [Real; 6] {
+    fn conv(self) -> Vec6 {
+        Vec6::from(reals(self))
+    }
+}
+impl<T> Conv<T> for Word<T> {
+    fn conv(self) -> T {
+        self.0
+    }
+}
+
+impl Keyword for PidMode {
+    fn parse_keyword(s: &str) -> Result<Self, SimError> {
+        PidMode::parse(s)
+    }
+}
+impl Keyword for CeDamping {
+    fn parse_keyword(s: &str) -> Result<Self, SimError> {
+        CeDamping::parse(s)
+    }
+}
+
+mirror! {
+    /// Airship parameters (field names as in [`AirshipParams`]).
+    AirshipCfg => AirshipParams {
+        mass_kg: Real, volume_m3: Real, rho_kg_m3: Real,
+        x_g_m: Real, z_g_m: Real, x_p_m: Real, y_p_m: Real, z_p_m: Real,
+        i_x_kg_m2: Real, i_y_kg_m2: Real, i_z_kg_m2: Real, i_xz_kg_m2: Real,
+        xi_rad: Real, k: [Real; 3], c_l1: Real, c_m: [Real; 4], c_n: [Real; 4],
+        c_x: [Real; 2], c_y: [Real; 4], c_z: [Real; 4], g_m_s2: Real,
+    }
+}
+
+mirror! { AdaptiveCfg => AdaptiveGains { k_p: Real, k_d: Real, k_z: Real, delta: Real } }
+mirror! { PidCfg => PidGains { k_p: [Real; 6], k_i: [Real; 6], k_d: [Real; 6], mode: Word<PidMode> } }
+mirror! {
+    CeCfg => CeGains { lambda_per_s: Real, k_s_per_s: Real, gamma_per_j: Real, damping: Word<CeDamping> }
+}
+mirror! {
+    InitialCfg => InitialState {
+        gamma_rad: [Real; 3], zeta_m: [Real; 3], omega_rad_s: [Real; 3], upsilon_m_s: [Real; 3],
+    }
+}
+mirror! {
+    LimitsCfg => Limits {
+        max_pitch_rad: Real, min_airspeed_m_s: Real, max_rate_rad_s: Real, max_speed_m_s: Real,
+        max_position_error_m: Real,
+    }
+}
+
+#[derive(Deserialize)]
+pub struct OpenLoopCfg {
+    pub u_trim: [Real; 6],
+}
+
+tagged! {
+    /// `controller`: `{"kind": "adaptive" | "pid" | "ce" | "open_loop", gains...}`.
+    pub enum ControllerCfg {
+        "adaptive" => Adaptive(AdaptiveCfg),
+        "pid" => Pid(PidCfg),
+        "ce" => Ce(CeCfg),
+        "open_loop" => OpenLoop(OpenLoopCfg),
+    }
+}
+
+impl From<ControllerCfg> for ControllerConfig {
+    fn from(c: ControllerCfg) -> Self {
+        match c {
+            ControllerCfg::Adaptive(g) => ControllerConfig::Adaptive(g.into()),
+            ControllerCfg::Pid(g) => ControllerConfig::Pid(g.into()),
+            ControllerCfg::Ce(g) => ControllerConfig::Ce(g.into()),
+            ControllerCfg::OpenLoop(g) => ControllerConfig::OpenLoop {
+                u_trim: g.u_trim.conv(),
+            },
+        }
+    }
+}
+
+#[derive(Deserialize)]
+pub struct HelixCfg {
+    radius_m: Real,
+    rate_rad_s: Real,
+    climb_m_s: Real,
+    center_m: [Real; 3],
+    phase_rad: Real,
+}
+
+#[derive(Deserialize)]
+pub struct LineCfg {
+    start_m: [Real; 3],
+    velocity_m_s: [Real; 3],
+}
+
+/// A Fourier term `(axis, amplitude_m, omega_rad_s, phase_rad)`.
+type TermCfg = (Axis, Real, Real, Real);
+
+#[derive(Deserialize)]
+pub struct FourierCfg {
+    offset_m: [Real; 3],
+    velocity_m_s: [Real; 3],
+    terms: Vec<TermCfg>,
+}
+
+tagged! {
+    /// `trajectory`: `{"kind": "helix" | "line" | "fourier", ...}`.
+    pub enum TrajectoryCfg {
+        "helix" => Helix(HelixCfg),
+        "line" => Line(LineCfg),
+        "fourier" => Fourier(FourierCfg),
+    }
+}
+
+/// An axis of NED: 0 (north), 1 (east) or 2 (down), given as a number.
+#[derive(Clone, Copy)]
+pub struct Axis(pub usize);
+
+impl<'de> Deserialize<'de> for Axis {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let Real(a) = Real::deserialize(d)?;
+        if a == 0.0 || a == 1.0 || a == 2.0 {
+            Ok(Axis(a as usize))
+        } else {
+            Err(reason_error("must be 0 (north), 1 (east) or 2 (down)"))
+        }
+    }
+}
+
+impl TrajectoryCfg {
+    fn build(self) -> Result<Arc<dyn Trajectory>, SimError> {
+        Ok(match self {
+            TrajectoryCfg::Helix(h) => Arc::new(Helix::new(
+                h.radius_m.0,
+                h.rate_rad_s.0,
+                h.climb_m_s.0,
+                vec3(h.center_m),
+                h.phase_rad.0,
+            )?),
+            TrajectoryCfg::Line(l) => Arc::new(Line::new(vec3(l.start_m), vec3(l.velocity_m_s))?),
+            TrajectoryCfg::Fourier(f) => {
+                if f.terms.len() > MAX_TERMS {
+                    return Err(SimError::config(
+                        "trajectory.terms",
+                        f.terms.len(),
+                        format!("at most {MAX_TERMS} terms"),
+                    ));
+                }
+                let terms = f
+                    .terms
+                    .iter()
+                    .map(|(axis, a, w, p)| Term {
+                        axis: axis.0,
+                        amplitude_m: a.0,
+                        omega_rad_s: w.0,
+                        phase_rad: p.0,
+                    })
+                    .collect();
+                Arc::new(Fourier::new(vec3(f.offset_m), vec3(f.velocity_m_s), terms)?)
+            }
+        })
+    }
+}
+
+/// `attitude_mode`.
+#[derive(Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum AttitudeCfg {
+    Frenet,
+    Level,
+    /// Level along the air-relative path velocity (the known mean wind; zero in still air).
+    Air,
+}
+
+/// The whole scenario dict.
+#[derive(Deserialize)]
+pub struct ScenarioCfg {
+    plant: AirshipCfg,
+    model: AirshipCfg,
+    trajectory: TrajectoryCfg,
+    attitude_mode: AttitudeCfg,
+    controller: ControllerCfg,
+    initial: InitialCfg,
+    theta_hat0: [Real; 8],
+    munk: Flag,
+    limits: LimitsCfg,
+    #[serde(default)]
+    actuators: Option<ActuatorsCfg>,
+    #[serde(default)]
+    wind: Option<WindCfg>,
+}
+
+/// Tuples named in the scenario dict's lists.
+const SCENARIO_TUPLES: TupleNames = &[
+    (
+        "trajectory.terms",
+        &["axis", "amplitude_m", "omega_rad_s", "phase_rad"],
+    ),
+    WIND_TUPLES[0],
+];
+
+/// Airship parameters read from `obj` (at `path`) and validated.
+pub fn airship(obj: &Bound<'_, PyAny>, path: &str) -> Result<AirshipParams, SimError> {
+    let p: AirshipParams = from_py::<AirshipCfg>(obj, path, &[])?.into();
     p.validate(path)?;
     Ok(p)
 }
 
-fn seq<'py>(
-    v: &Bound<'py, PyAny>,
-    name: &str,
-    what: &str,
-) -> Result<Vec<Bound<'py, PyAny>>, SimError> {
-    v.try_iter()
-        .and_then(|it| it.collect::<PyResult<Vec<_>>>())
-        .map_err(|_| SimError::config(name, repr(v), format!("must be {what}")))
-}
-
-/// `{"kind": "fourier", "offset_m", "velocity_m_s", "terms": [(axis, amplitude_m, omega_rad_s, phase_rad), ...]}`.
-fn fourier(d: &Bound<'_, PyDict>) -> Result<Arc<dyn Trajectory>, SimError> {
-    let path = "trajectory";
-    let v = item(d, "terms", path)?;
-    let items = seq(
-        &v,
-        "trajectory.terms",
-        "a sequence of (axis, amplitude_m, omega_rad_s, phase_rad)",
-    )?;
-    if items.len() > MAX_TERMS {
-        return Err(SimError::config(
-            "trajectory.terms",
-            items.len(),
-            format!("at most {MAX_TERMS} terms"),
-        ));
-    }
-    let mut terms = Vec::with_capacity(items.len());
-    for (k, t) in items.iter().enumerate() {
-        let name = format!("trajectory.terms[{k}]");
-        let parts = seq(t, &name, "(axis, amplitude_m, omega_rad_s, phase_rad)")?;
-        if parts.len() != 4 {
-            return Err(SimError::config(
-                &name,
-                repr(t),
-                "must have 4 entries: (axis, amplitude_m, omega_rad_s, phase_rad)",
-            ));
-        }
-        let axis = number(&parts[0], &format!("{name}.axis"))?;
-        if !(axis == 0.0 || axis == 1.0 || axis == 2.0) {
-            return Err(SimError::config(
-                format!("{name}.axis"),
-                axis,
-                "must be 0 (north), 1 (east) or 2 (down)",
-            ));
-        }
-        terms.push(Term {
-            axis: axis as usize,
-            amplitude_m: number(&parts[1], &format!("{name}.amplitude_m"))?,
-            omega_rad_s: number(&parts[2], &format!("{name}.omega_rad_s"))?,
-            phase_rad: number(&parts[3], &format!("{name}.phase_rad"))?,
-        });
-    }
-    Ok(Arc::new(Fourier::new(
-        vec3(arr_at::<3>(d, "offset_m", path)?),
-        vec3(arr_at::<3>(d, "velocity_m_s", path)?),
-        terms,
-    )?))
-}
-
-fn trajectory(d: &Bound<'_, PyDict>) -> Result<Arc<dyn Trajectory>, SimError> {
-    let path = "trajectory";
-    match str_at(d, "kind", path)?.as_str() {
-        "helix" => Ok(Arc::new(Helix::new(
-            f64_at(d, "radius_m", path)?,
-            f64_at(d, "rate_rad_s", path)?,
-            f64_at(d, "climb_m_s", path)?,
-            vec3(arr_at::<3>(d, "center_m", path)?),
-            f64_at(d, "phase_rad", path)?,
-        )?)),
-        "line" => Ok(Arc::new(Line::new(
-            vec3(arr_at::<3>(d, "start_m", path)?),
-            vec3(arr_at::<3>(d, "velocity_m_s", path)?),
-        )?)),
-        "fourier" => fourier(d),
-        other => Err(SimError::config(
-            "trajectory.kind",
-            format!("{other:?}"),
-            "must be \"helix\", \"line\" or \"fourier\"",
-        )),
-    }
-}
-
-fn controller(d: &Bound<'_, PyDict>) -> Result<ControllerConfig, SimError> {
-    let path = "controller";
-    match str_at(d, "kind", path)?.as_str() {
-        "adaptive" => Ok(ControllerConfig::Adaptive(AdaptiveGains {
-            k_p: f64_at(d, "k_p", path)?,
-            k_d: f64_at(d, "k_d", path)?,
-            k_z: f64_at(d, "k_z", path)?,
-            delta: f64_at(d, "delta", path)?,
-        })),
-        "pid" => Ok(ControllerConfig::Pid(PidGains {
-            k_p: Vec6::from(arr_at::<6>(d, "k_p", path)?),
-            k_i: Vec6::from(arr_at::<6>(d, "k_i", path)?),
-            k_d: Vec6::from(arr_at::<6>(d, "k_d", path)?),
-            mode: PidMode::parse(&str_at(d, "mode", path)?).map_err(|e| match e {
-                SimError::Config { value, reason, .. } => SimError::Config {
-                    param: "controller.mode".into(),
-                    value,
-                    reason,
-                },
-                other => other,
-            })?,
-        })),
-        "ce" => Ok(ControllerConfig::Ce(CeGains {
-            lambda_per_s: f64_at(d, "lambda_per_s", path)?,
-            k_s_per_s: f64_at(d, "k_s_per_s", path)?,
-            gamma_per_j: f64_at(d, "gamma_per_j", path)?,
-            damping: CeDamping::parse(&str_at(d, "damping", path)?).map_err(|e| match e {
-                SimError::Config { value, reason, .. } => SimError::Config {
-                    param: "controller.damping".into(),
-                    value,
-                    reason,
-                },
-                other => other,
-            })?,
-        })),
-        "open_loop" => Ok(ControllerConfig::OpenLoop {
-            u_trim: Vec6::from(arr_at::<6>(d, "u_trim", path)?),
-        }),
-        other => Err(SimError::config(
-            "controller.kind",
-            format!("{other:?}"),
-            "must be \"adaptive\", \"pid\", \"ce\" or \"open_loop\"",
-        )),
-    }
-}
-
-/// The whole scenario.
-pub fn scenario(d: &Bound<'_, PyDict>) -> Result<Scenario, SimError> {
-    let plant = airship(&dict_at(d, "plant", "")?, "plant")?;
-    let model = airship(&dict_at(d, "model", "")?, "model")?;
-    let wind = optional_dict(d, "wind")?
-        .map(|w| super::realism::wind(&w))
-        .transpose()?;
-    let attitude_mode = match str_at(d, "attitude_mode", "")?.as_str() {
-        "frenet" => AttitudeMode::Frenet,
-        "level" => AttitudeMode::Level,
-        // Level along the air-relative path velocity: the known mean wind (zero in still air).
-        "air" => AttitudeMode::Air {
+/// The whole scenario, validated.
+pub fn scenario(obj: &Bound<'_, PyAny>) -> Result<Scenario, SimError> {
+    let cfg: ScenarioCfg = from_py(obj, "", SCENARIO_TUPLES)?;
+    let plant: AirshipParams = cfg.plant.into();
+    plant.validate("plant")?;
+    let model: AirshipParams = cfg.model.into();
+    model.validate("model")?;
+    let wind = cfg.wind.map(WindCfg::build).transpose()?;
+    let attitude_mode = match cfg.attitude_mode {
+        AttitudeCfg::Frenet => AttitudeMode::Frenet,
+        AttitudeCfg::Level => AttitudeMode::Level,
+        AttitudeCfg::Air => AttitudeMode::Air {
             w_mean_m_s: wind.as_ref().map_or_else(Vec3::zeros, |w| w.mean_m_s()),
         },
-        other => {
-            return Err(SimError::config(
-                "attitude_mode",
-                format!("{other:?}"),
-                "must be \"frenet\", \"level\" or \"air\"",
-            ))
-        }
-    };
-    let ini = dict_at(d, "initial", "")?;
-    let initial = InitialState {
-        gamma_rad: vec3(arr_at::<3>(&ini, "gamma_rad", "initial")?),
-        zeta_m: vec3(arr_at::<3>(&ini, "zeta_m", "initial")?),
-        omega_rad_s: vec3(arr_at::<3>(&ini, "omega_rad_s", "initial")?),
-        upsilon_m_s: vec3(arr_at::<3>(&ini, "upsilon_m_s", "initial")?),
-    };
-    let lim = dict_at(d, "limits", "")?;
-    let limits = Limits {
-        max_pitch_rad: f64_at(&lim, "max_pitch_rad", "limits")?,
-        min_airspeed_m_s: f64_at(&lim, "min_airspeed_m_s", "limits")?,
-        max_rate_rad_s: f64_at(&lim, "max_rate_rad_s", "limits")?,
-        max_speed_m_s: f64_at(&lim, "max_speed_m_s", "limits")?,
-        max_position_error_m: f64_at(&lim, "max_position_error_m", "limits")?,
     };
     let scn = Scenario {
         plant,
         model,
-        trajectory: trajectory(&dict_at(d, "trajectory", "")?)?,
+        trajectory: cfg.trajectory.build()?,
         attitude_mode,
-        controller: controller(&dict_at(d, "controller", "")?)?,
-        initial,
-        theta_hat0: Vec8::from(arr_at::<8>(d, "theta_hat0", "")?),
-        munk: bool_at(d, "munk", "")?,
-        limits,
-        actuators: optional_dict(d, "actuators")?
-            .map(|a| Actuators::new(super::realism::actuators(&a)?))
+        controller: cfg.controller.into(),
+        initial: cfg.initial.into(),
+        theta_hat0: Vec8::from(reals(cfg.theta_hat0)),
+        munk: cfg.munk.0,
+        limits: cfg.limits.into(),
+        actuators: cfg
+            .actuators
+            .map(|a| Actuators::new(a.build()?))
             .transpose()?,
         wind,
     };

@@ -1,8 +1,8 @@
 //! Python binding (`stratotrack._core`), compiled only with the `python` feature.
 //!
 //! A thin layer: configuration dicts built by the Python package (`stratotrack.scenario`) are
-//! parsed into the core's [`Scenario`](crate::scenario::Scenario) with errors naming the
-//! parameter; runs execute with the GIL released; results come back as numpy arrays; core
+//! read by derived code ([`convert`]: serde through `pythonize`) into the core's
+//! [`Scenario`](crate::scenario::Scenario) with errors naming the dotted path of the parameter; runs execute with the GIL released; results come back as numpy arrays; core
 //! errors map by variant to the exceptions of `stratotrack.errors`. No Rust panic crosses the
 //! boundary: every entry point runs inside `catch_unwind` and turns a panic into
 //! `stratotrack.errors.InternalError`.
@@ -10,6 +10,7 @@
 mod adaptive;
 mod cancel;
 mod config;
+mod convert;
 mod errors;
 mod realism;
 mod simulator;
@@ -74,7 +75,7 @@ mod _core {
 
     /// The true parameter vector theta of an airship parameter dict.
     #[pyfunction]
-    fn theta_of(params: &Bound<'_, pyo3::types::PyDict>) -> PyResult<Vec<f64>> {
+    fn theta_of(params: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
         let p = super::config::airship(params, "plant")
             .map_err(|e| super::errors::to_pyerr(params.py(), &e))?;
         Ok(p.theta().as_slice().to_vec())

@@ -151,7 +151,7 @@ fn t0_pyerr(py: Python<'_>, e: SimError) -> PyErr {
 impl PySimulator {
     /// Build from a configuration dict (see `stratotrack.Scenario.to_config`).
     #[new]
-    fn new(py: Python<'_>, config: &Bound<'_, PyDict>) -> PyResult<Self> {
+    fn new(py: Python<'_>, config: &Bound<'_, PyAny>) -> PyResult<Self> {
         let scn = catch_unwind(AssertUnwindSafe(|| super::config::scenario(config)))
             .map_err(|p| internal(py, &panic_text(p.as_ref())))?
             .map_err(|e| to_pyerr(py, &e))?;
