@@ -13,6 +13,7 @@ mod config;
 mod convert;
 mod errors;
 mod realism;
+mod run;
 mod simulator;
 mod supervise;
 
@@ -24,6 +25,8 @@ mod _core {
     use super::adaptive::{default_atol, run_adaptive, run_batch_adaptive, time_run_adaptive};
     #[pymodule_export]
     use super::realism::{check_actuators, dryden_sinusoids, wind_eval};
+    #[pymodule_export]
+    use super::run::{run, time_run};
     #[pymodule_export]
     use super::simulator::{run_batch, PySimulator};
 
