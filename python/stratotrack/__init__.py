@@ -11,7 +11,8 @@ Quick start::
     res.plot()
 """
 
-from . import controllers, errors
+from . import controllers
+from . import errors
 from ._core import __version__, cancel_runs
 from .errors import (
     ConfigurationError,
@@ -22,9 +23,9 @@ from .errors import (
     StratotrackError,
     TrajectoryError,
 )
-from .result import ACTUATOR_LABELS, RATE_LABELS, STATE_LABELS, U_LABELS, SimulationResult
-from .controllers import CONTROLLER_TYPES, ControllerGains, OpenLoop
-from .scenario import (
+from .results.result import ACTUATOR_LABELS, RATE_LABELS, STATE_LABELS, U_LABELS, SimulationResult
+from .config.controllers import CONTROLLER_TYPES, ControllerGains, OpenLoop
+from .config.scenario import (
     PAPER_THETA_HAT0,
     PID_MODES,
     THETA_LABELS,
@@ -41,13 +42,26 @@ from .scenario import (
     circle,
     paper_scenario,
 )
-from .simulator import DEFAULT_DT_S, Simulator
-from .stratosphere import STRATOSPHERE_GAINS, stratosphere_scenario
-from .realism import ADAPT_MODES, Actuators, Dryden, Wind, WindSinusoids
-from .integrators import RK4, Adaptive
-from .batch import DEFAULT_SPREAD, monte_carlo, run_batch
+from .run.simulator import DEFAULT_DT_S, Simulator
+from .config.stratosphere import STRATOSPHERE_GAINS, stratosphere_scenario
+from .config.realism import ADAPT_MODES, Actuators, Dryden, Wind, WindSinusoids
+from .run.integrators import RK4, Adaptive
+from .run.batch import DEFAULT_SPREAD, monte_carlo, run_batch
 from .study import StudyPlan, load_scenario, run_study, sweep
 from .study.spec import Study, load_study
+
+#: The module paths of the flat layout, importable for one more release (each warns).
+_OLD_MODULES = frozenset({"scenario", "realism", "stratosphere", "simulator", "batch", "integrators", "result",
+                          "plotting", "realism_plots", "paper", "report", "stratosphere_study"})
+
+
+def __getattr__(name: str):
+    """``stratotrack.paper``, ``stratotrack.batch``, ...: the deprecated old module paths, loaded on use."""
+    if name in _OLD_MODULES:
+        import importlib
+
+        return importlib.import_module(f"{__name__}.{name}")
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 __all__ = [
     "__version__",

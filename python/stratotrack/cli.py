@@ -25,7 +25,7 @@ __all__ = ["main", "build_parser"]
 
 def build_parser() -> argparse.ArgumentParser:
     from . import __version__
-    from .paper import CASES, DEFAULT_RECORD_DT_S
+    from .experiments.paper import CASES, DEFAULT_RECORD_DT_S
 
     parser = argparse.ArgumentParser(
         prog="stratotrack",
@@ -59,7 +59,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="processes drawing the figures in parallel (default: 1)")
     p.add_argument("--no-progress", action="store_true", help="no progress bars")
     p.add_argument("-q", "--quiet", action="store_true", help="print nothing but errors")
-    from .study.cli import add_subcommands
+    from .cli_study import add_subcommands
 
     add_subcommands(sub)
     return parser
@@ -93,9 +93,9 @@ def _option_error(e: Any, args: argparse.Namespace) -> str:
 
 def _check_run_options(args: argparse.Namespace) -> Optional[str]:
     """The run options as the simulator will see them, before anything runs."""
-    from ._runargs import check_memory, check_run_args
+    from .run.args import check_memory, check_run_args
     from .errors import ConfigurationError
-    from .paper import CASES, record_every_for
+    from .experiments.paper import CASES, record_every_for
 
     try:
         record_every = record_every_for(args.dt, args.record_dt)
@@ -133,7 +133,7 @@ def _check_out_dir(out: str) -> Optional[str]:
 
 def _paper(args) -> int:
     from .errors import ConfigurationError
-    from .paper import reproduce
+    from .experiments.paper import reproduce
 
     problem = _check_run_options(args) or _check_out_dir(args.out)
     if problem is not None:
@@ -154,7 +154,7 @@ def _paper(args) -> int:
     try:
         integrator = None
         if args.integrator != "rk4":  # "adaptive"
-            from .integrators import Adaptive
+            from .run.integrators import Adaptive
 
             integrator = Adaptive(rtol=args.rtol, record_dt_s=args.record_dt)
         summary = reproduce(args.out, t_final_s=args.t_final, dt_s=args.dt, record_dt_s=args.record_dt,
@@ -194,7 +194,7 @@ def main(argv: Optional[List[str]] = None) -> int:
             parser.error("--t-final, --dt and --record-dt must be positive")
         return _paper(args)
     if args.command in ("run", "study"):
-        from .study.cli import dispatch
+        from .cli_study import dispatch
 
         return dispatch(args)
     parser.print_help()

@@ -21,7 +21,9 @@ import numpy as np
 import pytest
 
 import stratotrack as st
-from stratotrack import _core, _runargs, cli
+from stratotrack import _core, cli
+from stratotrack.run import args as _runargs
+from stratotrack.run import batch
 
 PAPER = st.paper_scenario("A")
 
@@ -65,10 +67,10 @@ def test_monte_carlo_huge_n_is_refused_at_once():
             print(e)
     """, timeout=60)
     assert r.stdout.startswith("ok n"), (r.stdout, r.stderr)
-    assert str(st.batch.MAX_MONTE_CARLO_N) in r.stdout and "held in memory" in r.stdout
+    assert str(batch.MAX_MONTE_CARLO_N) in r.stdout and "held in memory" in r.stdout
 
 
-@pytest.mark.parametrize("n", [st.batch.MAX_MONTE_CARLO_N + 1, -1, 2.0, True, np.bool_(True), "3", None])
+@pytest.mark.parametrize("n", [batch.MAX_MONTE_CARLO_N + 1, -1, 2.0, True, np.bool_(True), "3", None])
 def test_monte_carlo_n_must_be_a_bounded_integer(n):
     with pytest.raises(st.ConfigurationError) as info:
         st.monte_carlo(PAPER, n=n)
@@ -77,7 +79,7 @@ def test_monte_carlo_n_must_be_a_bounded_integer(n):
 
 def test_monte_carlo_at_the_bound_is_accepted_quickly():
     assert len(st.monte_carlo(PAPER, n=0)) == 0
-    assert st.batch.MAX_MONTE_CARLO_N == 100_000
+    assert batch.MAX_MONTE_CARLO_N == 100_000
 
 
 # --------------------------------------------------------------------------- memory
@@ -455,7 +457,7 @@ def _cli(argv, capsys):
 
 
 def test_cli_out_is_checked_before_simulating(tmp_path, capsys, monkeypatch):
-    from stratotrack import paper
+    from stratotrack.experiments import paper
 
     def no_run(*a, **k):  # pragma: no cover - reached only on a faulty version
         raise AssertionError("simulated before checking --out")

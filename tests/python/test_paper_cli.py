@@ -16,8 +16,9 @@ import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 
 import stratotrack as st  # noqa: E402
-from stratotrack import cli, paper  # noqa: E402
-from stratotrack.result import ACTUATOR_LABELS  # noqa: E402
+from stratotrack import cli  # noqa: E402
+from stratotrack.experiments import paper  # noqa: E402
+from stratotrack.results.result import ACTUATOR_LABELS  # noqa: E402
 
 EXPECTED_STEMS = [
     "fig02_path_3d_A", "fig03_attitude_errors_A", "fig04_position_errors_A", "fig05_estimates_1-3_A",
@@ -287,7 +288,7 @@ def test_summary_energy_is_far_from_the_paper(full_summary):
 def test_progress_bars_reach_the_end_and_close(capsys):
     """The default CLI path (progress bars on): a completed case's bar reaches 100 %, and no
     bar is left unterminated when a case stops early (the literal PID diverges)."""
-    from stratotrack import paper
+    from stratotrack.experiments import paper
 
     runs = paper.run_cases(t_final_s=1.0, cases=["adaptive-A", "pid-actuator"], progress=True)
     err = capsys.readouterr().err

@@ -11,7 +11,7 @@ import pytest  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 
 import stratotrack as st  # noqa: E402
-from stratotrack import plotting  # noqa: E402
+from stratotrack.plot import figures as plotting  # noqa: E402
 
 
 @pytest.fixture(scope="module")

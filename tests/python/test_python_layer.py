@@ -13,7 +13,8 @@ import numpy as np
 import pytest
 
 import stratotrack as st
-from stratotrack import _core, controllers, scenario
+from stratotrack import _core, controllers
+from stratotrack.config import scenario
 
 PKG = Path(st.__file__).resolve().parent
 

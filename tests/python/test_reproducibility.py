@@ -16,7 +16,7 @@ import pandas as pd
 import pytest
 
 import stratotrack as st
-from stratotrack.result import ARRAY_NAMES
+from stratotrack.results.result import ARRAY_NAMES
 
 T_FINAL, DT, EVERY = 5.0, 1e-3, 50
 

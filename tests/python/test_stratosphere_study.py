@@ -10,7 +10,7 @@ import pytest
 
 import stratotrack as st
 from stratotrack.cli import main
-from stratotrack.stratosphere_study import CONFIGURATIONS, run_metrics
+from stratotrack.experiments.stratosphere_study import CONFIGURATIONS, run_metrics
 
 DT_S = 0.02
 
@@ -92,7 +92,7 @@ def test_realism_plot_helpers_return_figures_and_draw_on_given_axes():
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from stratotrack.realism_plots import (plot_actuator_limits, plot_air_data, plot_error_norms,
+    from stratotrack.plot.realism_figures import (plot_actuator_limits, plot_air_data, plot_error_norms,
                                            plot_estimate_ratios, plot_ground_track)
 
     res = _direct("ii", True, True, 10.0, record_every=25)

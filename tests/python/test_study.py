@@ -172,7 +172,7 @@ def test_dataset_round_trips_through_netcdf(tmp_path):
 def test_plots_return_figures_and_draw_into_given_axes():
     import matplotlib.pyplot as plt
 
-    from stratotrack.study import plots
+    from stratotrack.plot import study_figures as plots
 
     ds = _bad_sweep().run(t_final_s=1.0, record_every=100)
     fig = plots.plot_heatmap(ds, "peak_u")

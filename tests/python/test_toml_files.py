@@ -11,8 +11,9 @@ from typing import Optional, Tuple, Union
 import pytest
 
 import stratotrack as st
-from stratotrack.study import codec, tomlw
-from stratotrack.study.files import loads_scenario, scenario_to_toml
+from stratotrack.config import codec
+from stratotrack.config import toml_writer as tomlw
+from stratotrack.config.toml_files import loads_scenario, scenario_to_toml
 from stratotrack.study.spec import MonteCarloSpec, RunSettings, Study, loads_study
 
 tomllib = pytest.importorskip("tomllib")

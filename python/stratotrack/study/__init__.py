@@ -10,8 +10,8 @@ and scenario and study files (TOML). See ``docs/scaling.md``.
 ``xarray`` (and ``dask[distributed]`` for ``client=``) come with ``pip install "stratotrack[scale]"``.
 """
 
-from .codec import kind_of, register_kind
-from .files import load_scenario, loads_scenario, scenario_to_toml
+from ..config.codec import kind_of, register_kind
+from ..config.toml_files import load_scenario, loads_scenario, scenario_to_toml
 from .metrics import Metric, MetricSettings, register_metric, registered_metrics
 from .plan import StudyPlan, runs, sweep
 from .runner import DEFAULT_CHUNK_SIZE, run_study

@@ -17,9 +17,9 @@ from dataclasses import dataclass, field
 from typing import Any, Dict, List, Mapping, Optional, Sequence, Union
 
 from ..errors import ConfigurationError
-from ..scenario import Scenario
-from .codec import config_error, convert
-from .paths import flatten, resolve, set_paths
+from ..config.scenario import Scenario
+from ..config.codec import config_error, convert
+from ..config.paths import flatten, resolve, set_paths
 
 __all__ = ["StudyPlan", "sweep", "runs", "check_axes"]
 

@@ -26,9 +26,9 @@ from typing import Any, Callable, Dict, List, Optional, Sequence, Union
 import numpy as np
 
 from ..errors import ConfigurationError
-from ..result import STATE_LABELS, U_LABELS
-from ..scenario import Scenario
-from ..simulator import DEFAULT_DT_S, _check_run_args
+from ..results.result import STATE_LABELS, U_LABELS
+from ..config.scenario import Scenario
+from ..run.simulator import DEFAULT_DT_S, _check_run_args
 from .metrics import STATUS_OK, MetricSettings, extract, registered_metrics
 from .plan import StudyPlan, runs
 
@@ -46,7 +46,7 @@ def _run_chunk(scenarios: Sequence[Any], t_final_s: float, dt_s: float, record_e
                threads: Optional[int], settings: MetricSettings, traces_every: Optional[int]) -> List[Dict[str, Any]]:
     """One batch: the metrics (and thinned traces) of each run, in order. Never raises for a
     failing run."""
-    from ..batch import run_batch
+    from ..run.batch import run_batch
 
     out = []
     for res in run_batch(list(scenarios), t_final_s, dt_s, record_every, threads=threads):
@@ -61,7 +61,7 @@ def _run_chunk(scenarios: Sequence[Any], t_final_s: float, dt_s: float, record_e
 
 def _progress(progress: Progress, label: str):
     if progress is True:
-        from .._progress import ProgressBar
+        from ..run.progress import ProgressBar
 
         return ProgressBar(label)
     if progress is None or progress is False:
@@ -167,7 +167,7 @@ def _dataset(plan: StudyPlan, rows: List[Optional[Dict[str, Any]]], settings: Me
     import xarray as xr
 
     from .. import __version__
-    from .files import scenario_to_toml
+    from ..config.toml_files import scenario_to_toml
 
     n = len(plan.scenarios)
     shape = plan.shape

@@ -37,12 +37,12 @@ import re
 from dataclasses import dataclass, field
 from typing import Any, Dict, Optional, Tuple
 
-from ..batch import DEFAULT_SPREAD, monte_carlo
+from ..run.batch import DEFAULT_SPREAD, monte_carlo
 from ..errors import ConfigurationError
-from ..scenario import Scenario
-from . import tomlw
-from .codec import config_error, from_data, to_data
-from .files import _read, _with_source, key_locator, load_scenario, parse_toml, scenario_data
+from ..config.scenario import Scenario
+from ..config import toml_writer as tomlw
+from ..config.codec import config_error, from_data, to_data
+from ..config.toml_files import _read, _with_source, key_locator, load_scenario, parse_toml, scenario_data
 from .metrics import MetricSettings
 from .plan import StudyPlan, check_axes, runs, sweep
 from .runner import DEFAULT_CHUNK_SIZE

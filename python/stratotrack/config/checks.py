@@ -13,7 +13,7 @@ from typing import Any, Iterable, Sequence, Tuple
 
 import numpy as np
 
-from .errors import ConfigurationError
+from ..errors import ConfigurationError
 
 __all__ = ["_repr", "_err", "_real", "_vec", "_coerce"]
 

@@ -1,0 +1,197 @@
+"""Controller configurations: one frozen dataclass per controller kind, and their registry.
+
+The *type* of ``Scenario.controller`` is the controller kind: code that must know what a
+controller does asks its class (``controller.estimates_theta``, ``controller.describe()``,
+``controller.label()``), never compares a kind string.
+
+Adding a controller kind is a local change:
+
+1. a frozen dataclass here that subclasses :class:`ControllerGains`: its fields (checked in
+   ``__post_init__`` with the ``_checks`` helpers), the class attributes ``kind`` (the key the
+   Rust core's configuration parser reads, ``rust/python/config.rs``) and
+   ``estimates_theta``, and the methods ``to_config()``, ``describe()`` and ``label()``;
+2. its entry in :data:`CONTROLLER_TYPES` (and the export in ``stratotrack/__init__.py``).
+
+``Scenario``, the plots, the paper summary and the CLI need no change.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, ClassVar, Dict, Tuple, Type
+
+from .checks import _coerce, _err
+
+__all__ = [
+    "ControllerGains",
+    "AdaptiveGains",
+    "PidGains",
+    "CEGains",
+    "OpenLoop",
+    "PID_MODES",
+    "CE_DAMPINGS",
+    "CONTROLLER_TYPES",
+    "CONTROLLERS",
+]
+
+PID_MODES: Tuple[str, ...] = ("actuator", "force", "acceleration")
+CE_DAMPINGS: Tuple[str, ...] = ("inertial", "diagonal")
+
+
+class ControllerGains:
+    """Base class of the controller configurations (not instantiated itself)."""
+
+    #: Key of the controller in the core's configuration dict (``{"kind": ...}``).
+    kind: ClassVar[str]
+    #: Whether the controller adapts a parameter estimate (``theta_est`` moves); a controller
+    #: that does not holds the nominal ``theta_hat0``.
+    estimates_theta: ClassVar[bool]
+
+    def to_config(self) -> Dict[str, Any]:
+        """The plain dict the Rust core reads (with ``"kind"``)."""
+        raise NotImplementedError
+
+    def describe(self) -> Dict[str, Any]:
+        """JSON-ready description: ``kind``, ``adaptive`` (= ``estimates_theta``), ``label``
+        and the gains."""
+        raise NotImplementedError
+
+    def label(self, math: bool = False) -> str:
+        """One-line description of the controller and its gains (``math``: matplotlib
+        mathtext symbols, for figure titles)."""
+        raise NotImplementedError
+
+
+@dataclass(frozen=True)
+class AdaptiveGains(ControllerGains):
+    """Gains of the immersion-and-invariance adaptive controller (docs/model.md section 6):
+    ``k_p, k_d, k_z > 0``, ``delta >= 1/k_d`` and ``k_z^2 - k_z k_d + k_p != 0``.
+    Defaults: the paper's set A."""
+
+    kind: ClassVar[str] = "adaptive"
+    estimates_theta: ClassVar[bool] = True
+
+    k_p: float = 3.0
+    k_d: float = 3.0
+    k_z: float = 10.0
+    delta: float = 100.0
+
+    def __post_init__(self) -> None:
+        _coerce(self, "gains", ("k_p", "k_d", "k_z", "delta"))
+
+    def to_config(self) -> Dict[str, Any]:
+        return {"kind": self.kind, "k_p": self.k_p, "k_d": self.k_d, "k_z": self.k_z, "delta": self.delta}
+
+    def describe(self) -> Dict[str, Any]:
+        return {"kind": self.kind, "adaptive": self.estimates_theta, "label": self.label(),
+                "k_p": self.k_p, "k_d": self.k_d, "k_z": self.k_z, "delta": self.delta}
+
+    def label(self, math: bool = False) -> str:
+        if math:
+            return rf"$k_p$ = {self.k_p:g}, $k_d$ = {self.k_d:g}, $k_z$ = {self.k_z:g}, $\delta$ = {self.delta:g}"
+        return f"adaptive, k_p = {self.k_p:g}, k_d = {self.k_d:g}, k_z = {self.k_z:g}, delta = {self.delta:g}"
+
+
+@dataclass(frozen=True)
+class PidGains(ControllerGains):
+    """PID baseline (docs/model.md section 7), diagonal gains (attitude block first), the
+    paper's values.
+
+    ``mode`` says how u_pid drives the airship: ``"actuator"`` (u = u_pid, the paper read
+    literally), ``"force"`` (body wrench ``R^T u_pid``) or ``"acceleration"`` (computed torque
+    with the nominal parameters thetahat(0); the default, and the mode that converges)."""
+
+    kind: ClassVar[str] = "pid"
+    estimates_theta: ClassVar[bool] = False
+
+    k_p: Tuple[float, ...] = (15.0, 15.0, 15.0, 2.4, 2.4, 2.4)
+    k_i: Tuple[float, ...] = (7.2, 7.2, 7.2, 5.6, 5.6, 5.6)
+    k_d: Tuple[float, ...] = (212.0, 212.0, 212.0, 16.0, 16.0, 16.0)
+    mode: str = "acceleration"
+
+    def __post_init__(self) -> None:
+        _coerce(self, "pid", (), (("k_p", 6), ("k_i", 6), ("k_d", 6)))
+        if not isinstance(self.mode, str) or self.mode not in PID_MODES:
+            raise _err("controller.mode", self.mode, f"must be one of {PID_MODES}")
+
+    def to_config(self) -> Dict[str, Any]:
+        return {"kind": self.kind, "k_p": self.k_p, "k_i": self.k_i, "k_d": self.k_d, "mode": self.mode}
+
+    def describe(self) -> Dict[str, Any]:
+        return {"kind": self.kind, "adaptive": self.estimates_theta, "label": self.label(), "mode": self.mode,
+                "K_p": list(self.k_p), "K_i": list(self.k_i), "K_d": list(self.k_d)}
+
+    def label(self, math: bool = False) -> str:
+        return f"PID, output mode '{self.mode}'" if math else f"PID, output mode `{self.mode}`"
+
+
+@dataclass(frozen=True)
+class CEGains(ControllerGains):
+    """Certainty-equivalence (Slotine-Li) adaptive baseline (docs/model.md section 13).
+
+    Sliding variable ``s = z2 + lambda_per_s z1``; control ``tau = -W thetahat - K s`` and
+    adaptive law ``thetahat_dot = Gamma W^T s`` with ``Gamma = gamma_per_j diag(thetahat(0))^2``;
+    ``lambda_per_s > 0`` and ``k_s_per_s > 0`` in 1/s, ``gamma_per_j >= 0`` in 1/J (0: no
+    adaptation). ``damping``: ``"inertial"`` (``K = k_s_per_s P^T M(thetahat(0)) P``, s decays at
+    about k_s on every axis) or ``"diagonal"`` (``K = k_s_per_s diag(M(thetahat(0)))``).
+    Defaults: the gains chosen by the tuning protocol of ``docs/comparison.md``."""
+
+    kind: ClassVar[str] = "ce"
+    estimates_theta: ClassVar[bool] = True
+
+    lambda_per_s: float = 1.5
+    k_s_per_s: float = 2.0
+    gamma_per_j: float = 1e-12
+    damping: str = "inertial"
+
+    def __post_init__(self) -> None:
+        _coerce(self, "gains", ("lambda_per_s", "k_s_per_s", "gamma_per_j"))
+        if not isinstance(self.damping, str) or self.damping not in CE_DAMPINGS:
+            raise _err("controller.damping", self.damping, f"must be one of {CE_DAMPINGS}")
+
+    def to_config(self) -> Dict[str, Any]:
+        return {"kind": self.kind, "lambda_per_s": self.lambda_per_s, "k_s_per_s": self.k_s_per_s,
+                "gamma_per_j": self.gamma_per_j, "damping": self.damping}
+
+    def describe(self) -> Dict[str, Any]:
+        return {"kind": self.kind, "adaptive": self.estimates_theta, "label": self.label(),
+                "lambda_per_s": self.lambda_per_s, "k_s_per_s": self.k_s_per_s,
+                "gamma_per_j": self.gamma_per_j, "damping": self.damping}
+
+    def label(self, math: bool = False) -> str:
+        if math:
+            return (rf"certainty equivalence, $\lambda$ = {self.lambda_per_s:g}/s, $k_s$ = {self.k_s_per_s:g}/s, "
+                    rf"$\gamma$ = {self.gamma_per_j:g}/J, {self.damping} K")
+        return (f"certainty equivalence (Slotine-Li), lambda = {self.lambda_per_s:g}/s, "
+                f"k_s = {self.k_s_per_s:g}/s, gamma = {self.gamma_per_j:g}/J, {self.damping} K")
+
+
+@dataclass(frozen=True)
+class OpenLoop(ControllerGains):
+    """The open loop (docs/model.md section 3.6): the input vector held at ``u_trim``
+    (``[F_1 cos mu_1, F_2 cos mu_2, F_1 sin mu_1, F_2 sin mu_2, delta_R, delta_E]``, N and rad;
+    zero: the passive airship)."""
+
+    kind: ClassVar[str] = "open_loop"
+    estimates_theta: ClassVar[bool] = False
+
+    u_trim: Tuple[float, ...] = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+
+    def __post_init__(self) -> None:
+        _coerce(self, "open_loop", (), (("u_trim", 6),))
+
+    def to_config(self) -> Dict[str, Any]:
+        return {"kind": self.kind, "u_trim": self.u_trim}
+
+    def describe(self) -> Dict[str, Any]:
+        return {"kind": self.kind, "adaptive": self.estimates_theta, "label": self.label(),
+                "u_trim": list(self.u_trim)}
+
+    def label(self, math: bool = False) -> str:
+        return f"open loop, u = {list(self.u_trim)}"
+
+
+#: The registry: every controller kind a Scenario accepts.
+CONTROLLER_TYPES: Tuple[Type[ControllerGains], ...] = (AdaptiveGains, PidGains, CEGains, OpenLoop)
+#: Controller class by its ``kind`` key.
+CONTROLLERS: Dict[str, Type[ControllerGains]] = {c.kind: c for c in CONTROLLER_TYPES}

@@ -1,0 +1,76 @@
+"""The "stratosphere" scenario (docs/model.md section 14): a task a real airship could fly.
+
+Table 1 with ``x_g = 0`` (trimmed: with 5 m the centre-of-gravity couple alone needs 2.7e6 N m
+of pitch moment at level attitude), a level circle of 3 km radius at 20 km altitude flown at
+8 m/s, actuators with limits, lags and rates (10 kN per propeller, lag 2 s, 2 kN/s; vectoring
+over the whole circle at 0.5 rad/s; rudder and elevator +-20 deg, lag 0.5 s, 10 deg/s), a 3 m/s
+wind from the west with 2 m/s per km of shear and Dryden turbulence (sigma 0.9 m/s, L = 533 m),
+the hull along the air-relative path (attitude mode ``"air"``), starting 100 m outside the path,
+heading 20 deg away from the centre, at 6 m/s airspeed.
+
+The same scenario is ``Scenario::stratosphere`` in the Rust core (benchmarks, tests).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Dict
+
+from .checks import _err
+from .controllers import AdaptiveGains, CEGains, ControllerGains, PidGains
+from .realism import Actuators, Dryden, Wind
+from .scenario import AirshipParams, Helix, InitialState, Scenario
+
+__all__ = ["stratosphere_scenario", "STRATOSPHERE_GAINS"]
+
+RADIUS_M = 3000.0
+SPEED_M_S = 8.0
+ALTITUDE_M = 20000.0
+
+#: Gains per controller for this scenario (``"ii"``: the I&I adaptive controller; ``"ce"``:
+#: certainty equivalence; ``"pid"``: PID in acceleration mode), chosen by the batch sweep of
+#: ``benches/stratosphere_tuning.py`` (docs/realism.md, "Gains for the stratosphere scenario"):
+#: the smallest mean RMS position error over 600-1800 s across a 20-run Monte-Carlo (plant and
+#: turbulence seed) among the five best grid points of the nominal run, none diverging. The
+#: paper's gains (and the CE gains tuned on the paper scenario) saturate and drift off the path
+#: here. PID: per block ``K_p = wn^2``, ``K_d = 2 zeta wn``, ``K_i = 0.1 wn^3`` with
+#: ``zeta = 1``, ``wn = 0.03`` rad/s (attitude) and ``0.05`` rad/s (position).
+STRATOSPHERE_GAINS: Dict[str, ControllerGains] = {
+    "ii": AdaptiveGains(k_p=0.02, k_d=0.8, k_z=1.0, delta=10.0),
+    "ce": CEGains(lambda_per_s=0.2, k_s_per_s=0.05, gamma_per_j=1e-14, damping="inertial"),
+    "pid": PidGains(k_p=(9e-4,) * 3 + (2.5e-3,) * 3, k_i=(2.7e-6,) * 3 + (1.25e-5,) * 3,
+                    k_d=(0.06,) * 3 + (0.1,) * 3, mode="acceleration"),
+}
+
+
+def stratosphere_scenario(controller: str = "ii", seed: int = 0, wind: bool = True, actuators: bool = True) -> Scenario:
+    """The "stratosphere" scenario with the controller ``"ii"``, ``"ce"`` or ``"pid"`` (gains from
+    :data:`STRATOSPHERE_GAINS`) and the turbulence seed ``seed``. ``wind=False`` / ``actuators=False``
+    give still air / ideal actuators on the same path (for comparisons)."""
+    if controller not in STRATOSPHERE_GAINS:
+        raise _err("controller", controller, f"must be one of {tuple(STRATOSPHERE_GAINS)}")
+    plant = AirshipParams(x_g_m=0.0)
+    mean = (0.0, 3.0, 0.0)
+    surface = dict(lag_s=0.5, rate=math.radians(10.0))
+    act = Actuators(
+        thrust_max_n=1.0e4, thrust_lag_s=2.0, thrust_rate_n_s=2.0e3,
+        vectoring_lag_s=2.0, vectoring_rate_rad_s=0.5,
+        rudder_max_rad=math.radians(20.0), rudder_lag_s=surface["lag_s"], rudder_rate_rad_s=surface["rate"],
+        elevator_max_rad=math.radians(20.0), elevator_lag_s=surface["lag_s"], elevator_rate_rad_s=surface["rate"],
+    )
+    w = Wind(mean_m_s=mean, shear_per_m=(0.0, 2.0e-3, 0.0), h_ref_m=ALTITUDE_M,
+             turbulence=Dryden(sigma_m_s=0.9, length_m=533.0, v_ref_m_s=SPEED_M_S, seed=seed))
+    center = (0.0, 0.0, -ALTITUDE_M)
+    # The circle starts east of the centre heading north: 100 m further east, yawed 20 deg
+    # towards the east (away from the centre).
+    return Scenario(
+        plant=plant,
+        trajectory=Helix(radius_m=RADIUS_M, rate_rad_s=SPEED_M_S / RADIUS_M, climb_m_s=0.0, center_m=center),
+        attitude_mode="air",
+        controller=STRATOSPHERE_GAINS[controller],
+        initial=InitialState(gamma_rad=(0.0, 0.0, math.radians(20.0)), zeta_m=(0.0, RADIUS_M + 100.0, -ALTITUDE_M),
+                             upsilon_m_s=(6.0, 0.0, 0.0)),
+        actuators=act if actuators else None,
+        wind=w if wind else None,
+        name=f"stratosphere-{controller}",
+    )

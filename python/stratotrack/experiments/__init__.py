@@ -1,0 +1,1 @@
+"""Experiments built on the layers below: the paper reproduction, its report, the stratosphere study."""

@@ -1,0 +1,1 @@
+"""All figures: the paper's, the realism figures and the study figures. Results are taken duck-typed."""

@@ -1,0 +1,449 @@
+"""Figure helpers, one per figure of the paper's simulation section (Figs. 2-11), plus a
+comparison of several runs, the actuator outputs and an overview.
+
+Every helper takes a :class:`~stratotrack.SimulationResult` (or several), an optional ``ax``
+(one Axes, or a sequence of Axes for multi-panel figures; ``None`` creates a new Figure) and
+returns the :class:`matplotlib.figure.Figure`. Axes carry labels with units and legends.
+
+=================================  ==========================================================
+helper                             paper figure
+=================================  ==========================================================
+:func:`plot_path_3d`               Fig. 2: 3-D path against the reference helix
+:func:`plot_attitude_errors`       Figs. 3, 8, 10: attitude errors phi/theta/psi and rate
+                                   errors p/q/r
+:func:`plot_position_errors`       Figs. 4, 9, 11: position errors x/y/z and velocity errors
+                                   u/v/w
+:func:`plot_estimates`             Figs. 5-7: estimates thetahat + kappa (solid) against the
+                                   true values (dashed)
+:func:`plot_comparison`            adaptive A vs B vs PID: error norms on log scales, |u|
+:func:`plot_actuators`             Remark 3 actuator outputs F_1, F_2, mu_1, mu_2, delta_R/E
+:func:`plot_overview`              ``res.plot()``: path, error norms, estimates, |u|
+=================================  ==========================================================
+
+Rate errors: ``rates="body"`` (default) plots ``y - y_ref`` (body rates p, q, r and body
+velocities u, v, w against the desired ones, as the paper's figures are labelled);
+``rates="z2"`` plots the error-coordinate derivative ``z2 = R y - R_c y_c`` (Euler-angle rates
+and NED velocity). ``log=True`` plots ``|error|`` on logarithmic axes instead of the signed
+error, which shows the decades between the transient and the residual.
+
+The plot uses altitude ``h = -z_D`` as the vertical axis of the 3-D path (the model is NED).
+matplotlib is imported lazily; install it with ``pip install stratotrack[plot]``.
+"""
+
+from __future__ import annotations
+
+from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple, Union
+
+import numpy as np
+
+from ..results.result import ARRAY_NAMES, COUNT_NAMES, SimulationResult
+
+__all__ = [
+    "plot_path_3d",
+    "plot_attitude_errors",
+    "plot_position_errors",
+    "plot_estimates",
+    "plot_comparison",
+    "plot_actuators",
+    "plot_overview",
+    "THETA_UNITS",
+    "THETA_TEX",
+]
+
+#: Units of the eight entries of theta (docs/model.md section 3.2).
+THETA_UNITS: Tuple[str, ...] = ("kg m²", "kg m²", "kg m²", "kg m²", "kg", "kg", "kg m", "kg m")
+#: Mathtext names of the eight parameters (the paper's vartheta_1..8).
+THETA_TEX: Tuple[str, ...] = tuple(rf"$\vartheta_{i + 1}$" for i in range(8))
+
+#: Mathtext form of THETA_LABELS.
+THETA_NAMES_TEX: Tuple[str, ...] = (
+    "$I_x$", r"$I_y + \rho V k_3$", r"$I_z + \rho V k_3$", "$I_{xz}$",
+    r"$m + \rho V k_1$", r"$m + \rho V k_2$", "$m x_g$", "$m z_g$",
+)
+
+_ATT_TEX = (r"$\phi$", r"$\theta$", r"$\psi$")
+_RATE_TEX = ("$p$", "$q$", "$r$")
+_POS_TEX = ("$x$", "$y$", "$z$")
+_VEL_TEX = ("$u$", "$v$", "$w$")
+_Z2_ATT_TEX = (r"$\dot\phi$", r"$\dot\theta$", r"$\dot\psi$")
+_Z2_POS_TEX = (r"$\dot x$", r"$\dot y$", r"$\dot z$")
+_ACT_TEX = ("$F_1$", "$F_2$", r"$\mu_1$", r"$\mu_2$", r"$\delta_R$", r"$\delta_E$")
+
+#: Colours and styles by case name (others cycle through matplotlib's defaults).
+_CASE_STYLE = {
+    "adaptive-A": dict(color="C0", lw=1.6),
+    "adaptive-B": dict(color="C2", lw=1.4),
+    "pid-acceleration": dict(color="C3", lw=1.4),
+    "pid-force": dict(color="C1", lw=1.0, ls="--"),
+    "pid-actuator": dict(color="C4", lw=1.0, ls=":"),
+    "ce": dict(color="C9", lw=1.5, ls="-."),
+}
+
+Results = Union[Mapping[str, SimulationResult], Sequence[SimulationResult]]
+
+
+# ---------------------------------------------------------------------------- helpers
+def _plt():
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def _new_axes(ax, nrows: int, ncols: int, figsize, sharex: bool = True, **subplot_kw):
+    """Return (fig, flat list of nrows*ncols axes), creating a figure when ``ax`` is None."""
+    if ax is None:
+        plt = _plt()
+        fig, axs = plt.subplots(nrows, ncols, figsize=figsize, sharex=sharex, squeeze=False,
+                                layout="constrained", subplot_kw=subplot_kw or None)
+        return fig, list(np.asarray(axs).ravel())
+    axs = list(np.asarray(ax, dtype=object).ravel())
+    if len(axs) != nrows * ncols:
+        raise ValueError(f"invalid ax: expected {nrows * ncols} Axes, got {len(axs)}")
+    return axs[0].figure, axs
+
+
+def _title(res: SimulationResult) -> str:
+    s = res.scenario
+    gains = "" if s is None else ": " + s.controller.label(math=True)
+    tail = "" if res.success else f"  [stopped at t = {res.t[-1]:.3g} s]"
+    return f"{res.name}{gains}{tail}"
+
+
+def _mark_stop(ax, res: SimulationResult, y=None) -> None:
+    """Mark where a failed run stopped."""
+    if res.success or res.n == 0:
+        return
+    ax.axvline(res.t[-1], color="k", lw=0.8, ls="--", alpha=0.6)
+
+
+def _case_items(results: Results) -> List[Tuple[str, SimulationResult]]:
+    if isinstance(results, SimulationResult):
+        return [(results.name, results)]
+    if isinstance(results, Mapping):
+        return list(results.items())
+    return [(r.name, r) for r in results]
+
+
+def _style(name: str, i: int) -> dict:
+    return dict(_CASE_STYLE.get(name, dict(color=f"C{(i + 5) % 10}", lw=1.2)))
+
+
+#: Smallest y-range of an estimate panel, relative to the value (see plot_estimates).
+ESTIMATE_MIN_SPAN = 0.05
+
+#: Lines are drawn from at most about this many samples per run (every k-th sample plus the
+#: last one), which keeps rendering fast; the data are not changed. ``None``: every sample.
+MAX_POINTS: Optional[int] = 2500
+
+
+def _thin(res: SimulationResult) -> SimulationResult:
+    """The run seen through every k-th sample (and the last), for drawing."""
+    if MAX_POINTS is None or res.n <= MAX_POINTS:
+        return res
+    k = -(-res.n // MAX_POINTS)
+    idx = np.arange(0, res.n, k)
+    if idx[-1] != res.n - 1:
+        idx = np.append(idx, res.n - 1)
+    arrays: Dict[str, Any] = {name: getattr(res, name)[idx] for name in ARRAY_NAMES}
+    arrays.update({name: getattr(res, name) for name in COUNT_NAMES})
+    return SimulationResult(arrays, res.scenario, res.dt_s, res.record_every * k, res.wall_time_s, res.status,
+                            t_final_s=res.t_final_s, name=res.name)
+
+
+def _positive(a: np.ndarray) -> np.ndarray:
+    """|a| with exact zeros replaced by NaN (they cannot be drawn on a log axis)."""
+    a = np.abs(np.asarray(a, dtype=float))
+    return np.where(a > 0, a, np.nan)
+
+
+def _error_panels(res: SimulationResult, ax, first: str, log: bool, rates: str, title: str,
+                  time_range=None):
+    """Shared body of the attitude (first = 'attitude') and position figures: 3 rows x 2
+    columns, left the z1 components, right the rate/velocity components."""
+    if rates not in ("body", "z2"):
+        raise ValueError(f"invalid rates = {rates!r}: must be 'body' or 'z2'")
+    res = _thin(res)
+    fig, axs = _new_axes(ax, 3, 2, (10, 7))
+    sl = slice(0, 3) if first == "attitude" else slice(3, 6)
+    left = res.z1[:, sl]
+    if rates == "body":
+        right = (res.y - res.y_ref)[:, sl]
+    else:
+        right = res.z2[:, sl]
+    if first == "attitude":
+        ltex, lunit = _ATT_TEX, "rad"
+        rtex, runit = (_RATE_TEX if rates == "body" else _Z2_ATT_TEX), "rad/s"
+    else:
+        ltex, lunit = _POS_TEX, "m"
+        rtex, runit = (_VEL_TEX if rates == "body" else _Z2_POS_TEX), "m/s"
+    t = res.t
+    for row in range(3):
+        for col, (data, tex, unit) in enumerate(((left, ltex, lunit), (right, rtex, runit))):
+            a = axs[2 * row + col]
+            if log:
+                a.semilogy(t, _positive(data[:, row]), color="C0", lw=1.2, label=f"|{tex[row]} error|")
+                a.set_ylabel(f"|{tex[row]} error| ({unit})")
+            else:
+                a.plot(t, data[:, row], color="C0", lw=1.2, label=f"{tex[row]} error")
+                a.axhline(0.0, color="0.6", lw=0.6)
+                a.set_ylabel(f"{tex[row]} error ({unit})")
+            _mark_stop(a, res)
+            a.grid(True, which="major", alpha=0.3)
+            a.legend(loc="upper right", fontsize="small")
+            if time_range is not None:
+                a.set_xlim(*time_range)
+    for a in axs[-2:]:
+        a.set_xlabel("time t (s)")
+    fig.suptitle(f"{title}\n{_title(res)}", fontsize="medium")
+    return fig
+
+
+# ---------------------------------------------------------------------------- paper figures
+def plot_path_3d(res: SimulationResult, ax=None, label: Optional[str] = None, reference: bool = True,
+                 others: Optional[Results] = None):
+    """Fig. 2: the 3-D position of the airship against the reference helix.
+
+    Axes: north ``x_N`` (m), east ``y_E`` (m) and altitude ``h = -z_D`` (m). ``ax`` must be a
+    3-D Axes (``projection="3d"``) or None. ``others``: further results drawn in the same
+    axes (e.g. the PID run)."""
+    if ax is None:
+        plt = _plt()
+        fig = plt.figure(figsize=(7.5, 6.5), layout="constrained")
+        ax = fig.add_subplot(projection="3d")
+    else:
+        fig = ax.figure
+        if getattr(ax, "name", "") != "3d":
+            raise ValueError("invalid ax: plot_path_3d needs a 3-D Axes (projection='3d')")
+    res = _thin(res)
+    items = [(label or res.name, res)] + [(n, _thin(r)) for n, r in
+                                                   (_case_items(others) if others is not None else [])]
+    for i, (name, r) in enumerate(items):
+        st = _style(r.name, i)
+        st["lw"] = st.get("lw", 1.2) + 0.8
+        ax.plot(r.x[:, 3], r.x[:, 4], -r.x[:, 5], label=f"airship ({name})", **st)
+        if i == 0:
+            ax.scatter([r.x[0, 3]], [r.x[0, 4]], [-r.x[0, 5]], color=st["color"], marker="o", s=30,
+                       label="airship at t = 0")
+        if not r.success:
+            ax.scatter([r.x[-1, 3]], [r.x[-1, 4]], [-r.x[-1, 5]], color=st["color"], marker="x", s=40)
+    if reference:
+        ax.plot(res.x_ref[:, 3], res.x_ref[:, 4], -res.x_ref[:, 5], color="k", ls="--", lw=1.1,
+                label="reference")
+        ax.scatter([res.x_ref[0, 3]], [res.x_ref[0, 4]], [-res.x_ref[0, 5]], color="k", marker="s", s=25,
+                   label="reference at t = 0")
+    ax.set_xlabel("north $x_N$ (m)", labelpad=8)
+    ax.set_ylabel("east $y_E$ (m)", labelpad=8)
+    ax.set_zlabel("altitude $h = -z_D$ (m)", labelpad=14)
+    ax.legend(loc="upper left", fontsize="small")
+    ax.set_title(f"3-D path, helix tracking\n{_title(res)}", fontsize="medium")
+    return fig
+
+
+def plot_attitude_errors(res: SimulationResult, ax=None, log: bool = False, rates: str = "body",
+                         time_range=None):
+    """Figs. 3, 8, 10: attitude errors ``z1[0:3]`` (phi, theta, psi, rad; left column) and
+    angular-rate errors (p, q, r, rad/s; right column). ``ax``: 6 Axes (3 x 2, row-major) or
+    None."""
+    return _error_panels(res, ax, "attitude", log, rates, "Attitude errors and angular velocity errors",
+                         time_range)
+
+
+def plot_position_errors(res: SimulationResult, ax=None, log: bool = False, rates: str = "body",
+                         time_range=None):
+    """Figs. 4, 9, 11: position errors ``z1[3:6]`` (x, y, z, m; left column) and linear
+    velocity errors (u, v, w, m/s; right column). ``ax``: 6 Axes (3 x 2) or None."""
+    return _error_panels(res, ax, "position", log, rates, "Position errors and linear velocity errors",
+                         time_range)
+
+
+def plot_estimates(res: SimulationResult, ax=None, indices: Optional[Iterable[int]] = None,
+                   time_range=None, ncols: Optional[int] = None):
+    """Figs. 5-7: the estimates ``thetahat + kappa`` (solid) against the true values
+    (dashed), one panel per parameter. ``indices``: which of the 8 parameters (0-based;
+    default all; the paper's Fig. 5 is ``(0, 1, 2)``, Fig. 6 ``(3, 4, 5)``, Fig. 7 ``(6, 7)``).
+    ``ax``: one Axes per index, or None."""
+    idx = list(range(8)) if indices is None else [int(i) for i in indices]
+    if not idx or any(i < 0 or i > 7 for i in idx):
+        raise ValueError(f"invalid indices = {indices!r}: must be a non-empty subset of 0..7")
+    n = len(idx)
+    if ncols is None:
+        ncols = 1 if n <= 3 else 2
+    nrows = -(-n // ncols)
+    if ax is None:
+        fig, axs = _new_axes(None, nrows, ncols, (5.2 * ncols, 2.3 * nrows + 0.8))
+        for a in axs[n:]:
+            a.set_visible(False)
+        axs = axs[:n]
+    else:
+        fig, axs = _new_axes(ax, n, 1, None)
+    res = _thin(res)
+    true = res.theta_true
+    for a, i in zip(axs, idx):
+        a.plot(res.t, res.theta_est[:, i], color="C0", lw=1.3, label=f"estimate {THETA_TEX[i]}")
+        a.axhline(true[i], color="C3", ls="--", lw=1.2, label="true value")
+        a.set_ylabel(f"{THETA_TEX[i]} ({THETA_UNITS[i]})")
+        a.set_title(f"{THETA_TEX[i]} = {THETA_NAMES_TEX[i]}", fontsize="small", loc="left")
+        _mark_stop(a, res)
+        a.grid(True, alpha=0.3)
+        a.legend(loc="best", fontsize="small")
+        # Show the estimate and the true value on a common, not-too-narrow range (at least
+        # ESTIMATE_MIN_SPAN of the value), so that a tiny drift is not blown up by an offset.
+        v = np.concatenate([res.theta_est[:, i][np.isfinite(res.theta_est[:, i])], [true[i]]])
+        lo, hi = float(np.min(v)), float(np.max(v))
+        span = max(hi - lo, ESTIMATE_MIN_SPAN * max(abs(lo), abs(hi)))
+        mid = 0.5 * (lo + hi)
+        a.set_ylim(mid - 0.6 * span, mid + 0.6 * span)
+        a.ticklabel_format(axis="y", style="sci", scilimits=(-3, 4), useMathText=True, useOffset=False)
+        if time_range is not None:
+            a.set_xlim(*time_range)
+    last_row = [a for k, a in enumerate(axs) if k + ncols >= n] if ax is None else axs[-1:]
+    for a in last_row:
+        a.set_xlabel("time t (s)")
+        a.xaxis.set_tick_params(labelbottom=True)
+    names = ", ".join(THETA_TEX[i] for i in idx)
+    fig.suptitle(f"Estimations of parameters {names}\n{_title(res)}", fontsize="medium")
+    return fig
+
+
+# ---------------------------------------------------------------------------- extra figures
+def plot_comparison(results: Results, ax=None, time_range=None,
+                    paper_energy: Optional[Mapping[str, float]] = None, energy_t_s: float = 10.0):
+    """Adaptive A vs B vs PID (vs the certainty-equivalence case when run): position error norm ``|z1[3:6]|`` (m), largest attitude
+    error ``max |z1[0:3]|`` (rad) and ``|u|`` on logarithmic axes, plus the cumulative
+    control energy ``int_0^t |u|^2 dt`` with the paper's E at T = ``energy_t_s`` (``paper_energy``:
+    label -> value; default the paper's 4.334e9 adaptive and 4.385e9 PID). Runs that stopped
+    early end with an 'x'. ``results``: a mapping name -> result or a sequence of results.
+    ``ax``: 4 Axes (2 x 2) or None."""
+    if paper_energy is None:
+        paper_energy = {"paper E, adaptive": 4.334e9, "paper E, PID": 4.385e9}
+    items = [(n, _thin(r)) for n, r in _case_items(results)]
+    fig, axs = _new_axes(ax, 2, 2, (11, 7.5))
+    panels = (
+        (axs[0], lambda r: np.linalg.norm(r.z1[:, 3:], axis=1), r"position error $\|z_{1,xyz}\|$ (m)", 1.0, "m"),
+        (axs[1], lambda r: np.max(np.abs(r.z1[:, :3]), axis=1), r"attitude error $\max|z_{1,\phi\theta\psi}|$ (rad)",
+         0.01, "rad"),
+        (axs[2], lambda r: np.linalg.norm(r.u, axis=1), r"actuator vector $\|u\|$ (N, model units)", None, ""),
+    )
+    for a, f, ylabel, band, unit in panels:
+        for i, (name, r) in enumerate(items):
+            st = _style(name, i)
+            v = _positive(f(r))
+            a.semilogy(r.t, v, label=name + ("" if r.success else f" (diverged at {r.t[-1]:.3g} s)"), **st)
+            if not r.success and r.n:
+                a.plot(r.t[-1], v[-1], marker="x", ms=9, mew=2, color=st["color"], ls="none")
+        if band is not None:
+            a.axhline(band, color="0.35", lw=0.9, ls="-.")
+            a.annotate(f"{band:g} {unit} band", xy=(1.0, band), xycoords=("axes fraction", "data"),
+                       xytext=(-4, 3), textcoords="offset points", ha="right", va="bottom",
+                       fontsize="small", color="0.25",
+                       bbox=dict(boxstyle="round,pad=0.15", fc="white", ec="none", alpha=0.8))
+        a.set_ylabel(ylabel)
+        a.grid(True, which="major", alpha=0.3)
+    a = axs[3]
+    for i, (name, r) in enumerate(items):
+        p = np.einsum("ij,ij->i", r.u, r.u)
+        e = np.concatenate(([0.0], np.cumsum(0.5 * (p[1:] + p[:-1]) * np.diff(r.t))))
+        a.semilogy(r.t, _positive(e), **_style(name, i))
+    # the paper's two figures are nearly equal: a large open marker under a small filled one
+    for k, (lab, val) in reversed(list(enumerate(paper_energy.items()))):
+        a.plot([energy_t_s], [val], marker="*" if k == 0 else "o", ms=9 if k == 0 else 15, ls="none",
+               color="k", mfc="gold" if k == 0 else "none", mew=1.2, zorder=5 + (k == 0),
+               label=f"{lab} = {val:.4g} at t = {energy_t_s:g} s")
+    a.axvline(energy_t_s, color="0.5", lw=0.8, ls=":")
+    a.set_ylabel(r"energy $\int_0^t \|u\|^2\,dt$")
+    a.grid(True, which="major", alpha=0.3)
+    a.legend(loc="lower right", fontsize="small")
+    for a in axs:
+        a.set_xlabel("time t (s)")
+        a.xaxis.set_tick_params(labelbottom=True)
+        if time_range is not None:
+            a.set_xlim(*time_range)
+    axs[0].legend(loc="upper right", fontsize="small")
+    fig.suptitle("I&I adaptive controller (gain sets A, B), certainty-equivalence baseline (ce) and PID "
+                 "(every output mode), paper helix",
+                 fontsize="medium")
+    return fig
+
+
+def plot_actuators(res: SimulationResult, ax=None, time_range=None):
+    """Remark 3 actuator outputs: thrusts F_1, F_2 (N, log scale), vectoring angles mu_1,
+    mu_2 (deg, as atan2 gives them, in (-180, 180]) and |rudder/elevator deflections|
+    delta_R, delta_E (log scale). ``ax``: 3 Axes or None."""
+    res = _thin(res)
+    fig, axs = _new_axes(ax, 3, 1, (8, 7))
+    act = res.actuators
+    for j in (0, 1):
+        axs[0].semilogy(res.t, _positive(act[:, j]), lw=1.2, label=_ACT_TEX[j])
+    axs[0].set_ylabel("thrust (N)")
+    for j in (2, 3):
+        axs[1].plot(res.t, np.degrees(act[:, j]), lw=1.2, label=_ACT_TEX[j])
+    axs[1].set_ylabel("vectoring angle (deg)")
+    for j in (4, 5):
+        axs[2].semilogy(res.t, _positive(act[:, j]), lw=1.2, label=f"|{_ACT_TEX[j]}|")
+    axs[2].set_ylabel("|deflection input| (-)")
+    axs[2].set_xlabel("time t (s)")
+    for a in axs:
+        _mark_stop(a, res)
+        a.grid(True, alpha=0.3)
+        a.legend(loc="upper right", fontsize="small")
+        if time_range is not None:
+            a.set_xlim(*time_range)
+    fig.suptitle(f"Actuator outputs (Remark 3)\n{_title(res)}", fontsize="medium")
+    return fig
+
+
+def plot_overview(res: SimulationResult, fig=None, time_range=None):
+    """``res.plot()``: 3-D path, position / attitude error norms and velocity error norms
+    (log), estimates relative to the true values, ``|u|`` with the thrusts, and the signed
+    position errors. ``fig``: an empty Figure to draw in, or None."""
+    plt = _plt()
+    if fig is None:
+        fig = plt.figure(figsize=(14, 8), layout="constrained")
+    res = _thin(res)
+    gs = fig.add_gridspec(2, 3, width_ratios=(1.15, 1.0, 1.0))
+    ax3 = fig.add_subplot(gs[0, 0], projection="3d")
+    plot_path_3d(res, ax=ax3)
+    ax3.set_title("3-D path", fontsize="medium")
+    ax3.set_zlabel("altitude $h$ (m)", labelpad=12)
+    ax3.set_box_aspect(None, zoom=0.82)  # room for the axis labels inside the panel
+    ax3.legend(loc="upper left", fontsize="x-small")
+    a = fig.add_subplot(gs[0, 1])
+    a.semilogy(res.t, _positive(np.linalg.norm(res.z1[:, 3:], axis=1)), label=r"$\|z_{1,xyz}\|$ (m)")
+    a.semilogy(res.t, _positive(np.max(np.abs(res.z1[:, :3]), axis=1)), label=r"$\max|z_{1,\phi\theta\psi}|$ (rad)")
+    a.set_ylabel("tracking error (m, rad)")
+    a.set_title("tracking errors", fontsize="medium")
+    b = fig.add_subplot(gs[0, 2])
+    dv = res.y - res.y_ref
+    b.semilogy(res.t, _positive(np.linalg.norm(dv[:, 3:], axis=1)), label=r"$\|v - v_c\|$ (m/s)")
+    b.semilogy(res.t, _positive(np.linalg.norm(dv[:, :3], axis=1)), label=r"$\|\omega - \omega_c\|$ (rad/s)")
+    b.set_ylabel("velocity error (m/s, rad/s)")
+    b.set_title("velocity errors", fontsize="medium")
+    e = fig.add_subplot(gs[1, 0])
+    for j, tex in enumerate(_POS_TEX):
+        e.plot(res.t, res.z1[:, 3 + j], label=f"{tex} error (m)")
+    e.axhline(0.0, color="0.6", lw=0.6)
+    e.set_ylabel("position error (m)")
+    e.set_title("position errors", fontsize="medium")
+    c = fig.add_subplot(gs[1, 1])
+    true = res.theta_true
+    for i in range(8):
+        c.plot(res.t, res.theta_est[:, i] / true[i], lw=1.0, label=THETA_TEX[i])
+    c.axhline(1.0, color="k", ls="--", lw=1.0, label="true")
+    c.set_ylabel("estimate / true value (-)")
+    c.set_title("parameter estimates", fontsize="medium")
+    d = fig.add_subplot(gs[1, 2])
+    d.semilogy(res.t, _positive(np.linalg.norm(res.u, axis=1)), label=r"$\|u\|$")
+    act = res.actuators
+    d.semilogy(res.t, _positive(act[:, 0]), lw=0.9, label="$F_1$ (N)")
+    d.semilogy(res.t, _positive(act[:, 1]), lw=0.9, label="$F_2$ (N)")
+    d.set_ylabel("actuator vector, thrust (N)")
+    d.set_title("control effort", fontsize="medium")
+    for ax_ in (a, b, c, d, e):
+        ax_.set_xlabel("time t (s)")
+        ax_.grid(True, which="major", alpha=0.3)
+        ax_.legend(loc="upper right", fontsize="x-small", ncol=3 if ax_ is c else 1)
+        _mark_stop(ax_, res)
+        if time_range is not None:
+            ax_.set_xlim(*time_range)
+    fig.suptitle(_title(res), fontsize="medium")
+    return fig

@@ -1,0 +1,98 @@
+"""The :class:`Simulator`: runs a :class:`~stratotrack.Scenario` in the Rust core.
+
+The run executes in Rust with the GIL released (other Python threads keep running), checks for
+Ctrl-C every ~2000 steps, and returns a :class:`~stratotrack.SimulationResult`. A run that
+fails (divergence, singularity, degenerate reference) raises a
+:class:`~stratotrack.errors.SimulationError` whose ``partial`` attribute holds the samples
+recorded up to the failure.
+"""
+
+from __future__ import annotations
+
+import time
+from typing import Callable, Optional, Union
+
+import numpy as np
+
+from . import batch
+from ..config.checks import _err
+from .progress import ProgressBar
+from .args import DEFAULT_DT_S, check_memory, check_run_args
+from ..results.result import SimulationResult
+from ..config.scenario import Scenario, paper_scenario
+
+__all__ = ["Simulator", "DEFAULT_DT_S"]
+
+Progress = Union[bool, Callable[[int, int], None], None]
+
+
+class Simulator:
+    """Closed-loop simulator of one scenario (the paper's helix with gain set A by default).
+
+    >>> import stratotrack as st
+    >>> res = st.Simulator(st.paper_scenario("A")).run(t_final_s=10.0)
+    """
+
+    def __init__(self, scenario: Optional[Scenario] = None):
+        if scenario is None:
+            scenario = paper_scenario("A")
+        if not isinstance(scenario, Scenario):
+            raise _err("scenario", scenario, "must be a stratotrack.Scenario")
+        self.scenario = scenario
+        self._core = scenario._core_simulator()  # validated when the scenario was built
+
+    @property
+    def n_states(self) -> int:
+        """Closed-loop states integrated by RK4 (80 adaptive, 18 PID, 20 certainty-equivalence)."""
+        return self._core.n_states
+
+    def run(self, t_final_s: float = 100.0, dt_s: float = DEFAULT_DT_S, record_every: int = 100,
+            progress: Progress = False, integrator=None) -> SimulationResult:
+        """Simulate from t = 0 to ``t_final_s`` with fixed-step RK4 of ``dt_s`` seconds,
+        recording every ``record_every`` steps (and t = 0).
+
+        ``progress``: ``True`` for a text progress bar on stderr, or a callable
+        ``f(steps_done, steps_total)`` called about 100 times per run.
+
+        ``integrator``: ``stratotrack.RK4(dt_s=...)`` (replaces ``dt_s``) or
+        ``stratotrack.Adaptive(rtol=..., atol=...)`` (records every ``record_dt_s``, by default
+        ``dt_s * record_every``); the result then has ``integrator`` and ``step_stats``
+        (accepted / rejected steps, right-hand-side evaluations). See
+        :mod:`stratotrack.integrators`.
+        """
+        if integrator is not None:
+            from . import integrators
+
+            return integrators.run(self, t_final_s, dt_s, record_every, progress, integrator)
+        t_final_s, dt_s, record_every = check_run_args(t_final_s, dt_s, record_every)
+        check_memory(1, t_final_s, dt_s, record_every)
+        cb = ProgressBar(self.scenario.name) if progress is True else (progress or None)
+        if cb is not None and not callable(cb):
+            raise _err("progress", progress, "must be a bool or a callable")
+        start = time.perf_counter()
+        arrays, err = self._core.run(t_final_s, dt_s, record_every, cb)
+        wall = time.perf_counter() - start
+        res = SimulationResult(arrays, self.scenario, dt_s, record_every, wall,
+                               "ok" if err is None else str(err), t_final_s=t_final_s)
+        if err is not None:
+            err.partial = res  # type: ignore[attr-defined]
+            raise err
+        return res
+
+    def states(self, t_final_s: float, dt_s: float = DEFAULT_DT_S) -> np.ndarray:
+        """Every closed-loop state at every step, (n_steps + 1, n_states) (diagnostics)."""
+        t_final_s, dt_s, _ = check_run_args(t_final_s, dt_s, 1)
+        return self._core.states(t_final_s, dt_s)
+
+    @staticmethod
+    def run_batch(scenarios, t_final_s: float = 100.0, dt_s: float = DEFAULT_DT_S, record_every: int = 100,
+                  threads=None, progress: Progress = False, integrator=None):
+        """Run many scenarios in parallel: see :func:`stratotrack.run_batch`."""
+        return batch.run_batch(scenarios, t_final_s, dt_s, record_every, threads, progress, integrator)
+
+    def __repr__(self) -> str:
+        return f"<stratotrack.Simulator {self.scenario.name!r}, {self.n_states} states>"
+
+
+# Former name, kept for code that imported it from here.
+_check_run_args = check_run_args
