@@ -15,7 +15,7 @@ use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, Criterion};
 
-use stratotrack::actuators::{ActuatorConfig, Actuators, ChannelDynamics, VectoringRange};
+use stratotrack::actuation::{ActuatorConfig, Actuators, ChannelDynamics, VectoringRange};
 use stratotrack::environment::{
     gust_moment, DrydenConfig, TurbSample, Turbulence, TurbulenceStepper, Wind, WindConfig,
 };

@@ -9,7 +9,7 @@
 //! The physics modules are free of pyo3; the Python binding lives in `python/` behind the
 //! `python` feature.
 
-pub mod actuators;
+pub mod actuation;
 pub mod control;
 pub mod dynamics;
 pub mod environment;

@@ -3,7 +3,7 @@
 
 use std::sync::Arc;
 
-use crate::actuators::Actuators;
+use crate::actuation::Actuators;
 use crate::control::{AdaptiveGains, CeGains, PidGains};
 use crate::environment::Wind;
 use crate::error::{check_finite, check_positive, SimError};
@@ -148,7 +148,7 @@ impl Scenario {
     /// for it by a batch sweep: `STRATOSPHERE_GAINS` in `python/stratotrack/stratosphere.py`
     /// (docs/realism.md, "Gains for the stratosphere scenario").
     pub fn stratosphere(controller: ControllerConfig, seed: u64) -> Result<Self, SimError> {
-        use crate::actuators::{ActuatorConfig, ChannelDynamics};
+        use crate::actuation::{ActuatorConfig, ChannelDynamics};
         use crate::environment::{DrydenConfig, Turbulence, WindConfig};
         const RADIUS_M: f64 = 3000.0;
         const SPEED_M_S: f64 = 8.0;

@@ -4,7 +4,7 @@
 
 mod common;
 use common::*;
-use stratotrack::actuators::{
+use stratotrack::actuation::{
     ActuatorConfig, Actuators, AdaptWhenSaturated, ChannelDynamics, VectoringRange,
 };
 

@@ -14,7 +14,7 @@
 //!   coordinates, N m and N); the body wrench is `R^T tau = N3 + B u`.
 
 use crate::control::controller::{Command, ControlOutputs, Controller};
-use crate::control::rows as ctl_rows;
+use crate::control::row_products as ctl_rows;
 use crate::control::tracking::TrackingContext;
 use crate::dynamics::reg::{Reg, REG_LEN};
 use crate::dynamics::rows::{self, Rows};

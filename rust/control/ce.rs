@@ -29,7 +29,7 @@
 //! `Vdot = -s^T K s` along every ideal run (no skew-symmetry argument needed: `Hdot s / 2` sits
 //! in `W`).
 
-use crate::control::rows as ctl_rows;
+use crate::control::row_products as ctl_rows;
 use crate::control::tracking::TrackingContext;
 use crate::dynamics::mass_matrix;
 use crate::dynamics::reg::Reg;

@@ -8,7 +8,7 @@ pub mod ce_controller;
 pub mod controller;
 pub mod open_loop;
 pub mod pid;
-pub mod rows;
+pub mod row_products;
 pub mod tracking;
 
 pub use adaptive::{AdaptiveController, AdaptiveGains, AdaptiveOutput, AdaptiveState};

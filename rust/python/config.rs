@@ -7,7 +7,7 @@ use std::sync::Arc;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::actuators::Actuators;
+use crate::actuation::Actuators;
 use crate::control::{AdaptiveGains, CeDamping, CeGains, PidGains, PidMode};
 use crate::error::SimError;
 use crate::params::AirshipParams;

@@ -22,7 +22,7 @@ use pyo3::types::{PyDict, PyString};
 
 use super::config::{arr_at, f64_at};
 use super::errors::{internal, panic_text, to_pyerr};
-use crate::actuators::{
+use crate::actuation::{
     ActuatorConfig, Actuators, AdaptWhenSaturated, ChannelDynamics, VectoringRange,
 };
 use crate::environment::{DrydenConfig, Sinusoid, Turbulence, Wind, WindConfig, MAX_SINUSOIDS};

@@ -8,12 +8,12 @@ use nalgebra::SVector;
 use crate::error::SimError;
 use crate::reference::{Desired, XRef};
 use crate::scenario::Limits;
+use crate::simulator::closed_loop::{ClosedLoop, Outputs};
 use crate::simulator::layout::{OMEGA, THETA, UPSILON, ZETA};
-use crate::simulator::loops::{ClosedLoop, Outputs};
 
 /// Checks after every step: finite states, Euler singularity, airspeed, divergence bounds.
 #[inline(always)]
-pub(super) fn check_state<const N: usize, L: ClosedLoop<N>>(
+pub(crate) fn check_state<const N: usize, L: ClosedLoop<N>>(
     l: &L,
     t_s: f64,
     s: &SVector<f64, N>,
@@ -91,7 +91,7 @@ pub(super) fn check_state<const N: usize, L: ClosedLoop<N>>(
 }
 
 /// No NaN or infinity may be recorded: the outputs and the reference of a sample must be finite.
-pub(super) fn check_outputs(t_s: f64, o: &Outputs, d: &Desired) -> Result<(), SimError> {
+pub(crate) fn check_outputs(t_s: f64, o: &Outputs, d: &Desired) -> Result<(), SimError> {
     let air = [o.airspeed_m_s, o.alpha_rad, o.beta_rad];
     let signals: [(&str, &[f64]); 10] = [
         ("u", o.u.as_slice()),

@@ -9,7 +9,7 @@
 //! | body rates `omega = [p, q, r]` (rad/s) | [`OMEGA`] | 3 |
 //! | body velocity `upsilon = [u, v, w]` (m/s; air-relative when there is wind) | [`UPSILON`] | 3 |
 //! | the controller's states ([`crate::control::Controller::N`]) | [`CONTROLLER`] | `C::N` |
-//! | the actuation's states ([`crate::simulator::actuation::Actuation::N`]) | [`actuation`]`(C::N)` | `A::N` |
+//! | the actuation's states ([`crate::actuation::Actuation::N`]) | [`actuation`]`(C::N)` | `A::N` |
 //!
 //! `x = [gamma; zeta]` starts at [`X`], `y = [omega; upsilon]` at [`Y`].
 

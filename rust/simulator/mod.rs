@@ -1,49 +1,43 @@
-//! The closed-loop simulator: fixed-step RK4 over the plant + controller states, recording
-//! every `record_every` steps, with run-time checks after every step.
+//! The closed-loop simulator: a validated [`Scenario`] ready to run any number of times, with
+//! the fixed-step RK4 driver ([`crate::integrator::rk4_driver`]) or the adaptive one
+//! ([`crate::integrator::tsit5_driver`]), alone or in batches ([`batch`]).
 //!
-//! Time runs from 0 to `t_final_s` in `n_steps = t_final_s / dt_s` steps (`t_k = k dt_s`,
-//! no accumulated drift). Per step the reference is evaluated at `t + dt/2` and `t + dt` only
-//! (the `t` evaluation is the previous step's `t + dt`); psi_c is kept continuous by choosing
-//! the 2 pi branch nearest the previous psi_c (at t = 0: nearest the plant's initial psi).
+//! * [`closed_loop`]: plant + controller + actuation + environment, one generic type;
+//! * [`layout`]: the named state layout;
+//! * `record`: the recorded samples ([`Record`]);
+//! * `checks`: the run-time checks after every step and on every sample;
+//! * [`batch`]: many runs on a thread pool;
+//! * the dispatch from a scenario to its monomorphized loop (in this file for now).
 //!
-//! A failing run keeps what it recorded so far ([`RunResult::error`] says why it stopped).
+//! Time runs from 0 to `t_final_s`; psi_c is kept continuous by choosing the 2 pi branch
+//! nearest the previous psi_c (at t = 0: nearest the plant's initial psi). A failing run keeps
+//! what it recorded so far ([`RunResult::error`] says why it stopped).
 
-pub mod actuation;
-pub mod adaptive_config;
-pub mod build;
-mod checks;
-pub mod environment;
+pub mod batch;
+pub(crate) mod checks;
+pub mod closed_loop;
 pub mod layout;
-pub mod loops;
-pub mod physical;
 mod record;
-pub mod wind;
 
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::Arc;
 
-use nalgebra::SVector;
-
+pub use crate::actuation::{Actuation, Flags, Ideal, Physical};
 pub use crate::dynamics::Plant;
-use crate::environment::Wind;
-pub use actuation::{Actuation, Flags, Ideal};
-pub use adaptive_config::AdaptiveConfig;
-pub use adaptive_run::{run_batch_adaptive, AdaptiveRunResult};
-pub use environment::{Environment, StillAir};
-pub use loops::{ClosedLoop, Loop, Outputs, StageCtx};
-use physical::Physical;
+pub use crate::environment::{Environment, StillAir, Wind};
+pub use crate::integrator::adaptive_config::AdaptiveConfig;
+pub use crate::integrator::loop_rhs::LoopRhs;
+pub use crate::integrator::rk4_driver::rk4_step_in;
+pub use batch::{run_batch, run_batch_adaptive, ADAPTIVE_CANCEL_CHECK_STEPS, CANCEL_CHECK_STEPS};
+pub use closed_loop::{ClosedLoop, Loop, Outputs, StageCtx};
 pub use record::Record;
-
-pub use build::{rk4_step_in, LoopRhs};
 
 use crate::control::{AdaptiveController, CeController, Controller, OpenLoop, PidController};
 use crate::error::SimError;
-use crate::reference::{ReferenceGenerator, XRef};
+use crate::integrator::rk4_driver::{run_fixed, states_fixed};
+use crate::integrator::tsit5::StepStats;
+use crate::integrator::tsit5_driver::run_adaptive;
+use crate::reference::ReferenceGenerator;
 use crate::scenario::{ControllerConfig, Scenario};
-use crate::simd::isa;
-use crate::Vec6;
-use build::Steps;
-use checks::{check_outputs, check_state};
 
 /// Most samples one run may record (each sample holds 81 numbers): about 6.5 GB.
 pub const MAX_RECORDS: usize = 10_000_000;
@@ -120,6 +114,16 @@ impl RunConfig {
 pub struct RunResult {
     pub record: Record,
     pub error: Option<SimError>,
+}
+
+/// The recorded part of an adaptive run, why it stopped early (if it did) and its work.
+#[derive(Debug, Clone)]
+pub struct AdaptiveRunResult {
+    pub record: Record,
+    pub error: Option<SimError>,
+    pub stats: StepStats,
+    /// (end time, size) of every accepted step if [`AdaptiveConfig::keep_steps`].
+    pub steps: Vec<(f64, f64)>,
 }
 
 /// Called every `chunk` steps with (steps done, total); returning an error stops the run
@@ -214,9 +218,6 @@ macro_rules! with_loop {
     };
 }
 
-// After the loop macros (textual scope).
-pub mod adaptive_run;
-
 /// The closed loop of a validated scenario.
 fn loop_kind(scn: &Scenario, plant: Plant) -> Result<LoopKind, SimError> {
     let theta_hat0 = scn.theta_hat0;
@@ -300,7 +301,7 @@ impl Simulator {
                 }
             }
         };
-        with_loop!(&self.kind, l => run_loop(l, &self.refgen, &self.scenario, cfg, n_steps, chunk, hook))
+        with_loop!(&self.kind, l => run_fixed(l, &self.refgen, &self.scenario, cfg, n_steps, chunk, hook))
     }
 
     /// Run to the end (no hook).
@@ -314,166 +315,49 @@ impl Simulator {
         let n = cfg.n_steps()?;
         let mut out = Vec::with_capacity(n + 1);
         let mut push = |s: Vec<f64>| out.push(s);
-        with_loop!(&self.kind, l => states_loop(l, &self.refgen, &self.scenario, cfg.dt_s, n, &mut push))?;
+        with_loop!(&self.kind, l => states_fixed(l, &self.refgen, &self.scenario, cfg.dt_s, n, &mut push))?;
         Ok(out)
     }
 }
 
-/// Integrate from t = 0 for `n` steps, calling `on_step(k, t, s, d)` after each accepted step
-/// (k = 1..=n) and once for the initial state (k = 0). Stops at the first error.
-fn integrate<const N: usize, L: ClosedLoop<N>>(
-    l: &L,
-    refgen: &ReferenceGenerator,
-    scn: &Scenario,
-    dt: f64,
-    n: usize,
-    on_step: &mut OnStep<N>,
-) -> Result<(), SimError> {
-    let (x0, y0): (Vec6, Vec6) = (scn.initial.x(), scn.initial.y());
-    let c0 = StageCtx {
-        t_s: 0.0,
-        xref: refgen.eval_x(0.0, x0[2])?,
-        env: l.environment().stage_at(0.0),
-    };
-    let s = l.initial_state(&x0, &y0, &c0)?;
-    check_state(l, 0.0, &s, &c0.xref, &scn.limits)?;
-    on_step(0, 0.0, &s, &c0.xref, Flags::default())?;
-    isa::select(Steps {
-        l,
-        refgen,
-        lim: &scn.limits,
-        dt,
-        n,
-        s,
-        c0,
-        on_step,
-    })
-}
-
-/// Called with (k, t_k, state, reference at t_k, the actuators at a limit at the start of step
-/// k - 1 (none for k = 0)).
-pub(crate) type OnStep<'a, const N: usize> =
-    dyn FnMut(usize, f64, &SVector<f64, N>, &XRef, Flags) -> Result<(), SimError> + 'a;
-
-fn run_loop<const N: usize, L: ClosedLoop<N>>(
-    l: &L,
-    refgen: &ReferenceGenerator,
-    scn: &Scenario,
-    cfg: &RunConfig,
-    n: usize,
-    chunk: usize,
-    hook: Hook,
-) -> RunResult {
-    let every = cfg.record_every;
-    let mut rec = match Record::try_with_capacity(n / every + 1) {
-        Ok(r) => r,
-        Err(e) => {
-            return RunResult {
-                record: Record::default(),
-                error: Some(e),
-            }
-        }
-    };
-    let chunk = chunk.max(1);
-    // Counters instead of `k % every` and `k % chunk` (two integer divisions per step).
-    let (mut next_record, mut next_hook) = (0, chunk.min(n));
-    let res = integrate(l, refgen, scn, cfg.dt_s, n, &mut |k, t, s, xr, flags| {
-        if k > 0 {
-            rec.count_limits(flags);
-        }
-        if k == next_record {
-            next_record += every;
-            // The full desired state (body rates, R_c) only where it is recorded.
-            let d = refgen.eval(t, xr.x_c[2])?;
-            let out = l.outputs(t, s, &d)?;
-            check_outputs(t, &out, &d)?;
-            rec.push(t, s.as_slice(), &d, &out);
-        }
-        if k == next_hook && k > 0 {
-            next_hook = (next_hook + chunk).min(n);
-            hook(k, n)?;
-        }
-        Ok(())
-    });
-    RunResult {
-        record: rec,
-        error: res.err(),
-    }
-}
-
-fn states_loop<const N: usize, L: ClosedLoop<N>>(
-    l: &L,
-    refgen: &ReferenceGenerator,
-    scn: &Scenario,
-    dt: f64,
-    n: usize,
-    push: &mut dyn FnMut(Vec<f64>),
-) -> Result<(), SimError> {
-    integrate(l, refgen, scn, dt, n, &mut |_, _, s, _, _| {
-        push(l.full_state(s));
-        Ok(())
-    })
-}
-
-/// Steps between two looks at the cancel flag of a batch run.
-pub const CANCEL_CHECK_STEPS: usize = 2048;
-
-/// `run(sim)` for every simulator on `threads` worker threads (rayon; `None`: all cores), in
-/// input order; `done` counts finished runs (for progress reports from another thread).
-pub(crate) fn par_runs<T: Send>(
-    sims: &[&Simulator],
-    threads: Option<usize>,
-    done: &AtomicUsize,
-    run: impl Fn(&Simulator) -> T + Sync,
-) -> Result<Vec<T>, SimError> {
-    use rayon::prelude::*;
-    let mut builder = rayon::ThreadPoolBuilder::new();
-    if let Some(n) = threads {
-        builder = builder.num_threads(n);
-    }
-    let pool = builder.build().map_err(|e| {
-        SimError::config(
-            "threads",
-            format!("{threads:?}"),
-            format!("cannot start the thread pool: {e}"),
-        )
-    })?;
-    Ok(pool.install(|| {
-        sims.par_iter()
-            .map(|sim| {
-                let res = run(sim);
-                done.fetch_add(1, Ordering::Relaxed);
-                res
-            })
+impl Simulator {
+    /// The absolute tolerances an adaptive run uses by default: `rtol` times the loop's
+    /// natural scales ([`ClosedLoop::state_scales`], documented layout).
+    pub fn default_atol(&self, rtol: f64) -> Vec<f64> {
+        with_loop!(&self.kind, l => l.state_scales())
+            .iter()
+            .map(|s| rtol * s)
             .collect()
-    }))
-}
+    }
 
-/// Run many simulators on `threads` worker threads (rayon; `None`: all cores). Results are in
-/// input order and identical to single runs. `done` counts finished runs (for progress
-/// reports from another thread); setting `cancel` stops every run within
-/// [`CANCEL_CHECK_STEPS`] steps (their results end with [`SimError::Interrupted`]).
-pub fn run_batch(
-    sims: &[&Simulator],
-    cfg: &RunConfig,
-    threads: Option<usize>,
-    cancel: &AtomicBool,
-    done: &AtomicUsize,
-) -> Result<Vec<RunResult>, SimError> {
-    let interrupted = |t_s: f64| SimError::Interrupted { t_s };
-    par_runs(sims, threads, done, |sim| {
-        if cancel.load(Ordering::Relaxed) {
-            return RunResult {
-                record: Record::default(),
-                error: Some(interrupted(0.0)),
-            };
-        }
-        sim.run_with(cfg, CANCEL_CHECK_STEPS, &mut |k, _| {
-            if cancel.load(Ordering::Relaxed) {
-                Err(interrupted(k as f64 * cfg.dt_s))
-            } else {
-                Ok(())
+    /// Run with the adaptive integrator, calling `hook(samples done, samples total)` every
+    /// `chunk` accepted steps.
+    pub fn run_adaptive_with(
+        &self,
+        cfg: &AdaptiveConfig,
+        chunk: usize,
+        hook: Hook,
+    ) -> AdaptiveRunResult {
+        let n_rec = match cfg.n_records(self.n_states()) {
+            Ok(n) => n,
+            Err(e) => {
+                return AdaptiveRunResult {
+                    record: Record::default(),
+                    error: Some(e),
+                    stats: StepStats::default(),
+                    steps: Vec::new(),
+                }
             }
-        })
-    })
+        };
+        let atol = cfg
+            .atol
+            .clone()
+            .unwrap_or_else(|| self.default_atol(cfg.rtol));
+        with_loop!(&self.kind, l => run_adaptive(l, &self.refgen, &self.scenario, cfg, n_rec, &atol, chunk, hook))
+    }
+
+    /// Run to the end with the adaptive integrator (no hook).
+    pub fn run_adaptive(&self, cfg: &AdaptiveConfig) -> AdaptiveRunResult {
+        self.run_adaptive_with(cfg, usize::MAX, &mut |_, _| Ok(()))
+    }
 }

@@ -1,10 +1,10 @@
 //! Time-major recorded signals of one run, stored flat (row k of a signal of width w is
 //! `[k * w .. (k + 1) * w]`). Memory grows with the number of recorded samples only.
 
-use crate::actuators::Flags;
+use crate::actuation::Flags;
 use crate::error::SimError;
 use crate::reference::Desired;
-use crate::simulator::loops::Outputs;
+use crate::simulator::closed_loop::Outputs;
 
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Record {

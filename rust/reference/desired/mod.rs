@@ -347,17 +347,13 @@ fn flip(t_s: f64, e_b3: f64, sigma: f64) -> SimError {
     SimError::FrenetFlip { t_s, e_b3, sigma }
 }
 
-#[path = "desired_lanes.rs"]
 mod lanes;
 
 #[cfg(test)]
-#[path = "desired_tests.rs"]
 mod tests;
 
 #[cfg(test)]
-#[path = "desired_instances.rs"]
 mod instances;
 
 #[cfg(test)]
-#[path = "desired_air_tests.rs"]
 mod air_tests;

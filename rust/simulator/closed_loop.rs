@@ -9,22 +9,22 @@
 //! Per right-hand-side evaluation the plant's terms (kinematics, `T(gamma, y)`) and the
 //! tracking errors are computed once and shared by controller, actuation and plant, all in one
 //! function ([`ClosedLoop::rhs_with`]) of which each instruction-set build has its own
-//! out-of-line copy ([`crate::simulator::build`]). With still air and ideal actuators the extra
+//! out-of-line copy ([`crate::integrator::loop_rhs`]). With still air and ideal actuators the extra
 //! seams compile to nothing.
 //!
 //! [`Reg`]: crate::dynamics::Reg
 
 use nalgebra::SVector;
 
+use crate::actuation::{Actuation, Flags};
 use crate::control::{Controller, TrackingContext};
 use crate::dynamics::{AirData, Plant, PlantTerms};
+use crate::environment::Environment;
 use crate::error::SimError;
+use crate::integrator::loop_rhs::Build;
 use crate::kinematics::Kinematics;
 use crate::reference::{Desired, XRef};
 use crate::simd::{Lane4, F4};
-use crate::simulator::actuation::{Actuation, Flags};
-use crate::simulator::build::Build;
-use crate::simulator::environment::Environment;
 use crate::simulator::layout::{self, CONTROLLER, PLANT_N, X, Y};
 use crate::{Vec3, Vec6, Vec8};
 

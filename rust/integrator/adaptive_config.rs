@@ -1,11 +1,11 @@
-//! Configuration of an adaptive run ([`super::adaptive_run`]): horizon, sample grid,
+//! Configuration of an adaptive run ([`super::tsit5_driver`]): horizon, sample grid,
 //! tolerances, step limits and their validation. The default absolute tolerances are `rtol`
-//! times the closed loop's natural scales ([`super::ClosedLoop::state_scales`]: one scale per
+//! times the closed loop's natural scales ([`crate::simulator::ClosedLoop::state_scales`]: one scale per
 //! block of the state, SI units, given by the plant, the controller and the actuation).
 
-use super::MAX_RECORDS;
+use super::tsit5::StepControl;
 use crate::error::{check_finite, SimError};
-use crate::integrator::tsit5::StepControl;
+use crate::simulator::MAX_RECORDS;
 
 /// Horizon, recording grid, tolerances and step limits of one adaptive run.
 #[derive(Debug, Clone, PartialEq)]
@@ -17,7 +17,7 @@ pub struct AdaptiveConfig {
     pub rtol: f64,
     /// Absolute tolerances in the documented layout (docs/model.md section 1.1) (`Simulator::n_states()` numbers, SI units of
     /// each state); `None`: `rtol * scale` with the block scales of
-    /// [`super::ClosedLoop::state_scales`].
+    /// [`crate::simulator::ClosedLoop::state_scales`].
     /// The adaptive loop's 12 structurally zero Yf entries are not integrated: their values
     /// are ignored.
     pub atol: Option<Vec<f64>>,

@@ -2,7 +2,7 @@
 //! the whole circle (the stratosphere preset's) — on two-lane values: both propellers at once,
 //! both surfaces at once, without branches (docs/model.md section 10).
 //!
-//! The same IEEE operations as the general code of [`super::model`] (`props` and
+//! The same IEEE operations as the general code of [`super::actuator_model`] (`props` and
 //! `derivs_from`), lane by lane, hence the same bits (`tests.rs` compares them): `F_cmd` by
 //! `hypot`'s formula, `mu_cmd` by [`crate::fastmath::atan2_lanes`] (bit-identical to the scalar
 //! `atan2`), the clamps as mask selects in the same comparison order (a NaN passes through as
@@ -14,7 +14,7 @@
 use std::arch::x86_64::_mm_movemask_pd;
 use std::f64::consts::{PI, TAU};
 
-use super::model::{Actuators, Flags};
+use super::actuator_model::{Actuators, Flags};
 use crate::fastmath::atan2_lanes;
 use crate::simd::{Lane4, Pd2};
 use crate::Vec6;
@@ -29,7 +29,7 @@ fn bits(mask: Pd2) -> u8 {
     unsafe { _mm_movemask_pd(mask.0) as u8 }
 }
 
-/// [`super::limits::wrap_pi`] lanewise (the same operations, [`crate::fastmath::round`] by
+/// [`super::actuator_limits::wrap_pi`] lanewise (the same operations, [`crate::fastmath::round`] by
 /// truncation), or `None` where an angle is NaN or beyond 2^31 turns.
 #[inline(always)]
 fn wrap_pi(x: Pd2) -> Option<Pd2> {

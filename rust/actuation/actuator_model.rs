@@ -12,8 +12,8 @@
 //! (`hypot`, `atan2`, `sin_cos`, the fast versions of [`crate::fastmath`]) run only for the
 //! channels whose configuration needs them.
 
-use super::config::{ActuatorConfig, AdaptWhenSaturated, VectoringRange};
-use super::limits::{wrap_pi, Arc, Clamped};
+use super::actuator_config::{ActuatorConfig, AdaptWhenSaturated, VectoringRange};
+use super::actuator_limits::{wrap_pi, Arc, Clamped};
 use crate::error::SimError;
 use crate::fastmath::{atan2, hypot, sin_cos};
 use crate::Vec6;

@@ -1,5 +1,5 @@
 //! Physical actuators as an [`Actuation`]: limits, first-order lags and rate limits
-//! (docs/model.md section 10; the model itself is [`crate::actuators::Actuators`]).
+//! (docs/model.md section 10; the model itself is [`crate::actuation::Actuators`]).
 //!
 //! The controller's command becomes `u_cmd` (a wrench command `F` through the model's
 //! `u = B_model^-1 (F - N3_model)` at the air data of the air-relative velocity), the actuators
@@ -17,11 +17,11 @@
 //! States: six lag states in channel order `[F_1, F_2, mu_1, mu_2, delta_R, delta_E]` (N, rad),
 //! integrated after the controller's; channels without a lag keep derivative 0.
 
-use crate::actuators::{Actuators, AdaptWhenSaturated, Flags, CHANNEL_NAMES};
+use crate::actuation::{Actuated, Actuation, Ideal, Inputs};
+use crate::actuation::{Actuators, AdaptWhenSaturated, Flags, CHANNEL_NAMES};
 use crate::control::Command;
 use crate::dynamics::{aero_forces, AirData, Plant};
 use crate::error::SimError;
-use crate::simulator::actuation::{Actuated, Actuation, Ideal, Inputs};
 use crate::Vec6;
 
 /// Physical actuators (see the module documentation).

@@ -1,5 +1,6 @@
-//! Wind as an [`Environment`]: the air-relative plant of docs/model.md section 11 (the wind
-//! field itself, its turbulence and the gust moment are [`crate::environment`]).
+//! The wind field as an [`Environment`]: the air-relative plant of docs/model.md section 11
+//! (the field itself is [`super::wind_field`], its turbulence [`super::turbulence_stepper`] and
+//! the gust moment [`super::gust`]).
 //!
 //! The plant integrates the air-relative body velocity `y_r = [omega; v_r]`, `v_r = v - R_g^T w`:
 //!
@@ -16,13 +17,12 @@
 //! shear are added at the state in the right-hand side. With zero wind every term above is an
 //! exact zero and the loop is bit-identical to still air.
 
+use super::{gust_moment_body, Environment, TurbSample, TurbulenceStepper, Wind};
 use crate::dynamics::rows::{self, Rows};
 use crate::dynamics::Plant;
-use crate::environment::{gust_moment_body, TurbSample, TurbulenceStepper, Wind};
 use crate::error::SimError;
 use crate::kinematics::Kinematics;
 use crate::simd::Lane4;
-use crate::simulator::environment::Environment;
 use crate::{Vec3, Vec6};
 
 impl Environment for Wind {

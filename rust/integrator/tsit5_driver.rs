@@ -4,43 +4,30 @@
 //! * Steps are chosen by the error controller; samples are recorded on the fixed grid
 //!   `t_j = j record_dt_s` (j = 0..n, `t_n = t_final_s`) from the dense output, so a result
 //!   looks like an RK4 result recorded every `record_dt_s`.
-//! * The run-time checks of the RK4 loop ([`super::checks`]) run after every accepted step and
+//! * The run-time checks of the RK4 loop (`crate::simulator::checks`) run after every accepted step and
 //!   on every interpolated sample; the reference is evaluated at each stage time (the closed
 //!   loop as a [`StageRhs`]), with the 2 pi branch of psi_c taken nearest the step's start.
 //! * Tolerances: scalar `rtol`, per-component `atol` in the state's SI units. By default
 //!   `atol_i = rtol * scale_i` with a scale per block
-//!   ([`super::adaptive_config::default_scales_full`]), so that one
+//!   ([`crate::simulator::ClosedLoop::state_scales`]), so that one
 //!   number sets the accuracy of every block relative to its natural size.
 //! * The hook is called every `chunk` accepted steps with (samples recorded, samples in total).
 //!
 //! Counts of accepted/rejected steps and right-hand-side evaluations come with the result.
 
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
-
 use nalgebra::SVector;
 
 use super::adaptive_config::AdaptiveConfig;
-use super::build::{Ctx, LoopRhs};
-use super::checks::{check_outputs, check_state};
-use super::environment::Environment;
-use super::loops::{ClosedLoop, StageCtx};
-use super::{Hook, Record, Simulator};
+use super::loop_rhs::{Ctx, LoopRhs};
+use super::tsit5::{StepControl, StepError, StepStats, Tolerances, Tsit5};
+use super::{Rhs, StageRhs};
+use crate::environment::Environment;
 use crate::error::SimError;
-use crate::integrator::tsit5::{StepControl, StepError, StepStats, Tolerances, Tsit5};
-use crate::integrator::{Rhs, StageRhs};
 use crate::reference::{Desired, ReferenceGenerator};
-use crate::scenario::Limits;
+use crate::scenario::{Limits, Scenario};
 use crate::simd::isa::{self, Isa, Kernel};
-
-/// The recorded part of an adaptive run, why it stopped early (if it did) and its work.
-#[derive(Debug, Clone)]
-pub struct AdaptiveRunResult {
-    pub record: Record,
-    pub error: Option<SimError>,
-    pub stats: StepStats,
-    /// (end time, size) of every accepted step if [`AdaptiveConfig::keep_steps`].
-    pub steps: Vec<(f64, f64)>,
-}
+use crate::simulator::checks::{check_outputs, check_state};
+use crate::simulator::{AdaptiveRunResult, ClosedLoop, Hook, Record, StageCtx};
 
 /// A closed loop as a right-hand side whose contexts (time, reference, environment) can be
 /// built at any stage time, in build `I` (the environment's time part is evaluated exactly at
@@ -217,9 +204,11 @@ fn adaptive_steps<const N: usize, L: ClosedLoop<N>, I: Isa>(
     res
 }
 
-fn run_adaptive_loop<const N: usize, L: ClosedLoop<N>>(
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn run_adaptive<const N: usize, L: ClosedLoop<N>>(
     l: &L,
-    sim: &Simulator,
+    refgen: &ReferenceGenerator,
+    scn: &Scenario,
     cfg: &AdaptiveConfig,
     n_rec: usize,
     atol_full: &[f64],
@@ -235,16 +224,15 @@ fn run_adaptive_loop<const N: usize, L: ClosedLoop<N>>(
     };
     let res = (|| {
         sink.rec = Record::try_with_capacity(n_rec + 1)?;
-        let scn = &sim.scenario;
         let (x0, y0) = (scn.initial.x(), scn.initial.y());
         let c0 = StageCtx {
             t_s: 0.0,
-            xref: sim.refgen.eval_x(0.0, x0[2])?,
+            xref: refgen.eval_x(0.0, x0[2])?,
             env: l.environment().stage_at(0.0),
         };
         let s0 = l.initial_state(&x0, &y0, &c0)?;
         check_state(l, 0.0, &s0, &c0.xref, &scn.limits)?;
-        let d = sim.refgen.eval(0.0, x0[2])?;
+        let d = refgen.eval(0.0, x0[2])?;
         record_sample(l, 0.0, &s0, &d, &mut sink.rec)?;
         if n_rec == 0 {
             return Ok(());
@@ -254,7 +242,7 @@ fn run_adaptive_loop<const N: usize, L: ClosedLoop<N>>(
             atol[i] = atol_full[l.full_index(i)];
         }
         let plan = Plan {
-            refgen: &sim.refgen,
+            refgen,
             lim: &scn.limits,
             s0,
             c0,
@@ -283,78 +271,4 @@ fn run_adaptive_loop<const N: usize, L: ClosedLoop<N>>(
         stats: sink.stats,
         steps: sink.steps.unwrap_or_default(),
     }
-}
-
-impl Simulator {
-    /// The absolute tolerances an adaptive run uses by default: `rtol` times the loop's
-    /// natural scales ([`ClosedLoop::state_scales`], documented layout).
-    pub fn default_atol(&self, rtol: f64) -> Vec<f64> {
-        with_loop!(&self.kind, l => l.state_scales())
-            .iter()
-            .map(|s| rtol * s)
-            .collect()
-    }
-
-    /// Run with the adaptive integrator, calling `hook(samples done, samples total)` every
-    /// `chunk` accepted steps.
-    pub fn run_adaptive_with(
-        &self,
-        cfg: &AdaptiveConfig,
-        chunk: usize,
-        hook: Hook,
-    ) -> AdaptiveRunResult {
-        let n_rec = match cfg.n_records(self.n_states()) {
-            Ok(n) => n,
-            Err(e) => {
-                return AdaptiveRunResult {
-                    record: Record::default(),
-                    error: Some(e),
-                    stats: StepStats::default(),
-                    steps: Vec::new(),
-                }
-            }
-        };
-        let atol = cfg
-            .atol
-            .clone()
-            .unwrap_or_else(|| self.default_atol(cfg.rtol));
-        with_loop!(&self.kind, l => run_adaptive_loop(l, self, cfg, n_rec, &atol, chunk, hook))
-    }
-
-    /// Run to the end with the adaptive integrator (no hook).
-    pub fn run_adaptive(&self, cfg: &AdaptiveConfig) -> AdaptiveRunResult {
-        self.run_adaptive_with(cfg, usize::MAX, &mut |_, _| Ok(()))
-    }
-}
-
-/// Accepted steps between two looks at the cancel flag of a batch run.
-pub const ADAPTIVE_CANCEL_CHECK_STEPS: usize = 256;
-
-/// [`super::run_batch`] with the adaptive integrator: results in input order, identical to
-/// single runs; `cancel` stops every run within [`ADAPTIVE_CANCEL_CHECK_STEPS`] steps.
-pub fn run_batch_adaptive(
-    sims: &[&Simulator],
-    cfg: &AdaptiveConfig,
-    threads: Option<usize>,
-    cancel: &AtomicBool,
-    done: &AtomicUsize,
-) -> Result<Vec<AdaptiveRunResult>, SimError> {
-    let interrupted = |t_s: f64| SimError::Interrupted { t_s };
-    super::par_runs(sims, threads, done, |sim| {
-        if cancel.load(Ordering::Relaxed) {
-            return AdaptiveRunResult {
-                record: Record::default(),
-                error: Some(interrupted(0.0)),
-                stats: StepStats::default(),
-                steps: Vec::new(),
-            };
-        }
-        sim.run_adaptive_with(cfg, ADAPTIVE_CANCEL_CHECK_STEPS, &mut |k, _| {
-            if cancel.load(Ordering::Relaxed) {
-                Err(interrupted(k as f64 * cfg.record_dt_s))
-            } else {
-                Ok(())
-            }
-        })
-    })
 }

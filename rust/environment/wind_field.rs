@@ -6,10 +6,34 @@
 //! as a [`TurbSample`], exact ([`Wind::turbulence_at`]) or from the fixed-step
 //! [`TurbulenceStepper`] ([`Wind::stepper`]); [`Wind::velocity`] and [`Wind::rate`] add the
 //! mean and the shear at the state (a few flops, `#[inline]`).
+//!
+//! Use in a fixed-step RK4 loop (no allocation per step):
+//!
+//! ```
+//! # use stratotrack::environment::*;
+//! # use stratotrack::Vec3;
+//! let wind = Wind::new(&WindConfig {
+//!     mean_m_s: Vec3::new(5.0, 0.0, 0.0),
+//!     turbulence: Turbulence::Dryden(DrydenConfig::stratosphere(12.0)),
+//!     ..WindConfig::default()
+//! })
+//! .unwrap();
+//! let dt = 0.01;
+//! let mut turb = wind.stepper(0.0, 0.5 * dt).unwrap().expect("has turbulence");
+//! for _step in 0..10 {
+//!     let at_t = turb.current(); // the stage at t (stage 1)
+//!     let (at_half, at_full) = turb.advance2(); // t + h/2 (stages 2, 3) and t + h (stage 4)
+//!     // In each stage's right-hand side, with the stage's zeta and zetadot:
+//!     let (zeta, zetadot) = (Vec3::new(0.0, 0.0, -20_000.0), Vec3::new(10.0, 0.0, 0.0));
+//!     let w = wind.velocity(&at_half, &zeta);
+//!     let wdot = wind.rate(&at_half, &zetadot);
+//!     # let _ = (at_t, at_full, w, wdot);
+//! }
+//! ```
 
 use super::dryden::DrydenConfig;
 use super::sinusoids::{Sinusoid, SinusoidSet, TurbSample};
-use super::stepper::TurbulenceStepper;
+use super::turbulence_stepper::TurbulenceStepper;
 use crate::error::{check_finite, SimError};
 use crate::Vec3;
 
@@ -128,7 +152,12 @@ impl Wind {
         self.turbulence
             .as_ref()
             .map(|s| {
-                TurbulenceStepper::new(s, t0_s, half_step_s, super::stepper::DEFAULT_RESYNC_EVERY)
+                TurbulenceStepper::new(
+                    s,
+                    t0_s,
+                    half_step_s,
+                    super::turbulence_stepper::DEFAULT_RESYNC_EVERY,
+                )
             })
             .transpose()
     }

@@ -1,82 +1,33 @@
-//! The closed loops' right-hand side in an instruction-set build ([`crate::simd::isa`]).
+//! The fixed-step RK4 run of a closed loop from t = 0: the step loop as one kernel of the
+//! run's instruction-set build (`Steps`, entered once per run by `isa::select`), the recording
+//! and the hooks around it (`run_fixed`, `states_fixed`); [`rk4_step_in`] is one of its
+//! steps, for benchmarks.
 //!
-//! The step loop runs as one kernel of the run's build (`Steps`, entered once per run by
-//! `isa::select` in the parent module; [`rk4_step_in`] is one of its steps, for benchmarks). Inside it, each closed loop's right-hand side (tracking
-//! context, controller, plant) is one out-of-line kernel per build (`RhsKernel`), with the
-//! build's four-lane type (`Sse4` / `Avx4`, `F4` elsewhere) for the row products: the step
-//! loop stays small, the right-hand side keeps its values in registers (inlining it into the
-//! step loop measured slower; splitting it into context and controller copied a 1 kB context
-//! per stage). The step loop passes its build's token on, so the AVX2 copies are reached
-//! without checking the CPU again. Same operations in the same order in both builds:
-//! bit-identical results (`tests/simd_builds.rs`).
+//! Time runs from 0 to `t_final_s` in `n` steps (`t_k = k dt_s`, no accumulated drift). Per
+//! step the reference is evaluated at `t + dt/2` and `t + dt` only (the `t` evaluation is the
+//! previous step's `t + dt`), the environment's stages are advanced once per step. The run-time
+//! checks (`crate::simulator::checks`) run after every step.
 
 use nalgebra::SVector;
 
-use super::checks::check_state;
-use super::OnStep;
+use super::loop_rhs::{Ctx, LoopRhs};
+use crate::actuation::Flags;
+use crate::environment::Environment;
 use crate::error::SimError;
-use crate::integrator::{rk4_step_info, Rhs, RhsInfo, Rk4Work};
+use crate::integrator::{rk4_step_info, Rk4Work};
 use crate::reference::{ReferenceGenerator, XRef};
-use crate::scenario::Limits;
-use crate::simd::isa::{Baseline, Isa, IsaLanes, Kernel};
-use crate::simulator::actuation::Flags;
-use crate::simulator::environment::Environment;
-use crate::simulator::loops::{ClosedLoop, StageCtx};
-
-/// The stage context of loop `L`.
-pub type Ctx<L, const N: usize> = StageCtx<<<L as ClosedLoop<N>>::Env as Environment>::Stage>;
-
-/// `lp`'s right-hand side ([`ClosedLoop::rhs_with`]) at stage `c`, as a kernel.
-pub(crate) struct RhsKernel<'a, const N: usize, L: ClosedLoop<N>> {
-    pub lp: &'a L,
-    pub c: &'a Ctx<L, N>,
-    pub s: &'a SVector<f64, N>,
-    pub ds: &'a mut SVector<f64, N>,
-}
-
-impl<const N: usize, L: ClosedLoop<N>> Kernel for RhsKernel<'_, N, L> {
-    type Output = Result<Flags, SimError>;
-    #[inline(always)]
-    fn run<I: Isa>(self, _: I) -> Self::Output {
-        self.lp.rhs_with::<I::L4>(self.c, self.s, self.ds)
-    }
-}
-
-/// A closed loop's right-hand side in the build named by type, for [`ClosedLoop::rhs`]
-/// (benchmarks, tests): checks the CPU at each call and runs the [`Baseline`] copy where the
-/// build is not available. Implemented for every [`Isa`].
-pub trait Build: Isa {
-    /// `lp`'s right-hand side in this build's out-of-line copy.
-    fn rhs<const N: usize, L: ClosedLoop<N>>(
-        lp: &L,
-        c: &Ctx<L, N>,
-        s: &SVector<f64, N>,
-        ds: &mut SVector<f64, N>,
-    ) -> Result<Flags, SimError>;
-}
-
-impl<B: Isa> Build for B {
-    #[inline(always)]
-    fn rhs<const N: usize, L: ClosedLoop<N>>(
-        lp: &L,
-        c: &Ctx<L, N>,
-        s: &SVector<f64, N>,
-        ds: &mut SVector<f64, N>,
-    ) -> Result<Flags, SimError> {
-        let k = RhsKernel { lp, c, s, ds };
-        match B::detect() {
-            Some(isa) => isa.run(k),
-            None => Baseline.run(k),
-        }
-    }
-}
+use crate::scenario::{Limits, Scenario};
+use crate::simd::isa::{self, Isa, Kernel};
+use crate::simulator::checks::{check_outputs, check_state};
+use crate::simulator::{ClosedLoop, Hook, Record, RunConfig, RunResult, StageCtx};
+use crate::Vec6;
 
 /// The step loop from the state `s` at t = 0 (stage context `c0`), as a kernel: compiled once
 /// for the baseline instruction set and once for AVX2, the run's build chosen once
 /// (`isa::select`) and its token passed on to the right-hand side and the reference (same
 /// operations in the same order: the results are bit-identical, `tests/simd_builds.rs`
 /// checks it).
-pub(super) struct Steps<'a, 'b, const N: usize, L: ClosedLoop<N>> {
+struct Steps<'a, 'b, const N: usize, L: ClosedLoop<N>> {
     pub l: &'a L,
     pub refgen: &'a ReferenceGenerator,
     pub lim: &'a Limits,
@@ -213,45 +164,98 @@ impl<const N: usize, L: ClosedLoop<N>, J: Isa> Kernel for OneStep<'_, N, L, J> {
     }
 }
 
-/// A closed loop as the integrator's right-hand side in build `I` (holding its token); the
-/// stage context is the stage time and the reference at that time.
-pub struct LoopRhs<'a, L, I>(pub &'a L, pub I);
+/// Integrate from t = 0 for `n` steps, calling `on_step(k, t, s, d)` after each accepted step
+/// (k = 1..=n) and once for the initial state (k = 0). Stops at the first error.
+fn integrate<const N: usize, L: ClosedLoop<N>>(
+    l: &L,
+    refgen: &ReferenceGenerator,
+    scn: &Scenario,
+    dt: f64,
+    n: usize,
+    on_step: &mut OnStep<N>,
+) -> Result<(), SimError> {
+    let (x0, y0): (Vec6, Vec6) = (scn.initial.x(), scn.initial.y());
+    let c0 = StageCtx {
+        t_s: 0.0,
+        xref: refgen.eval_x(0.0, x0[2])?,
+        env: l.environment().stage_at(0.0),
+    };
+    let s = l.initial_state(&x0, &y0, &c0)?;
+    check_state(l, 0.0, &s, &c0.xref, &scn.limits)?;
+    on_step(0, 0.0, &s, &c0.xref, Flags::default())?;
+    isa::select(Steps {
+        l,
+        refgen,
+        lim: &scn.limits,
+        dt,
+        n,
+        s,
+        c0,
+        on_step,
+    })
+}
 
-impl<'a, L, I: Isa> LoopRhs<'a, L, I> {
-    pub fn new(l: &'a L, isa: I) -> Self {
-        LoopRhs(l, isa)
+/// Called with (k, t_k, state, reference at t_k, the actuators at a limit at the start of step
+/// k - 1 (none for k = 0)).
+type OnStep<'a, const N: usize> =
+    dyn FnMut(usize, f64, &SVector<f64, N>, &XRef, Flags) -> Result<(), SimError> + 'a;
+
+pub(crate) fn run_fixed<const N: usize, L: ClosedLoop<N>>(
+    l: &L,
+    refgen: &ReferenceGenerator,
+    scn: &Scenario,
+    cfg: &RunConfig,
+    n: usize,
+    chunk: usize,
+    hook: Hook,
+) -> RunResult {
+    let every = cfg.record_every;
+    let mut rec = match Record::try_with_capacity(n / every + 1) {
+        Ok(r) => r,
+        Err(e) => {
+            return RunResult {
+                record: Record::default(),
+                error: Some(e),
+            }
+        }
+    };
+    let chunk = chunk.max(1);
+    // Counters instead of `k % every` and `k % chunk` (two integer divisions per step).
+    let (mut next_record, mut next_hook) = (0, chunk.min(n));
+    let res = integrate(l, refgen, scn, cfg.dt_s, n, &mut |k, t, s, xr, flags| {
+        if k > 0 {
+            rec.count_limits(flags);
+        }
+        if k == next_record {
+            next_record += every;
+            // The full desired state (body rates, R_c) only where it is recorded.
+            let d = refgen.eval(t, xr.x_c[2])?;
+            let out = l.outputs(t, s, &d)?;
+            check_outputs(t, &out, &d)?;
+            rec.push(t, s.as_slice(), &d, &out);
+        }
+        if k == next_hook && k > 0 {
+            next_hook = (next_hook + chunk).min(n);
+            hook(k, n)?;
+        }
+        Ok(())
+    });
+    RunResult {
+        record: rec,
+        error: res.err(),
     }
 }
 
-impl<const N: usize, L: ClosedLoop<N>, I: Isa> Rhs<N> for LoopRhs<'_, L, I> {
-    type Ctx = Ctx<L, N>;
-    type Error = SimError;
-    #[inline(always)]
-    fn eval(
-        &self,
-        c: &Ctx<L, N>,
-        x: &SVector<f64, N>,
-        ds: &mut SVector<f64, N>,
-    ) -> Result<(), SimError> {
-        self.eval_info(c, x, ds).map(|_| ())
-    }
-}
-
-impl<const N: usize, L: ClosedLoop<N>, I: Isa> RhsInfo<N> for LoopRhs<'_, L, I> {
-    /// The actuators at a limit.
-    type Info = Flags;
-    #[inline(always)]
-    fn eval_info(
-        &self,
-        c: &Ctx<L, N>,
-        x: &SVector<f64, N>,
-        ds: &mut SVector<f64, N>,
-    ) -> Result<Flags, SimError> {
-        self.1.run(RhsKernel {
-            lp: self.0,
-            c,
-            s: x,
-            ds,
-        })
-    }
+pub(crate) fn states_fixed<const N: usize, L: ClosedLoop<N>>(
+    l: &L,
+    refgen: &ReferenceGenerator,
+    scn: &Scenario,
+    dt: f64,
+    n: usize,
+    push: &mut dyn FnMut(Vec<f64>),
+) -> Result<(), SimError> {
+    integrate(l, refgen, scn, dt, n, &mut |_, _, s, _, _| {
+        push(l.full_state(s));
+        Ok(())
+    })
 }
