@@ -14,7 +14,7 @@ use super::convert::{
     from_py, reals, reason_error, tagged, vec3, Flag, Keyword, Real, TupleNames, Word,
 };
 use super::realism::{ActuatorsCfg, WindCfg, WIND_TUPLES};
-use crate::actuators::Actuators;
+use crate::actuation::Actuators;
 use crate::control::{AdaptiveGains, CeDamping, CeGains, PidGains, PidMode};
 use crate::error::SimError;
 use crate::params::AirshipParams;

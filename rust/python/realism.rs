@@ -24,7 +24,7 @@ use serde::Deserialize;
 use super::config::Axis;
 use super::convert::{from_py, reals, tagged, vec3, Count, Keyword, Real, Seed, TupleNames, Word};
 use super::errors::{internal, panic_text, to_pyerr};
-use crate::actuators::{
+use crate::actuation::{
     ActuatorConfig, Actuators, AdaptWhenSaturated, ChannelDynamics, VectoringRange,
 };
 use crate::environment::{DrydenConfig, Sinusoid, Turbulence, Wind, WindConfig, MAX_SINUSOIDS};
