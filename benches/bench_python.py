@@ -11,7 +11,7 @@ Prints (and optionally writes as JSON):
   whose W is built column by column from dense matrices);
 * where the CPU has AVX2, the same figures for the baseline (SSE2) build of the step loop;
 * the cost of the Python call: a 1 s simulated run through ``Simulator.run`` (arrays, result
-  object) against the same run timed inside Rust (``_core.Simulator.time_run``);
+  object) against the same run timed inside Rust (``_core.time_run``);
 * batch throughput on 1 thread and on all cores (``run_batch``) and the speed-up;
 * peak memory of a long run recording 1 sample in 1000 against recording every step.
 Figures are best-of-N wall times; run on an otherwise idle machine.
@@ -33,6 +33,7 @@ sys.path.insert(0, os.path.dirname(__file__))
 import numpy_yardstick as ny  # noqa: E402
 
 import stratotrack as st  # noqa: E402
+from stratotrack import _core  # noqa: E402
 
 
 def best_of(fn, repeats):
@@ -84,7 +85,7 @@ def main() -> None:
     # Rust core: 100 s, timed inside Rust.
     sim = st.Simulator(st.paper_scenario("A"))
     t_final = 20.0 if args.quick else 100.0
-    t_rs = sim._core.time_run(t_final, dt, 1000, rep)
+    t_rs = _core.time_run(sim._core, st.RK4(dt_s=dt).to_config(1000), t_final, rep)
     steps_rs = round(t_final / dt)
     fig["rust_us_per_step"] = t_rs / steps_rs * 1e6
     fig["speedup_vs_numpy"] = fig["numpy_us_per_step"] / fig["rust_us_per_step"]
@@ -94,7 +95,7 @@ def main() -> None:
         # The same source compiled for the baseline x86-64 instruction set (bit-identical).
         st._core.set_baseline_only(True)
         try:
-            t_base = sim._core.time_run(t_final, dt, 1000, rep)
+            t_base = _core.time_run(sim._core, st.RK4(dt_s=dt).to_config(1000), t_final, rep)
         finally:
             st._core.set_baseline_only(False)
         fig["rust_baseline_build_us_per_step"] = t_base / steps_rs * 1e6
@@ -102,11 +103,11 @@ def main() -> None:
 
     # PID acceleration loop.
     pid = st.Simulator(st.paper_scenario("pid", pid_mode="acceleration"))
-    fig["rust_pid_us_per_step"] = pid._core.time_run(t_final, dt, 1000, rep) / steps_rs * 1e6
+    fig["rust_pid_us_per_step"] = _core.time_run(pid._core, st.RK4(dt_s=dt).to_config(1000), t_final, rep) / steps_rs * 1e6
 
     # Certainty-equivalence loop (20 states), Rust and yardstick.
     ce = st.Simulator(st.paper_scenario("ce"))
-    fig["rust_ce_us_per_step"] = ce._core.time_run(t_final, dt, 1000, rep) / steps_rs * 1e6
+    fig["rust_ce_us_per_step"] = _core.time_run(ce._core, st.RK4(dt_s=dt).to_config(1000), t_final, rep) / steps_rs * 1e6
     steps_ce = 20 if args.quick else 50
     t_np_ce = best_of(lambda: ny.simulate_ce("tuned", t_final_s=steps_ce * dt, dt_s=dt, record_every=steps_ce),
                       max(1, rep // 2))
@@ -115,10 +116,10 @@ def main() -> None:
 
     # Python call overhead on a 1 s run (record every step: the worst case for conversion).
     for every in (1, 100):
-        t_core = sim._core.time_run(1.0, dt, every, rep * 4)
+        t_core = _core.time_run(sim._core, st.RK4(dt_s=dt).to_config(every), 1.0, rep * 4)
         t_py = best_of(lambda: sim.run(t_final_s=1.0, dt_s=dt, record_every=every), rep * 4)
         fig[f"call_overhead_ratio_1s_record{every}"] = t_py / t_core
-    fig["rust_1s_run_ms"] = sim._core.time_run(1.0, dt, 100, rep * 4) * 1e3
+    fig["rust_1s_run_ms"] = _core.time_run(sim._core, st.RK4(dt_s=dt).to_config(100), 1.0, rep * 4) * 1e3
 
     # Batch scaling: the paper scenario repeated (controller model = plant, the wrench is applied
     # directly) and Monte-Carlo samples (plant mass, inertia and air density drawn around the

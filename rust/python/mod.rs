@@ -7,7 +7,6 @@
 //! boundary: every entry point runs inside `catch_unwind` and turns a panic into
 //! `stratotrack.errors.InternalError`.
 
-mod adaptive;
 mod cancel;
 mod config;
 mod convert;
@@ -22,21 +21,17 @@ use pyo3::prelude::*;
 #[pymodule]
 mod _core {
     #[pymodule_export]
-    use super::adaptive::{default_atol, run_adaptive, run_batch_adaptive, time_run_adaptive};
-    #[pymodule_export]
     use super::realism::{check_actuators, dryden_sinusoids, wind_eval};
     #[pymodule_export]
-    use super::run::{run, time_run};
+    use super::run::{default_atol, run, time_run};
     #[pymodule_export]
-    use super::simulator::{run_batch, PySimulator};
+    use super::simulator::PySimulator;
 
     use pyo3::prelude::*;
 
     #[pymodule_init]
     fn init(m: &Bound<'_, PyModule>) -> PyResult<()> {
         m.add("__version__", env!("CARGO_PKG_VERSION"))?;
-        m.add("ADAPTIVE_STATES", crate::simulator::ADAPTIVE_N)?;
-        m.add("PID_STATES", crate::simulator::PID_N)?;
         super::cancel::install_sigint_handler();
         Ok(())
     }

@@ -319,3 +319,9 @@ pub fn time_run(
         Integration::Adaptive(cfg) => Outcome::from(inner.run_adaptive(cfg)),
     })
 }
+
+/// The default absolute tolerances of `sim` for `rtol` (documented layout, `n_states` numbers).
+#[pyfunction]
+pub fn default_atol(sim: PyRef<'_, PySimulator>, rtol: f64) -> Vec<f64> {
+    sim.inner.default_atol(rtol)
+}

@@ -1,29 +1,17 @@
 //! `stratotrack._core.Simulator`: a frozen wrapper around the core
-//! [`Simulator`](crate::simulator::Simulator). Runs copy their inputs, release the GIL, check
-//! for Ctrl-C and cancellation (in any thread, [`super::cancel`]) every few thousand steps and
-//! return `(arrays, error)` so that the Python layer can attach the part recorded before a
-//! failure to the exception it raises.
+//! [`Simulator`](crate::simulator::Simulator), built from the scenario dict and checked at
+//! t = 0; the record as a dict of numpy arrays. Runs go through [`super::run`].
 
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray2, PyUntypedArrayMethods};
-use pyo3::exceptions::PyKeyboardInterrupt;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use super::errors::{internal, panic_text, to_pyerr};
-use super::supervise::{
-    best_wall_time, not_interrupted, raise_with_results, run_supervised, threads_arg, RunHook,
-};
 use crate::error::SimError;
-use crate::simulator::{Record, RunConfig, RunResult, Simulator};
+use crate::simulator::{Record, RunConfig, Simulator};
 use crate::Vec6;
-
-/// Steps between two checks for Ctrl-C (about 1-2 ms of work).
-const SIGNAL_CHUNK: usize = 2048;
-
-/// What a run returns to Python: the recorded arrays and the exception that stopped it early.
-type RunOutput<'py> = (Bound<'py, PyDict>, Option<Py<PyAny>>);
 
 #[pyclass(frozen, name = "Simulator", module = "stratotrack._core")]
 pub struct PySimulator {
@@ -68,27 +56,6 @@ pub(super) fn record_dict<'py>(py: Python<'py>, r: Record) -> PyResult<Bound<'py
         PyArray1::from_slice(py, &r.rate_limited_steps),
     )?;
     Ok(d)
-}
-
-/// Run one simulator with the GIL released; Ctrl-C, `cancel_runs()` and the progress callback
-/// are serviced every `SIGNAL_CHUNK` steps ([`RunHook`]).
-fn run_detached(
-    py: Python<'_>,
-    sim: &Simulator,
-    cfg: RunConfig,
-    progress: Option<Py<PyAny>>,
-) -> PyResult<(RunResult, Option<PyErr>)> {
-    let mut hook = RunHook::new(py, cfg.n_steps().unwrap_or(0), progress);
-    let outcome = py.detach(|| {
-        catch_unwind(AssertUnwindSafe(|| {
-            let mut check = |done: usize, n: usize| hook.check(done, n, done as f64 * cfg.dt_s);
-            sim.run_with(&cfg, SIGNAL_CHUNK, &mut check)
-        }))
-    });
-    match outcome {
-        Ok(res) => Ok((res, hook.err)),
-        Err(p) => Err(internal(py, &panic_text(p.as_ref()))),
-    }
 }
 
 /// Most numbers `states()` may return (800 MB of f64).
@@ -185,51 +152,6 @@ impl PySimulator {
         self.inner.reference().sigma()
     }
 
-    /// Run from t = 0 to `t_final_s`. Returns `(arrays, error)`: a dict of numpy arrays of what
-    /// was recorded and `None`, or the exception instance that stopped the run early.
-    #[pyo3(signature = (t_final_s, dt_s, record_every = 1, progress = None))]
-    fn run<'py>(
-        &self,
-        py: Python<'py>,
-        t_final_s: f64,
-        dt_s: f64,
-        record_every: i64,
-        progress: Option<Py<PyAny>>,
-    ) -> PyResult<RunOutput<'py>> {
-        if record_every < 1 {
-            return Err(to_pyerr(
-                py,
-                &SimError::config("record_every", record_every, "must be >= 1"),
-            ));
-        }
-        let cfg = RunConfig {
-            t_final_s,
-            dt_s,
-            record_every: record_every as usize,
-        };
-        if let Err(e) = cfg.n_steps() {
-            return Err(to_pyerr(py, &e));
-        }
-        let (res, py_err) = run_detached(py, &self.inner, cfg, progress)?;
-        let (record, error) = (res.record, res.error);
-        let arrays = record_dict(py, record)?;
-        let err = match (py_err, error) {
-            // Ctrl-C: raise our KeyboardInterrupt, whose message and `t_s` give the simulated time.
-            (Some(e), error) if e.is_instance_of::<PyKeyboardInterrupt>(py) => {
-                let t_s = error.as_ref().and_then(|e| e.time_s()).unwrap_or(f64::NAN);
-                Some(
-                    to_pyerr(py, &SimError::Interrupted { t_s })
-                        .into_value(py)
-                        .into_any(),
-                )
-            }
-            (Some(e), _) => Some(e.into_value(py).into_any()),
-            (None, Some(e)) => Some(to_pyerr(py, &e).into_value(py).into_any()),
-            (None, None) => None,
-        };
-        Ok((arrays, err))
-    }
-
     /// The full closed-loop state (n_steps + 1, n_states) at every step (for tests and
     /// diagnostics: memory grows with the number of steps).
     fn states<'py>(
@@ -262,33 +184,6 @@ impl PySimulator {
         array2(py, out.into_iter().flatten().collect(), n, n_states)
     }
 
-    /// Benchmark helper: the shortest wall time (s) of `repeats` runs measured inside Rust, with
-    /// no Python object created (the "pure Rust time" of a run).
-    #[pyo3(signature = (t_final_s, dt_s, record_every = 1, repeats = 5))]
-    fn time_run(
-        &self,
-        py: Python<'_>,
-        t_final_s: f64,
-        dt_s: f64,
-        record_every: i64,
-        repeats: i64,
-    ) -> PyResult<f64> {
-        if record_every < 1 {
-            return Err(to_pyerr(
-                py,
-                &SimError::config("record_every", record_every, "must be >= 1"),
-            ));
-        }
-        let cfg = RunConfig {
-            t_final_s,
-            dt_s,
-            record_every: record_every as usize,
-        };
-        cfg.n_steps().map_err(|e| to_pyerr(py, &e))?;
-        let sim = &self.inner;
-        best_wall_time(py, repeats, || sim.run(&cfg))
-    }
-
     fn __repr__(&self) -> String {
         format!(
             "<stratotrack._core.Simulator with {} states>",
@@ -317,56 +212,4 @@ pub fn actuators_array<'py>(
         out.extend_from_slice(crate::dynamics::actuators(&v).as_slice());
     }
     array2(py, out, n, 6)
-}
-
-/// Run many simulators in parallel (GIL released); returns a list of `(arrays, error)` in
-/// input order. The batch runs on worker threads while this thread checks for Ctrl-C and
-/// reports progress every 20 ms; Ctrl-C stops every run within a few thousand steps and raises
-/// `KeyboardInterrupt`.
-#[pyfunction]
-#[pyo3(signature = (sims, t_final_s, dt_s, record_every = 1, threads = None, progress = None))]
-pub fn run_batch<'py>(
-    py: Python<'py>,
-    sims: Vec<Py<PySimulator>>,
-    t_final_s: f64,
-    dt_s: f64,
-    record_every: i64,
-    threads: Option<i64>,
-    progress: Option<Py<PyAny>>,
-) -> PyResult<Vec<RunOutput<'py>>> {
-    if record_every < 1 {
-        return Err(to_pyerr(
-            py,
-            &SimError::config("record_every", record_every, "must be >= 1"),
-        ));
-    }
-    let threads = threads_arg(py, threads)?;
-    let cfg = RunConfig {
-        t_final_s,
-        dt_s,
-        record_every: record_every as usize,
-    };
-    cfg.n_steps().map_err(|e| to_pyerr(py, &e))?;
-    let refs: Vec<&Simulator> = sims.iter().map(|s| &s.get().inner).collect();
-    let total = refs.len();
-    let (results, py_err) = run_supervised(py, total, progress.as_ref(), |cancel, done| {
-        crate::simulator::run_batch(&refs, &cfg, threads, cancel, done)
-    })?;
-    let finished = not_interrupted(results.iter().map(|r| &r.error));
-    let items = results
-        .into_iter()
-        .map(|res| {
-            let err = res
-                .error
-                .as_ref()
-                .map(|e| to_pyerr(py, e).into_value(py).into_any());
-            Ok((record_dict(py, res.record)?, err))
-        })
-        .collect::<PyResult<Vec<_>>>()?;
-    match py_err {
-        None => Ok(items),
-        // Stopped by Ctrl-C, a cancellation or the progress callback: raise, with every
-        // result on the exception.
-        Some(e) => Err(raise_with_results(py, e, items, finished, total)),
-    }
 }

@@ -152,10 +152,10 @@ def test_bad_run_arguments():
 
 def test_timing_helpers_time_runs_and_name_a_bad_repeat_count():
     sim = st.Simulator(st.paper_scenario("A"))
-    assert 0.0 < sim._core.time_run(0.5, 1e-3, 100, 2) < 10.0
-    assert 0.0 < _core.time_run_adaptive(sim._core, 0.5, 0.1, 1e-6, 2) < 10.0
-    for bad in (0, 1001):
-        with pytest.raises(st.ConfigurationError, match="repeats = "):
-            sim._core.time_run(0.5, 1e-3, 100, bad)
-        with pytest.raises(st.ConfigurationError, match="repeats = "):
-            _core.time_run_adaptive(sim._core, 0.5, 0.1, 1e-6, bad)
+    rk4 = st.RK4(dt_s=1e-3).to_config(100)
+    adaptive = st.Adaptive(rtol=1e-6).to_config(0.1, [sim.n_states])
+    for integrator in (rk4, adaptive):
+        assert 0.0 < _core.time_run(sim._core, integrator, 0.5, 2) < 10.0
+        for bad in (0, 1001):
+            with pytest.raises(st.ConfigurationError, match="repeats = "):
+                _core.time_run(sim._core, integrator, 0.5, bad)

@@ -107,7 +107,7 @@ def test_no_module_compares_controller_kind_strings():
 
 
 def test_one_name_per_signal():
-    arrays, err = st.paper_scenario("A")._core_simulator().run(0.01, 1e-3, 1)
+    arrays, err, _ = _core.run(st.paper_scenario("A")._core_simulator(), st.RK4(1e-3).to_config(1), 0.01)
     assert err is None and "tau" in arrays and "raw" not in arrays
     res = st.Simulator().run(0.01, record_every=1)
     assert np.array_equal(res.tau, arrays["tau"])

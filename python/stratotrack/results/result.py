@@ -69,7 +69,9 @@ class SimulationResult:
 
     def __init__(self, arrays: Dict[str, np.ndarray], scenario: Optional[Scenario], dt_s: float, record_every: int,
                  wall_time_s: float = float("nan"), status: str = "ok", t_final_s: Optional[float] = None,
-                 name: Optional[str] = None):
+                 name: Optional[str] = None, *, integrator: Optional[str] = None,
+                 step_stats: Optional[Dict[str, int]] = None, step_t: Optional[np.ndarray] = None,
+                 step_h: Optional[np.ndarray] = None, error: Optional[BaseException] = None):
         self.t = arrays["t"]
         self.x = arrays["x"]
         self.y = arrays["y"]
@@ -103,8 +105,16 @@ class SimulationResult:
         self.wall_time_s = float(wall_time_s)
         #: "ok", or the message of the error that stopped the run early.
         self.status = status
-        #: The exception that stopped the run early (batch runs), else None.
-        self.error: Optional[BaseException] = None
+        #: The exception that stopped the run early, else None.
+        self.error: Optional[BaseException] = error
+        #: Which integrator ran: ``"rk4"`` or ``"adaptive"`` (None: not known, e.g. read from a file).
+        self.integrator: Optional[str] = integrator
+        #: Step counters ``{"accepted", "rejected", "rhs_evals"}`` of the run (None: not known).
+        self.step_stats: Optional[Dict[str, int]] = None if step_stats is None else dict(step_stats)
+        #: End time and size (s) of every accepted step, kept on request
+        #: (``Adaptive(keep_steps=True)``); empty otherwise.
+        self.step_t: np.ndarray = np.zeros(0) if step_t is None else np.asarray(step_t, dtype=np.float64)
+        self.step_h: np.ndarray = np.zeros(0) if step_h is None else np.asarray(step_h, dtype=np.float64)
 
     # ------------------------------------------------------------------ derived signals
     @property

@@ -12,14 +12,16 @@ from __future__ import annotations
 
 import math
 import os
-from typing import Any, Optional, Tuple
+from dataclasses import dataclass
+from typing import Any, Dict, Optional, Sequence, Tuple
 
 import numpy as np
 
 from ..config.checks import _err, _real
+from .integrators import RK4, Integrator, check_integrator
 
-__all__ = ["DEFAULT_DT_S", "BYTES_PER_SAMPLE", "MAX_BATCH_SAMPLES", "check_run_args", "check_memory",
-           "available_memory_bytes"]
+__all__ = ["DEFAULT_DT_S", "BYTES_PER_SAMPLE", "MAX_BATCH_SAMPLES", "RunPlan", "plan_run", "check_run_args",
+           "check_memory", "available_memory_bytes"]
 
 #: Documented default step (s): see docs/step-size.md.
 DEFAULT_DT_S = 1e-3
@@ -37,10 +39,12 @@ _CORE_MAX_STEPS = 100_000_000_000
 _CORE_MAX_RECORDS = 10_000_000
 
 
-def check_run_args(t_final_s: Any, dt_s: Any, record_every: Any) -> Tuple[float, float, int]:
+def check_run_args(t_final_s: Any, dt_s: Any, record_every: Any, fixed_step: bool = True) -> Tuple[float, float, int]:
     """Types and ranges of the run arguments, with the core's rules (``RunConfig::n_steps`` in
     rust/simulator/mod.rs: at most 1e11 steps, a whole number of steps) so that a caller can
-    check them before doing anything else; the core checks them again."""
+    check them before doing anything else; the core checks them again. ``fixed_step=False``
+    (the adaptive integrator, where ``dt_s * record_every`` is only the default recording
+    interval): the same checks of each argument, without the rules on the number of steps."""
     if isinstance(record_every, bool) or not isinstance(record_every, (int, np.integer)):
         raise _err("record_every", record_every, "must be an integer >= 1")
     record_every = int(record_every)
@@ -51,6 +55,8 @@ def check_run_args(t_final_s: Any, dt_s: Any, record_every: Any) -> Tuple[float,
         raise _err("dt_s", dt_s, "must be > 0")
     if not t_final_s >= 0.0:
         raise _err("t_final_s", t_final_s, "must be >= 0")
+    if not fixed_step:
+        return t_final_s, dt_s, record_every
     if t_final_s > 0.0 and t_final_s / dt_s < 0.5:
         raise _err("t_final_s", t_final_s, f"is shorter than half a step dt_s = {dt_s!r}: the run would take no step")
     n = round(t_final_s / dt_s) if t_final_s / dt_s < 1e300 else math.inf
@@ -105,3 +111,35 @@ def check_memory(n_runs: int, t_final_s: float, dt_s: float, record_every: int) 
                    f"the {'batch' if n_runs > 1 else 'run'} would record {what}, more than the memory "
                    f"available now ({_gb(avail)}); record less often"
                    + (" or split the batch" if n_runs > 1 else ""))
+
+
+@dataclass(frozen=True)
+class RunPlan:
+    """A checked run (or batch): what the core's ``run`` is given and what the results say."""
+
+    t_final_s: float
+    integrator: Integrator
+    #: Sample spacing of the results: ``dt_s * record_every`` s (the RK4 step and the steps
+    #: between samples; the adaptive integrator: its recording interval and 1).
+    dt_s: float
+    record_every: int
+    #: The integrator's dict for the core.
+    config: Dict[str, Any]
+
+
+def plan_run(t_final_s: Any, dt_s: Any, record_every: Any, integrator: Any,
+             n_states: Sequence[int]) -> RunPlan:
+    """Check the arguments of :meth:`Simulator.run` / :func:`run_batch` for runs of the given
+    numbers of states, with either integrator (``None``: RK4 of ``dt_s``), and the memory the
+    runs will record. The one checker of both paths: ``t_final_s``, ``dt_s`` and
+    ``record_every`` are checked the same way whichever integrator runs."""
+    integ = check_integrator(integrator) if integrator is not None else None
+    if integ is None or isinstance(integ, RK4):
+        t, dt, every = check_run_args(t_final_s, dt_s if integ is None else integ.dt_s, record_every)
+        check_memory(len(n_states), t, dt, every)
+        rk4 = RK4(dt) if integ is None else integ
+        return RunPlan(t, rk4, dt, every, rk4.to_config(every))
+    t, dt, every = check_run_args(t_final_s, dt_s, record_every, fixed_step=False)
+    record_dt = integ.record_dt_s if integ.record_dt_s is not None else dt * every
+    check_memory(len(n_states), t, record_dt, 1)
+    return RunPlan(t, integ, record_dt, 1, integ.to_config(record_dt, n_states))

@@ -15,19 +15,18 @@ results, complete for the runs that finished and partial (``status`` "simulation
 from __future__ import annotations
 
 import dataclasses
-import time
 from collections.abc import Mapping
 from typing import Any, Dict, List, Optional, Sequence
 
 import numpy as np
 
-from .. import _core
 from ..config.checks import _err, _real
-from .progress import ProgressBar
-from .args import DEFAULT_DT_S, check_memory, check_run_args
+from ..config.scenario import AirshipParams, Scenario
 from ..errors import ConfigurationError
 from ..results.result import SimulationResult
-from ..config.scenario import AirshipParams, Scenario
+from .args import DEFAULT_DT_S, plan_run
+from .execute import progress_callback, run_many
+from .integrators import Integrator
 
 __all__ = ["run_batch", "monte_carlo", "DEFAULT_SPREAD", "MAX_MONTE_CARLO_N", "MAX_THREADS"]
 
@@ -51,22 +50,9 @@ MAX_CONSECUTIVE_REJECTS = 100
 MAX_THREADS = 1024
 
 
-def _results(scenarios: Sequence[Scenario], raw: Sequence[Any], t_final_s: float, dt_s: float,
-             record_every: int, wall: float) -> List[SimulationResult]:
-    out = []
-    for scn, (arrays, err) in zip(scenarios, raw):
-        res = SimulationResult(arrays, scn, dt_s, record_every, wall, "ok" if err is None else str(err),
-                               t_final_s=t_final_s)
-        res.error = err
-        if err is not None:
-            err.partial = res
-        out.append(res)
-    return out
-
-
 def run_batch(scenarios: Sequence[Scenario], t_final_s: float = 100.0, dt_s: float = DEFAULT_DT_S,
               record_every: int = 100, threads: Optional[int] = None, progress: Any = False,
-              integrator: Any = None) -> List[SimulationResult]:
+              integrator: Optional[Integrator] = None) -> List[SimulationResult]:
     """Run every scenario (in parallel on ``threads`` threads, all cores by default) and return
     one :class:`SimulationResult` per scenario, in order. A run that fails does not raise: its
     result has ``success == False``, ``status`` (the message), ``error`` (the exception) and the
@@ -88,37 +74,16 @@ def run_batch(scenarios: Sequence[Scenario], t_final_s: float = 100.0, dt_s: flo
     for i, s in enumerate(scenarios):
         if not isinstance(s, Scenario):
             raise _err(f"scenarios[{i}]", s, "must be a stratotrack.Scenario")
-    from . import integrators
-
-    if integrator is not None and isinstance(integrators._check(integrator), integrators.RK4):
-        dt_s, integrator = integrator.dt_s, None
-    t_final_s, dt_s, record_every = check_run_args(t_final_s, dt_s, record_every)
+    sims = [s._core_simulator() for s in scenarios]
+    plan = plan_run(t_final_s, dt_s, record_every, integrator, [s.n_states for s in sims])
     if threads is not None:
         if isinstance(threads, (bool, np.bool_)) or not isinstance(threads, (int, np.integer)):
             raise _err("threads", threads, "must be a positive integer or None (all cores)")
         if not 1 <= threads <= MAX_THREADS:
             raise _err("threads", threads, f"must be between 1 and {MAX_THREADS} (or None for all cores)")
         threads = int(threads)
-    cb = ProgressBar("batch") if progress is True else (progress or None)
-    if cb is not None and not callable(cb):
-        raise _err("progress", progress, "must be a bool or a callable")
-    if integrator is not None:
-        return integrators.run_batch([s._core_simulator() for s in scenarios], scenarios, t_final_s, dt_s,
-                                     record_every, threads, progress, integrator)
-    check_memory(len(scenarios), t_final_s, dt_s, record_every)
-    sims = [s._core_simulator() for s in scenarios]
-    start = time.perf_counter()
-    try:
-        raw = _core.run_batch(sims, t_final_s, dt_s, record_every, threads, cb)
-    except BaseException as e:
-        done = getattr(e, "results", None)
-        if isinstance(done, list):
-            wall = (time.perf_counter() - start) / max(len(sims), 1)
-            e.partial = _results(scenarios, done, t_final_s, dt_s, record_every, wall)  # type: ignore[attr-defined]
-            del e.results  # type: ignore[attr-defined]
-        raise
-    wall = (time.perf_counter() - start) / max(len(sims), 1)
-    return _results(scenarios, raw, t_final_s, dt_s, record_every, wall)
+    progress_callback(progress, "batch")  # checked before anything runs
+    return run_many(sims, scenarios, plan, threads, progress)
 
 
 def monte_carlo(base: Scenario, n: int, seed: Any = None,

@@ -1,5 +1,9 @@
 """Integrators of a run: fixed-step RK4 (the default) or the adaptive Tsitouras 5(4) pair.
 
+An integrator is a value passed as ``integrator=`` (fixed step is one kind of step control, as
+diffrax's ``ConstantStepSize`` is); both kinds run through the core's one entry point
+(``_core.run``, see :mod:`stratotrack.run.execute`) with the dict of their ``to_config``.
+
 >>> import stratotrack as st
 >>> sim = st.Simulator(st.paper_scenario("A"))
 >>> res = sim.run(t_final_s=100.0, integrator=st.Adaptive(rtol=1e-9))   # records every 0.1 s
@@ -16,23 +20,18 @@ default ``atol = rtol * scale`` with one scale per block of the state (see
 from __future__ import annotations
 
 import math
-import time
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any, Dict, List, Optional, Sequence, Tuple, Union
+from typing import TYPE_CHECKING, Any, ClassVar, Dict, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
 from .. import _core
-from .progress import ProgressBar
-from ..errors import ConfigurationError
-from ..results.result import SimulationResult
-from ..config.scenario import _err, _real
+from ..config.checks import _err, _real
 
 if TYPE_CHECKING:  # pragma: no cover
-    from ..config.scenario import Scenario
     from .simulator import Simulator
 
-__all__ = ["RK4", "Adaptive", "Integrator"]
+__all__ = ["RK4", "Adaptive", "Integrator", "check_integrator"]
 
 #: Tightest accepted rtol (below it the error estimate is round-off).
 MIN_RTOL = 1e-14
@@ -45,11 +44,18 @@ class RK4:
 
     dt_s: float = 1e-3
 
+    #: Name of the integrator in results (``result.integrator``) and in the core's dict.
+    kind: ClassVar[str] = "rk4"
+
     def __post_init__(self) -> None:
         dt = _real("dt_s", self.dt_s)
         if not (math.isfinite(dt) and dt > 0.0):
             raise _err("dt_s", self.dt_s, "must be finite and > 0")
         object.__setattr__(self, "dt_s", dt)
+
+    def to_config(self, record_every: int) -> Dict[str, Any]:
+        """The dict the core's ``run`` reads: this step, recording every ``record_every`` steps."""
+        return {"kind": self.kind, "dt_s": self.dt_s, "record_every": int(record_every)}
 
 
 @dataclass(frozen=True)
@@ -71,6 +77,9 @@ class Adaptive:
     h_min_s: float = 1e-10
     h_max_s: float = math.inf
     keep_steps: bool = False
+
+    #: Name of the integrator in results (``result.integrator``) and in the core's dict.
+    kind: ClassVar[str] = "adaptive"
 
     def __post_init__(self) -> None:
         rtol = _real("rtol", self.rtol)
@@ -117,6 +126,16 @@ class Adaptive:
             raise _err("atol", f"{len(self.atol)} values", f"must have one value per state ({n_states})")
         return list(self.atol)
 
+    def to_config(self, record_dt_s: float, n_states: Sequence[int]) -> Dict[str, Any]:
+        """The dict the core's ``run`` reads, recording every ``record_dt_s`` seconds, for runs
+        of the given numbers of states (an explicit ``atol`` needs them all equal)."""
+        kinds = set(n_states)
+        if self.atol is not None and len(kinds) > 1:
+            raise _err("atol", self.atol, "an explicit atol needs scenarios with the same number of states")
+        atol = self.atol_for(kinds.pop()) if (self.atol is not None and kinds) else None
+        return {"kind": self.kind, "record_dt_s": float(record_dt_s), "rtol": self.rtol, "atol": atol,
+                "h_min_s": self.h_min_s, "h_max_s": self.h_max_s, "keep_steps": self.keep_steps}
+
     @staticmethod
     def default_atol(sim: "Simulator", rtol: float = 1e-8) -> np.ndarray:
         """The absolute tolerances used when ``atol`` is None (documented layout)."""
@@ -126,84 +145,9 @@ class Adaptive:
 Integrator = Union[RK4, Adaptive]
 
 
-def _check(integrator: Any) -> Integrator:
+def check_integrator(integrator: Any) -> Integrator:
+    """``integrator`` if it is one (a :class:`RK4` or an :class:`Adaptive`), else the
+    ``ConfigurationError`` naming it."""
     if not isinstance(integrator, (RK4, Adaptive)):
-        raise ConfigurationError(
-            f"invalid integrator = {integrator!r}: must be stratotrack.RK4(...) or stratotrack.Adaptive(...)")
+        raise _err("integrator", integrator, "must be stratotrack.RK4(...) or stratotrack.Adaptive(...)")
     return integrator
-
-
-def _annotate(res: SimulationResult, kind: str, stats: Dict[str, Any]) -> None:
-    res.integrator = kind  # type: ignore[attr-defined]
-    res.step_stats = {k: int(stats[k]) for k in ("accepted", "rejected", "rhs_evals")}  # type: ignore[attr-defined]
-    res.step_t = np.asarray(stats.get("step_t", np.zeros(0)))  # type: ignore[attr-defined]
-    res.step_h = np.asarray(stats.get("step_h", np.zeros(0)))  # type: ignore[attr-defined]
-
-
-def _record_dt(integ: Adaptive, dt_s: float, record_every: int) -> float:
-    return integ.record_dt_s if integ.record_dt_s is not None else float(dt_s) * int(record_every)
-
-
-def run(sim: "Simulator", t_final_s: float, dt_s: float, record_every: int, progress: Any,
-        integrator: Any) -> SimulationResult:
-    """:meth:`Simulator.run` with an explicit integrator."""
-    integ = _check(integrator)
-    if isinstance(integ, RK4):
-        res = sim.run(t_final_s=t_final_s, dt_s=integ.dt_s, record_every=record_every, progress=progress)
-        n = int(round(float(t_final_s) / integ.dt_s))
-        _annotate(res, "rk4", {"accepted": n, "rejected": 0, "rhs_evals": 4 * n})
-        return res
-    t_final_s = _real("t_final_s", t_final_s)
-    rec_dt = _record_dt(integ, dt_s, record_every)
-    cb = ProgressBar(sim.scenario.name) if progress is True else (progress or None)
-    if cb is not None and not callable(cb):
-        raise _err("progress", progress, "must be a bool or a callable")
-    start = time.perf_counter()
-    arrays, err, stats = _core.run_adaptive(
-        sim._core, t_final_s, rec_dt, integ.rtol, integ.atol_for(sim.n_states), integ.h_min_s,
-        integ.h_max_s, integ.keep_steps, cb)
-    wall = time.perf_counter() - start
-    res = SimulationResult(arrays, sim.scenario, rec_dt, 1, wall, "ok" if err is None else str(err))
-    _annotate(res, "adaptive", stats)
-    if err is not None:
-        err.partial = res  # type: ignore[attr-defined]
-        raise err
-    return res
-
-
-def run_batch(sims: Sequence[_core.Simulator], scenarios: Sequence["Scenario"], t_final_s: float, dt_s: float,
-              record_every: int, threads: Optional[int], progress: Any, integrator: Any) -> List[SimulationResult]:
-    """The adaptive path of :func:`stratotrack.run_batch` (``sims``: the scenarios' core simulators)."""
-    integ = _check(integrator)
-    assert isinstance(integ, Adaptive)
-    rec_dt = _record_dt(integ, dt_s, record_every)
-    kinds = {s.n_states for s in sims}
-    if integ.atol is not None and len(kinds) > 1:
-        raise _err("atol", integ.atol, "an explicit atol needs scenarios with the same number of states")
-    atol = integ.atol_for(kinds.pop()) if (integ.atol is not None and kinds) else None
-    cb = ProgressBar("batch") if progress is True else (progress or None)
-    start = time.perf_counter()
-
-    def results(raw: Any) -> List[SimulationResult]:
-        wall = (time.perf_counter() - start) / max(len(sims), 1)
-        out: List[SimulationResult] = []
-        for scn, (arrays, err, stats) in zip(scenarios, raw):
-            res = SimulationResult(arrays, scn, rec_dt, 1, wall, "ok" if err is None else str(err))
-            _annotate(res, "adaptive", stats)
-            res.error = err
-            if err is not None:
-                err.partial = res
-            out.append(res)
-        return out
-
-    try:
-        raw = _core.run_batch_adaptive(list(sims), float(t_final_s), rec_dt, integ.rtol, atol,
-                                       integ.h_min_s, integ.h_max_s, threads, cb)
-    except BaseException as e:
-        # Stopped by Ctrl-C, cancel_runs() or the progress callback: every result on .partial.
-        done = getattr(e, "results", None)
-        if isinstance(done, list):
-            e.partial = results(done)  # type: ignore[attr-defined]
-            del e.results  # type: ignore[attr-defined]
-        raise
-    return results(raw)

@@ -9,17 +9,17 @@ recorded up to the failure.
 
 from __future__ import annotations
 
-import time
 from typing import Callable, Optional, Union
 
 import numpy as np
 
 from . import batch
 from ..config.checks import _err
-from .progress import ProgressBar
-from .args import DEFAULT_DT_S, check_memory, check_run_args
-from ..results.result import SimulationResult
 from ..config.scenario import Scenario, paper_scenario
+from ..results.result import SimulationResult
+from .args import DEFAULT_DT_S, check_run_args, plan_run
+from .execute import run_one
+from .integrators import Integrator
 
 __all__ = ["Simulator", "DEFAULT_DT_S"]
 
@@ -43,11 +43,11 @@ class Simulator:
 
     @property
     def n_states(self) -> int:
-        """Closed-loop states integrated by RK4 (80 adaptive, 18 PID, 20 certainty-equivalence)."""
+        """Closed-loop states integrated (80 adaptive, 18 PID, 20 certainty-equivalence)."""
         return self._core.n_states
 
     def run(self, t_final_s: float = 100.0, dt_s: float = DEFAULT_DT_S, record_every: int = 100,
-            progress: Progress = False, integrator=None) -> SimulationResult:
+            progress: Progress = False, integrator: Optional[Integrator] = None) -> SimulationResult:
         """Simulate from t = 0 to ``t_final_s`` with fixed-step RK4 of ``dt_s`` seconds,
         recording every ``record_every`` steps (and t = 0).
 
@@ -56,28 +56,12 @@ class Simulator:
 
         ``integrator``: ``stratotrack.RK4(dt_s=...)`` (replaces ``dt_s``) or
         ``stratotrack.Adaptive(rtol=..., atol=...)`` (records every ``record_dt_s``, by default
-        ``dt_s * record_every``); the result then has ``integrator`` and ``step_stats``
-        (accepted / rejected steps, right-hand-side evaluations). See
-        :mod:`stratotrack.integrators`.
+        ``dt_s * record_every``). The result says which ran (``integrator``) and how many
+        steps it took (``step_stats``: accepted / rejected steps, right-hand-side
+        evaluations). See :mod:`stratotrack.integrators`.
         """
-        if integrator is not None:
-            from . import integrators
-
-            return integrators.run(self, t_final_s, dt_s, record_every, progress, integrator)
-        t_final_s, dt_s, record_every = check_run_args(t_final_s, dt_s, record_every)
-        check_memory(1, t_final_s, dt_s, record_every)
-        cb = ProgressBar(self.scenario.name) if progress is True else (progress or None)
-        if cb is not None and not callable(cb):
-            raise _err("progress", progress, "must be a bool or a callable")
-        start = time.perf_counter()
-        arrays, err = self._core.run(t_final_s, dt_s, record_every, cb)
-        wall = time.perf_counter() - start
-        res = SimulationResult(arrays, self.scenario, dt_s, record_every, wall,
-                               "ok" if err is None else str(err), t_final_s=t_final_s)
-        if err is not None:
-            err.partial = res  # type: ignore[attr-defined]
-            raise err
-        return res
+        plan = plan_run(t_final_s, dt_s, record_every, integrator, [self.n_states])
+        return run_one(self._core, self.scenario, plan, progress)
 
     def states(self, t_final_s: float, dt_s: float = DEFAULT_DT_S) -> np.ndarray:
         """Every closed-loop state at every step, (n_steps + 1, n_states) (diagnostics)."""
@@ -86,7 +70,7 @@ class Simulator:
 
     @staticmethod
     def run_batch(scenarios, t_final_s: float = 100.0, dt_s: float = DEFAULT_DT_S, record_every: int = 100,
-                  threads=None, progress: Progress = False, integrator=None):
+                  threads=None, progress: Progress = False, integrator: Optional[Integrator] = None):
         """Run many scenarios in parallel: see :func:`stratotrack.run_batch`."""
         return batch.run_batch(scenarios, t_final_s, dt_s, record_every, threads, progress, integrator)
 
