@@ -34,6 +34,10 @@ validation:
 not_in_nav: |
   *.csv
 
+# the griffe extension of the API reference (below) lives beside the pages, not in the site
+exclude_docs: |
+  hooks/
+
 markdown_extensions:
   - admonition
   - attr_list
@@ -57,6 +61,8 @@ plugins:
         python:
           paths: [python]
           options:
+            extensions:
+              - docs/hooks/rest_roles.py:ReSTRoles
             docstring_style: sphinx
             show_root_heading: true
             show_root_full_path: true
