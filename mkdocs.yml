@@ -8,6 +8,7 @@ strict: true
 
 theme:
   name: material
+  font: false          # the system fonts: the site loads nothing from outside when browsed
   features:
     - navigation.sections
     - navigation.top

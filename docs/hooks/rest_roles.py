@@ -1,8 +1,8 @@
 """A griffe extension for the API reference: the docstrings are written with reST roles
-(``:class:`~stratotrack.Scenario```, ``:func:`run_batch```) and ``::`` before literal blocks,
-which Markdown shows as they are. This turns a role whose target is a top-level name of
+(``:class:`~stratotrack.Scenario```, ``:func:`run_batch```), ``::`` before literal blocks and
+``>>>`` doctests, which Markdown shows as they are (a doctest as a nested quote). This turns a role whose target is a top-level name of
 ``stratotrack`` (the names the API reference documents) into a cross-reference, any other role
-into inline code, and a trailing ``::`` into ``:``. Loaded by mkdocs.yml; not part of the site
+into inline code, a trailing ``::`` into ``:`` and a doctest into a ``pycon`` code block. Loaded by mkdocs.yml; not part of the site
 (``exclude_docs``)."""
 
 from __future__ import annotations
@@ -16,6 +16,8 @@ import griffe
 
 ROLE = re.compile(r":(?:py:)?(class|func|meth|mod|data|attr|exc|obj|const):`(~?)([^`<]+?)`")
 LITERAL = re.compile(r"(\S)::$", re.MULTILINE)
+# a doctest: ">>> " lines with their "... " continuations and output, up to a blank line
+DOCTEST = re.compile(r"^(>>> .*(?:\n(?!\s*$).*)*)", re.MULTILINE)
 
 
 def _public_names() -> frozenset:
@@ -44,6 +46,7 @@ def convert(text: str) -> str:
                 return f"[`{shown}`][{'.'.join(['stratotrack', *parts[i:]])}]"
         return f"`{shown}`"
 
+    text = DOCTEST.sub(lambda m: f"```pycon\n{m.group(1)}\n```", text)
     return LITERAL.sub(r"\1:", ROLE.sub(role, text))
 
 
