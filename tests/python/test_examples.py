@@ -84,6 +84,7 @@ def test_monte_carlo(tmp_path):
 
 def test_dask_sweep(tmp_path):
     pytest.importorskip("dask.distributed")
+    pytest.importorskip("pandas")
     xr = pytest.importorskip("xarray")
     _run("dask_sweep.py", tmp_path)
     with xr.open_dataset(tmp_path / "sweep.nc", engine="h5netcdf") as ds:
@@ -94,6 +95,7 @@ def test_dask_sweep(tmp_path):
 
 
 def test_toml_study(tmp_path):
+    pytest.importorskip("pandas")
     xr = pytest.importorskip("xarray")
     _run("toml_study.py", tmp_path)
     with xr.open_dataset(tmp_path / "study.nc", engine="h5netcdf") as ds:
