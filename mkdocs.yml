@@ -25,6 +25,9 @@ theme:
         icon: material/weather-sunny
         name: Light mode
 
+extra_css:
+  - stylesheets/extra.css
+
 # broken links, missing anchors and pages left out of the nav are warnings, so `--strict` fails on them
 validation:
   omitted_files: warn
