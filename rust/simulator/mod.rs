@@ -7,7 +7,8 @@
 //! * `record`: the recorded samples ([`Record`]);
 //! * `checks`: the run-time checks after every step and on every sample;
 //! * [`batch`]: many runs on a thread pool;
-//! * the dispatch from a scenario to its monomorphized loop (in this file for now).
+//! * [`registry`]: the one declaration of the controllers, actuations and environments, and
+//!   the dispatch from a scenario to its monomorphized loop.
 //!
 //! Time runs from 0 to `t_final_s`; psi_c is kept continuous by choosing the 2 pi branch
 //! nearest the previous psi_c (at t = 0: nearest the plant's initial psi). A failing run keeps
@@ -18,6 +19,9 @@ pub(crate) mod checks;
 pub mod closed_loop;
 pub mod layout;
 mod record;
+pub mod registry;
+#[cfg(test)]
+mod registry_tests;
 
 use std::sync::Arc;
 
@@ -30,14 +34,13 @@ pub use crate::integrator::rk4_driver::rk4_step_in;
 pub use batch::{run_batch, run_batch_adaptive, ADAPTIVE_CANCEL_CHECK_STEPS, CANCEL_CHECK_STEPS};
 pub use closed_loop::{ClosedLoop, Loop, Outputs, StageCtx};
 pub use record::Record;
+pub use registry::{AdaptiveLoop, CeLoop, IdealLoop, PidLoop, ADAPTIVE_N, CE_N, PID_N};
 
-use crate::control::{AdaptiveController, CeController, Controller, OpenLoop, PidController};
 use crate::error::SimError;
-use crate::integrator::rk4_driver::{run_fixed, states_fixed};
 use crate::integrator::tsit5::StepStats;
-use crate::integrator::tsit5_driver::run_adaptive;
 use crate::reference::ReferenceGenerator;
-use crate::scenario::{ControllerConfig, Scenario};
+use crate::scenario::Scenario;
+use registry::AnyLoop;
 
 /// Most samples one run may record (each sample holds 81 numbers): about 6.5 GB.
 pub const MAX_RECORDS: usize = 10_000_000;
@@ -130,130 +133,12 @@ pub struct AdaptiveRunResult {
 /// (used for Ctrl-C and progress bars).
 pub type Hook<'a> = &'a mut dyn FnMut(usize, usize) -> Result<(), SimError>;
 
-/// States of the closed loop of controller `C` with ideal actuators.
-const fn ideal_n<C: Controller>() -> usize {
-    layout::n_states(C::N, Ideal::N)
-}
-
-/// States of the closed loop of controller `C` with physical actuators.
-const fn physical_n<C: Controller>() -> usize {
-    layout::n_states(C::N, Physical::N)
-}
-
-/// States integrated by the adaptive loop (ideal actuators).
-pub const ADAPTIVE_N: usize = ideal_n::<AdaptiveController>();
-/// States of the adaptive loop in the documented layout (with the zero block of Yf).
-pub const ADAPTIVE_FULL_N: usize = layout::PLANT_N + AdaptiveController::FULL_N;
-/// States of the PID loop (ideal actuators).
-pub const PID_N: usize = ideal_n::<PidController>();
-/// States of the certainty-equivalence loop (ideal actuators).
-pub const CE_N: usize = ideal_n::<CeController>();
-
-/// A loop with ideal actuators in still air (the paper's).
-pub type IdealLoop<const N: usize, C> = Loop<N, C, Ideal, StillAir>;
-/// The paper's adaptive loop.
-pub type AdaptiveLoop = IdealLoop<ADAPTIVE_N, AdaptiveController>;
-/// The paper's PID loop.
-pub type PidLoop = IdealLoop<PID_N, PidController>;
-/// The certainty-equivalence loop.
-pub type CeLoop = IdealLoop<CE_N, CeController>;
-
-/// The four loops of controller `C`: ideal or physical actuators (`N` or `NP` states), still
-/// air or wind. Each is a monomorphized, fully inlined right-hand side; matched once per run,
-/// so the variants' sizes do not matter.
-#[derive(Debug, Clone)]
-#[allow(clippy::large_enum_variant)]
-enum Worlds<const N: usize, const NP: usize, C> {
-    Ideal(Loop<N, C, Ideal, StillAir>),
-    IdealWind(Loop<N, C, Ideal, Wind>),
-    Physical(Loop<NP, C, Physical, StillAir>),
-    PhysicalWind(Loop<NP, C, Physical, Wind>),
-}
-
-impl<const N: usize, const NP: usize, C: Controller> Worlds<N, NP, C> {
-    fn new(scn: &Scenario, plant: Plant, c: C) -> Self {
-        match (&scn.actuators, &scn.wind) {
-            (None, None) => Worlds::Ideal(Loop::new(plant, c, Ideal, StillAir)),
-            (None, Some(w)) => Worlds::IdealWind(Loop::new(plant, c, Ideal, w.clone())),
-            (Some(a), None) => {
-                Worlds::Physical(Loop::new(plant, c, Physical { model: *a }, StillAir))
-            }
-            (Some(a), Some(w)) => {
-                Worlds::PhysicalWind(Loop::new(plant, c, Physical { model: *a }, w.clone()))
-            }
-        }
-    }
-}
-
-/// Every closed loop the simulator can run, by controller.
-#[derive(Debug, Clone)]
-enum LoopKind {
-    Adaptive(Worlds<ADAPTIVE_N, { physical_n::<AdaptiveController>() }, AdaptiveController>),
-    Pid(Worlds<PID_N, { physical_n::<PidController>() }, PidController>),
-    Ce(Worlds<CE_N, { physical_n::<CeController>() }, CeController>),
-    Open(Worlds<{ ideal_n::<OpenLoop>() }, { physical_n::<OpenLoop>() }, OpenLoop>),
-}
-
-/// `$body` with `$l` bound to the loop of `$w`, a [`Worlds`].
-macro_rules! with_world {
-    ($w:expr, $l:ident => $body:expr) => {
-        match $w {
-            $crate::simulator::Worlds::Ideal($l) => $body,
-            $crate::simulator::Worlds::IdealWind($l) => $body,
-            $crate::simulator::Worlds::Physical($l) => $body,
-            $crate::simulator::Worlds::PhysicalWind($l) => $body,
-        }
-    };
-}
-
-/// `$body` with `$l` bound to the loop of every variant.
-macro_rules! with_loop {
-    ($kind:expr, $l:ident => $body:expr) => {
-        match $kind {
-            $crate::simulator::LoopKind::Adaptive(w) => with_world!(w, $l => $body),
-            $crate::simulator::LoopKind::Pid(w) => with_world!(w, $l => $body),
-            $crate::simulator::LoopKind::Ce(w) => with_world!(w, $l => $body),
-            $crate::simulator::LoopKind::Open(w) => with_world!(w, $l => $body),
-        }
-    };
-}
-
-/// The closed loop of a validated scenario.
-fn loop_kind(scn: &Scenario, plant: Plant) -> Result<LoopKind, SimError> {
-    let theta_hat0 = scn.theta_hat0;
-    Ok(match scn.controller {
-        ControllerConfig::Adaptive(gains) => LoopKind::Adaptive(Worlds::new(
-            scn,
-            plant,
-            AdaptiveController { gains, theta_hat0 },
-        )),
-        ControllerConfig::Pid(gains) => LoopKind::Pid(Worlds::new(
-            scn,
-            plant,
-            PidController::new(gains, theta_hat0),
-        )),
-        ControllerConfig::Ce(gains) => LoopKind::Ce(Worlds::new(
-            scn,
-            plant,
-            CeController::new(gains, theta_hat0)?,
-        )),
-        ControllerConfig::OpenLoop { u_trim } => LoopKind::Open(Worlds::new(
-            scn,
-            plant,
-            OpenLoop {
-                u_trim,
-                theta_nom: theta_hat0,
-            },
-        )),
-    })
-}
-
 /// A validated scenario, ready to run any number of times (runs do not mutate it).
 #[derive(Debug, Clone)]
 pub struct Simulator {
     scenario: Scenario,
     refgen: ReferenceGenerator,
-    kind: LoopKind,
+    kind: Arc<dyn AnyLoop>,
 }
 
 impl Simulator {
@@ -262,7 +147,7 @@ impl Simulator {
         let refgen =
             ReferenceGenerator::new(Arc::clone(&scenario.trajectory), scenario.attitude_mode)?;
         let plant = Plant::new(scenario.plant, scenario.model, scenario.munk)?;
-        let kind = loop_kind(&scenario, plant)?;
+        let kind = registry::build_loop(&scenario, plant)?;
         Ok(Simulator {
             scenario,
             refgen,
@@ -281,13 +166,7 @@ impl Simulator {
     /// Number of closed-loop states in the documented layout (80 adaptive, 18 PID, 12 open loop,
     /// plus the actuators' states).
     pub fn n_states(&self) -> usize {
-        fn full<const N: usize, L: ClosedLoop<N>>(_: &L) -> usize {
-            N
-        }
-        match &self.kind {
-            LoopKind::Adaptive(w) => ADAPTIVE_FULL_N + with_world!(w, l => full(l)) - ADAPTIVE_N,
-            k => with_loop!(k, l => full(l)),
-        }
+        self.kind.n_states()
     }
 
     /// Run with a hook called every `chunk` steps.
@@ -301,7 +180,8 @@ impl Simulator {
                 }
             }
         };
-        with_loop!(&self.kind, l => run_fixed(l, &self.refgen, &self.scenario, cfg, n_steps, chunk, hook))
+        self.kind
+            .run_fixed(&self.refgen, &self.scenario, cfg, n_steps, chunk, hook)
     }
 
     /// Run to the end (no hook).
@@ -315,7 +195,8 @@ impl Simulator {
         let n = cfg.n_steps()?;
         let mut out = Vec::with_capacity(n + 1);
         let mut push = |s: Vec<f64>| out.push(s);
-        with_loop!(&self.kind, l => states_fixed(l, &self.refgen, &self.scenario, cfg.dt_s, n, &mut push))?;
+        self.kind
+            .states_fixed(&self.refgen, &self.scenario, cfg.dt_s, n, &mut push)?;
         Ok(out)
     }
 }
@@ -324,10 +205,7 @@ impl Simulator {
     /// The absolute tolerances an adaptive run uses by default: `rtol` times the loop's
     /// natural scales ([`ClosedLoop::state_scales`], documented layout).
     pub fn default_atol(&self, rtol: f64) -> Vec<f64> {
-        with_loop!(&self.kind, l => l.state_scales())
-            .iter()
-            .map(|s| rtol * s)
-            .collect()
+        self.kind.state_scales().iter().map(|s| rtol * s).collect()
     }
 
     /// Run with the adaptive integrator, calling `hook(samples done, samples total)` every
@@ -353,7 +231,8 @@ impl Simulator {
             .atol
             .clone()
             .unwrap_or_else(|| self.default_atol(cfg.rtol));
-        with_loop!(&self.kind, l => run_adaptive(l, &self.refgen, &self.scenario, cfg, n_rec, &atol, chunk, hook))
+        self.kind
+            .run_adaptive(&self.refgen, &self.scenario, cfg, n_rec, &atol, chunk, hook)
     }
 
     /// Run to the end with the adaptive integrator (no hook).
