@@ -16,6 +16,10 @@ use crate::{Vec3, Vec6, Vec8};
 pub enum ControllerConfig {
     Adaptive(AdaptiveGains),
     Pid(PidGains),
+    /// The input vector held at `u_trim` (docs/model.md section 3.6; zero: the passive airship).
+    OpenLoop {
+        u_trim: Vec6,
+    },
     /// Certainty-equivalence (Slotine-Li) adaptive baseline, `docs/model.md` section 13.
     Ce(CeGains),
 }
@@ -226,6 +230,11 @@ impl Scenario {
         match &self.controller {
             ControllerConfig::Adaptive(g) => g.validate()?,
             ControllerConfig::Pid(g) => g.validate()?,
+            ControllerConfig::OpenLoop { u_trim } => {
+                for i in 0..6 {
+                    check_finite(&format!("open_loop.u_trim[{i}]"), u_trim[i])?;
+                }
+            }
             ControllerConfig::Ce(g) => g.validate()?,
         }
         let names = ["phi", "theta", "psi", "x_n", "y_e", "z_d"];

@@ -271,6 +271,9 @@ fn controller(d: &Bound<'_, PyDict>) -> Result<ControllerConfig, SimError> {
                 other => other,
             })?,
         })),
+        "open_loop" => Ok(ControllerConfig::OpenLoop {
+            u_trim: Vec6::from(arr_at::<6>(d, "u_trim", path)?),
+        }),
         other => Err(SimError::config(
             "controller.kind",
             format!("{other:?}"),

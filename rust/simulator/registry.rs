@@ -20,7 +20,7 @@ use std::sync::Arc;
 
 use super::{layout, AdaptiveRunResult, Hook, Loop, Plant, RunConfig, RunResult};
 use crate::actuation::{Actuation, Ideal, Physical};
-use crate::control::{AdaptiveController, CeController, Controller, PidController};
+use crate::control::{AdaptiveController, CeController, Controller, OpenLoop, PidController};
 use crate::environment::{Environment, StillAir, Wind};
 use crate::error::SimError;
 use crate::integrator::adaptive_config::AdaptiveConfig;
@@ -220,6 +220,10 @@ registry! {
             )),
         CeController: ControllerConfig::Ce(gains) => CeController::new(*gains, scn.theta_hat0)?;
             example: ControllerConfig::Ce(crate::control::CeGains::TUNED),
+        OpenLoop: ControllerConfig::OpenLoop { u_trim } => OpenLoop {
+            u_trim: *u_trim,
+            theta_nom: scn.theta_hat0,
+        }; example: ControllerConfig::OpenLoop { u_trim: crate::Vec6::zeros() },
     }
     actuations {
         Ideal: None => Ideal; example: None,
