@@ -24,7 +24,7 @@ fn max_pos_err(a: &Record, b: &Record) -> f64 {
     let mut worst = 0.0f64;
     for k in 0..a.n {
         let d: f64 = (3..6)
-            .map(|i| (a.x[6 * k + i] - b.x[6 * k + i]).powi(2))
+            .map(|i| (a.x()[6 * k + i] - b.x()[6 * k + i]).powi(2))
             .sum();
         worst = worst.max(d.sqrt());
     }

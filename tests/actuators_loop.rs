@@ -41,9 +41,12 @@ fn limits_never_reached_are_bit_identical_to_ideal_actuators() {
             limited.error.as_ref().map(|e| e.to_string())
         );
         let (a, b) = (&ideal.record, &limited.record);
-        assert!(a.x == b.x && a.y == b.y, "states differ");
-        assert!(a.u == b.u && a.theta_est == b.theta_est, "signals differ");
-        assert!(b.u == b.u_cmd, "u != u_cmd");
+        assert!(a.x() == b.x() && a.y() == b.y(), "states differ");
+        assert!(
+            a.u() == b.u() && a.theta_est() == b.theta_est(),
+            "signals differ"
+        );
+        assert!(b.u() == b.u_cmd(), "u != u_cmd");
         assert_eq!(b.position_limited_steps, [0; 6]);
         let done = if limited.error.is_none() { 5000 } else { 309 };
         assert_eq!(b.steps, done);
@@ -67,12 +70,12 @@ fn saturation_is_counted_and_changes_the_run() {
     // every step.
     assert_eq!(rec.position_limited_steps[0], rec.steps);
     assert_eq!(rec.position_limited_steps[1], rec.steps);
-    assert_ne!(rec.u, rec.u_cmd);
-    assert_ne!(rec.x, ideal.record.x);
+    assert_ne!(rec.u(), rec.u_cmd());
+    assert_ne!(rec.x(), ideal.record.x());
     for k in 0..rec.n {
-        let f = (rec.u[6 * k].powi(2) + rec.u[6 * k + 2].powi(2)).sqrt();
+        let f = (rec.u()[6 * k].powi(2) + rec.u()[6 * k + 2].powi(2)).sqrt();
         assert!(f <= 1e4 * (1.0 + 1e-12), "thrust 1 = {f} at sample {k}");
-        assert!(rec.a[6 * k] <= 1e4 && rec.a_cmd[6 * k] > 1e4);
+        assert!(rec.actuators()[6 * k] <= 1e4 && rec.actuators_cmd()[6 * k] > 1e4);
     }
 }
 
@@ -97,7 +100,7 @@ fn freeze_holds_thetahat_while_saturated() {
     }
     // ... while the estimate thetahat + kappa still moves through kappa.
     let r = sim.run(&cfg(0.3, 1e-3, 100));
-    let est = &r.record.theta_est;
+    let est = &r.record.theta_est();
     assert_ne!(&est[0..8], &est[8..16]);
     // And with "continue" thetahat adapts.
     let cont = ActuatorConfig {

@@ -48,11 +48,11 @@ fn known_parameter_run_error_scales_with_tolerance() {
         assert!(r.error.is_none(), "{:?}", r.error);
         let rec = &r.record;
         assert_eq!(rec.n, 401);
-        let (z10, z20) = (row(&rec.z1, 6, 0), row(&rec.z2, 6, 0));
+        let (z10, z20) = (row(rec.z1(), 6, 0), row(rec.z2(), 6, 0));
         let mag = z10.iter().fold(0.0f64, |m, v| m.max(v.abs()));
         let mut worst = 0.0f64;
         for k in 0..rec.n {
-            let t = rec.t[k];
+            let t = rec.t()[k];
             assert!((t - 0.05 * k as f64).abs() < 1e-12, "sample grid");
             let (sn, cs) = (w * t).sin_cos();
             let e = (-a * t).exp();
@@ -61,7 +61,7 @@ fn known_parameter_run_error_scales_with_tolerance() {
                 let v0 = (kp * z10[i] + kz * z20[i]) / d;
                 let x = e * (x0 * cs + (v0 + a * x0) / w * sn);
                 let v = e * (v0 * cs - (a * v0 + kp * x0) / w * sn);
-                worst = worst.max((row(&rec.z1, 6, k)[i] - (v + kz * x)).abs() / mag);
+                worst = worst.max((row(rec.z1(), 6, k)[i] - (v + kz * x)).abs() / mag);
             }
         }
         eprintln!(
@@ -81,13 +81,13 @@ fn record_diff(a: &Record, b: &Record) -> (f64, f64, f64) {
     assert_eq!(a.n, b.n);
     let (mut dpos, mut datt, mut dest) = (0.0f64, 0.0f64, 0.0f64);
     for k in 0..a.n {
-        assert!((a.t[k] - b.t[k]).abs() < 1e-9);
-        let (x, y) = (row(&a.x, 6, k), row(&b.x, 6, k));
+        assert!((a.t()[k] - b.t()[k]).abs() < 1e-9);
+        let (x, y) = (row(a.x(), 6, k), row(b.x(), 6, k));
         for i in 0..3 {
             datt = datt.max((x[i] - y[i]).abs());
             dpos = dpos.max((x[i + 3] - y[i + 3]).abs());
         }
-        let (ea, eb) = (row(&a.theta_est, 8, k), row(&b.theta_est, 8, k));
+        let (ea, eb) = (row(a.theta_est(), 8, k), row(b.theta_est(), 8, k));
         for j in 0..8 {
             dest = dest.max(((ea[j] - eb[j]) / eb[j]).abs());
         }

@@ -31,16 +31,16 @@ fn energies(r: &Record, scn: &Scenario, g: &CeGains) -> Energies {
         dissipation: vec![],
     };
     for k in 0..r.n {
-        let x = row(&r.x, 6, k);
-        let y = row(&r.y, 6, k);
-        let z1 = Vec6::from_column_slice(row(&r.z1, 6, k));
-        let z2 = Vec6::from_column_slice(row(&r.z2, 6, k));
+        let x = row(r.x(), 6, k);
+        let y = row(r.y(), 6, k);
+        let z1 = Vec6::from_column_slice(row(r.z1(), 6, k));
+        let z2 = Vec6::from_column_slice(row(r.z2(), 6, k));
         let s = z2 + g.lambda_per_s * z1;
         let kin = Kinematics::new(&Vec3::new(x[0], x[1], x[2]), &Vec3::new(y[0], y[1], y[2]));
         let p = kin.p.to_mat6();
         let h = p.transpose() * m * p;
         out.kinetic.push(0.5 * s.dot(&(h * s)));
-        let est = row(&r.theta_est, 8, k);
+        let est = row(r.theta_est(), 8, k);
         let mut e = 0.0;
         for j in 0..8 {
             if sc.gamma[j] > 0.0 {
@@ -145,7 +145,7 @@ fn known_parameters_estimate_stays_and_sliding_energy_decays() {
     let r = run(scn.clone(), &cfg(20.0, 1e-3, 10));
     assert!(r.error.is_none(), "{:?}", r.error);
     for k in 0..r.record.n {
-        assert_eq!(row(&r.record.theta_est, 8, k), th.as_slice());
+        assert_eq!(row(r.record.theta_est(), 8, k), th.as_slice());
     }
     let e = energies(&r.record, &scn, &g0);
     // Rises are judged against s(0)^T H s(0): once s is ~1e-5 of its start, recomputing it from
@@ -229,7 +229,7 @@ fn tuned_gains_track_the_helix() {
     let r = sim.run(&cfg(30.0, 1e-3, 100));
     assert!(r.error.is_none(), "{:?}", r.error);
     let k = r.record.n - 1;
-    let z1 = row(&r.record.z1, 6, k);
+    let z1 = row(r.record.z1(), 6, k);
     let pos = (z1[3] * z1[3] + z1[4] * z1[4] + z1[5] * z1[5]).sqrt();
     let att = z1[..3].iter().fold(0.0f64, |m, v| m.max(v.abs()));
     eprintln!("CE tuned at 30 s: position error {pos:.3e} m, attitude error {att:.3e} rad");

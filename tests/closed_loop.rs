@@ -35,7 +35,7 @@ fn known_parameters_estimate_constant_and_filters_follow_linear_ode() {
     assert_eq!(r.record.n, 40_001);
     let mut worst_est: f64 = 0.0;
     for k in 0..r.record.n {
-        let est = row(&r.record.theta_est, 8, k);
+        let est = row(r.record.theta_est(), 8, k);
         for j in 0..8 {
             worst_est = worst_est.max(((est[j] - th[j]) / th[j]).abs());
         }
@@ -67,7 +67,7 @@ fn known_parameters_estimate_constant_and_filters_follow_linear_ode() {
     eprintln!("9.4 known parameters: max |zf - closed form| / max|zf(0)| = {worst_f:.3e} (max|zf(0)| = {mag:.3})");
     assert!(worst_f < 1e-9, "filters leave the linear ODE: {worst_f:e}");
     // With z_y = 0 the tracking error is driven to zero exponentially (rate 1.5/s).
-    let z1_end = row(&r.record.z1, 6, r.record.n - 1);
+    let z1_end = row(r.record.z1(), 6, r.record.n - 1);
     assert!(
         z1_end.iter().all(|v| v.abs() < 1e-8),
         "z1(40 s) = {z1_end:?}"
@@ -179,12 +179,12 @@ fn states_do_not_depend_on_input_matrix_but_u_does() {
 
     // u changes (by far more than round-off).
     let (r10, r3) = (run(base, &c), run(s3.clone(), &c));
-    let u_scale = r10.record.u.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let u_scale = r10.record.u().iter().fold(0.0f64, |m, v| m.max(v.abs()));
     let du = r10
         .record
-        .u
+        .u()
         .iter()
-        .zip(&r3.record.u)
+        .zip(r3.record.u())
         .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
     eprintln!("9.6: max |u(y_p = 10) - u(y_p = 3)| = {du:.3e} (max |u| = {u_scale:.3e})");
     assert!(
@@ -232,7 +232,7 @@ fn model_mismatch_runs_and_changes_states() {
         assert!(r.error.is_none(), "rho x {f}: {:?}", r.error);
         assert_eq!(r.record.n, 101);
         assert!(all_finite(&r.record));
-        let z1 = row(&r.record.z1, 6, 100);
+        let z1 = row(r.record.z1(), 6, 100);
         eprintln!("mismatch rho x {f}: states differ by {d:.3e}; z1(100 s) attitude {:.3e} rad, position {:.3e} m", max_abs3(&z1[0..3]), norm3(&z1[3..6]));
         assert!(
             d > 0.05,

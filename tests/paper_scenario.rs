@@ -24,7 +24,7 @@ fn paper_derived_start_values() {
         let r = run(adaptive(g), &cfg(0.0, 1e-3, 1));
         assert!(r.error.is_none());
         assert_eq!(r.record.n, 1);
-        let (z1, z2) = (row(&r.record.z1, 6, 0), row(&r.record.z2, 6, 0));
+        let (z1, z2) = (row(r.record.z1(), 6, 0), row(r.record.z2(), 6, 0));
         for i in 0..6 {
             // Printed to 7 significant digits (the zeros to round-off).
             assert!(
@@ -98,15 +98,15 @@ fn convergence(g: AdaptiveGains, tf: f64, t_settle: f64) -> Convergence {
         u_after: 0.0,
     };
     for k in 0..rec.n {
-        let z1 = row(&rec.z1, 6, k);
-        let est = row(&rec.theta_est, 8, k);
-        let u = row(&rec.u, 6, k).iter().map(|v| v * v).sum::<f64>().sqrt();
+        let z1 = row(rec.z1(), 6, k);
+        let est = row(rec.theta_est(), 8, k);
+        let u = row(rec.u(), 6, k).iter().map(|v| v * v).sum::<f64>().sqrt();
         let dev = (0..8)
             .map(|j| ((est[j] - th[j]) / th[j]).abs())
             .fold(0.0, f64::max);
         c.est_dev_max = c.est_dev_max.max(dev);
         c.u_max = c.u_max.max(u);
-        if rec.t[k] >= t_settle - 1e-9 {
+        if rec.t()[k] >= t_settle - 1e-9 {
             c.att_after = c.att_after.max(max_abs3(&z1[0..3]));
             c.pos_after = c.pos_after.max(norm3(&z1[3..6]));
             c.u_after = c.u_after.max(u);
@@ -197,7 +197,7 @@ fn pid_actuator_mode_diverges_immediately() {
     );
     let k_fail = (t / dt).round() as usize;
     assert_eq!(r.record.n, k_fail, "samples 0 .. k_fail - 1 are kept");
-    assert!((r.record.t[r.record.n - 1] - (t - dt)).abs() < 1e-12);
+    assert!((r.record.t()[r.record.n - 1] - (t - dt)).abs() < 1e-12);
     assert!(all_finite(&r.record));
 }
 
@@ -215,9 +215,9 @@ fn pid_force_mode_diverges_slowly() {
     eprintln!("PID force: {e}");
     assert!(t > 150.0 && t < 300.0, "diverged at t = {t}");
     assert!(r.record.n > 100 && all_finite(&r.record));
-    let pos0 = norm3(&row(&r.record.z1, 6, 0)[3..6]);
-    let pos100 = norm3(&row(&r.record.z1, 6, 100)[3..6]);
-    assert!((r.record.t[100] - 100.0).abs() < 1e-9);
+    let pos0 = norm3(&row(r.record.z1(), 6, 0)[3..6]);
+    let pos100 = norm3(&row(r.record.z1(), 6, 100)[3..6]);
+    assert!((r.record.t()[100] - 100.0).abs() < 1e-9);
     eprintln!("PID force: position error {pos0:.1} m at 0 s, {pos100:.1} m at 100 s");
     assert!(pos100 > 1000.0 && pos100 > pos0);
 }
@@ -232,8 +232,8 @@ fn pid_acceleration_mode_converges() {
     assert!(r.error.is_none(), "{:?}", r.error);
     assert_eq!(r.record.n, 201);
     assert!(all_finite(&r.record));
-    let z100 = row(&r.record.z1, 6, 100);
-    let z200 = row(&r.record.z1, 6, 200);
+    let z100 = row(r.record.z1(), 6, 100);
+    let z200 = row(r.record.z1(), 6, 200);
     eprintln!(
         "PID acceleration: at 100 s att {:.3e} rad, pos {:.3e} m; at 200 s att {:.3e} rad, pos {:.3e} m",
         max_abs3(&z100[0..3]),
@@ -349,7 +349,7 @@ fn diverging_adaptive_run_keeps_finite_record() {
     );
     assert_eq!(r.record.n, (t / 1e-3).round() as usize);
     assert!(all_finite(&r.record));
-    assert!(r.record.t.windows(2).all(|w| w[1] > w[0]));
+    assert!(r.record.t().windows(2).all(|w| w[1] > w[0]));
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -373,15 +373,15 @@ fn recommended_step_is_accurate() {
         assert_eq!(r.record.n, rf.record.n);
         let (mut dpos, mut datt, mut dest) = (0.0f64, 0.0f64, 0.0f64);
         for k in 0..r.record.n {
-            assert_eq!(r.record.t[k], rf.record.t[k]);
-            let (a, b) = (row(&r.record.z1, 6, k), row(&rf.record.z1, 6, k));
+            assert_eq!(r.record.t()[k], rf.record.t()[k]);
+            let (a, b) = (row(r.record.z1(), 6, k), row(rf.record.z1(), 6, k));
             for i in 0..3 {
                 datt = datt.max((a[i] - b[i]).abs());
                 dpos = dpos.max((a[i + 3] - b[i + 3]).abs());
             }
             let (ea, eb) = (
-                row(&r.record.theta_est, 8, k),
-                row(&rf.record.theta_est, 8, k),
+                row(r.record.theta_est(), 8, k),
+                row(rf.record.theta_est(), 8, k),
             );
             for j in 0..8 {
                 dest = dest.max(((ea[j] - eb[j]) / eb[j]).abs());

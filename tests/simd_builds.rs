@@ -53,7 +53,7 @@ fn avx2_and_baseline_builds_are_bit_identical() {
         assert_eq!(fast.len(), 3001, "{name}");
         assert!(bits(&fast) == bits(&base), "{name}: the two builds differ");
         assert!(
-            rec_fast.u == rec_base.u && rec_fast.z1 == rec_base.z1,
+            rec_fast.u() == rec_base.u() && rec_fast.z1() == rec_base.z1(),
             "{name}: recorded signals differ"
         );
     }

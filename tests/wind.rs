@@ -49,11 +49,11 @@ fn zero_wind_is_bit_identical_to_still_air() {
         assert!(still.error.is_none() && windy.error.is_none());
         let (a, b) = (&still.record, &windy.record);
         for (name, x, y) in [
-            ("x", &a.x, &b.x),
-            ("y", &a.y, &b.y),
-            ("u", &a.u, &b.u),
-            ("z1", &a.z1, &b.z1),
-            ("theta_est", &a.theta_est, &b.theta_est),
+            ("x", &a.x(), &b.x()),
+            ("y", &a.y(), &b.y()),
+            ("u", &a.u(), &b.u()),
+            ("z1", &a.z1(), &b.z1()),
+            ("theta_est", &a.theta_est(), &b.theta_est()),
         ] {
             // Values equal (an exact zero may change its sign: -0 + 0 = +0).
             assert_eq!(x, y, "{name}");
@@ -197,5 +197,5 @@ fn dryden_runs_are_reproducible() {
     let (r1, r2, r3) = (run(scn(1), &c), run(scn(1), &c), run(scn(2), &c));
     assert!(r1.error.is_none(), "{:?}", r1.error);
     assert_eq!(r1.record, r2.record);
-    assert_ne!(r1.record.wind, r3.record.wind);
+    assert_ne!(r1.record.wind(), r3.record.wind());
 }

@@ -76,8 +76,8 @@ impl Actuation for Ideal {
         Ok(Inputs {
             u_cmd: u,
             u,
-            a_cmd: a,
-            a,
+            actuators_cmd: a,
+            actuators: a,
         })
     }
 }

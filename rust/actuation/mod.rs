@@ -70,8 +70,8 @@ pub struct Actuated {
 pub struct Inputs {
     pub u_cmd: Vec6,
     pub u: Vec6,
-    pub a_cmd: Vec6,
-    pub a: Vec6,
+    pub actuators_cmd: Vec6,
+    pub actuators: Vec6,
 }
 
 /// An actuation model (see the module documentation).

@@ -141,8 +141,8 @@ impl Actuation for Physical {
         Ok(Inputs {
             u_cmd,
             u,
-            a_cmd: self.model.commanded(&u_cmd),
-            a: self.model.applied_actuators(&u_cmd, lag(s)),
+            actuators_cmd: self.model.commanded(&u_cmd),
+            actuators: self.model.applied_actuators(&u_cmd, lag(s)),
         })
     }
 

@@ -275,7 +275,7 @@ impl Controller for AdaptiveController {
         ControlOutputs {
             command: Command::Wrench(wrench),
             // tau = P^T wrench (see AdaptiveOutput::tau).
-            raw: ctx.kin.p.tr_mul_vec(&wrench),
+            tau: ctx.kin.p.tr_mul_vec(&wrench),
             theta_est,
         }
     }

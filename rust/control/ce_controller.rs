@@ -58,7 +58,7 @@ impl Controller for CeController {
         ControlOutputs {
             command: Command::Wrench(wrench),
             // tau = P^T wrench (R^T P^T = I).
-            raw: ctx.kin.p.tr_mul_vec(&wrench),
+            tau: ctx.kin.p.tr_mul_vec(&wrench),
             theta_est: Vec8::from_column_slice(s),
         }
     }

@@ -32,7 +32,7 @@ pub struct ControlOutputs {
     pub command: Command,
     /// The controller's own output: `tau` (generalized force in error coordinates, N m and N)
     /// for the adaptive controllers, `u_pid` for the PID baseline, `u` for the open loop.
-    pub raw: Vec6,
+    pub tau: Vec6,
     /// The parameter estimate the controller uses (`thetahat + kappa` for I&I, `thetahat`
     /// for certainty equivalence, the nominal `thetahat(0)` otherwise).
     pub theta_est: Vec8,

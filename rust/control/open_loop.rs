@@ -34,7 +34,7 @@ impl Controller for OpenLoop {
     fn outputs(&self, _ctx: &TrackingContext, _s: &[f64]) -> ControlOutputs {
         ControlOutputs {
             command: Command::Actuator(self.u_trim),
-            raw: self.u_trim,
+            tau: self.u_trim,
             theta_est: self.theta_nom,
         }
     }

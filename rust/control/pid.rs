@@ -155,7 +155,7 @@ impl Controller for PidController {
         let (u_pid, command) = self.command(ctx, s);
         ControlOutputs {
             command,
-            raw: u_pid,
+            tau: u_pid,
             theta_est: self.theta_nom,
         }
     }

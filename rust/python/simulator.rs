@@ -16,7 +16,7 @@ use super::supervise::{
     best_wall_time, not_interrupted, raise_with_results, run_supervised, threads_arg, RunHook,
 };
 use crate::error::SimError;
-use crate::simulator::{Record, RunConfig, RunResult, Simulator};
+use crate::simulator::{Record, RunConfig, RunResult, Simulator, SIGNALS};
 use crate::Vec6;
 
 /// Steps between two checks for Ctrl-C (about 1-2 ms of work).
@@ -39,33 +39,28 @@ fn array2<'py>(
     PyArray1::from_vec(py, v).reshape([n, w])
 }
 
-/// The record as a dict of numpy arrays (time-major).
+/// The record as a dict of numpy arrays (time-major), one per signal of the table
+/// ([`crate::simulator::SIGNALS`], the same names; width 1 is one-dimensional).
 pub(super) fn record_dict<'py>(py: Python<'py>, r: Record) -> PyResult<Bound<'py, PyDict>> {
     let n = r.n;
+    let (steps, position_limited, rate_limited) =
+        (r.steps, r.position_limited_steps, r.rate_limited_steps);
     let d = PyDict::new(py);
-    d.set_item("t", PyArray1::from_vec(py, r.t))?;
-    d.set_item("x", array2(py, r.x, n, 6)?)?;
-    d.set_item("y", array2(py, r.y, n, 6)?)?;
-    d.set_item("x_ref", array2(py, r.x_ref, n, 6)?)?;
-    d.set_item("y_ref", array2(py, r.y_ref, n, 6)?)?;
-    d.set_item("z1", array2(py, r.z1, n, 6)?)?;
-    d.set_item("z2", array2(py, r.z2, n, 6)?)?;
-    d.set_item("theta_est", array2(py, r.theta_est, n, 8)?)?;
-    d.set_item("u", array2(py, r.u, n, 6)?)?;
-    d.set_item("tau", array2(py, r.raw, n, 6)?)?;
-    d.set_item("u_cmd", array2(py, r.u_cmd, n, 6)?)?;
-    d.set_item("wind", array2(py, r.wind, n, 3)?)?;
-    d.set_item("air", array2(py, r.air, n, 3)?)?;
-    d.set_item("actuators", array2(py, r.a, n, 6)?)?;
-    d.set_item("actuators_cmd", array2(py, r.a_cmd, n, 6)?)?;
-    d.set_item("steps", r.steps)?;
+    for (s, v) in SIGNALS.iter().zip(r.into_signals()) {
+        if s.width == 1 {
+            d.set_item(s.name, PyArray1::from_vec(py, v))?;
+        } else {
+            d.set_item(s.name, array2(py, v, n, s.width)?)?;
+        }
+    }
+    d.set_item("steps", steps)?;
     d.set_item(
         "position_limited_steps",
-        PyArray1::from_slice(py, &r.position_limited_steps),
+        PyArray1::from_slice(py, &position_limited),
     )?;
     d.set_item(
         "rate_limited_steps",
-        PyArray1::from_slice(py, &r.rate_limited_steps),
+        PyArray1::from_slice(py, &rate_limited),
     )?;
     Ok(d)
 }

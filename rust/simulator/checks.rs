@@ -96,7 +96,7 @@ pub(crate) fn check_outputs(t_s: f64, o: &Outputs, d: &Desired) -> Result<(), Si
     let signals: [(&str, &[f64]); 10] = [
         ("u", o.u.as_slice()),
         ("u_cmd", o.u_cmd.as_slice()),
-        ("tau", o.raw.as_slice()),
+        ("tau", o.tau.as_slice()),
         ("z1", o.z1.as_slice()),
         ("z2", o.z2.as_slice()),
         ("theta_est", o.theta_est.as_slice()),

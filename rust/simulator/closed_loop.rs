@@ -40,12 +40,12 @@ pub struct Outputs {
     pub u: Vec6,
     /// Commanded input vector (equal to `u` with ideal actuators).
     pub u_cmd: Vec6,
-    /// The controller's own output ([`crate::control::ControlOutputs::raw`]).
-    pub raw: Vec6,
+    /// The controller's own output ([`crate::control::ControlOutputs::tau`]).
+    pub tau: Vec6,
     pub theta_est: Vec8,
     /// Commanded and applied physical actuators `[F_1, F_2, mu_1, mu_2, delta_R, delta_E]`.
-    pub a_cmd: Vec6,
-    pub a: Vec6,
+    pub actuators_cmd: Vec6,
+    pub actuators: Vec6,
     /// Wind at the airship (NED, m/s; zero in still air).
     pub wind_m_s: Vec3,
     /// Air data of the air-relative velocity: airspeed (m/s), angle of attack and sideslip (rad).
@@ -268,10 +268,10 @@ impl<const N: usize, C: Controller, A: Actuation, E: Environment> ClosedLoop<N>
             z2: ctx.z2,
             u: inputs.u,
             u_cmd: inputs.u_cmd,
-            raw: o.raw,
+            tau: o.tau,
             theta_est: o.theta_est,
-            a_cmd: inputs.a_cmd,
-            a: inputs.a,
+            actuators_cmd: inputs.actuators_cmd,
+            actuators: inputs.actuators,
             wind_m_s: self.env.wind_m_s(&env, &s.fixed_rows::<6>(X).into_owned()),
             airspeed_m_s: ad.speed_m_s,
             alpha_rad: ad.alpha_rad(),

@@ -4,7 +4,8 @@
 //!
 //! * [`closed_loop`]: plant + controller + actuation + environment, one generic type;
 //! * [`layout`]: the named state layout;
-//! * `record`: the recorded samples ([`Record`]);
+//! * `record`: the recorded samples ([`Record`]), laid out by [`signals`] (the table of the
+//!   recorded signals: name, width, unit, label);
 //! * `checks`: the run-time checks after every step and on every sample;
 //! * [`batch`]: many runs on a thread pool;
 //! * [`registry`]: the one declaration of the controllers, actuations and environments, and
@@ -22,6 +23,7 @@ mod record;
 pub mod registry;
 #[cfg(test)]
 mod registry_tests;
+pub mod signals;
 
 use std::sync::Arc;
 
@@ -35,6 +37,7 @@ pub use batch::{run_batch, run_batch_adaptive, ADAPTIVE_CANCEL_CHECK_STEPS, CANC
 pub use closed_loop::{ClosedLoop, Loop, Outputs, StageCtx};
 pub use record::Record;
 pub use registry::{AdaptiveLoop, CeLoop, IdealLoop, PidLoop, ADAPTIVE_N, CE_N, PID_N};
+pub use signals::{Signal, SignalId, SAMPLE_BYTES, SAMPLE_FLOATS, SIGNALS};
 
 use crate::error::SimError;
 use crate::integrator::tsit5::StepStats;
@@ -42,7 +45,7 @@ use crate::reference::ReferenceGenerator;
 use crate::scenario::Scenario;
 use registry::AnyLoop;
 
-/// Most samples one run may record (each sample holds 81 numbers): about 6.5 GB.
+/// Most samples one run may record ([`SAMPLE_BYTES`] each: about 6.5 GB in all).
 pub const MAX_RECORDS: usize = 10_000_000;
 /// Most steps one run may take.
 pub const MAX_STEPS: u64 = 100_000_000_000;

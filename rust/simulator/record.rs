@@ -1,6 +1,9 @@
-//! Time-major recorded signals of one run, stored flat (row k of a signal of width w is
-//! `[k * w .. (k + 1) * w]`). Memory grows with the number of recorded samples only.
+//! The recorded part of one run: one flat, time-major vector per signal of the table
+//! ([`super::signals::SIGNALS`]; row k of a signal of width w is `[k * w .. (k + 1) * w]`), and
+//! the per-run counters. Memory grows with the number of recorded samples only
+//! ([`SAMPLE_BYTES`] each).
 
+use super::signals::{SignalId, N_SIGNALS, SAMPLE_BYTES, SIGNALS};
 use crate::actuation::Flags;
 use crate::error::SimError;
 use crate::reference::Desired;
@@ -10,43 +13,21 @@ use crate::simulator::closed_loop::Outputs;
 pub struct Record {
     /// Samples recorded.
     pub n: usize,
-    pub t: Vec<f64>,
-    /// Plant attitude/position x (width 6) and body rates/velocities y (width 6; ground-relative:
-    /// with wind the integrated state holds the air-relative velocity).
-    pub x: Vec<f64>,
-    pub y: Vec<f64>,
-    /// Reference x_c and y_c (width 6 each).
-    pub x_ref: Vec<f64>,
-    pub y_ref: Vec<f64>,
-    pub z1: Vec<f64>,
-    pub z2: Vec<f64>,
-    /// thetahat + kappa (width 8).
-    pub theta_est: Vec<f64>,
-    /// Applied and commanded input vectors u, u_cmd and the controller's own output (width 6).
-    pub u: Vec<f64>,
-    pub u_cmd: Vec<f64>,
-    pub raw: Vec<f64>,
-    /// Commanded and applied physical actuators `[F_1, F_2, mu_1, mu_2, delta_R, delta_E]`
-    /// (N, rad; width 6).
-    pub a_cmd: Vec<f64>,
-    pub a: Vec<f64>,
+    /// The signals, indexed by [`SignalId`] (each `width * n` numbers).
+    data: [Vec<f64>; N_SIGNALS],
     /// Accepted steps, and per channel those that started with the command clipped by a
     /// position limit / the lag's rate clipped (docs/model.md section 10).
     pub steps: u64,
     pub position_limited_steps: [u64; 6],
     pub rate_limited_steps: [u64; 6],
-    /// Wind at the airship (NED, m/s; width 3).
-    pub wind: Vec<f64>,
-    /// Airspeed (m/s), angle of attack and sideslip (rad) of the air-relative velocity (width 3).
-    pub air: Vec<f64>,
 }
 
-fn try_vec(n: usize) -> Result<Vec<f64>, SimError> {
+fn try_vec(n: usize, samples: usize) -> Result<Vec<f64>, SimError> {
     let mut v = Vec::new();
     v.try_reserve_exact(n).map_err(|_| {
         SimError::config(
             "record_every",
-            format!("{n} values"),
+            format!("{samples} samples of {SAMPLE_BYTES} B"),
             "not enough memory for the record: record less often or shorten t_final_s",
         )
     })?;
@@ -68,46 +49,55 @@ impl Record {
 
     /// Room for `n` samples, or a configuration error if that much memory is not available.
     pub fn try_with_capacity(n: usize) -> Result<Self, SimError> {
-        Ok(Record {
-            n: 0,
-            t: try_vec(n)?,
-            x: try_vec(6 * n)?,
-            y: try_vec(6 * n)?,
-            x_ref: try_vec(6 * n)?,
-            y_ref: try_vec(6 * n)?,
-            z1: try_vec(6 * n)?,
-            z2: try_vec(6 * n)?,
-            theta_est: try_vec(8 * n)?,
-            u: try_vec(6 * n)?,
-            u_cmd: try_vec(6 * n)?,
-            raw: try_vec(6 * n)?,
-            a_cmd: try_vec(6 * n)?,
-            a: try_vec(6 * n)?,
-            steps: 0,
-            position_limited_steps: [0; 6],
-            rate_limited_steps: [0; 6],
-            wind: try_vec(3 * n)?,
-            air: try_vec(3 * n)?,
-        })
+        let mut r = Record::default();
+        for (v, s) in r.data.iter_mut().zip(SIGNALS) {
+            *v = try_vec(s.width * n, n)?;
+        }
+        Ok(r)
+    }
+
+    /// Signal `id` (`width * n` numbers, time-major).
+    #[inline]
+    pub fn get(&self, id: SignalId) -> &[f64] {
+        &self.data[id as usize]
+    }
+
+    /// The signal called `name` in [`SIGNALS`]. Panics on a name that is not there
+    /// ([`SignalId::by_name`] to look a name up).
+    pub fn signal(&self, name: &str) -> &[f64] {
+        let id = SignalId::by_name(name).unwrap_or_else(|| {
+            panic!("no recorded signal {name:?} (the signals: docs of simulator::signals)")
+        });
+        self.get(id)
+    }
+
+    /// The signals' vectors, in the order of [`SIGNALS`] (for the binding, without a copy).
+    pub fn into_signals(self) -> [Vec<f64>; N_SIGNALS] {
+        self.data
+    }
+
+    #[inline(always)]
+    fn put(&mut self, id: SignalId, v: &[f64]) {
+        self.data[id as usize].extend_from_slice(v);
     }
 
     pub(crate) fn push(&mut self, t: f64, s: &[f64], d: &Desired, o: &Outputs) {
+        use SignalId as S;
         self.n += 1;
-        self.t.push(t);
-        self.x.extend_from_slice(&s[0..6]);
-        self.y.extend_from_slice(o.y.as_slice());
-        self.x_ref.extend_from_slice(d.x_c.as_slice());
-        self.y_ref.extend_from_slice(d.y_c.as_slice());
-        self.z1.extend_from_slice(o.z1.as_slice());
-        self.z2.extend_from_slice(o.z2.as_slice());
-        self.theta_est.extend_from_slice(o.theta_est.as_slice());
-        self.u.extend_from_slice(o.u.as_slice());
-        self.u_cmd.extend_from_slice(o.u_cmd.as_slice());
-        self.raw.extend_from_slice(o.raw.as_slice());
-        self.a_cmd.extend_from_slice(o.a_cmd.as_slice());
-        self.a.extend_from_slice(o.a.as_slice());
-        self.wind.extend_from_slice(o.wind_m_s.as_slice());
-        self.air
-            .extend_from_slice(&[o.airspeed_m_s, o.alpha_rad, o.beta_rad]);
+        self.put(S::T, &[t]);
+        self.put(S::X, &s[0..6]);
+        self.put(S::Y, o.y.as_slice());
+        self.put(S::XRef, d.x_c.as_slice());
+        self.put(S::YRef, d.y_c.as_slice());
+        self.put(S::Z1, o.z1.as_slice());
+        self.put(S::Z2, o.z2.as_slice());
+        self.put(S::ThetaEst, o.theta_est.as_slice());
+        self.put(S::U, o.u.as_slice());
+        self.put(S::UCmd, o.u_cmd.as_slice());
+        self.put(S::Tau, o.tau.as_slice());
+        self.put(S::ActuatorsCmd, o.actuators_cmd.as_slice());
+        self.put(S::Actuators, o.actuators.as_slice());
+        self.put(S::Wind, o.wind_m_s.as_slice());
+        self.put(S::Air, &[o.airspeed_m_s, o.alpha_rad, o.beta_rad]);
     }
 }

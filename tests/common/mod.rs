@@ -97,16 +97,16 @@ pub fn theta_true() -> Vec8 {
 
 pub fn all_finite(rec: &Record) -> bool {
     [
-        &rec.t,
-        &rec.x,
-        &rec.y,
-        &rec.x_ref,
-        &rec.y_ref,
-        &rec.z1,
-        &rec.z2,
-        &rec.theta_est,
-        &rec.u,
-        &rec.raw,
+        rec.t(),
+        rec.x(),
+        rec.y(),
+        rec.x_ref(),
+        rec.y_ref(),
+        rec.z1(),
+        rec.z2(),
+        rec.theta_est(),
+        rec.u(),
+        rec.tau(),
     ]
     .iter()
     .all(|s| s.iter().all(|v| v.is_finite()))
