@@ -17,12 +17,15 @@ __all__ = [
     "set_baseline_only",
     "theta_of",
     "__version__",
+    "SIGNALS",
     "check_actuators",
     "dryden_sinusoids",
     "wind_eval",
 ]
 
 __version__: str
+#: The recorded signals (name, width, unit, label), in record order (rust/simulator/signals.rs).
+SIGNALS: Tuple[Tuple[str, int, str, str], ...]
 
 _Arrays = Dict[str, npt.NDArray[np.float64]]
 #: What one run returns: the recorded arrays, the exception that stopped it early (or None)

@@ -32,6 +32,13 @@ mod _core {
     #[pymodule_init]
     fn init(m: &Bound<'_, PyModule>) -> PyResult<()> {
         m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+        // The table of recorded signals: (name, width, unit, label) in record order; the run
+        // outputs' arrays have these names (width 1: one-dimensional).
+        let signals: Vec<_> = crate::simulator::SIGNALS
+            .iter()
+            .map(|s| (s.name, s.width, s.unit, s.label))
+            .collect();
+        m.add("SIGNALS", pyo3::types::PyTuple::new(m.py(), signals)?)?;
         super::cancel::install_sigint_handler();
         Ok(())
     }

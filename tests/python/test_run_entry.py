@@ -97,3 +97,27 @@ def test_core_run_single_and_batch_agree(sim):
     with pytest.raises(st.ConfigurationError) as info:
         _core.run(sim._core, {"kind": "euler"}, 1.0)
     assert info.value.param == "kind"
+
+
+def test_one_signal_table_on_both_sides(sim):
+    """The core's table names the binding's arrays and the result's attributes; the bytes per
+    sample come from its widths."""
+    from stratotrack.results import result
+    from stratotrack.run import args
+
+    names = tuple(name for name, _, _, _ in _core.SIGNALS)
+    assert names[0] == "t" and "tau" in names and "raw" not in names
+    assert result.ARRAY_NAMES == names
+    declared = [k for k, v in SimulationResult.__annotations__.items() if v == "np.ndarray"]
+    assert declared == list(names)
+    assert args.BYTES_PER_SAMPLE == result.BYTES_PER_SAMPLE == 8 * sum(w for _, w, _, _ in _core.SIGNALS) == 648
+    arrays, _, _ = _core.run(sim._core, st.RK4(1e-3).to_config(1), 0.01)
+    assert set(arrays) == set(names) | {"steps", "position_limited_steps", "rate_limited_steps"}
+    res = sim.run(t_final_s=0.01, record_every=1)
+    for name, width, unit, label in _core.SIGNALS:
+        a = getattr(res, name)
+        assert a.shape == ((11,) if width == 1 else (11, width)), name
+        assert np.array_equal(a, arrays[name]) and unit and label
+        assert len(unit.split(",")) in (1, width), (name, unit)
+    assert set(result.COLUMN_LABELS) == set(names) - {"t"}
+    assert all(len(result.COLUMN_LABELS[n]) == w for n, w, _, _ in _core.SIGNALS if n != "t")

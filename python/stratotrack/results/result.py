@@ -27,7 +27,7 @@ from __future__ import annotations
 
 import os
 import zipfile
-from typing import Any, Dict, Optional, Tuple
+from typing import Any, Callable, Dict, Optional, Tuple
 
 import numpy as np
 
@@ -36,7 +36,8 @@ from ..config.checks import _err
 from .._optional import require
 from ..config.scenario import THETA_LABELS, Scenario
 
-__all__ = ["SimulationResult", "STATE_LABELS", "RATE_LABELS", "U_LABELS", "ACTUATOR_LABELS"]
+__all__ = ["SimulationResult", "STATE_LABELS", "RATE_LABELS", "U_LABELS", "ACTUATOR_LABELS", "SIGNALS",
+           "ARRAY_NAMES", "ARRAY_WIDTHS", "SIGNAL_UNITS", "SIGNAL_LABELS", "BYTES_PER_SAMPLE"]
 
 STATE_LABELS: Tuple[str, ...] = ("phi", "theta", "psi", "x_n", "y_e", "z_d")
 RATE_LABELS: Tuple[str, ...] = ("p", "q", "r", "u", "v", "w")
@@ -45,17 +46,39 @@ RATE_UNITS: Tuple[str, ...] = ("rad/s", "rad/s", "rad/s", "m/s", "m/s", "m/s")
 U_LABELS: Tuple[str, ...] = ("u1", "u2", "u3", "u4", "u5", "u6")
 ACTUATOR_LABELS: Tuple[str, ...] = ("F_1", "F_2", "mu_1", "mu_2", "delta_R", "delta_E")
 ACTUATOR_UNITS: Tuple[str, ...] = ("N", "N", "rad", "rad", "-", "-")
-ARRAY_NAMES: Tuple[str, ...] = ("t", "x", "y", "x_ref", "y_ref", "z1", "z2", "theta_est", "u", "tau",
-                                 "u_cmd", "actuators", "actuators_cmd", "wind", "air")
-#: Columns of each recorded array (``t`` is one-dimensional).
-ARRAY_WIDTHS: Dict[str, int] = {"t": 0, "x": 6, "y": 6, "x_ref": 6, "y_ref": 6, "z1": 6, "z2": 6,
-                                "theta_est": 8, "u": 6, "tau": 6, "u_cmd": 6, "actuators": 6,
-                                "actuators_cmd": 6, "wind": 3, "air": 3}
+#: The recorded signals as the core's table gives them (rust/simulator/signals.rs): ``(name,
+#: width, unit, label)`` in record order. The result's array attributes, :data:`ARRAY_NAMES`,
+#: :data:`ARRAY_WIDTHS` and the bytes per sample come from it.
+SIGNALS: Tuple[Tuple[str, int, str, str], ...] = tuple(_core.SIGNALS)
+ARRAY_NAMES: Tuple[str, ...] = tuple(name for name, _, _, _ in SIGNALS)
+#: Columns of each recorded array (0: one-dimensional, as ``t``).
+ARRAY_WIDTHS: Dict[str, int] = {name: 0 if width == 1 else width for name, width, _, _ in SIGNALS}
+#: Units of each signal's components (comma-separated) and what it holds.
+SIGNAL_UNITS: Dict[str, str] = {name: unit for name, _, unit, _ in SIGNALS}
+SIGNAL_LABELS: Dict[str, str] = {name: label for name, _, _, label in SIGNALS}
+#: Bytes one recorded sample takes (the sum of the widths, float64).
+BYTES_PER_SAMPLE: int = 8 * sum(width for _, width, _, _ in SIGNALS)
 AIR_LABELS: Tuple[str, ...] = ("airspeed", "alpha", "beta")
 WIND_LABELS: Tuple[str, ...] = ("n", "e", "d")
 #: Per-run counters (integers): accepted steps and, per actuator channel, the steps that
 #: started at a position / rate limit.
 COUNT_NAMES: Tuple[str, ...] = ("steps", "position_limited_steps", "rate_limited_steps")
+#: Labels of the columns of each signal of width > 1 (:meth:`SimulationResult.columns`).
+COLUMN_LABELS: Dict[str, Tuple[str, ...]] = {
+    "x": STATE_LABELS, "y": RATE_LABELS, "x_ref": STATE_LABELS, "y_ref": RATE_LABELS, "z1": STATE_LABELS,
+    "z2": STATE_LABELS, "theta_est": THETA_LABELS, "u": U_LABELS, "u_cmd": U_LABELS,
+    "tau": tuple(f"tau{i + 1}" for i in range(6)), "actuators_cmd": ACTUATOR_LABELS, "actuators": ACTUATOR_LABELS,
+    "wind": WIND_LABELS, "air": AIR_LABELS,
+}
+# Signals of the realism options (docs/model.md sections 10-11): the core always records them;
+# arrays built by hand without them get the values of ideal actuators in still air (in this order).
+_DEFAULTS: Dict[str, Callable[["SimulationResult"], np.ndarray]] = {
+    "u_cmd": lambda r: r.u,
+    "actuators": lambda r: _core.actuators(np.ascontiguousarray(r.u)),
+    "actuators_cmd": lambda r: r.actuators,
+    "wind": lambda r: np.zeros((r.t.shape[0], 3)),
+    "air": lambda r: _air_data(r.y),
+}
 
 
 class SimulationResult:
@@ -67,30 +90,37 @@ class SimulationResult:
     u_labels = U_LABELS
     actuator_labels = ACTUATOR_LABELS
 
+    # The recorded signals: one attribute per entry of SIGNALS, set in __init__ (declared here
+    # for type checkers; a test checks that they are the table's names).
+    t: np.ndarray
+    x: np.ndarray
+    y: np.ndarray
+    x_ref: np.ndarray
+    y_ref: np.ndarray
+    z1: np.ndarray
+    z2: np.ndarray
+    theta_est: np.ndarray
+    u: np.ndarray
+    u_cmd: np.ndarray
+    tau: np.ndarray
+    actuators_cmd: np.ndarray
+    actuators: np.ndarray
+    wind: np.ndarray
+    air: np.ndarray
+
     def __init__(self, arrays: Dict[str, np.ndarray], scenario: Optional[Scenario], dt_s: float, record_every: int,
                  wall_time_s: float = float("nan"), status: str = "ok", t_final_s: Optional[float] = None,
                  name: Optional[str] = None, *, integrator: Optional[str] = None,
                  step_stats: Optional[Dict[str, int]] = None, step_t: Optional[np.ndarray] = None,
                  step_h: Optional[np.ndarray] = None, error: Optional[BaseException] = None):
-        self.t = arrays["t"]
-        self.x = arrays["x"]
-        self.y = arrays["y"]
-        self.x_ref = arrays["x_ref"]
-        self.y_ref = arrays["y_ref"]
-        self.z1 = arrays["z1"]
-        self.z2 = arrays["z2"]
-        self.theta_est = arrays["theta_est"]
-        self.u = arrays["u"]
-        self.tau = arrays["tau"]
-        # Signals of the realism options (docs/model.md sections 10-11). The core always records
-        # them; arrays built by hand without them get the values of ideal actuators in still air.
-        self.u_cmd = arrays["u_cmd"] if "u_cmd" in arrays else self.u
-        #: Applied and commanded physical actuators (n, 6): F_1, F_2 (N), mu_1, mu_2, delta_R,
-        #: delta_E (rad).
-        self.actuators = arrays["actuators"] if "actuators" in arrays else _core.actuators(np.ascontiguousarray(self.u))
-        self.actuators_cmd = arrays.get("actuators_cmd", self.actuators)
-        self.wind = arrays["wind"] if "wind" in arrays else np.zeros((self.t.shape[0], 3))
-        self.air = arrays["air"] if "air" in arrays else _air_data(self.y)
+        for signal in ARRAY_NAMES:
+            if signal in arrays:
+                setattr(self, signal, arrays[signal])
+            elif signal not in _DEFAULTS:
+                raise KeyError(signal)
+        for signal, default in _DEFAULTS.items():
+            if signal not in arrays:
+                setattr(self, signal, default(self))
         #: Accepted steps; per channel the steps that started at a position / rate limit.
         self.steps = int(arrays.get("steps", 0))
         self.position_limited_steps = np.asarray(arrays.get("position_limited_steps", np.zeros(6)), dtype=np.int64)
@@ -211,13 +241,7 @@ class SimulationResult:
     def columns(self) -> Dict[str, np.ndarray]:
         """Flat, labelled columns (``x.phi``, ``z1.x_n``, ``theta_est.I_x``, ...)."""
         cols: Dict[str, np.ndarray] = {"t": self.t}
-        groups = (
-            ("x", STATE_LABELS), ("y", RATE_LABELS), ("x_ref", STATE_LABELS), ("y_ref", RATE_LABELS),
-            ("z1", STATE_LABELS), ("z2", STATE_LABELS), ("theta_est", THETA_LABELS), ("u", U_LABELS),
-            ("tau", tuple(f"tau{i + 1}" for i in range(6))), ("u_cmd", U_LABELS),
-            ("actuators", ACTUATOR_LABELS), ("actuators_cmd", ACTUATOR_LABELS), ("wind", WIND_LABELS),
-            ("air", AIR_LABELS),
-        )
+        groups = [(name, COLUMN_LABELS[name]) for name in ARRAY_NAMES if name != "t"]
         for name, labels in groups:
             arr = getattr(self, name)
             for j, lab in enumerate(labels):

@@ -2,8 +2,9 @@
 a run or a batch will record, shared by :class:`~stratotrack.Simulator` and
 :func:`~stratotrack.run_batch`.
 
-Memory: every recorded sample holds :data:`BYTES_PER_SAMPLE` bytes (t, x, y, x_ref, y_ref, z1,
-z2, theta_est, u, u_cmd, tau, actuators, actuators_cmd, wind, air: 81 float64). One run records at most 1e7 samples (the core's limit); a
+Memory: every recorded sample holds :data:`BYTES_PER_SAMPLE` bytes (one float64 per component
+of each signal of the core's table, :data:`stratotrack.results.result.SIGNALS`). One run
+records at most 1e7 samples (the core's limit); a
 batch at most :data:`MAX_BATCH_SAMPLES` in total, and neither more than the memory the
 machine has available when it starts (``MemAvailable`` of ``/proc/meminfo`` on Linux).
 """
@@ -18,6 +19,7 @@ from typing import Any, Dict, Optional, Sequence, Tuple
 import numpy as np
 
 from ..config.checks import _err, _real
+from ..results.result import BYTES_PER_SAMPLE
 from .integrators import RK4, Integrator, check_integrator
 
 __all__ = ["DEFAULT_DT_S", "BYTES_PER_SAMPLE", "MAX_BATCH_SAMPLES", "RunPlan", "plan_run", "check_run_args",
@@ -28,9 +30,6 @@ DEFAULT_DT_S = 1e-3
 
 #: Largest accepted ``record_every`` (the core takes a signed 64-bit integer).
 MAX_RECORD_EVERY = 2**63 - 1
-#: Bytes one recorded sample takes: 81 float64 (t 1, six (n, 6) states and errors, theta_est 8,
-#: u, u_cmd, tau, actuators, actuators_cmd 6 each, wind 3, air data 3).
-BYTES_PER_SAMPLE = 8 * (1 + 6 * 6 + 8 + 5 * 6 + 3 + 3)
 #: Most samples one batch may record in total (about 65 GB); ten runs at the per-run limit.
 MAX_BATCH_SAMPLES = 100_000_000
 # The core's per-run limits (rust/simulator/mod.rs MAX_STEPS, MAX_RECORDS); check_memory leaves
