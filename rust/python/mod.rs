@@ -1,11 +1,19 @@
 //! Python binding (`stratotrack._core`), compiled only with the `python` feature.
 //!
-//! A thin layer: configuration dicts built by the Python package (`stratotrack.scenario`) are
-//! read by derived code ([`convert`]: serde through `pythonize`) into the core's
-//! [`Scenario`](crate::scenario::Scenario) with errors naming the dotted path of the parameter; runs execute with the GIL released; results come back as numpy arrays; core
-//! errors map by variant to the exceptions of `stratotrack.errors`. No Rust panic crosses the
-//! boundary: every entry point runs inside `catch_unwind` and turns a panic into
-//! `stratotrack.errors.InternalError`.
+//! A thin layer:
+//! * configuration dicts built by the Python package (`to_config()` of `stratotrack.config`)
+//!   are read by derived code ([`convert`]: serde through `pythonize`) into the core's
+//!   [`Scenario`](crate::scenario::Scenario) ([`config`], [`realism`]), with errors naming the
+//!   dotted path of the parameter;
+//! * one run entry point, `run`, for a simulator or a batch with either integrator (a value:
+//!   its dict), and one timing helper, `time_run` ([`run`]); runs execute with the GIL
+//!   released, serviced for Ctrl-C and progress ([`supervise`], [`cancel`]);
+//! * results come back as numpy arrays named by the table of recorded signals
+//!   ([`crate::simulator::SIGNALS`], exported as `SIGNALS`);
+//! * core errors map by variant to the exceptions of `stratotrack.errors` ([`errors`]).
+//!
+//! No Rust panic crosses the boundary: every entry point runs inside `catch_unwind` and turns
+//! a panic into `stratotrack.errors.InternalError`.
 
 mod cancel;
 mod config;
