@@ -9,10 +9,16 @@ Quick start::
     res.z1[-1], res.theta_est[-1]
     res.to_dataframe()
     res.plot()
+
+The package is in layers, each importing only those below it (checked by ``lint-imports``,
+``[tool.importlinter]`` of pyproject.toml): :mod:`stratotrack.cli` > :mod:`~stratotrack.experiments`
+(the paper, its report, the stratosphere study) > :mod:`~stratotrack.study` > :mod:`~stratotrack.run`
+(simulator, batches, integrators) > :mod:`~stratotrack.results` > :mod:`~stratotrack.plot` (every
+figure) > :mod:`~stratotrack.config` (the scenario and its parts, presets, TOML files). Every public
+name is importable from ``stratotrack`` itself.
 """
 
-from . import controllers
-from . import errors
+from . import controllers, errors
 from ._core import __version__, cancel_runs
 from .errors import (
     ConfigurationError,
@@ -23,30 +29,17 @@ from .errors import (
     StratotrackError,
     TrajectoryError,
 )
-from .results.result import ACTUATOR_LABELS, RATE_LABELS, STATE_LABELS, U_LABELS, SimulationResult
-from .config.controllers import CONTROLLER_TYPES, ControllerGains, OpenLoop
-from .config.scenario import (
-    PAPER_THETA_HAT0,
-    PID_MODES,
-    THETA_LABELS,
-    AdaptiveGains,
-    AirshipParams,
-    CEGains,
-    Fourier,
-    Helix,
-    InitialState,
-    Limits,
-    Line,
-    PidGains,
-    Scenario,
-    circle,
-    paper_scenario,
-)
-from .run.simulator import DEFAULT_DT_S, Simulator
-from .config.stratosphere import STRATOSPHERE_GAINS, stratosphere_scenario
+
+# the layers, bottom up: config, plot, results, run, study (experiments and the CLI are imported on use)
+from .config.controllers import CONTROLLER_TYPES, PID_MODES, AdaptiveGains, CEGains, ControllerGains, OpenLoop, PidGains
+from .config.presets import STRATOSPHERE_GAINS, paper_scenario, stratosphere_scenario
 from .config.realism import ADAPT_MODES, Actuators, Dryden, Wind, WindSinusoids
-from .run.integrators import RK4, Adaptive
+from .config.scenario import PAPER_THETA_HAT0, THETA_LABELS, AirshipParams, InitialState, Limits, Scenario
+from .config.trajectories import Fourier, Helix, Line, circle
+from .results.result import ACTUATOR_LABELS, RATE_LABELS, STATE_LABELS, U_LABELS, SimulationResult
 from .run.batch import DEFAULT_SPREAD, monte_carlo, run_batch
+from .run.integrators import RK4, Adaptive
+from .run.simulator import DEFAULT_DT_S, Simulator
 from .study import StudyPlan, load_scenario, run_study, sweep
 from .study.spec import Study, load_study
 

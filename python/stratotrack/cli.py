@@ -24,7 +24,7 @@ __all__ = ["main", "build_parser"]
 
 
 def build_parser() -> argparse.ArgumentParser:
-    from . import __version__
+    from ._core import __version__
     from .experiments.paper import CASES, DEFAULT_RECORD_DT_S
 
     parser = argparse.ArgumentParser(

@@ -17,7 +17,7 @@ import stratotrack as st
 MOVED = {
     "stratotrack.scenario": "stratotrack.config.scenario",
     "stratotrack.realism": "stratotrack.config.realism",
-    "stratotrack.stratosphere": "stratotrack.config.stratosphere",
+    "stratotrack.stratosphere": "stratotrack.config.presets",
     "stratotrack.study.codec": "stratotrack.config.codec",
     "stratotrack.study.files": "stratotrack.config.toml_files",
     "stratotrack.study.tomlw": "stratotrack.config.toml_writer",

@@ -20,22 +20,19 @@ PKG = Path(st.__file__).resolve().parent
 
 
 class _CountingCore:
-    """Stands in for the ``_core`` module seen by ``scenario.py``, counting simulator builds."""
+    """Stands in for the core's ``Simulator`` class seen by ``config/scenario.py``, counting builds."""
 
     def __init__(self):
         self.builds = 0
 
-    def Simulator(self, config):  # noqa: N802 (the name of the class it stands in for)
+    def __call__(self, config):
         self.builds += 1
         return _core.Simulator(config)
-
-    def __getattr__(self, name):
-        return getattr(_core, name)
 
 
 def test_scenario_is_validated_by_the_core_once(monkeypatch):
     counter = _CountingCore()
-    monkeypatch.setattr(scenario, "_core", counter)
+    monkeypatch.setattr(scenario, "CoreSimulator", counter)
     scn = st.Scenario(name="once")
     assert counter.builds == 1
     sim = st.Simulator(scn)
@@ -51,36 +48,61 @@ def test_scenario_is_validated_by_the_core_once(monkeypatch):
     assert counter.builds == 2
 
 
-def _imports(path: Path, lazy: bool) -> set:
-    """Modules of the package that ``path`` imports at module level (``lazy``: also inside
-    functions)."""
+def _module_name(path: Path) -> str:
+    rel = path.relative_to(PKG.parent).with_suffix("")
+    parts = list(rel.parts)
+    return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
+
+
+def _imports(path: Path) -> set:
+    """Modules of the package that ``path`` imports, at module level or inside functions, but
+    not under ``if TYPE_CHECKING:`` (type hints only)."""
+    name = _module_name(path)
+    package = name if path.stem == "__init__" else name.rpartition(".")[0]
     out = set()
-    tree = ast.parse(path.read_text())
-    for node in (ast.walk(tree) if lazy else tree.body):
-        if isinstance(node, ast.ImportFrom) and node.level == 1:
-            if node.module:
-                out.add(node.module.split(".")[0])
+    todo = list(ast.parse(path.read_text()).body)
+    while todo:
+        node = todo.pop()
+        if isinstance(node, ast.If) and "TYPE_CHECKING" in ast.unparse(node.test):
+            todo.extend(node.orelse)
+            continue
+        todo.extend(ast.iter_child_nodes(node))
+        if isinstance(node, ast.ImportFrom):
+            if node.level:
+                base = package.split(".")[: len(package.split(".")) - node.level + 1]
+                mod = ".".join(base + ([node.module] if node.module else []))
             else:
-                out.update(a.name for a in node.names)
-        elif isinstance(node, ast.ImportFrom) and (node.module or "").startswith("stratotrack."):
-            out.add(node.module.split(".")[1])
+                mod = node.module or ""
+            if mod.startswith("stratotrack"):
+                out.add(mod)
+                out.update(f"{mod}.{a.name}" for a in node.names)
+        elif isinstance(node, ast.Import):
+            out.update(a.name for a in node.names if a.name.startswith("stratotrack"))
     return out
 
 
 def test_no_import_cycles_between_modules():
-    mods = {p.stem: p for p in PKG.glob("*.py") if p.stem not in ("__init__", "__main__")}
-    graph = {m: {d for d in _imports(p, lazy=False) if d in mods and d != m} for m, p in mods.items()}
-    # not even a lazy import between these two (Simulator.run_batch calls batch.run_batch)
-    assert "simulator" not in _imports(mods["batch"], lazy=True)
+    """No cycle between any two modules of the package, not even through lazy imports (the
+    layers of pyproject.toml's [tool.importlinter] are checked by lint-imports in .ci/run)."""
+    paths = {_module_name(p): p for p in PKG.rglob("*.py")}
+    assert "stratotrack.config.scenario" in paths and "stratotrack.run.batch" in paths
+    # a package's __init__ re-exports its modules: an import of a module is not one of its package
+    graph = {m: {d for d in _imports(p) if d in paths and d != m and not m.startswith(d + ".")}
+             for m, p in paths.items()}
 
-    def visit(m, stack):
+    def visit(m, stack, done):
         if m in stack:
             raise AssertionError(f"import cycle: {' -> '.join(stack[stack.index(m):] + [m])}")
-        for d in graph[m]:
-            visit(d, stack + [m])
+        if m in done:
+            return
+        for d in sorted(graph[m]):
+            visit(d, stack + [m], done)
+        done.add(m)
 
-    for m in graph:
-        visit(m, [])
+    done: set = set()
+    for m in sorted(graph):
+        if m != "stratotrack":  # the package itself imports every layer
+            visit(m, [], done)
 
 
 def test_controller_kind_is_the_type():
@@ -100,7 +122,7 @@ def test_controller_kind_is_the_type():
 
 
 def test_no_module_compares_controller_kind_strings():
-    for p in PKG.glob("*.py"):
+    for p in PKG.rglob("*.py"):
         text = p.read_text()
         for needle in ('== "adaptive"', '== "pid"', '!= "adaptive"', '!= "pid"', "controller_kind =="):
             assert needle not in text, (p.name, needle)

@@ -15,10 +15,10 @@ import numpy as np
 
 from ..errors import ConfigurationError
 
-__all__ = ["_repr", "_err", "_real", "_vec", "_coerce"]
+__all__ = ["short_repr", "invalid", "finite_real", "finite_vector", "coerce_fields"]
 
 
-def _repr(value: Any) -> str:
+def short_repr(value: Any) -> str:
     """``repr(value)``, never raising and at most ~100 characters."""
     try:
         r = repr(value)
@@ -27,15 +27,15 @@ def _repr(value: Any) -> str:
     return r if len(r) <= 100 else r[:97] + "..."
 
 
-def _err(param: str, value: Any, reason: str) -> ConfigurationError:
+def invalid(param: str, value: Any, reason: str) -> ConfigurationError:
     """The error for ``param = value`` (not raised)."""
-    text = _repr(value)
+    text = short_repr(value)
     e = ConfigurationError(f"invalid {param} = {text}: {reason}")
     e.param, e.value, e.reason = param, text, reason
     return e
 
 
-def _real(param: str, v: Any) -> float:
+def finite_real(param: str, v: Any) -> float:
     """``v`` as a finite float. Refused: strings, booleans (Python's and numpy's), complex
     numbers (Python's and numpy's: ``float()`` would drop the imaginary part) and non-numeric
     numpy values."""
@@ -43,46 +43,46 @@ def _real(param: str, v: Any) -> float:
         try:
             f = float(v)
         except OverflowError:
-            raise _err(param, v, "must be finite (too large for a float)") from None
+            raise invalid(param, v, "must be finite (too large for a float)") from None
         if not math.isfinite(f):
-            raise _err(param, v, "must be finite")
+            raise invalid(param, v, "must be finite")
         return f
     if isinstance(v, (str, bytes, bool, np.bool_)):
-        raise _err(param, v, "must be a real number")
+        raise invalid(param, v, "must be a real number")
     if isinstance(v, (np.generic, np.ndarray)) and v.dtype.kind not in "iuf":
-        raise _err(param, v, f"must be a real number (numpy dtype {v.dtype} is not)")
+        raise invalid(param, v, f"must be a real number (numpy dtype {v.dtype} is not)")
     if isinstance(v, numbers.Complex) and not isinstance(v, numbers.Real):
-        raise _err(param, v, "must be a real number (not complex)")
+        raise invalid(param, v, "must be a real number (not complex)")
     try:
         f = float(v)
     except (TypeError, ValueError):
-        raise _err(param, v, "must be a real number") from None
+        raise invalid(param, v, "must be a real number") from None
     except OverflowError:
-        raise _err(param, v, "must be finite (too large for a float)") from None
+        raise invalid(param, v, "must be finite (too large for a float)") from None
     if not math.isfinite(f):
-        raise _err(param, v, "must be finite")
+        raise invalid(param, v, "must be finite")
     return f
 
 
-def _vec(param: str, v: Any, n: int) -> Tuple[float, ...]:
+def finite_vector(param: str, v: Any, n: int) -> Tuple[float, ...]:
     """``v`` as a tuple of ``n`` finite floats. ``v`` must be ordered: a set or a mapping
     (whose iteration order says nothing about which entry is which) is refused."""
     if isinstance(v, (str, bytes)):
-        raise _err(param, v, f"must be a sequence of {n} numbers")
+        raise invalid(param, v, f"must be a sequence of {n} numbers")
     if isinstance(v, (Set, Mapping)):
-        raise _err(param, v, f"must be an ordered sequence of {n} numbers (a {type(v).__name__} has no order)")
+        raise invalid(param, v, f"must be an ordered sequence of {n} numbers (a {type(v).__name__} has no order)")
     try:
         items = list(v)
     except TypeError:
-        raise _err(param, v, f"must be a sequence of {n} numbers") from None
+        raise invalid(param, v, f"must be a sequence of {n} numbers") from None
     if len(items) != n:
-        raise _err(param, v, f"must have exactly {n} entries, got {len(items)}")
-    return tuple(_real(f"{param}[{i}]", x) for i, x in enumerate(items))
+        raise invalid(param, v, f"must have exactly {n} entries, got {len(items)}")
+    return tuple(finite_real(f"{param}[{i}]", x) for i, x in enumerate(items))
 
 
-def _coerce(obj: Any, prefix: str, scalars: Iterable[str] = (), vectors: Sequence[Tuple[str, int]] = ()) -> None:
+def coerce_fields(obj: Any, prefix: str, scalars: Iterable[str] = (), vectors: Sequence[Tuple[str, int]] = ()) -> None:
     """Convert fields in place (frozen dataclass) to floats / tuples of floats."""
     for name in scalars:
-        object.__setattr__(obj, name, _real(f"{prefix}.{name}", getattr(obj, name)))
+        object.__setattr__(obj, name, finite_real(f"{prefix}.{name}", getattr(obj, name)))
     for name, n in vectors:
-        object.__setattr__(obj, name, _vec(f"{prefix}.{name}", getattr(obj, name), n))
+        object.__setattr__(obj, name, finite_vector(f"{prefix}.{name}", getattr(obj, name), n))

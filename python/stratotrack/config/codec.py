@@ -28,7 +28,7 @@ import typing
 from typing import Any, Callable, Dict, List, Optional, Tuple, Type, Union
 
 from ..errors import ConfigurationError
-from .scenario import AdaptiveGains, Fourier, Helix, Line, PidGains, _repr
+from .checks import short_repr
 
 __all__ = ["register_kind", "kind_of", "to_data", "from_data", "convert", "field_hints", "config_error"]
 
@@ -47,16 +47,15 @@ def register_kind(cls: type, kind: str) -> None:
     _CLASS_OF[kind] = cls
 
 
-for _cls, _kind in ((Helix, "helix"), (Line, "line"), (Fourier, "fourier"), (AdaptiveGains, "adaptive"),
-                    (PidGains, "pid")):
-    register_kind(_cls, _kind)
-
-
 def kind_of(cls: type) -> str:
-    """The ``kind`` tag of ``cls``: the registered one, else the ``"kind"`` its default
+    """The ``kind`` tag of ``cls``: the registered one, else its ``kind`` class attribute, else the ``"kind"`` its default
     instance's ``to_config()`` reports (the convention of the configuration classes), else the
     class name. The first lookup registers the answer."""
     if cls not in _KIND_OF:
+        declared = getattr(cls, "kind", None)  # the configuration classes declare it (a ClassVar)
+        if isinstance(declared, str) and declared and declared not in _CLASS_OF:
+            register_kind(cls, declared)
+            return declared
         kind = cls.__name__
         try:
             k = cls().to_config().get("kind")
@@ -70,7 +69,7 @@ def kind_of(cls: type) -> str:
 
 def config_error(param: str, value: Any, reason: str, line: Optional[int] = None) -> ConfigurationError:
     """A :class:`ConfigurationError` with ``param``, ``value``, ``reason`` (and ``line``)."""
-    text = _repr(value)
+    text = short_repr(value)
     where = f" (line {line})" if line is not None else ""
     e = ConfigurationError(f"invalid {param} = {text}{where}: {reason}")
     e.param, e.value, e.reason = param, text, reason

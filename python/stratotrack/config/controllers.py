@@ -20,7 +20,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any, ClassVar, Dict, Tuple, Type
 
-from .checks import _coerce, _err
+from .checks import coerce_fields, invalid
 
 __all__ = [
     "ControllerGains",
@@ -77,7 +77,7 @@ class AdaptiveGains(ControllerGains):
     delta: float = 100.0
 
     def __post_init__(self) -> None:
-        _coerce(self, "gains", ("k_p", "k_d", "k_z", "delta"))
+        coerce_fields(self, "gains", ("k_p", "k_d", "k_z", "delta"))
 
     def to_config(self) -> Dict[str, Any]:
         return {"kind": self.kind, "k_p": self.k_p, "k_d": self.k_d, "k_z": self.k_z, "delta": self.delta}
@@ -110,9 +110,9 @@ class PidGains(ControllerGains):
     mode: str = "acceleration"
 
     def __post_init__(self) -> None:
-        _coerce(self, "pid", (), (("k_p", 6), ("k_i", 6), ("k_d", 6)))
+        coerce_fields(self, "pid", (), (("k_p", 6), ("k_i", 6), ("k_d", 6)))
         if not isinstance(self.mode, str) or self.mode not in PID_MODES:
-            raise _err("controller.mode", self.mode, f"must be one of {PID_MODES}")
+            raise invalid("controller.mode", self.mode, f"must be one of {PID_MODES}")
 
     def to_config(self) -> Dict[str, Any]:
         return {"kind": self.kind, "k_p": self.k_p, "k_i": self.k_i, "k_d": self.k_d, "mode": self.mode}
@@ -145,9 +145,9 @@ class CEGains(ControllerGains):
     damping: str = "inertial"
 
     def __post_init__(self) -> None:
-        _coerce(self, "gains", ("lambda_per_s", "k_s_per_s", "gamma_per_j"))
+        coerce_fields(self, "gains", ("lambda_per_s", "k_s_per_s", "gamma_per_j"))
         if not isinstance(self.damping, str) or self.damping not in CE_DAMPINGS:
-            raise _err("controller.damping", self.damping, f"must be one of {CE_DAMPINGS}")
+            raise invalid("controller.damping", self.damping, f"must be one of {CE_DAMPINGS}")
 
     def to_config(self) -> Dict[str, Any]:
         return {"kind": self.kind, "lambda_per_s": self.lambda_per_s, "k_s_per_s": self.k_s_per_s,
@@ -178,7 +178,7 @@ class OpenLoop(ControllerGains):
     u_trim: Tuple[float, ...] = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
 
     def __post_init__(self) -> None:
-        _coerce(self, "open_loop", (), (("u_trim", 6),))
+        coerce_fields(self, "open_loop", (), (("u_trim", 6),))
 
     def to_config(self) -> Dict[str, Any]:
         return {"kind": self.kind, "u_trim": self.u_trim}

@@ -30,7 +30,8 @@ from typing import Any, Dict, Optional, Sequence, Tuple, Union
 import numpy as np
 import numpy.typing as npt
 
-from .checks import _err, _real, _vec
+from .._core import dryden_sinusoids, wind_eval
+from .checks import finite_real, finite_vector, invalid
 
 __all__ = [
     "Actuators",
@@ -49,27 +50,27 @@ MAX_DRYDEN_PER_AXIS = 1024
 
 
 def _positive(param: str, v: Any) -> float:
-    f = _real(param, v)
+    f = finite_real(param, v)
     if not f > 0.0:
-        raise _err(param, v, "must be > 0")
+        raise invalid(param, v, "must be > 0")
     return f
 
 
 def _per_axis(param: str, v: Any) -> Tuple[float, float, float]:
     """A number for all three axes (u, v, w), or three numbers."""
     if isinstance(v, (int, float)) and not isinstance(v, bool):
-        f = _real(param, v)
+        f = finite_real(param, v)
         return (f, f, f)
-    a, b, c = _vec(param, v, 3)
+    a, b, c = finite_vector(param, v, 3)
     return (a, b, c)
 
 
 def _int(param: str, v: Any, lo: int, hi: int) -> int:
     if isinstance(v, bool) or not isinstance(v, (int, np.integer)):
-        raise _err(param, v, "must be an integer")
+        raise invalid(param, v, "must be an integer")
     i = int(v)
     if not lo <= i <= hi:
-        raise _err(param, v, f"must be between {lo} and {hi}")
+        raise invalid(param, v, f"must be between {lo} and {hi}")
     return i
 
 
@@ -123,17 +124,17 @@ class Actuators:
                 _set(self, name, _positive(f"{p}.{name}", v))
         if self.vectoring_range_rad is not None:
             name = f"{p}.vectoring_range_rad"
-            lo, hi = _vec(name, self.vectoring_range_rad, 2)
+            lo, hi = finite_vector(name, self.vectoring_range_rad, 2)
             if not lo <= hi:
-                raise _err(name, self.vectoring_range_rad, "needs min <= max")
+                raise invalid(name, self.vectoring_range_rad, "needs min <= max")
             if not hi - lo <= 2.0 * math.pi:
-                raise _err(
+                raise invalid(
                     name,
                     self.vectoring_range_rad,
                     "spans more than 2 pi (use None for the whole circle)",
                 )
             if not (lo >= -2.0 * math.pi and hi <= 2.0 * math.pi):
-                raise _err(name, self.vectoring_range_rad, "both bounds must lie in [-2 pi, 2 pi]")
+                raise invalid(name, self.vectoring_range_rad, "both bounds must lie in [-2 pi, 2 pi]")
             _set(self, "vectoring_range_rad", (lo, hi))
         for kind, rate_name in self._KINDS:
             lag_name = f"{kind}_lag_s"
@@ -143,7 +144,7 @@ class Actuators:
             rate = getattr(self, rate_name)
             if rate is not None:
                 if lag is None:
-                    raise _err(
+                    raise invalid(
                         f"{p}.{rate_name}",
                         rate,
                         f"a rate limit needs a lag: set {p}.{lag_name} too (a rate-limited "
@@ -151,7 +152,7 @@ class Actuators:
                     )
                 _set(self, rate_name, _positive(f"{p}.{rate_name}", rate))
         if self.adapt_when_saturated not in ADAPT_MODES:
-            raise _err(
+            raise invalid(
                 f"{p}.adapt_when_saturated",
                 self.adapt_when_saturated,
                 'must be "continue" or "freeze"',
@@ -190,41 +191,41 @@ class WindSinusoids:
     def __post_init__(self) -> None:
         p = "wind.turbulence.terms"
         if isinstance(self.terms, (str, bytes)):
-            raise _err(
+            raise invalid(
                 p, self.terms, "must be a sequence of (axis, amplitude_m_s, omega_rad_s, phase_rad)"
             )
         try:
             items = list(self.terms)
         except TypeError:
-            raise _err(
+            raise invalid(
                 p, self.terms, "must be a sequence of (axis, amplitude_m_s, omega_rad_s, phase_rad)"
             ) from None
         if len(items) > MAX_WIND_SINUSOIDS:
-            raise _err(p, len(items), f"at most {MAX_WIND_SINUSOIDS} terms")
+            raise invalid(p, len(items), f"at most {MAX_WIND_SINUSOIDS} terms")
         out = []
         for k, t in enumerate(items):
             name = f"{p}[{k}]"
             if isinstance(t, (str, bytes)):
-                raise _err(name, t, "must be (axis, amplitude_m_s, omega_rad_s, phase_rad)")
+                raise invalid(name, t, "must be (axis, amplitude_m_s, omega_rad_s, phase_rad)")
             try:
                 parts = list(t)
             except TypeError:
-                raise _err(
+                raise invalid(
                     name, t, "must be (axis, amplitude_m_s, omega_rad_s, phase_rad)"
                 ) from None
             if len(parts) != 4:
-                raise _err(
+                raise invalid(
                     name, t, "must have 4 entries: (axis, amplitude_m_s, omega_rad_s, phase_rad)"
                 )
             axis = parts[0]
             if isinstance(axis, bool) or axis not in (0, 1, 2):
-                raise _err(f"{name}.axis", axis, "must be 0 (north), 1 (east) or 2 (down)")
+                raise invalid(f"{name}.axis", axis, "must be 0 (north), 1 (east) or 2 (down)")
             out.append(
                 (
                     int(axis),
-                    _real(f"{name}.amplitude_m_s", parts[1]),
-                    _real(f"{name}.omega_rad_s", parts[2]),
-                    _real(f"{name}.phase_rad", parts[3]),
+                    finite_real(f"{name}.amplitude_m_s", parts[1]),
+                    finite_real(f"{name}.omega_rad_s", parts[2]),
+                    finite_real(f"{name}.phase_rad", parts[3]),
                 )
             )
         _set(self, "terms", tuple(out))
@@ -260,7 +261,7 @@ class Dryden:
         sigma = _per_axis(f"{p}.sigma_m_s", self.sigma_m_s)
         for i, s in enumerate(sigma):
             if not s >= 0.0:
-                raise _err(f"{p}.sigma_m_s[{i}]", s, "must be >= 0")
+                raise invalid(f"{p}.sigma_m_s[{i}]", s, "must be >= 0")
         _set(self, "sigma_m_s", sigma)
         length = _per_axis(f"{p}.length_m", self.length_m)
         for i, v in enumerate(length):
@@ -270,14 +271,14 @@ class Dryden:
             _set(self, "v_ref_m_s", _positive(f"{p}.v_ref_m_s", self.v_ref_m_s))
         _set(self, "seed", _int(f"{p}.seed", self.seed, 0, 2**64 - 1))
         _set(self, "n_per_axis", _int(f"{p}.n_per_axis", self.n_per_axis, 1, MAX_DRYDEN_PER_AXIS))
-        lo, hi = _vec(f"{p}.band_v_per_l", self.band_v_per_l, 2)
+        lo, hi = finite_vector(f"{p}.band_v_per_l", self.band_v_per_l, 2)
         if not 0.0 < lo < hi:
-            raise _err(f"{p}.band_v_per_l", self.band_v_per_l, "needs 0 < lo < hi")
+            raise invalid(f"{p}.band_v_per_l", self.band_v_per_l, "needs 0 < lo < hi")
         _set(self, "band_v_per_l", (lo, hi))
 
     def to_config(self) -> Dict[str, Any]:
         if self.v_ref_m_s is None:
-            raise _err(
+            raise invalid(
                 "wind.turbulence.v_ref_m_s",
                 None,
                 "is required to realise the turbulence (the scenario's nominal airspeed)",
@@ -313,11 +314,11 @@ class Wind:
     turbulence: Optional[Union[Dryden, WindSinusoids]] = None
 
     def __post_init__(self) -> None:
-        _set(self, "mean_m_s", _vec("wind.mean_m_s", self.mean_m_s, 3))
-        _set(self, "shear_per_m", _vec("wind.shear_per_m", self.shear_per_m, 3))
-        _set(self, "h_ref_m", _real("wind.h_ref_m", self.h_ref_m))
+        _set(self, "mean_m_s", finite_vector("wind.mean_m_s", self.mean_m_s, 3))
+        _set(self, "shear_per_m", finite_vector("wind.shear_per_m", self.shear_per_m, 3))
+        _set(self, "h_ref_m", finite_real("wind.h_ref_m", self.h_ref_m))
         if self.turbulence is not None and not isinstance(self.turbulence, (Dryden, WindSinusoids)):
-            raise _err(
+            raise invalid(
                 "wind.turbulence",
                 self.turbulence,
                 "must be None, stratotrack.Dryden or stratotrack.WindSinusoids",
@@ -347,9 +348,7 @@ class Wind:
         """The turbulence as explicit NED sinusoids (the Dryden realisation computed by the
         core): ``Wind(mean, shear, h_ref, turbulence=wind.sinusoids())`` is the same wind, to
         round-off."""
-        from .. import _core
-
-        return WindSinusoids(terms=tuple(_core.dryden_sinusoids(self.to_config())))
+        return WindSinusoids(terms=tuple(dryden_sinusoids(self.to_config())))
 
     def eval(
         self,
@@ -360,11 +359,9 @@ class Wind:
         """``(w, wdot)``, two ``(n, 3)`` arrays (m/s, m/s^2, NED) at the times ``t_s`` for the
         position ``zeta_m`` (default: at ``h_ref_m``) and the ground velocity
         ``zetadot_m_s`` (``wdot`` is the rate of change along that path)."""
-        from .. import _core
-
         t = np.atleast_1d(np.asarray(t_s, dtype=np.float64))
         if t.ndim != 1 or not np.all(np.isfinite(t)):
-            raise _err("t_s", t_s, "must be finite numbers")
-        zeta = (0.0, 0.0, -self.h_ref_m) if zeta_m is None else _vec("zeta_m", zeta_m, 3)
-        zd = _vec("zetadot_m_s", zetadot_m_s, 3)
-        return _core.wind_eval(self.to_config(), t.tolist(), list(zeta), list(zd))
+            raise invalid("t_s", t_s, "must be finite numbers")
+        zeta = (0.0, 0.0, -self.h_ref_m) if zeta_m is None else finite_vector("zeta_m", zeta_m, 3)
+        zd = finite_vector("zetadot_m_s", zetadot_m_s, 3)
+        return wind_eval(self.to_config(), t.tolist(), list(zeta), list(zd))

@@ -21,30 +21,17 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass, field
-from typing import Any, Dict, Optional, Tuple, Union
+from typing import Any, Dict, Optional, Tuple
 
-from .. import _core
-from .checks import _coerce, _err, _real, _repr, _vec  # noqa: F401 (_real, _repr: used by other modules)
+from .._core import Simulator as CoreSimulator
+from . import toml_writer
+from .checks import coerce_fields, finite_vector, invalid
+from .codec import to_data
+from .controllers import CONTROLLER_TYPES, AdaptiveGains, ControllerGains
 from .realism import Actuators, Dryden, Wind
-from .controllers import CE_DAMPINGS, CONTROLLER_TYPES, PID_MODES, AdaptiveGains, CEGains, ControllerGains, OpenLoop, PidGains  # noqa: F401
+from .trajectories import TRAJECTORY_TYPES, Helix, Trajectory
 
-__all__ = [
-    "AirshipParams",
-    "Helix",
-    "Line",
-    "Fourier",
-    "circle",
-    "AdaptiveGains",
-    "PidGains",
-    "CEGains",
-    "PID_MODES",
-    "InitialState",
-    "Limits",
-    "Scenario",
-    "paper_scenario",
-    "PAPER_THETA_HAT0",
-    "THETA_LABELS",
-]
+__all__ = ["AirshipParams", "InitialState", "Limits", "Scenario", "ATTITUDE_MODES", "PAPER_THETA_HAT0", "THETA_LABELS"]
 
 #: ``"frenet"`` (the paper's), ``"level"`` (zero roll, body x along the path) and ``"air"``
 #: (level along the air-relative path velocity, the path velocity minus the mean wind:
@@ -97,7 +84,7 @@ class AirshipParams:
     _VECTORS = (("k", 3), ("c_m", 4), ("c_n", 4), ("c_x", 2), ("c_y", 4), ("c_z", 4))
 
     def __post_init__(self):
-        _coerce(self, "airship", self._SCALARS, self._VECTORS)
+        coerce_fields(self, "airship", self._SCALARS, self._VECTORS)
 
     def theta(self) -> Tuple[float, ...]:
         """The parameter vector theta of docs/model.md section 3.2 (the 'true values' of the estimates)."""
@@ -119,96 +106,6 @@ class AirshipParams:
 
 
 @dataclass(frozen=True)
-class Helix:
-    """``zeta_c = [cx + R sin(w t + ph), cy + R cos(w t + ph), cz - climb t]`` (m, NED).
-
-    The default is the paper's helix ``[500 sin(0.01t), 500 cos(0.01t), -2t - 20000]``: it climbs
-    at 2 m/s (z down) while turning counter-clockwise seen from above (sigma = -1)."""
-
-    radius_m: float = 500.0
-    rate_rad_s: float = 0.01
-    climb_m_s: float = 2.0
-    center_m: Tuple[float, float, float] = (0.0, 0.0, -20000.0)
-    phase_rad: float = 0.0
-
-    def __post_init__(self):
-        _coerce(self, "helix", ("radius_m", "rate_rad_s", "climb_m_s", "phase_rad"), (("center_m", 3),))
-
-    def to_config(self) -> dict:
-        return {"kind": "helix", **{f.name: getattr(self, f.name) for f in dataclasses.fields(self)}}
-
-
-def circle(radius_m: float = 500.0, rate_rad_s: float = 0.01, center_m=(0.0, 0.0, -20000.0)) -> Helix:
-    """A level circle (a helix that does not climb)."""
-    return Helix(radius_m=radius_m, rate_rad_s=rate_rad_s, climb_m_s=0.0, center_m=center_m)
-
-
-@dataclass(frozen=True)
-class Line:
-    """A straight line at constant velocity (use ``attitude_mode="level"``: a line has no
-    Frenet frame)."""
-
-    start_m: Tuple[float, float, float] = (0.0, 0.0, -20000.0)
-    velocity_m_s: Tuple[float, float, float] = (5.0, 0.0, 0.0)
-
-    def __post_init__(self):
-        _coerce(self, "line", (), (("start_m", 3), ("velocity_m_s", 3)))
-
-    def to_config(self) -> dict:
-        return {"kind": "line", "start_m": self.start_m, "velocity_m_s": self.velocity_m_s}
-
-
-_AXES = {"x": 0, "n": 0, "north": 0, "y": 1, "e": 1, "east": 1, "z": 2, "d": 2, "down": 2}
-
-
-@dataclass(frozen=True)
-class Fourier:
-    """Any smooth path as a line plus sinusoids:
-    ``zeta_c(t) = offset_m + velocity_m_s t + sum_k a_k sin(w_k t + ph_k) e_axis_k`` (m, NED).
-
-    ``terms`` is a sequence of ``(axis, amplitude_m, omega_rad_s, phase_rad)`` with ``axis`` 0/1/2
-    or ``"x"``/``"y"``/``"z"`` (north, east, down); at most 64 terms. Derivatives are exact. The
-    paper's helix is ``Fourier(offset_m=(0, 0, -20000), velocity_m_s=(0, 0, -2),
-    terms=[("x", 500, 0.01, 0), ("y", 500, 0.01, pi/2)])``; a figure-eight is
-    ``[("x", 400, 0.01, 0), ("y", 200, 0.02, 0)]``. In Frenet mode the path must curve and keep
-    the third component of its binormal away from zero (a frame flip is a TrajectoryError)."""
-
-    offset_m: Tuple[float, float, float] = (0.0, 0.0, -20000.0)
-    velocity_m_s: Tuple[float, float, float] = (0.0, 0.0, 0.0)
-    terms: Tuple[Tuple[float, float, float, float], ...] = ()
-
-    def __post_init__(self):
-        _coerce(self, "fourier", (), (("offset_m", 3), ("velocity_m_s", 3)))
-        if isinstance(self.terms, (str, bytes)):
-            raise _err("fourier.terms", self.terms, "must be a sequence of (axis, amplitude_m, omega_rad_s, phase_rad)")
-        try:
-            raw = list(self.terms)
-        except TypeError:
-            raise _err("fourier.terms", self.terms, "must be a sequence of (axis, amplitude_m, omega_rad_s, phase_rad)") from None
-        if len(raw) > 64:
-            raise _err("fourier.terms", len(raw), "at most 64 terms")
-        terms = []
-        for k, t in enumerate(raw):
-            name = f"fourier.terms[{k}]"
-            try:
-                axis, amp, omega, phase = t
-            except (TypeError, ValueError):
-                raise _err(name, t, "must be (axis, amplitude_m, omega_rad_s, phase_rad)") from None
-            if isinstance(axis, str):
-                if axis.lower() not in _AXES:
-                    raise _err(f"{name}.axis", axis, 'must be 0, 1, 2 or "x", "y", "z"')
-                axis = _AXES[axis.lower()]
-            elif isinstance(axis, bool) or axis not in (0, 1, 2):
-                raise _err(f"{name}.axis", axis, 'must be 0, 1, 2 or "x", "y", "z"')
-            terms.append((float(int(axis)), _real(f"{name}.amplitude_m", amp), _real(f"{name}.omega_rad_s", omega),
-                          _real(f"{name}.phase_rad", phase)))
-        object.__setattr__(self, "terms", tuple(terms))
-
-    def to_config(self) -> dict:
-        return {"kind": "fourier", "offset_m": self.offset_m, "velocity_m_s": self.velocity_m_s, "terms": self.terms}
-
-
-@dataclass(frozen=True)
 class InitialState:
     """Initial plant state: attitude (rad), position (m, NED), body rates (rad/s), body
     velocity (m/s). Defaults: the paper's (docs/model.md section 8)."""
@@ -219,7 +116,7 @@ class InitialState:
     upsilon_m_s: Tuple[float, float, float] = (5.0, 0.0, 0.0)
 
     def __post_init__(self):
-        _coerce(self, "initial", (), (("gamma_rad", 3), ("zeta_m", 3), ("omega_rad_s", 3), ("upsilon_m_s", 3)))
+        coerce_fields(self, "initial", (), (("gamma_rad", 3), ("zeta_m", 3), ("omega_rad_s", 3), ("upsilon_m_s", 3)))
 
     def to_config(self) -> dict:
         return {f.name: getattr(self, f.name) for f in dataclasses.fields(self)}
@@ -237,7 +134,7 @@ class Limits:
     max_position_error_m: float = 1.0e6
 
     def __post_init__(self):
-        _coerce(self, "limits", [f.name for f in dataclasses.fields(self)])
+        coerce_fields(self, "limits", [f.name for f in dataclasses.fields(self)])
 
     def to_config(self) -> dict:
         return {f.name: getattr(self, f.name) for f in dataclasses.fields(self)}
@@ -245,7 +142,6 @@ class Limits:
 
 #: Any controller configuration (the registry is ``controllers.CONTROLLER_TYPES``).
 Controller = ControllerGains
-Trajectory = Union[Helix, Line, Fourier]
 
 
 @dataclass(frozen=True)
@@ -277,42 +173,45 @@ class Scenario:
     def __post_init__(self):
         for fname, types in (
             ("plant", AirshipParams),
-            ("trajectory", (Helix, Line, Fourier)),
+            ("trajectory", TRAJECTORY_TYPES),
             ("controller", CONTROLLER_TYPES),
             ("initial", InitialState),
             ("limits", Limits),
         ):
             if not isinstance(getattr(self, fname), types):
-                raise _err(fname, getattr(self, fname), f"must be a {types}")
+                raise invalid(fname, getattr(self, fname), f"must be a {types}")
         if self.model is not None and not isinstance(self.model, AirshipParams):
-            raise _err("model", self.model, "must be an AirshipParams or None")
+            raise invalid("model", self.model, "must be an AirshipParams or None")
         if self.attitude_mode not in ATTITUDE_MODES:
-            raise _err("attitude_mode", self.attitude_mode, f"must be one of {ATTITUDE_MODES}")
+            raise invalid("attitude_mode", self.attitude_mode, f"must be one of {ATTITUDE_MODES}")
         if self.actuators is not None and not isinstance(self.actuators, Actuators):
-            raise _err("actuators", self.actuators, "must be a stratotrack.Actuators or None")
+            raise invalid("actuators", self.actuators, "must be a stratotrack.Actuators or None")
         if self.wind is not None and not isinstance(self.wind, Wind):
-            raise _err("wind", self.wind, "must be a stratotrack.Wind or None")
+            raise invalid("wind", self.wind, "must be a stratotrack.Wind or None")
         turb = None if self.wind is None else self.wind.turbulence
         if isinstance(turb, Dryden) and turb.v_ref_m_s is None:
             # the Dryden time scale defaults to the path's nominal speed
-            v_ref = _path_speed_m_s(self.trajectory)
+            v_ref = self.trajectory.initial_speed_m_s()
+            if v_ref is None:
+                raise invalid("wind.turbulence.v_ref_m_s", None,
+                              "must be given for a Fourier path (the default is the speed of a helix or line path)")
             object.__setattr__(self, "wind", dataclasses.replace(
                 self.wind, turbulence=dataclasses.replace(turb, v_ref_m_s=v_ref)))
         if not isinstance(self.munk, bool):
-            raise _err("munk", self.munk, "must be True or False")
+            raise invalid("munk", self.munk, "must be True or False")
         if not isinstance(self.name, str):
-            raise _err("name", self.name, "must be a string")
-        object.__setattr__(self, "theta_hat0", _vec("theta_hat0", self.theta_hat0, 8))
+            raise invalid("name", self.name, "must be a string")
+        object.__setattr__(self, "theta_hat0", finite_vector("theta_hat0", self.theta_hat0, 8))
         # Whole-scenario validation by the core (ranges, gains, reference at t = 0). The
         # validated core simulator is kept: Simulator(scn) and run_batch reuse it instead of
         # building (and validating) it again.
-        object.__setattr__(self, "_core", _core.Simulator(self.to_config()))
+        object.__setattr__(self, "_core", CoreSimulator(self.to_config()))
 
-    def _core_simulator(self) -> _core.Simulator:
+    def _core_simulator(self) -> CoreSimulator:
         """The core simulator of this scenario, built once (again after unpickling)."""
         sim = self.__dict__.get("_core")
         if sim is None:
-            sim = _core.Simulator(self.to_config())
+            sim = CoreSimulator(self.to_config())
             object.__setattr__(self, "_core", sim)
         return sim
 
@@ -334,9 +233,7 @@ class Scenario:
 
     def to_toml(self) -> str:
         """This scenario as a TOML scenario file (see :func:`stratotrack.load_scenario`)."""
-        from .toml_files import scenario_to_toml
-
-        return scenario_to_toml(self)
+        return toml_writer.dumps(to_data(self, Scenario))
 
     def to_config(self) -> dict:
         """The plain dict the Rust core reads."""
@@ -353,39 +250,3 @@ class Scenario:
             "actuators": None if self.actuators is None else self.actuators.to_config(),
             "wind": None if self.wind is None else self.wind.to_config(),
         }
-
-
-def _path_speed_m_s(traj: Trajectory) -> float:
-    """The path's speed at t = 0 (m/s): the default Dryden reference airspeed."""
-    if isinstance(traj, Helix):
-        return math.hypot(traj.radius_m * traj.rate_rad_s, traj.climb_m_s)
-    if isinstance(traj, Line):
-        return math.sqrt(sum(v * v for v in traj.velocity_m_s))
-    raise _err("wind.turbulence.v_ref_m_s", None,
-               "must be given for a Fourier path (the default is the speed of a helix or line path)")
-
-
-def paper_scenario(controller: str = "A", pid_mode: str = "acceleration") -> Scenario:
-    """The paper's helix scenario (docs/model.md section 8).
-
-    ``controller``: ``"A"`` (k_p = 3, k_d = 3, k_z = 10, delta = 100; Figs. 2-7), ``"B"``
-    (k_p = 1, k_d = 1, k_z = 3, delta = 10; Figs. 8-9) or ``"pid"`` (Figs. 10-11) with
-    ``pid_mode`` one of ``"actuator"``, ``"force"``, ``"acceleration"`` (default), or ``"ce"``
-    (the certainty-equivalence baseline of docs/model.md section 13 with the tuned :class:`CEGains`).
-    """
-    key = str(controller).upper()
-    if key == "A":
-        ctrl: Controller = AdaptiveGains(3.0, 3.0, 10.0, 100.0)
-        name = "adaptive-A"
-    elif key == "B":
-        ctrl = AdaptiveGains(1.0, 1.0, 3.0, 10.0)
-        name = "adaptive-B"
-    elif key == "PID":
-        ctrl = PidGains(mode=pid_mode)
-        name = f"pid-{pid_mode}"
-    elif key == "CE":
-        ctrl = CEGains()
-        name = "ce"
-    else:
-        raise _err("controller", controller, 'must be "A", "B", "pid" or "ce"')
-    return Scenario(controller=ctrl, name=name)

@@ -80,7 +80,8 @@ def parse_toml(text: str, source: str = "<string>") -> Dict[str, Any]:
         raise err from None
 
 
-def _read(path) -> str:
+def read_text(path) -> str:
+    """The UTF-8 text of the file ``path`` (a ConfigurationError naming ``path`` if it cannot be read)."""
     try:
         with open(path, "rb") as f:
             raw = f.read()
@@ -111,15 +112,16 @@ def scenario_from_data(data: Dict[str, Any], key: str = "", locate=lambda k: Non
 def loads_scenario(text: str, source: str = "<string>") -> Scenario:
     """A :class:`~stratotrack.Scenario` from TOML text (errors name the key and its line)."""
     data = parse_toml(text, source)
-    return _with_source(lambda: scenario_from_data(data, "", key_locator(text)), source)
+    return with_source(lambda: scenario_from_data(data, "", key_locator(text)), source)
 
 
 def load_scenario(path) -> Scenario:
     """Read a scenario file (see the module documentation)."""
-    return loads_scenario(_read(path), os.fspath(path))
+    return loads_scenario(read_text(path), os.fspath(path))
 
 
-def _with_source(build: Callable[[], Any], source: str) -> Any:
+def with_source(build: Callable[[], Any], source: str) -> Any:
+    """``build()``, its ConfigurationError prefixed with ``source`` (the file it came from)."""
     try:
         return build()
     except ConfigurationError as e:

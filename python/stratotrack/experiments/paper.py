@@ -37,10 +37,14 @@ from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
 import numpy as np
 
 from ..errors import SimulationError
-from .report import _verdict, summary_markdown, write_summary_json, write_summary_md  # noqa: F401 (re-exported)
+from .report import verdict, summary_markdown, write_summary_json, write_summary_md  # noqa: F401 (re-exported)
+from ..results.metrics import attitude_error, band_entry_time, position_error
 from ..results.result import ACTUATOR_LABELS, ACTUATOR_UNITS, SimulationResult
 from ..config.controllers import AdaptiveGains, CEGains, PidGains
-from ..config.scenario import PID_MODES, THETA_LABELS, Scenario, paper_scenario
+from ..config.controllers import PID_MODES
+from ..config.presets import paper_scenario
+from ..config.scenario import THETA_LABELS, Scenario
+from ..plot.common import thin
 from ..run.simulator import DEFAULT_DT_S, Simulator
 
 __all__ = [
@@ -171,27 +175,6 @@ def run_cases(t_final_s: float = 100.0, dt_s: float = DEFAULT_DT_S, record_every
     return out
 
 
-# ---------------------------------------------------------------------------- metrics
-def position_error(res: SimulationResult) -> np.ndarray:
-    """Euclidean position error ``|z1[3:6]|`` (m), (n,)."""
-    return np.linalg.norm(res.z1[:, 3:6], axis=1)
-
-
-def attitude_error(res: SimulationResult) -> np.ndarray:
-    """Largest attitude error ``max_i |z1[i]|``, i = phi, theta, psi (rad), (n,)."""
-    return np.max(np.abs(res.z1[:, 0:3]), axis=1)
-
-
-def band_entry_time(t: np.ndarray, err: np.ndarray, band: float) -> Optional[float]:
-    """First recorded time after which ``err <= band`` holds at every later sample (up to the
-    end); ``None`` if the last sample is outside the band (or not finite)."""
-    inside = np.isfinite(err) & (err <= band)
-    if inside.size == 0 or not inside[-1]:
-        return None
-    outside = np.flatnonzero(~inside)
-    return float(t[0]) if outside.size == 0 else float(t[outside[-1] + 1])
-
-
 def _f(v) -> Optional[float]:
     """JSON-safe float (NaN/inf -> None)."""
     if v is None:
@@ -311,7 +294,7 @@ def summarize(runs: Dict[str, CaseRun], times_s: Sequence[float] = DEFAULT_TIMES
               energy_t_s: float = PAPER_ENERGY_T_S) -> Dict[str, Any]:
     """The whole summary: settings, one :func:`case_summary` per case, the PID-mode verdicts
     and the adaptive-vs-PID comparison. Plain types only (``json.dump`` ready)."""
-    from .. import __version__
+    from .._core import __version__
 
     cases = {name: case_summary(r, times_s, position_band_m, attitude_band_rad, energy_t_s)
              for name, r in runs.items()}
@@ -329,7 +312,7 @@ def summarize(runs: Dict[str, CaseRun], times_s: Sequence[float] = DEFAULT_TIMES
             pid_modes[c["controller"]["mode"]] = {
                 "case": name,
                 "outcome": "diverges" if c["status"] != "ok" else ("converges" if c["converged"] else "does not converge"),
-                "text": _verdict(c),
+                "text": verdict(c),
             }
     converging_pid = [c for name, c in cases.items() if is_pid[name] and c["converged"]]
 
@@ -419,17 +402,15 @@ FIGURES: Tuple[Tuple[str, str, Optional[str], Dict[str, Any]], ...] = (
 def _figure_tasks(runs: Dict[str, CaseRun]) -> List[Tuple[str, str, Any, Dict[str, Any]]]:
     """(stem, helper name, result(s), kwargs) for the figures whose cases were run; results
     are thinned to what is drawn (so that the tasks are cheap to send to worker processes)."""
-    from ..plot.figures import _thin
-
     tasks = []
     for stem, helper, key, kwargs in FIGURES:
         if key is None:
-            data: Any = {n: _thin(r.result) for n, r in runs.items()}
+            data: Any = {n: thin(r.result) for n, r in runs.items()}
         else:
             name = PAPER_FIGURE_CASE.get(key, key)
             if name not in runs:
                 continue
-            data = _thin(runs[name].result)
+            data = thin(runs[name].result)
         tasks.append((stem, helper, data, kwargs))
     return tasks
 

@@ -12,7 +12,7 @@ from ..config.scenario import THETA_LABELS
 __all__ = ["summary_markdown", "write_summary_json", "write_summary_md"]
 
 
-def _verdict(c: Dict[str, Any]) -> str:
+def verdict(c: Dict[str, Any]) -> str:
     if c["status"] != "ok":
         return c["status_text"]
     if c["converged"]:
@@ -69,7 +69,7 @@ def summary_markdown(summary: Dict[str, Any]) -> str:
     for n in names:
         c = cases[n]
         ctl = c["controller"]
-        w(f"| `{n}` | {ctl['label']} | {_verdict(c)} |")
+        w(f"| `{n}` | {ctl['label']} | {verdict(c)} |")
     w("")
 
     rows = [

@@ -26,10 +26,10 @@ from typing import Any, Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 
-from ..config.checks import _err
+from ..config.checks import invalid
 from ..run.batch import run_batch
 from ..results.result import SimulationResult
-from ..config.stratosphere import STRATOSPHERE_GAINS, stratosphere_scenario
+from ..config.presets import STRATOSPHERE_GAINS, stratosphere_scenario
 
 __all__ = ["CONFIGURATIONS", "DEFAULT_T_FINAL_S", "DEFAULT_DT_S", "run_runs", "summarize", "run_stratosphere_study"]
 
@@ -54,7 +54,7 @@ def run_runs(t_final_s: float = DEFAULT_T_FINAL_S, dt_s: float = DEFAULT_DT_S, s
     """Every (controller, configuration) run, keyed ``(controller, configuration)``."""
     for c in controllers:
         if c not in STRATOSPHERE_GAINS:
-            raise _err("controllers", c, f"must be among {tuple(STRATOSPHERE_GAINS)}")
+            raise invalid("controllers", c, f"must be among {tuple(STRATOSPHERE_GAINS)}")
     keys = [(c, k) for c in controllers for k in CONFIGURATIONS]
     scns = []
     for c, k in keys:

@@ -32,11 +32,14 @@ matplotlib is imported lazily; install it with ``pip install stratotrack[plot]``
 
 from __future__ import annotations
 
-from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple, Union
+from typing import TYPE_CHECKING, Iterable, Mapping, Optional, Tuple
 
 import numpy as np
 
-from ..results.result import ARRAY_NAMES, COUNT_NAMES, SimulationResult
+from .common import MAX_POINTS, THETA_TEX, THETA_UNITS, Results, case_items, mark_stop, new_axes, positive, pyplot, thin
+
+if TYPE_CHECKING:
+    from ..results.result import SimulationResult
 
 __all__ = [
     "plot_path_3d",
@@ -48,12 +51,8 @@ __all__ = [
     "plot_overview",
     "THETA_UNITS",
     "THETA_TEX",
+    "MAX_POINTS",
 ]
-
-#: Units of the eight entries of theta (docs/model.md section 3.2).
-THETA_UNITS: Tuple[str, ...] = ("kg m²", "kg m²", "kg m²", "kg m²", "kg", "kg", "kg m", "kg m")
-#: Mathtext names of the eight parameters (the paper's vartheta_1..8).
-THETA_TEX: Tuple[str, ...] = tuple(rf"$\vartheta_{i + 1}$" for i in range(8))
 
 #: Mathtext form of THETA_LABELS.
 THETA_NAMES_TEX: Tuple[str, ...] = (
@@ -79,49 +78,12 @@ _CASE_STYLE = {
     "ce": dict(color="C9", lw=1.5, ls="-."),
 }
 
-Results = Union[Mapping[str, SimulationResult], Sequence[SimulationResult]]
-
-
 # ---------------------------------------------------------------------------- helpers
-def _plt():
-    import matplotlib.pyplot as plt
-
-    return plt
-
-
-def _new_axes(ax, nrows: int, ncols: int, figsize, sharex: bool = True, **subplot_kw):
-    """Return (fig, flat list of nrows*ncols axes), creating a figure when ``ax`` is None."""
-    if ax is None:
-        plt = _plt()
-        fig, axs = plt.subplots(nrows, ncols, figsize=figsize, sharex=sharex, squeeze=False,
-                                layout="constrained", subplot_kw=subplot_kw or None)
-        return fig, list(np.asarray(axs).ravel())
-    axs = list(np.asarray(ax, dtype=object).ravel())
-    if len(axs) != nrows * ncols:
-        raise ValueError(f"invalid ax: expected {nrows * ncols} Axes, got {len(axs)}")
-    return axs[0].figure, axs
-
-
-def _title(res: SimulationResult) -> str:
+def _title(res: "SimulationResult") -> str:
     s = res.scenario
     gains = "" if s is None else ": " + s.controller.label(math=True)
     tail = "" if res.success else f"  [stopped at t = {res.t[-1]:.3g} s]"
     return f"{res.name}{gains}{tail}"
-
-
-def _mark_stop(ax, res: SimulationResult, y=None) -> None:
-    """Mark where a failed run stopped."""
-    if res.success or res.n == 0:
-        return
-    ax.axvline(res.t[-1], color="k", lw=0.8, ls="--", alpha=0.6)
-
-
-def _case_items(results: Results) -> List[Tuple[str, SimulationResult]]:
-    if isinstance(results, SimulationResult):
-        return [(results.name, results)]
-    if isinstance(results, Mapping):
-        return list(results.items())
-    return [(r.name, r) for r in results]
 
 
 def _style(name: str, i: int) -> dict:
@@ -131,39 +93,14 @@ def _style(name: str, i: int) -> dict:
 #: Smallest y-range of an estimate panel, relative to the value (see plot_estimates).
 ESTIMATE_MIN_SPAN = 0.05
 
-#: Lines are drawn from at most about this many samples per run (every k-th sample plus the
-#: last one), which keeps rendering fast; the data are not changed. ``None``: every sample.
-MAX_POINTS: Optional[int] = 2500
-
-
-def _thin(res: SimulationResult) -> SimulationResult:
-    """The run seen through every k-th sample (and the last), for drawing."""
-    if MAX_POINTS is None or res.n <= MAX_POINTS:
-        return res
-    k = -(-res.n // MAX_POINTS)
-    idx = np.arange(0, res.n, k)
-    if idx[-1] != res.n - 1:
-        idx = np.append(idx, res.n - 1)
-    arrays: Dict[str, Any] = {name: getattr(res, name)[idx] for name in ARRAY_NAMES}
-    arrays.update({name: getattr(res, name) for name in COUNT_NAMES})
-    return SimulationResult(arrays, res.scenario, res.dt_s, res.record_every * k, res.wall_time_s, res.status,
-                            t_final_s=res.t_final_s, name=res.name)
-
-
-def _positive(a: np.ndarray) -> np.ndarray:
-    """|a| with exact zeros replaced by NaN (they cannot be drawn on a log axis)."""
-    a = np.abs(np.asarray(a, dtype=float))
-    return np.where(a > 0, a, np.nan)
-
-
-def _error_panels(res: SimulationResult, ax, first: str, log: bool, rates: str, title: str,
+def _error_panels(res: "SimulationResult", ax, first: str, log: bool, rates: str, title: str,
                   time_range=None):
     """Shared body of the attitude (first = 'attitude') and position figures: 3 rows x 2
     columns, left the z1 components, right the rate/velocity components."""
     if rates not in ("body", "z2"):
         raise ValueError(f"invalid rates = {rates!r}: must be 'body' or 'z2'")
-    res = _thin(res)
-    fig, axs = _new_axes(ax, 3, 2, (10, 7))
+    res = thin(res)
+    fig, axs = new_axes(ax, 3, 2, (10, 7))
     sl = slice(0, 3) if first == "attitude" else slice(3, 6)
     left = res.z1[:, sl]
     if rates == "body":
@@ -181,13 +118,13 @@ def _error_panels(res: SimulationResult, ax, first: str, log: bool, rates: str, 
         for col, (data, tex, unit) in enumerate(((left, ltex, lunit), (right, rtex, runit))):
             a = axs[2 * row + col]
             if log:
-                a.semilogy(t, _positive(data[:, row]), color="C0", lw=1.2, label=f"|{tex[row]} error|")
+                a.semilogy(t, positive(data[:, row]), color="C0", lw=1.2, label=f"|{tex[row]} error|")
                 a.set_ylabel(f"|{tex[row]} error| ({unit})")
             else:
                 a.plot(t, data[:, row], color="C0", lw=1.2, label=f"{tex[row]} error")
                 a.axhline(0.0, color="0.6", lw=0.6)
                 a.set_ylabel(f"{tex[row]} error ({unit})")
-            _mark_stop(a, res)
+            mark_stop(a, res)
             a.grid(True, which="major", alpha=0.3)
             a.legend(loc="upper right", fontsize="small")
             if time_range is not None:
@@ -199,7 +136,7 @@ def _error_panels(res: SimulationResult, ax, first: str, log: bool, rates: str, 
 
 
 # ---------------------------------------------------------------------------- paper figures
-def plot_path_3d(res: SimulationResult, ax=None, label: Optional[str] = None, reference: bool = True,
+def plot_path_3d(res: "SimulationResult", ax=None, label: Optional[str] = None, reference: bool = True,
                  others: Optional[Results] = None):
     """Fig. 2: the 3-D position of the airship against the reference helix.
 
@@ -207,16 +144,16 @@ def plot_path_3d(res: SimulationResult, ax=None, label: Optional[str] = None, re
     3-D Axes (``projection="3d"``) or None. ``others``: further results drawn in the same
     axes (e.g. the PID run)."""
     if ax is None:
-        plt = _plt()
+        plt = pyplot()
         fig = plt.figure(figsize=(7.5, 6.5), layout="constrained")
         ax = fig.add_subplot(projection="3d")
     else:
         fig = ax.figure
         if getattr(ax, "name", "") != "3d":
             raise ValueError("invalid ax: plot_path_3d needs a 3-D Axes (projection='3d')")
-    res = _thin(res)
-    items = [(label or res.name, res)] + [(n, _thin(r)) for n, r in
-                                                   (_case_items(others) if others is not None else [])]
+    res = thin(res)
+    items = [(label or res.name, res)] + [(n, thin(r)) for n, r in
+                                                   (case_items(others) if others is not None else [])]
     for i, (name, r) in enumerate(items):
         st = _style(r.name, i)
         st["lw"] = st.get("lw", 1.2) + 0.8
@@ -239,7 +176,7 @@ def plot_path_3d(res: SimulationResult, ax=None, label: Optional[str] = None, re
     return fig
 
 
-def plot_attitude_errors(res: SimulationResult, ax=None, log: bool = False, rates: str = "body",
+def plot_attitude_errors(res: "SimulationResult", ax=None, log: bool = False, rates: str = "body",
                          time_range=None):
     """Figs. 3, 8, 10: attitude errors ``z1[0:3]`` (phi, theta, psi, rad; left column) and
     angular-rate errors (p, q, r, rad/s; right column). ``ax``: 6 Axes (3 x 2, row-major) or
@@ -248,7 +185,7 @@ def plot_attitude_errors(res: SimulationResult, ax=None, log: bool = False, rate
                          time_range)
 
 
-def plot_position_errors(res: SimulationResult, ax=None, log: bool = False, rates: str = "body",
+def plot_position_errors(res: "SimulationResult", ax=None, log: bool = False, rates: str = "body",
                          time_range=None):
     """Figs. 4, 9, 11: position errors ``z1[3:6]`` (x, y, z, m; left column) and linear
     velocity errors (u, v, w, m/s; right column). ``ax``: 6 Axes (3 x 2) or None."""
@@ -256,7 +193,7 @@ def plot_position_errors(res: SimulationResult, ax=None, log: bool = False, rate
                          time_range)
 
 
-def plot_estimates(res: SimulationResult, ax=None, indices: Optional[Iterable[int]] = None,
+def plot_estimates(res: "SimulationResult", ax=None, indices: Optional[Iterable[int]] = None,
                    time_range=None, ncols: Optional[int] = None):
     """Figs. 5-7: the estimates ``thetahat + kappa`` (solid) against the true values
     (dashed), one panel per parameter. ``indices``: which of the 8 parameters (0-based;
@@ -270,20 +207,20 @@ def plot_estimates(res: SimulationResult, ax=None, indices: Optional[Iterable[in
         ncols = 1 if n <= 3 else 2
     nrows = -(-n // ncols)
     if ax is None:
-        fig, axs = _new_axes(None, nrows, ncols, (5.2 * ncols, 2.3 * nrows + 0.8))
+        fig, axs = new_axes(None, nrows, ncols, (5.2 * ncols, 2.3 * nrows + 0.8))
         for a in axs[n:]:
             a.set_visible(False)
         axs = axs[:n]
     else:
-        fig, axs = _new_axes(ax, n, 1, None)
-    res = _thin(res)
+        fig, axs = new_axes(ax, n, 1, None)
+    res = thin(res)
     true = res.theta_true
     for a, i in zip(axs, idx):
         a.plot(res.t, res.theta_est[:, i], color="C0", lw=1.3, label=f"estimate {THETA_TEX[i]}")
         a.axhline(true[i], color="C3", ls="--", lw=1.2, label="true value")
         a.set_ylabel(f"{THETA_TEX[i]} ({THETA_UNITS[i]})")
         a.set_title(f"{THETA_TEX[i]} = {THETA_NAMES_TEX[i]}", fontsize="small", loc="left")
-        _mark_stop(a, res)
+        mark_stop(a, res)
         a.grid(True, alpha=0.3)
         a.legend(loc="best", fontsize="small")
         # Show the estimate and the true value on a common, not-too-narrow range (at least
@@ -316,8 +253,8 @@ def plot_comparison(results: Results, ax=None, time_range=None,
     ``ax``: 4 Axes (2 x 2) or None."""
     if paper_energy is None:
         paper_energy = {"paper E, adaptive": 4.334e9, "paper E, PID": 4.385e9}
-    items = [(n, _thin(r)) for n, r in _case_items(results)]
-    fig, axs = _new_axes(ax, 2, 2, (11, 7.5))
+    items = [(n, thin(r)) for n, r in case_items(results)]
+    fig, axs = new_axes(ax, 2, 2, (11, 7.5))
     panels = (
         (axs[0], lambda r: np.linalg.norm(r.z1[:, 3:], axis=1), r"position error $\|z_{1,xyz}\|$ (m)", 1.0, "m"),
         (axs[1], lambda r: np.max(np.abs(r.z1[:, :3]), axis=1), r"attitude error $\max|z_{1,\phi\theta\psi}|$ (rad)",
@@ -327,7 +264,7 @@ def plot_comparison(results: Results, ax=None, time_range=None,
     for a, f, ylabel, band, unit in panels:
         for i, (name, r) in enumerate(items):
             st = _style(name, i)
-            v = _positive(f(r))
+            v = positive(f(r))
             a.semilogy(r.t, v, label=name + ("" if r.success else f" (diverged at {r.t[-1]:.3g} s)"), **st)
             if not r.success and r.n:
                 a.plot(r.t[-1], v[-1], marker="x", ms=9, mew=2, color=st["color"], ls="none")
@@ -343,7 +280,7 @@ def plot_comparison(results: Results, ax=None, time_range=None,
     for i, (name, r) in enumerate(items):
         p = np.einsum("ij,ij->i", r.u, r.u)
         e = np.concatenate(([0.0], np.cumsum(0.5 * (p[1:] + p[:-1]) * np.diff(r.t))))
-        a.semilogy(r.t, _positive(e), **_style(name, i))
+        a.semilogy(r.t, positive(e), **_style(name, i))
     # the paper's two figures are nearly equal: a large open marker under a small filled one
     for k, (lab, val) in reversed(list(enumerate(paper_energy.items()))):
         a.plot([energy_t_s], [val], marker="*" if k == 0 else "o", ms=9 if k == 0 else 15, ls="none",
@@ -365,25 +302,25 @@ def plot_comparison(results: Results, ax=None, time_range=None,
     return fig
 
 
-def plot_actuators(res: SimulationResult, ax=None, time_range=None):
+def plot_actuators(res: "SimulationResult", ax=None, time_range=None):
     """Remark 3 actuator outputs: thrusts F_1, F_2 (N, log scale), vectoring angles mu_1,
     mu_2 (deg, as atan2 gives them, in (-180, 180]) and |rudder/elevator deflections|
     delta_R, delta_E (log scale). ``ax``: 3 Axes or None."""
-    res = _thin(res)
-    fig, axs = _new_axes(ax, 3, 1, (8, 7))
+    res = thin(res)
+    fig, axs = new_axes(ax, 3, 1, (8, 7))
     act = res.actuators
     for j in (0, 1):
-        axs[0].semilogy(res.t, _positive(act[:, j]), lw=1.2, label=_ACT_TEX[j])
+        axs[0].semilogy(res.t, positive(act[:, j]), lw=1.2, label=_ACT_TEX[j])
     axs[0].set_ylabel("thrust (N)")
     for j in (2, 3):
         axs[1].plot(res.t, np.degrees(act[:, j]), lw=1.2, label=_ACT_TEX[j])
     axs[1].set_ylabel("vectoring angle (deg)")
     for j in (4, 5):
-        axs[2].semilogy(res.t, _positive(act[:, j]), lw=1.2, label=f"|{_ACT_TEX[j]}|")
+        axs[2].semilogy(res.t, positive(act[:, j]), lw=1.2, label=f"|{_ACT_TEX[j]}|")
     axs[2].set_ylabel("|deflection input| (-)")
     axs[2].set_xlabel("time t (s)")
     for a in axs:
-        _mark_stop(a, res)
+        mark_stop(a, res)
         a.grid(True, alpha=0.3)
         a.legend(loc="upper right", fontsize="small")
         if time_range is not None:
@@ -392,14 +329,14 @@ def plot_actuators(res: SimulationResult, ax=None, time_range=None):
     return fig
 
 
-def plot_overview(res: SimulationResult, fig=None, time_range=None):
+def plot_overview(res: "SimulationResult", fig=None, time_range=None):
     """``res.plot()``: 3-D path, position / attitude error norms and velocity error norms
     (log), estimates relative to the true values, ``|u|`` with the thrusts, and the signed
     position errors. ``fig``: an empty Figure to draw in, or None."""
-    plt = _plt()
+    plt = pyplot()
     if fig is None:
         fig = plt.figure(figsize=(14, 8), layout="constrained")
-    res = _thin(res)
+    res = thin(res)
     gs = fig.add_gridspec(2, 3, width_ratios=(1.15, 1.0, 1.0))
     ax3 = fig.add_subplot(gs[0, 0], projection="3d")
     plot_path_3d(res, ax=ax3)
@@ -408,14 +345,14 @@ def plot_overview(res: SimulationResult, fig=None, time_range=None):
     ax3.set_box_aspect(None, zoom=0.82)  # room for the axis labels inside the panel
     ax3.legend(loc="upper left", fontsize="x-small")
     a = fig.add_subplot(gs[0, 1])
-    a.semilogy(res.t, _positive(np.linalg.norm(res.z1[:, 3:], axis=1)), label=r"$\|z_{1,xyz}\|$ (m)")
-    a.semilogy(res.t, _positive(np.max(np.abs(res.z1[:, :3]), axis=1)), label=r"$\max|z_{1,\phi\theta\psi}|$ (rad)")
+    a.semilogy(res.t, positive(np.linalg.norm(res.z1[:, 3:], axis=1)), label=r"$\|z_{1,xyz}\|$ (m)")
+    a.semilogy(res.t, positive(np.max(np.abs(res.z1[:, :3]), axis=1)), label=r"$\max|z_{1,\phi\theta\psi}|$ (rad)")
     a.set_ylabel("tracking error (m, rad)")
     a.set_title("tracking errors", fontsize="medium")
     b = fig.add_subplot(gs[0, 2])
     dv = res.y - res.y_ref
-    b.semilogy(res.t, _positive(np.linalg.norm(dv[:, 3:], axis=1)), label=r"$\|v - v_c\|$ (m/s)")
-    b.semilogy(res.t, _positive(np.linalg.norm(dv[:, :3], axis=1)), label=r"$\|\omega - \omega_c\|$ (rad/s)")
+    b.semilogy(res.t, positive(np.linalg.norm(dv[:, 3:], axis=1)), label=r"$\|v - v_c\|$ (m/s)")
+    b.semilogy(res.t, positive(np.linalg.norm(dv[:, :3], axis=1)), label=r"$\|\omega - \omega_c\|$ (rad/s)")
     b.set_ylabel("velocity error (m/s, rad/s)")
     b.set_title("velocity errors", fontsize="medium")
     e = fig.add_subplot(gs[1, 0])
@@ -432,17 +369,17 @@ def plot_overview(res: SimulationResult, fig=None, time_range=None):
     c.set_ylabel("estimate / true value (-)")
     c.set_title("parameter estimates", fontsize="medium")
     d = fig.add_subplot(gs[1, 2])
-    d.semilogy(res.t, _positive(np.linalg.norm(res.u, axis=1)), label=r"$\|u\|$")
+    d.semilogy(res.t, positive(np.linalg.norm(res.u, axis=1)), label=r"$\|u\|$")
     act = res.actuators
-    d.semilogy(res.t, _positive(act[:, 0]), lw=0.9, label="$F_1$ (N)")
-    d.semilogy(res.t, _positive(act[:, 1]), lw=0.9, label="$F_2$ (N)")
+    d.semilogy(res.t, positive(act[:, 0]), lw=0.9, label="$F_1$ (N)")
+    d.semilogy(res.t, positive(act[:, 1]), lw=0.9, label="$F_2$ (N)")
     d.set_ylabel("actuator vector, thrust (N)")
     d.set_title("control effort", fontsize="medium")
     for ax_ in (a, b, c, d, e):
         ax_.set_xlabel("time t (s)")
         ax_.grid(True, which="major", alpha=0.3)
         ax_.legend(loc="upper right", fontsize="x-small", ncol=3 if ax_ is c else 1)
-        _mark_stop(ax_, res)
+        mark_stop(ax_, res)
         if time_range is not None:
             ax_.set_xlim(*time_range)
     fig.suptitle(_title(res), fontsize="medium")

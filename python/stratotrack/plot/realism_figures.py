@@ -11,12 +11,14 @@ NED); angles are drawn in degrees.
 
 from __future__ import annotations
 
-from typing import List, Optional, Sequence, Tuple
+from typing import TYPE_CHECKING, List, Optional, Sequence, Tuple
 
 import numpy as np
 
-from .figures import THETA_TEX, THETA_UNITS, Results, _case_items, _mark_stop, _new_axes, _positive, _thin
-from ..results.result import SimulationResult
+from .common import THETA_TEX, THETA_UNITS, Results, case_items, mark_stop, new_axes, positive, thin
+
+if TYPE_CHECKING:
+    from ..results.result import SimulationResult
 
 __all__ = ["plot_ground_track", "plot_error_norms", "plot_actuator_limits", "plot_air_data", "plot_estimate_ratios"]
 
@@ -24,15 +26,15 @@ _ACT_NAMES = ("thrust $F_1$", "thrust $F_2$", r"vectoring $\mu_1$", r"vectoring 
               r"elevator $\delta_E$")
 
 
-def _items(results: Results) -> List[Tuple[str, SimulationResult]]:
-    return [(name, _thin(r)) for name, r in _case_items(results)]
+def _items(results: Results) -> List[Tuple[str, "SimulationResult"]]:
+    return [(name, thin(r)) for name, r in case_items(results)]
 
 
 def plot_ground_track(results: Results, ax=None, wind_m_s: Optional[Sequence[float]] = None):
     """Paths over the ground (east right, north up, m) against the reference, the start marked,
     and an arrow of the mean wind ``wind_m_s`` (NED m/s; default: the first run's scenario's
     mean wind) at the centre of the reference path."""
-    fig, (a,) = _new_axes(ax, 1, 1, (6.4, 6.0))
+    fig, (a,) = new_axes(ax, 1, 1, (6.4, 6.0))
     items = _items(results)
     if not items:
         raise ValueError("invalid results: nothing to plot")
@@ -64,12 +66,12 @@ def plot_ground_track(results: Results, ax=None, wind_m_s: Optional[Sequence[flo
 def plot_error_norms(results: Results, ax=None, title: str = ""):
     """Position error ``|z1[3:6]|`` (m) and attitude error ``max |z1[0:3]|`` (rad) of every run
     on log scales. ``ax``: 2 Axes or None."""
-    fig, axs = _new_axes(ax, 2, 1, (8, 5.5))
+    fig, axs = new_axes(ax, 2, 1, (8, 5.5))
     for i, (name, r) in enumerate(_items(results)):
-        axs[0].semilogy(r.t, _positive(np.linalg.norm(r.z1[:, 3:], axis=1)), lw=1.2, color=f"C{i}", label=name)
-        axs[1].semilogy(r.t, _positive(np.abs(r.z1[:, :3]).max(axis=1)), lw=1.2, color=f"C{i}", label=name)
+        axs[0].semilogy(r.t, positive(np.linalg.norm(r.z1[:, 3:], axis=1)), lw=1.2, color=f"C{i}", label=name)
+        axs[1].semilogy(r.t, positive(np.abs(r.z1[:, :3]).max(axis=1)), lw=1.2, color=f"C{i}", label=name)
         for a in axs:
-            _mark_stop(a, r)
+            mark_stop(a, r)
     axs[0].set_ylabel("position error (m)")
     axs[1].set_ylabel("attitude error (rad)")
     axs[1].set_xlabel("time t (s)")
@@ -81,13 +83,13 @@ def plot_error_norms(results: Results, ax=None, title: str = ""):
     return fig
 
 
-def plot_actuator_limits(res: SimulationResult, ax=None):
+def plot_actuator_limits(res: "SimulationResult", ax=None):
     """The six physical actuators, commanded (dashed) against applied (solid), with the
     scenario's limits (dotted): thrusts (kN), vectoring angles and surface deflections (deg).
     The thrust and surface axes show up to 1.5 times the limit; the largest commanded value is
     given in the panel's legend. ``ax``: 6 Axes or None."""
-    fig, axs = _new_axes(ax, 3, 2, (11, 7.5))
-    r = _thin(res)
+    fig, axs = new_axes(ax, 3, 2, (11, 7.5))
+    r = thin(res)
     act = None if res.scenario is None else res.scenario.actuators
     limits = [getattr(act, "thrust_max_n", None)] * 2 + [None, None] + \
         [getattr(act, "rudder_max_rad", None), getattr(act, "elevator_max_rad", None)]
@@ -110,7 +112,7 @@ def plot_actuator_limits(res: SimulationResult, ax=None):
         a.set_ylabel(f"{_ACT_NAMES[j]} ({unit})")
         a.grid(True, alpha=0.3)
         a.legend(loc="upper right", fontsize="x-small")
-        _mark_stop(a, res)
+        mark_stop(a, res)
     for a in axs[-2:]:
         a.set_xlabel("time t (s)")
     frac = res.position_limited_fraction
@@ -122,7 +124,7 @@ def plot_actuator_limits(res: SimulationResult, ax=None):
 
 def plot_air_data(results: Results, ax=None):
     """Airspeed (m/s) and sideslip (deg) of every run. ``ax``: 2 Axes or None."""
-    fig, axs = _new_axes(ax, 2, 1, (8, 5.5))
+    fig, axs = new_axes(ax, 2, 1, (8, 5.5))
     for i, (name, r) in enumerate(_items(results)):
         axs[0].plot(r.t, r.airspeed_m_s, lw=1.1, color=f"C{i}", label=name)
         axs[1].plot(r.t, np.degrees(r.beta_rad), lw=1.1, color=f"C{i}", label=name)
@@ -144,7 +146,7 @@ def plot_estimate_ratios(results: Results, ax=None):
     items = _items(results)
     if not items:
         raise ValueError("invalid results: nothing to plot")
-    fig, axs = _new_axes(ax, len(items), 1, (8, 2.8 * len(items) + 0.6))
+    fig, axs = new_axes(ax, len(items), 1, (8, 2.8 * len(items) + 0.6))
     for a, (name, r) in zip(axs, items):
         true = r.theta_true
         notes = []
@@ -159,6 +161,6 @@ def plot_estimate_ratios(results: Results, ax=None):
         a.set_title("; ".join([name] + notes), fontsize="small", loc="left")
         a.grid(True, alpha=0.3)
         a.legend(loc="upper right", fontsize="x-small", ncol=5)
-        _mark_stop(a, r)
+        mark_stop(a, r)
     axs[-1].set_xlabel("time t (s)")
     return fig

@@ -32,9 +32,11 @@ from typing import Any, Dict, Optional, Tuple
 import numpy as np
 
 from .. import _core
-from ..config.checks import _err
+from ..config.checks import invalid as _err
 from .._optional import require
+from ..config.controllers import CEGains
 from ..config.scenario import THETA_LABELS, Scenario
+from ..plot.figures import plot_overview
 
 __all__ = ["SimulationResult", "STATE_LABELS", "RATE_LABELS", "U_LABELS", "ACTUATOR_LABELS"]
 
@@ -186,8 +188,6 @@ class SimulationResult:
         """Sliding variable ``s = z2 + lambda z1`` (n, 6) of the certainty-equivalence
         controller (:class:`~stratotrack.CEGains`; rad/s and m/s, x coordinates); ``None`` for
         the other controllers."""
-        from ..config.scenario import CEGains
-
         c = None if self.scenario is None else self.scenario.controller
         if not isinstance(c, CEGains):
             return None
@@ -296,10 +296,22 @@ class SimulationResult:
 
     # ------------------------------------------------------------------ display
     def plot(self, **kwargs):
-        """Overview figure (path, errors, estimates); see :mod:`stratotrack.plotting`."""
-        from ..plot.figures import plot_overview
-
+        """Overview figure (path, errors, estimates); see :mod:`stratotrack.plot.figures`."""
         return plot_overview(self, **kwargs)
+
+    def thinned(self, max_points: int) -> "SimulationResult":
+        """The run seen through every k-th sample (and the last), at most about ``max_points``
+        samples (for drawing); this result when it has no more."""
+        if self.n <= max_points:
+            return self
+        k = -(-self.n // max_points)
+        idx = np.arange(0, self.n, k)
+        if idx[-1] != self.n - 1:
+            idx = np.append(idx, self.n - 1)
+        arrays: Dict[str, Any] = {name: getattr(self, name)[idx] for name in ARRAY_NAMES}
+        arrays.update({name: getattr(self, name) for name in COUNT_NAMES})
+        return SimulationResult(arrays, self.scenario, self.dt_s, self.record_every * k, self.wall_time_s, self.status,
+                                t_final_s=self.t_final_s, name=self.name)
 
     def summary(self) -> Dict[str, Any]:
         """Status and final errors. ``t_end_s`` is the last recorded sample; the ``final_*``

@@ -16,7 +16,7 @@ from typing import Any, Optional, Tuple
 
 import numpy as np
 
-from ..config.checks import _err, _real
+from ..config.checks import finite_real as _real, invalid as _err
 
 __all__ = ["DEFAULT_DT_S", "BYTES_PER_SAMPLE", "MAX_BATCH_SAMPLES", "check_run_args", "check_memory",
            "available_memory_bytes"]

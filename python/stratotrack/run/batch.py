@@ -22,7 +22,8 @@ from typing import Any, Dict, List, Optional, Sequence
 import numpy as np
 
 from .. import _core
-from ..config.checks import _err, _real
+from . import integrators
+from ..config.checks import finite_real as _real, invalid as _err
 from .progress import ProgressBar
 from .args import DEFAULT_DT_S, check_memory, check_run_args
 from ..errors import ConfigurationError
@@ -88,9 +89,7 @@ def run_batch(scenarios: Sequence[Scenario], t_final_s: float = 100.0, dt_s: flo
     for i, s in enumerate(scenarios):
         if not isinstance(s, Scenario):
             raise _err(f"scenarios[{i}]", s, "must be a stratotrack.Scenario")
-    from . import integrators
-
-    if integrator is not None and isinstance(integrators._check(integrator), integrators.RK4):
+    if integrator is not None and isinstance(integrators.check_integrator(integrator), integrators.RK4):
         dt_s, integrator = integrator.dt_s, None
     t_final_s, dt_s, record_every = check_run_args(t_final_s, dt_s, record_every)
     if threads is not None:

@@ -26,7 +26,7 @@ from .. import _core
 from .progress import ProgressBar
 from ..errors import ConfigurationError
 from ..results.result import SimulationResult
-from ..config.scenario import _err, _real
+from ..config.checks import finite_real as _real, invalid as _err
 
 if TYPE_CHECKING:  # pragma: no cover
     from ..config.scenario import Scenario
@@ -126,7 +126,7 @@ class Adaptive:
 Integrator = Union[RK4, Adaptive]
 
 
-def _check(integrator: Any) -> Integrator:
+def check_integrator(integrator: Any) -> Integrator:
     if not isinstance(integrator, (RK4, Adaptive)):
         raise ConfigurationError(
             f"invalid integrator = {integrator!r}: must be stratotrack.RK4(...) or stratotrack.Adaptive(...)")
@@ -147,7 +147,7 @@ def _record_dt(integ: Adaptive, dt_s: float, record_every: int) -> float:
 def run(sim: "Simulator", t_final_s: float, dt_s: float, record_every: int, progress: Any,
         integrator: Any) -> SimulationResult:
     """:meth:`Simulator.run` with an explicit integrator."""
-    integ = _check(integrator)
+    integ = check_integrator(integrator)
     if isinstance(integ, RK4):
         res = sim.run(t_final_s=t_final_s, dt_s=integ.dt_s, record_every=record_every, progress=progress)
         n = int(round(float(t_final_s) / integ.dt_s))
@@ -174,7 +174,7 @@ def run(sim: "Simulator", t_final_s: float, dt_s: float, record_every: int, prog
 def run_batch(sims: Sequence[_core.Simulator], scenarios: Sequence["Scenario"], t_final_s: float, dt_s: float,
               record_every: int, threads: Optional[int], progress: Any, integrator: Any) -> List[SimulationResult]:
     """The adaptive path of :func:`stratotrack.run_batch` (``sims``: the scenarios' core simulators)."""
-    integ = _check(integrator)
+    integ = check_integrator(integrator)
     assert isinstance(integ, Adaptive)
     rec_dt = _record_dt(integ, dt_s, record_every)
     kinds = {s.n_states for s in sims}

@@ -14,12 +14,13 @@ from typing import Callable, Optional, Union
 
 import numpy as np
 
-from . import batch
-from ..config.checks import _err
+from . import batch, integrators
+from ..config.checks import invalid as _err
 from .progress import ProgressBar
 from .args import DEFAULT_DT_S, check_memory, check_run_args
 from ..results.result import SimulationResult
-from ..config.scenario import Scenario, paper_scenario
+from ..config.presets import paper_scenario
+from ..config.scenario import Scenario
 
 __all__ = ["Simulator", "DEFAULT_DT_S"]
 
@@ -61,8 +62,6 @@ class Simulator:
         :mod:`stratotrack.integrators`.
         """
         if integrator is not None:
-            from . import integrators
-
             return integrators.run(self, t_final_s, dt_s, record_every, progress, integrator)
         t_final_s, dt_s, record_every = check_run_args(t_final_s, dt_s, record_every)
         check_memory(1, t_final_s, dt_s, record_every)
@@ -93,6 +92,3 @@ class Simulator:
     def __repr__(self) -> str:
         return f"<stratotrack.Simulator {self.scenario.name!r}, {self.n_states} states>"
 
-
-# Former name, kept for code that imported it from here.
-_check_run_args = check_run_args

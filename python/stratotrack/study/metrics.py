@@ -24,7 +24,7 @@ from typing import Any, Callable, Dict, List, Tuple
 
 import numpy as np
 
-from ..experiments.paper import attitude_error, band_entry_time, position_error
+from ..results.metrics import attitude_error, band_entry_time, position_error
 
 __all__ = ["Metric", "MetricSettings", "register_metric", "registered_metrics", "extract", "STATUS_OK"]
 

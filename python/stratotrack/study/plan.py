@@ -20,8 +20,11 @@ from ..errors import ConfigurationError
 from ..config.scenario import Scenario
 from ..config.codec import config_error, convert
 from ..config.paths import flatten, resolve, set_paths
+from ..run.args import DEFAULT_DT_S
+from .metrics import MetricSettings
+from .runner import Progress, run_plan
 
-__all__ = ["StudyPlan", "sweep", "runs", "check_axes"]
+__all__ = ["StudyPlan", "sweep", "runs", "check_axes", "run_study"]
 
 _SCALARS = (bool, int, float, str)
 
@@ -50,8 +53,6 @@ class StudyPlan:
 
     def run(self, **kwargs):
         """Run the study: :func:`stratotrack.run_study` with this plan."""
-        from .runner import run_study
-
         return run_study(self, **kwargs)
 
 
@@ -126,3 +127,23 @@ def runs(scenarios: Sequence[Scenario], coords: Optional[Sequence[str]] = None,
             raise config_error("coords", c, "is not a scalar field of every scenario")
         out[c] = vals
     return StudyPlan(base if base is not None else scenarios[0], list(scenarios), {}, out)
+
+
+def run_study(plan: Union["StudyPlan", Sequence[Scenario]], t_final_s: float = 100.0, dt_s: float = DEFAULT_DT_S,
+              record_every: int = 100, client=None, chunk_size: Optional[int] = None,
+              threads: Optional[int] = None, progress: Progress = False, traces_every: Optional[int] = None,
+              settings: Optional[MetricSettings] = None):
+    """Run every scenario of ``plan`` (a :class:`StudyPlan` from :func:`sweep`, or a list of
+    scenarios such as :func:`stratotrack.monte_carlo` returns) and return an
+    :class:`xarray.Dataset` of per-run metrics on the plan's dimensions.
+
+    ``client``: a ``dask.distributed.Client`` to run the chunks on its workers (default: here,
+    on ``threads`` threads, all cores). ``chunk_size``: runs per chunk (default
+    :data:`DEFAULT_CHUNK_SIZE` with a client, 4 per core here). ``traces_every``: also keep
+    every ``traces_every``-th recorded sample of ``x``, ``z1`` and ``u`` (variables
+    ``trace_*`` on a ``time`` dimension, NaN after a failure). ``progress``: ``True`` for a
+    progress bar, or ``f(runs_done, runs_total)``. ``settings``: the band and energy horizon of
+    the metrics (:class:`MetricSettings`)."""
+    if not isinstance(plan, StudyPlan):
+        plan = runs(plan)
+    return run_plan(plan, t_final_s, dt_s, record_every, client, chunk_size, threads, progress, traces_every, settings)

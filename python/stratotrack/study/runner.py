@@ -21,18 +21,23 @@ import math
 import os
 import uuid
 from dataclasses import asdict
-from typing import Any, Callable, Dict, List, Optional, Sequence, Union
+from typing import TYPE_CHECKING, Any, Callable, Dict, List, Optional, Sequence, Union
 
 import numpy as np
 
 from ..errors import ConfigurationError
 from ..results.result import STATE_LABELS, U_LABELS
 from ..config.scenario import Scenario
-from ..run.simulator import DEFAULT_DT_S, _check_run_args
+from ..config.toml_files import scenario_to_toml
+from ..run.args import check_run_args
+from ..run.batch import run_batch
+from ..run.progress import ProgressBar
 from .metrics import STATUS_OK, MetricSettings, extract, registered_metrics
-from .plan import StudyPlan, runs
 
-__all__ = ["run_study", "split_traces", "DEFAULT_CHUNK_SIZE", "TRACE_SIGNALS"]
+if TYPE_CHECKING:  # the plan calls the runner, not the other way round
+    from .plan import StudyPlan
+
+__all__ = ["run_plan", "split_traces", "DEFAULT_CHUNK_SIZE", "TRACE_SIGNALS"]
 
 #: Runs per Dask task (see docs/scaling.md for the trade-off).
 DEFAULT_CHUNK_SIZE = 8
@@ -46,8 +51,6 @@ def _run_chunk(scenarios: Sequence[Any], t_final_s: float, dt_s: float, record_e
                threads: Optional[int], settings: MetricSettings, traces_every: Optional[int]) -> List[Dict[str, Any]]:
     """One batch: the metrics (and thinned traces) of each run, in order. Never raises for a
     failing run."""
-    from ..run.batch import run_batch
-
     out = []
     for res in run_batch(list(scenarios), t_final_s, dt_s, record_every, threads=threads):
         row = extract(res, settings)
@@ -61,8 +64,6 @@ def _run_chunk(scenarios: Sequence[Any], t_final_s: float, dt_s: float, record_e
 
 def _progress(progress: Progress, label: str):
     if progress is True:
-        from ..run.progress import ProgressBar
-
         return ProgressBar(label)
     if progress is None or progress is False:
         return None
@@ -77,24 +78,11 @@ def _positive_int(name: str, v) -> int:
     return int(v)
 
 
-def run_study(plan: Union[StudyPlan, Sequence[Scenario]], t_final_s: float = 100.0, dt_s: float = DEFAULT_DT_S,
-              record_every: int = 100, client=None, chunk_size: Optional[int] = None,
-              threads: Optional[int] = None, progress: Progress = False, traces_every: Optional[int] = None,
-              settings: Optional[MetricSettings] = None):
-    """Run every scenario of ``plan`` (a :class:`StudyPlan` from :func:`sweep`, or a list of
-    scenarios such as :func:`stratotrack.monte_carlo` returns) and return an
-    :class:`xarray.Dataset` of per-run metrics on the plan's dimensions.
-
-    ``client``: a ``dask.distributed.Client`` to run the chunks on its workers (default: here,
-    on ``threads`` threads, all cores). ``chunk_size``: runs per chunk (default
-    :data:`DEFAULT_CHUNK_SIZE` with a client, 4 per core here). ``traces_every``: also keep
-    every ``traces_every``-th recorded sample of ``x``, ``z1`` and ``u`` (variables
-    ``trace_*`` on a ``time`` dimension, NaN after a failure). ``progress``: ``True`` for a
-    progress bar, or ``f(runs_done, runs_total)``. ``settings``: the band and energy horizon of
-    the metrics (:class:`MetricSettings`)."""
-    if not isinstance(plan, StudyPlan):
-        plan = runs(plan)
-    t_final_s, dt_s, record_every = _check_run_args(t_final_s, dt_s, record_every)
+def run_plan(plan: "StudyPlan", t_final_s: float, dt_s: float, record_every: int, client, chunk_size: Optional[int],
+             threads: Optional[int], progress: Progress, traces_every: Optional[int], settings: Optional[MetricSettings]):
+    """:func:`stratotrack.run_study` of a :class:`~stratotrack.StudyPlan` (the arguments are
+    documented there)."""
+    t_final_s, dt_s, record_every = check_run_args(t_final_s, dt_s, record_every)
     settings = MetricSettings() if settings is None else settings
     if not isinstance(settings, MetricSettings):
         raise ConfigurationError(f"invalid settings = {settings!r}: must be a MetricSettings")
@@ -162,12 +150,11 @@ def run_study(plan: Union[StudyPlan, Sequence[Scenario]], t_final_s: float = 100
     return ds
 
 
-def _dataset(plan: StudyPlan, rows: List[Optional[Dict[str, Any]]], settings: MetricSettings,
+def _dataset(plan: "StudyPlan", rows: List[Optional[Dict[str, Any]]], settings: MetricSettings,
              traces_every: Optional[int]):
     import xarray as xr
 
-    from .. import __version__
-    from ..config.toml_files import scenario_to_toml
+    from .._core import __version__
 
     n = len(plan.scenarios)
     shape = plan.shape

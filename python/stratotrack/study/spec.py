@@ -42,9 +42,9 @@ from ..errors import ConfigurationError
 from ..config.scenario import Scenario
 from ..config import toml_writer as tomlw
 from ..config.codec import config_error, from_data, to_data
-from ..config.toml_files import _read, _with_source, key_locator, load_scenario, parse_toml, scenario_data
+from ..config.toml_files import read_text, with_source, key_locator, load_scenario, parse_toml, scenario_data
 from .metrics import MetricSettings
-from .plan import StudyPlan, check_axes, runs, sweep
+from .plan import StudyPlan, check_axes, run_study, runs, sweep
 from .runner import DEFAULT_CHUNK_SIZE
 
 __all__ = ["Study", "RunSettings", "MonteCarloSpec", "Outputs", "load_study", "loads_study"]
@@ -132,8 +132,6 @@ class Study:
 
     def execute(self, client=None, progress=False):
         """Run the study (:func:`stratotrack.run_study`) and return its dataset."""
-        from .runner import run_study
-
         r = self.run
         return run_study(self.plan(), r.t_final_s, r.dt_s, r.record_every, client=client,
                          chunk_size=r.chunk_size if client is not None else None, progress=progress,
@@ -176,9 +174,9 @@ def loads_study(text: str, source: str = "<string>", base_dir: Optional[str] = N
                     e.args = (f"{e} (line {line})",) + e.args[1:]
             raise
 
-    return _with_source(located, source)
+    return with_source(located, source)
 
 
 def load_study(path) -> Study:
     """Read a study file (see the module documentation)."""
-    return loads_study(_read(path), os.fspath(path), os.path.dirname(os.path.abspath(path)))
+    return loads_study(read_text(path), os.fspath(path), os.path.dirname(os.path.abspath(path)))

@@ -1,4 +1,7 @@
-"""The "stratosphere" scenario (docs/model.md section 14): a task a real airship could fly.
+"""The preset scenarios: the paper's helix (:func:`paper_scenario`, docs/model.md section 8) and
+the "stratosphere" scenario (:func:`stratosphere_scenario`, docs/model.md section 14).
+
+The stratosphere scenario is a task a real airship could fly:
 
 Table 1 with ``x_g = 0`` (trimmed: with 5 m the centre-of-gravity couple alone needs 2.7e6 N m
 of pitch moment at level attitude), a level circle of 3 km radius at 20 km altitude flown at
@@ -16,12 +19,40 @@ from __future__ import annotations
 import math
 from typing import Dict
 
-from .checks import _err
+from .checks import invalid
 from .controllers import AdaptiveGains, CEGains, ControllerGains, PidGains
 from .realism import Actuators, Dryden, Wind
-from .scenario import AirshipParams, Helix, InitialState, Scenario
+from .scenario import AirshipParams, InitialState, Scenario
+from .trajectories import Helix
 
-__all__ = ["stratosphere_scenario", "STRATOSPHERE_GAINS"]
+__all__ = ["paper_scenario", "stratosphere_scenario", "STRATOSPHERE_GAINS"]
+
+
+def paper_scenario(controller: str = "A", pid_mode: str = "acceleration") -> Scenario:
+    """The paper's helix scenario (docs/model.md section 8).
+
+    ``controller``: ``"A"`` (k_p = 3, k_d = 3, k_z = 10, delta = 100; Figs. 2-7), ``"B"``
+    (k_p = 1, k_d = 1, k_z = 3, delta = 10; Figs. 8-9) or ``"pid"`` (Figs. 10-11) with
+    ``pid_mode`` one of ``"actuator"``, ``"force"``, ``"acceleration"`` (default), or ``"ce"``
+    (the certainty-equivalence baseline of docs/model.md section 13 with the tuned :class:`CEGains`).
+    """
+    key = str(controller).upper()
+    if key == "A":
+        ctrl: ControllerGains = AdaptiveGains(3.0, 3.0, 10.0, 100.0)
+        name = "adaptive-A"
+    elif key == "B":
+        ctrl = AdaptiveGains(1.0, 1.0, 3.0, 10.0)
+        name = "adaptive-B"
+    elif key == "PID":
+        ctrl = PidGains(mode=pid_mode)
+        name = f"pid-{pid_mode}"
+    elif key == "CE":
+        ctrl = CEGains()
+        name = "ce"
+    else:
+        raise invalid("controller", controller, 'must be "A", "B", "pid" or "ce"')
+    return Scenario(controller=ctrl, name=name)
+
 
 RADIUS_M = 3000.0
 SPEED_M_S = 8.0
@@ -48,7 +79,7 @@ def stratosphere_scenario(controller: str = "ii", seed: int = 0, wind: bool = Tr
     :data:`STRATOSPHERE_GAINS`) and the turbulence seed ``seed``. ``wind=False`` / ``actuators=False``
     give still air / ideal actuators on the same path (for comparisons)."""
     if controller not in STRATOSPHERE_GAINS:
-        raise _err("controller", controller, f"must be one of {tuple(STRATOSPHERE_GAINS)}")
+        raise invalid("controller", controller, f"must be one of {tuple(STRATOSPHERE_GAINS)}")
     plant = AirshipParams(x_g_m=0.0)
     mean = (0.0, 3.0, 0.0)
     surface = dict(lag_s=0.5, rate=math.radians(10.0))
