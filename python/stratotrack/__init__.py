@@ -5,7 +5,7 @@ equivalence) adaptive controller and a PID baseline.
 Quick start::
 
     import stratotrack as st
-    res = st.Simulator(st.paper_scenario("A")).run(t_final_s=100.0, dt_s=1e-3, record_every=100)
+    res = st.Simulator(st.paper_scenario("ii")).run(t_final_s=100.0, dt_s=1e-3, record_every=100)
     res.z1[-1], res.theta_est[-1]
     res.to_dataframe()
     res.plot()

@@ -1,6 +1,6 @@
 """Command line: ``stratotrack paper --out DIR [--t-final S] [--dt S] [--integrator rk4|adaptive]``.
 
-Runs the paper's cases (adaptive gain sets A and B, PID in every output mode) on the paper's
+Runs the paper's cases (the I&I controller ii with gain sets A and B, PID in every output mode) on the paper's
 helix scenario, with a progress bar per case, and writes the figures (PNG and PDF),
 ``summary.json`` and ``summary.md`` to ``DIR``. A case that diverges is reported as
 "diverged at t = ..." and the others carry on. See ``docs/reproduction.md``.
@@ -25,7 +25,7 @@ __all__ = ["main", "build_parser"]
 
 def build_parser() -> argparse.ArgumentParser:
     from ._core import __version__
-    from .experiments.paper import CASES, DEFAULT_RECORD_DT_S
+    from .experiments.paper import CASES, DEFAULT_RECORD_DT_S, DEPRECATED_CASES
 
     parser = argparse.ArgumentParser(
         prog="stratotrack",
@@ -51,7 +51,7 @@ def build_parser() -> argparse.ArgumentParser:
                         "(--rtol), recording every --record-dt")
     p.add_argument("--rtol", type=float, default=1e-8, metavar="TOL",
                    help="relative tolerance of --integrator adaptive (default: 1e-8)")
-    p.add_argument("--cases", nargs="+", choices=list(CASES), metavar="CASE",
+    p.add_argument("--cases", nargs="+", choices=list(CASES) + list(DEPRECATED_CASES), metavar="CASE",
                    help=f"run only these cases (default: all of {', '.join(CASES)})")
     p.add_argument("--no-pdf", action="store_true", help="write PNG figures only")
     p.add_argument("--no-figures", action="store_true", help="write the summaries only")
@@ -173,7 +173,7 @@ def _paper(args) -> int:
         say(f"{name:<18} {c['status']:<10} {c['final']['position_error_m']:>12.4g} "
             f"{c['final']['attitude_error_rad']:>13.4g} {('-' if tb is None else f'{tb:.3g} s'):>10} "
             f"{en['u']:>11.4g} {en['tau']:>10.4g}" + ("" if en["complete"] else f"  (E over 0-{en['t_end_s']:.3g} s only)"))
-    say(f"paper: E = {summary['paper']['energy_adaptive']:.4g} (adaptive), {summary['paper']['energy_pid']:.4g} (PID)")
+    say(f"paper: E = {summary['paper']['energy_ii']:.4g} (ii), {summary['paper']['energy_pid']:.4g} (PID)")
     for mode, v in summary["pid_modes"].items():
         say(f"PID mode {mode}: {v['text']}")
     say(f"wrote {len(summary['files'])} files to {args.out} in {time.perf_counter() - start:.1f} s "

@@ -11,7 +11,7 @@ from stratotrack.errors import ConfigurationError
 
 @pytest.fixture(scope="module")
 def sim():
-    return st.Simulator(st.paper_scenario("A"))
+    return st.Simulator(st.paper_scenario("ii"))
 
 
 def test_rk4_integrator_equals_dt_s_call(sim):
@@ -110,7 +110,7 @@ def test_step_below_minimum_is_simulation_error(sim):
 
 
 def test_batch_matches_single_and_threads():
-    scns = st.monte_carlo(st.paper_scenario("A"), n=3, seed=2)
+    scns = st.monte_carlo(st.paper_scenario("ii"), n=3, seed=2)
     integ = st.Adaptive(rtol=1e-8, record_dt_s=0.5)
     single = [st.Simulator(s).run(t_final_s=5.0, integrator=integ) for s in scns]
     for threads in (1, 2):

@@ -25,7 +25,7 @@ from stratotrack import _core, cli
 from stratotrack.run import args as _runargs
 from stratotrack.run import batch
 
-PAPER = st.paper_scenario("A")
+PAPER = st.paper_scenario("ii")
 
 
 def _script(code: str, timeout: float = 60.0) -> subprocess.CompletedProcess:
@@ -40,7 +40,7 @@ def test_monte_carlo_gives_up_on_a_spread_that_cannot_give_a_valid_plant():
         import time, stratotrack as st
         t0 = time.perf_counter()
         try:
-            st.monte_carlo(st.paper_scenario("A"), n=5, seed=1, spread={"g_m_s2": 0.01})
+            st.monte_carlo(st.paper_scenario("ii"), n=5, seed=1, spread={"g_m_s2": 0.01})
         except st.ConfigurationError as e:
             print("ok", e.param, round(time.perf_counter() - t0, 3))
             print(e)
@@ -61,7 +61,7 @@ def test_monte_carlo_huge_n_is_refused_at_once():
     r = _script("""
         import stratotrack as st
         try:
-            st.monte_carlo(st.paper_scenario("A"), n=10**9)
+            st.monte_carlo(st.paper_scenario("ii"), n=10**9)
         except st.ConfigurationError as e:
             print("ok", e.param)
             print(e)
@@ -121,7 +121,7 @@ def test_available_memory_is_read():
 _THREAD_SCRIPT = """
 import sys, time, threading, concurrent.futures as cf
 import stratotrack as st
-sim = st.Simulator(st.paper_scenario("A"))
+sim = st.Simulator(st.paper_scenario("ii"))
 mode = sys.argv[1]
 print("ready", flush=True)
 if mode == "executor-with":
@@ -144,7 +144,7 @@ elif mode == "thread":
     t.join()
 elif mode == "batch-thread":
     ex = cf.ThreadPoolExecutor(1)
-    fut = ex.submit(st.run_batch, [st.paper_scenario("A")] * 3, 1e4, 1e-3, 1000, 2)
+    fut = ex.submit(st.run_batch, [st.paper_scenario("ii")] * 3, 1e4, 1e-3, 1000, 2)
     try:
         fut.result()
     except KeyboardInterrupt:
@@ -223,7 +223,7 @@ def test_normal_exit_waits_for_runs_in_threads():
         import threading, stratotrack as st
         out = {}
         def work():
-            out["n"] = st.Simulator(st.paper_scenario("A")).run(2.0, 1e-3, 100).n
+            out["n"] = st.Simulator(st.paper_scenario("ii")).run(2.0, 1e-3, 100).n
             print("finished", out["n"], flush=True)
         threading.Thread(target=work).start()
     """)
@@ -255,7 +255,7 @@ def test_batch_stopped_by_the_callback_keeps_finished_results():
 def test_ctrl_c_during_a_batch_keeps_finished_results():
     script = """
         import sys, stratotrack as st
-        scns = [st.paper_scenario("A")] * 8
+        scns = [st.paper_scenario("ii")] * 8
         def cb(done, total):
             if done >= 2 and not getattr(cb, "sent", False):
                 import os, signal
@@ -277,15 +277,15 @@ def test_ctrl_c_during_a_batch_keeps_finished_results():
 # --------------------------------------------------------------------------- silent garbage
 GARBAGE = [
     ("set-vector", lambda: st.InitialState(zeta_m={-300.0, 0.0, -19800.0}), "initial.zeta_m", "no order"),
-    ("frozenset-vector", lambda: st.Helix(center_m=frozenset({0.0, 1.0, -2e4})), "helix.center_m", "no order"),
-    ("dict-vector", lambda: st.Line(start_m={0: 0.0, 1: 0.0, 2: -2e4}), "line.start_m", "no order"),
-    ("numpy-bool", lambda: st.AirshipParams(mass_kg=np.bool_(True)), "airship.mass_kg", "real number"),
-    ("numpy-bool-entry", lambda: st.AirshipParams(k=(np.bool_(True), 0.8, 0.5)), "airship.k[0]", "real number"),
-    ("numpy-complex", lambda: st.AdaptiveGains(k_p=np.complex128(1 + 5j)), "gains.k_p", "real number"),
-    ("numpy-complex-real", lambda: st.AdaptiveGains(k_p=np.complex64(3)), "gains.k_p", "real number"),
-    ("numpy-complex-array", lambda: st.AdaptiveGains(k_p=np.array(3 + 0j)), "gains.k_p", "real number"),
-    ("python-complex", lambda: st.AdaptiveGains(k_p=1 + 5j), "gains.k_p", "real number"),
-    ("numpy-str", lambda: st.AdaptiveGains(k_p=np.str_("3")), "gains.k_p", "real number"),
+    ("frozenset-vector", lambda: st.Helix(center_m=frozenset({0.0, 1.0, -2e4})), "trajectory.center_m", "no order"),
+    ("dict-vector", lambda: st.Line(start_m={0: 0.0, 1: 0.0, 2: -2e4}), "trajectory.start_m", "no order"),
+    ("numpy-bool", lambda: st.AirshipParams(mass_kg=np.bool_(True)), "plant.mass_kg", "real number"),
+    ("numpy-bool-entry", lambda: st.AirshipParams(k=(np.bool_(True), 0.8, 0.5)), "plant.k[0]", "real number"),
+    ("numpy-complex", lambda: st.AdaptiveGains(k_p=np.complex128(1 + 5j)), "controller.k_p", "real number"),
+    ("numpy-complex-real", lambda: st.AdaptiveGains(k_p=np.complex64(3)), "controller.k_p", "real number"),
+    ("numpy-complex-array", lambda: st.AdaptiveGains(k_p=np.array(3 + 0j)), "controller.k_p", "real number"),
+    ("python-complex", lambda: st.AdaptiveGains(k_p=1 + 5j), "controller.k_p", "real number"),
+    ("numpy-str", lambda: st.AdaptiveGains(k_p=np.str_("3")), "controller.k_p", "real number"),
     ("pid-mode-list", lambda: st.PidGains(mode=["force"]), "controller.mode", "must be one of"),
 ]
 
@@ -381,12 +381,12 @@ def test_from_npz_round_trip_without_a_made_up_scenario(saved):
     res, path = saved
     back = st.SimulationResult.from_npz(path)
     assert back == res
-    assert back.scenario is None and back.name == "adaptive-A" and back.t_final_s == 0.5
+    assert back.scenario is None and back.name == "ii-A" and back.t_final_s == 0.5
     with pytest.raises(ValueError, match="scenario"):
         _ = back.theta_true
     withs = st.SimulationResult.from_npz(path, scenario=PAPER)
     assert withs.scenario is PAPER and np.array_equal(withs.theta_true, res.theta_true)
-    assert back.summary()["scenario"] == "adaptive-A"
+    assert back.summary()["scenario"] == "ii-A"
 
 
 @pytest.mark.parametrize("change, text", [

@@ -14,7 +14,7 @@ import stratotrack as st
 
 
 def test_batch_equals_single_runs_bit_for_bit():
-    scns = st.monte_carlo(st.paper_scenario("A"), n=6, seed=3) + [st.paper_scenario("pid")]
+    scns = st.monte_carlo(st.paper_scenario("ii"), n=6, seed=3) + [st.paper_scenario("pid")]
     for threads in (1, 2, None):
         batch = st.run_batch(scns, t_final_s=3.0, record_every=100, threads=threads)
         assert len(batch) == len(scns)
@@ -26,7 +26,7 @@ def test_batch_equals_single_runs_bit_for_bit():
 
 
 def test_failures_are_reported_per_run_not_dropped():
-    good = st.paper_scenario("A")
+    good = st.paper_scenario("ii")
     bad = st.paper_scenario("pid", pid_mode="actuator")  # diverges at t ~ 0.3 s
     res = st.run_batch([good, bad, good], t_final_s=2.0, record_every=10)
     assert [r.success for r in res] == [True, False, True]
@@ -39,12 +39,12 @@ def test_failures_are_reported_per_run_not_dropped():
 
 
 def test_run_batch_memory_follows_the_record():
-    res = st.run_batch([st.paper_scenario("A")] * 2, t_final_s=10.0, record_every=5000)
+    res = st.run_batch([st.paper_scenario("ii")] * 2, t_final_s=10.0, record_every=5000)
     assert all(r.t.shape == (3,) for r in res)
 
 
 def test_monte_carlo_sampling():
-    base = st.paper_scenario("A")
+    base = st.paper_scenario("ii")
     a = st.monte_carlo(base, n=50, seed=7)
     b = st.monte_carlo(base, n=50, seed=7)
     assert a == b and len(a) == 50
@@ -70,21 +70,21 @@ def test_monte_carlo_sampling():
 )
 def test_bad_batch_arguments(kwargs, param):
     with pytest.raises(st.ConfigurationError, match=param):
-        st.run_batch([st.paper_scenario("A")], t_final_s=1.0, **kwargs)
+        st.run_batch([st.paper_scenario("ii")], t_final_s=1.0, **kwargs)
 
 
 def test_bad_monte_carlo_arguments():
     with pytest.raises(st.ConfigurationError, match="spread"):
-        st.monte_carlo(st.paper_scenario("A"), n=2, spread={"nonsense": 0.1})
+        st.monte_carlo(st.paper_scenario("ii"), n=2, spread={"nonsense": 0.1})
     with pytest.raises(st.ConfigurationError, match="n ="):
-        st.monte_carlo(st.paper_scenario("A"), n=-1)
+        st.monte_carlo(st.paper_scenario("ii"), n=-1)
     with pytest.raises(st.ConfigurationError, match="scenarios"):
         st.run_batch(["not a scenario"], t_final_s=1.0)
 
 
 def test_batch_progress_callback():
     seen = []
-    st.run_batch([st.paper_scenario("A")] * 4, t_final_s=1.0, record_every=100,
+    st.run_batch([st.paper_scenario("ii")] * 4, t_final_s=1.0, record_every=100,
                  progress=lambda done, total: seen.append((done, total)))
     assert seen and seen[-1] == (4, 4) and all(t == 4 for _, t in seen)
     assert [d for d, _ in seen] == sorted(d for d, _ in seen)
@@ -96,7 +96,7 @@ def test_ctrl_c_stops_a_long_batch_promptly(tmp_path):
         import sys, time, stratotrack as st
         print("ready", flush=True)
         try:
-            st.run_batch([st.paper_scenario("A")] * 4, t_final_s=1e5, record_every=10**6)
+            st.run_batch([st.paper_scenario("ii")] * 4, t_final_s=1e5, record_every=10**6)
         except KeyboardInterrupt:
             print("interrupted", flush=True)
             sys.exit(3)

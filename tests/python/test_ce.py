@@ -46,13 +46,13 @@ def test_gains_dataclass_and_preset():
 
 
 @pytest.mark.parametrize("kw, param", [
-    (dict(lambda_per_s=0.0), "gains.lambda_per_s"),
-    (dict(lambda_per_s=-1.0), "gains.lambda_per_s"),
-    (dict(k_s_per_s=0.0), "gains.k_s_per_s"),
-    (dict(k_s_per_s=math.nan), "gains.k_s_per_s"),
-    (dict(gamma_per_j=-1e-12), "gains.gamma_per_j"),
-    (dict(gamma_per_j=math.nan), "gains.gamma_per_j"),
-    (dict(lambda_per_s="fast"), "gains.lambda_per_s"),
+    (dict(lambda_per_s=0.0), "controller.lambda_per_s"),
+    (dict(lambda_per_s=-1.0), "controller.lambda_per_s"),
+    (dict(k_s_per_s=0.0), "controller.k_s_per_s"),
+    (dict(k_s_per_s=math.nan), "controller.k_s_per_s"),
+    (dict(gamma_per_j=-1e-12), "controller.gamma_per_j"),
+    (dict(gamma_per_j=math.nan), "controller.gamma_per_j"),
+    (dict(lambda_per_s="fast"), "controller.lambda_per_s"),
     (dict(damping="critical"), "controller.damping"),
 ])
 def test_bad_gains_name_the_gain(kw, param):
@@ -82,7 +82,7 @@ def test_result_carries_estimate_and_sliding_variable():
     assert np.linalg.norm(s[0, 3:]) > 900.0 and np.linalg.norm(s[-1]) < 1e-2
     np.testing.assert_array_equal(res.theta_est[0], st.PAPER_THETA_HAT0)
     assert np.all(res.theta_est[-1] != res.theta_est[0])
-    assert st.Simulator(st.paper_scenario("A")).run(t_final_s=0.1).sliding is None
+    assert st.Simulator(st.paper_scenario("ii")).run(t_final_s=0.1).sliding is None
 
 
 def test_batch_and_monte_carlo():

@@ -14,7 +14,7 @@ from stratotrack import _core
 
 @pytest.fixture(scope="module")
 def paper_a():
-    return st.Simulator(st.paper_scenario("A")).run(t_final_s=100.0, dt_s=1e-3, record_every=100)
+    return st.Simulator(st.paper_scenario("ii")).run(t_final_s=100.0, dt_s=1e-3, record_every=100)
 
 
 def test_shapes_labels_and_time(paper_a):
@@ -64,7 +64,7 @@ def test_paper_a_converges(paper_a):
 
 
 def test_gain_set_b_converges():
-    r = st.Simulator(st.paper_scenario("B")).run(t_final_s=100.0, dt_s=1e-3, record_every=100)
+    r = st.Simulator(st.paper_scenario("ii", gains="B")).run(t_final_s=100.0, dt_s=1e-3, record_every=100)
     late = r.t >= 60.0
     assert np.abs(r.z1[late, :3]).max() < 5e-3
     assert np.linalg.norm(r.z1[late, 3:], axis=1).max() < 0.5
@@ -73,7 +73,7 @@ def test_gain_set_b_converges():
 def test_known_parameters_keep_estimate_and_filter_dynamics():
     """docs/model.md section 9.4: thetahat(0) = theta_true keeps thetahat + kappa = theta_true and
     zf1'' + k_d zf1' + k_p zf1 = 0 (k_p = k_d = 3, closed form)."""
-    base = st.paper_scenario("A")
+    base = st.paper_scenario("ii")
     scn = dataclasses.replace(base, theta_hat0=base.plant.theta())
     sim = st.Simulator(scn)
     res = sim.run(t_final_s=20.0, dt_s=1e-3, record_every=100)
@@ -96,7 +96,7 @@ def test_known_parameters_keep_estimate_and_filter_dynamics():
 
 def test_states_independent_of_input_matrix():
     """docs/model.md section 9.6: another y_p (plant and model) leaves every closed-loop state unchanged."""
-    base = st.paper_scenario("A")
+    base = st.paper_scenario("ii")
     other = dataclasses.replace(base, plant=dataclasses.replace(base.plant, y_p_m=3.0))
     r1 = st.Simulator(base).run(t_final_s=10.0, dt_s=1e-3, record_every=50)
     r2 = st.Simulator(other).run(t_final_s=10.0, dt_s=1e-3, record_every=50)
@@ -111,7 +111,7 @@ def test_parity_with_numpy_yardstick():
     round-off on a short run (observed ~1e-14 relative)."""
     ny = pytest.importorskip("numpy_yardstick")
     ref = ny.simulate(gains="A", t_final_s=0.5, dt_s=1e-3, record_every=50)
-    res = st.Simulator(st.paper_scenario("A")).run(t_final_s=0.5, dt_s=1e-3, record_every=50)
+    res = st.Simulator(st.paper_scenario("ii")).run(t_final_s=0.5, dt_s=1e-3, record_every=50)
     for name in ("x", "y", "z1", "z2", "theta_est", "u", "tau"):
         a, b = getattr(res, name), ref[name]
         scale = np.abs(b).max(axis=0) + 1e-300
@@ -146,12 +146,12 @@ def test_bad_run_arguments():
         sim.run(t_final_s=1.0, dt_s=1e-3, record_every=0)
     with pytest.raises(ValueError, match="t_final_s"):
         sim.run(t_final_s=1.0005, dt_s=1e-3)
-    with pytest.raises(st.ConfigurationError, match="gains.delta"):
+    with pytest.raises(st.ConfigurationError, match="controller.delta"):
         st.Scenario(controller=st.AdaptiveGains(k_p=3, k_d=3, k_z=10, delta=0.1))
 
 
 def test_timing_helpers_time_runs_and_name_a_bad_repeat_count():
-    sim = st.Simulator(st.paper_scenario("A"))
+    sim = st.Simulator(st.paper_scenario("ii"))
     assert 0.0 < sim._core.time_run(0.5, 1e-3, 100, 2) < 10.0
     assert 0.0 < _core.time_run_adaptive(sim._core, 0.5, 0.1, 1e-6, 2) < 10.0
     for bad in (0, 1001):

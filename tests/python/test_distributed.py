@@ -42,7 +42,7 @@ def test_sweep_on_the_cluster_is_bit_identical_to_the_local_run(client):
 
 
 def test_monte_carlo_on_the_cluster_is_bit_identical_to_the_local_run(client):
-    scns = st.monte_carlo(st.paper_scenario("A"), 12, seed=7)
+    scns = st.monte_carlo(st.paper_scenario("ii"), 12, seed=7)
     remote = st.run_study(scns, t_final_s=2.0, record_every=100, client=client, chunk_size=3)
     local = st.run_study(scns, t_final_s=2.0, record_every=100)
     xr.testing.assert_identical(_strip(remote), _strip(local))
@@ -52,7 +52,7 @@ def test_monte_carlo_on_the_cluster_is_bit_identical_to_the_local_run(client):
 def test_a_worker_killed_mid_study_loses_nothing(client):
     """Kill (SIGKILL) the worker process that is running a chunk as soon as the first chunk
     is back: the scheduler reruns its chunks on the other worker (and the restarted one)."""
-    scns = st.monte_carlo(st.paper_scenario("A"), 16, seed=11)
+    scns = st.monte_carlo(st.paper_scenario("ii"), 16, seed=11)
     kw = dict(t_final_s=30.0, record_every=500)
     killed = []
 

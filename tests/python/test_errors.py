@@ -30,7 +30,7 @@ from stratotrack import _core
 
 ROOT = Path(__file__).resolve().parents[2]
 ARRAYS = ("t", "x", "y", "x_ref", "y_ref", "z1", "z2", "theta_est", "u", "tau")
-PAPER = st.paper_scenario("A")
+PAPER = st.paper_scenario("ii")
 
 
 def replace(obj, **kw):
@@ -76,34 +76,34 @@ AS = st.AirshipParams
 CONFIG_CASES = [
     # (id, builder, expected param, text that must be in the message)
     ("mass-negative", lambda: AS(mass_kg=-1.0), "plant.mass_kg", "-1"),
-    ("mass-nan", lambda: AS(mass_kg=float("nan")), "airship.mass_kg", "nan"),
-    ("mass-inf", lambda: AS(mass_kg=float("inf")), "airship.mass_kg", "inf"),
-    ("mass-str", lambda: AS(mass_kg="5e4"), "airship.mass_kg", "'5e4'"),
-    ("mass-none", lambda: AS(mass_kg=None), "airship.mass_kg", "None"),
-    ("mass-bool", lambda: AS(mass_kg=True), "airship.mass_kg", "True"),
-    ("mass-bigint", lambda: AS(mass_kg=10**400), "airship.mass_kg", "too large"),
-    ("mass-hugeint", lambda: AS(mass_kg=10**5000), "airship.mass_kg", "unprintable"),
-    ("mass-complex", lambda: AS(mass_kg=1j), "airship.mass_kg", "1j"),
-    ("k-length", lambda: AS(k=(0.1, 0.2)), "airship.k", "exactly 3"),
-    ("k-scalar", lambda: AS(k=0.5), "airship.k", "0.5"),
-    ("k-string", lambda: AS(k="abc"), "airship.k", "'abc'"),
+    ("mass-nan", lambda: AS(mass_kg=float("nan")), "plant.mass_kg", "nan"),
+    ("mass-inf", lambda: AS(mass_kg=float("inf")), "plant.mass_kg", "inf"),
+    ("mass-str", lambda: AS(mass_kg="5e4"), "plant.mass_kg", "'5e4'"),
+    ("mass-none", lambda: AS(mass_kg=None), "plant.mass_kg", "None"),
+    ("mass-bool", lambda: AS(mass_kg=True), "plant.mass_kg", "True"),
+    ("mass-bigint", lambda: AS(mass_kg=10**400), "plant.mass_kg", "too large"),
+    ("mass-hugeint", lambda: AS(mass_kg=10**5000), "plant.mass_kg", "unprintable"),
+    ("mass-complex", lambda: AS(mass_kg=1j), "plant.mass_kg", "1j"),
+    ("k-length", lambda: AS(k=(0.1, 0.2)), "plant.k", "exactly 3"),
+    ("k-scalar", lambda: AS(k=0.5), "plant.k", "0.5"),
+    ("k-string", lambda: AS(k="abc"), "plant.k", "'abc'"),
     ("k-range", lambda: AS(k=(0.1, 0.2, 1.5)), "plant.k[2]", "1.5"),
     ("y_p-zero", lambda: AS(y_p_m=0.0), "plant.y_p_m", "singular"),
     ("xi-pi/2", lambda: AS(xi_rad=math.pi / 2), "plant.xi_rad", "cos(xi)"),
     ("i_xz-huge", lambda: AS(i_xz_kg_m2=1e9), "plant.i_xz_kg_m2", "I_xz"),
     ("rho-zero", lambda: AS(rho_kg_m3=0.0), "plant.rho_kg_m3", "> 0"),
-    ("kp-zero", lambda: st.AdaptiveGains(k_p=0.0), "gains.k_p", "> 0"),
-    ("kd-negative", lambda: st.AdaptiveGains(k_d=-3.0), "gains.k_d", "-3"),
-    ("delta-small", lambda: st.AdaptiveGains(k_d=3.0, delta=0.1), "gains.delta", "1/k_d"),
-    ("D-zero", lambda: st.AdaptiveGains(k_p=2.0, k_d=3.0, k_z=1.0), "gains.k_z", "k_z^2 - k_z k_d + k_p"),
-    ("pid-negative", lambda: st.PidGains(k_i=(-1.0,) * 6), "pid.k_i[0]", "-1"),
-    ("pid-length", lambda: st.PidGains(k_p=(1.0,) * 5), "pid.k_p", "exactly 6"),
+    ("kp-zero", lambda: st.AdaptiveGains(k_p=0.0), "controller.k_p", "> 0"),
+    ("kd-negative", lambda: st.AdaptiveGains(k_d=-3.0), "controller.k_d", "-3"),
+    ("delta-small", lambda: st.AdaptiveGains(k_d=3.0, delta=0.1), "controller.delta", "1/k_d"),
+    ("D-zero", lambda: st.AdaptiveGains(k_p=2.0, k_d=3.0, k_z=1.0), "controller.k_z", "k_z^2 - k_z k_d + k_p"),
+    ("pid-negative", lambda: st.PidGains(k_i=(-1.0,) * 6), "controller.k_i[0]", "-1"),
+    ("pid-length", lambda: st.PidGains(k_p=(1.0,) * 5), "controller.k_p", "exactly 6"),
     ("pid-mode", lambda: st.PidGains(mode="torque"), "controller.mode", "torque"),
-    ("helix-radius", lambda: st.Helix(radius_m=0.0), "helix.radius_m", "> 0"),
-    ("helix-rate", lambda: st.Helix(rate_rad_s=0.0), "helix.rate_rad_s", "nonzero"),
-    ("helix-center-nan", lambda: st.Helix(center_m=(0.0, float("nan"), 0.0)), "helix.center_m[1]", "nan"),
-    ("line-rest", lambda: st.Line(velocity_m_s=(0.0, 0.0, 0.0)), "line.velocity_m_s", "speed"),
-    ("line-tiny", lambda: st.Line(velocity_m_s=(1e-300, 0.0, 0.0)), "line.velocity_m_s", "1e-300"),
+    ("helix-radius", lambda: st.Helix(radius_m=0.0), "trajectory.radius_m", "> 0"),
+    ("helix-rate", lambda: st.Helix(rate_rad_s=0.0), "trajectory.rate_rad_s", "nonzero"),
+    ("helix-center-nan", lambda: st.Helix(center_m=(0.0, float("nan"), 0.0)), "trajectory.center_m[1]", "nan"),
+    ("line-rest", lambda: st.Line(velocity_m_s=(0.0, 0.0, 0.0)), "trajectory.velocity_m_s", "speed"),
+    ("line-tiny", lambda: st.Line(velocity_m_s=(1e-300, 0.0, 0.0)), "trajectory.velocity_m_s", "1e-300"),
     ("initial-length", lambda: st.InitialState(zeta_m=(0.0, 0.0)), "initial.zeta_m", "exactly 3"),
     ("initial-pitch", lambda: st.InitialState(gamma_rad=(0.0, 1.55, 0.0)), "initial.theta", "1.55"),
     ("initial-rest", lambda: st.InitialState(upsilon_m_s=(0.0, 0.0, 0.0)), "initial.upsilon", "airspeed"),
@@ -354,7 +354,7 @@ def test_ctrl_c_interrupts_promptly():
         """
         import sys, time
         import stratotrack as st
-        sim = st.Simulator(st.paper_scenario("A"))
+        sim = st.Simulator(st.paper_scenario("ii"))
         print("ready", flush=True)
         t0 = time.perf_counter()
         try:

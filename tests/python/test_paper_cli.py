@@ -41,7 +41,7 @@ def test_cli_writes_every_file(tmp_path, capsys):
         summary = json.load(f)
     assert set(summary["cases"]) == set(paper.CASES)
     assert sorted(summary["files"]) == sorted(expected)
-    assert summary["settings"]["t_final_s"] == 2.0 and summary["settings"]["sample_dt_s"] == pytest.approx(0.01)
+    assert summary["settings"]["t_final_s"] == 2.0 and summary["settings"]["record_dt_s"] == pytest.approx(0.01)
     md = (out / "summary.md").read_text()
     for name in paper.CASES:
         assert f"`{name}`" in md
@@ -53,8 +53,8 @@ def test_cli_writes_every_file(tmp_path, capsys):
     assert summary["cases"]["pid-actuator"]["status"] == "diverged"
     assert summary["cases"]["pid-actuator"]["status_text"].startswith("diverged at t = ")
     # a 2 s horizon cannot give E over 0-10 s: flagged, not extrapolated
-    assert summary["cases"]["adaptive-A"]["energy"]["t_end_s"] == 2.0
-    assert summary["cases"]["adaptive-A"]["energy"]["complete"] is False
+    assert summary["cases"]["ii-A"]["energy"]["t_end_s"] == 2.0
+    assert summary["cases"]["ii-A"]["energy"]["complete"] is False
 
 
 def test_cli_module_entry_and_usage_errors(tmp_path):
@@ -71,11 +71,11 @@ def test_cli_module_entry_and_usage_errors(tmp_path):
 
 def test_cli_no_figures_and_case_selection(tmp_path):
     rc = cli.main(["paper", "--out", str(tmp_path), "--t-final", "1", "--no-figures", "-q",
-                   "--cases", "adaptive-A", "pid-acceleration"])
+                   "--cases", "ii-A", "pid-acceleration"])
     assert rc == 0
     assert sorted(os.listdir(tmp_path)) == ["summary.json", "summary.md"]
     with open(tmp_path / "summary.json") as f:
-        assert list(json.load(f)["cases"]) == ["adaptive-A", "pid-acceleration"]
+        assert list(json.load(f)["cases"]) == ["ii-A", "pid-acceleration"]
 
 
 # ---------------------------------------------------------------------------- summary numbers
@@ -140,13 +140,13 @@ def test_summary_numbers_recomputed_from_arrays(short_runs):
         assert c["energy"]["t_end_s"] == t_e
         assert c["energy"]["u"] == pytest.approx(_trapezoid(r.t, r.u, t_e), rel=1e-9)
         assert c["energy"]["tau"] == pytest.approx(_trapezoid(r.t, r.tau, t_e), rel=1e-9)
-        paper_e = {"adaptive": 4.334e9, "pid": 4.385e9}.get(c["controller"]["kind"])
+        paper_e = {"ii": 4.334e9, "pid": 4.385e9}.get(c["controller"]["kind"])
         assert c["energy"]["paper"] == paper_e
         if paper_e is None:  # the paper has no certainty-equivalence figure
             assert c["energy"]["u_over_paper"] is None
         else:
             assert c["energy"]["u_over_paper"] == pytest.approx(c["energy"]["u"] / paper_e)
-    a = summary["cases"]["adaptive-A"]
+    a = summary["cases"]["ii-A"]
     assert a["energy"]["complete"] is True
     assert a["band"]["t_enter_both_s"] is not None and a["band"]["t_enter_both_s"] < 12.0
     # the markdown shows the same numbers
@@ -167,7 +167,7 @@ def _synthetic_result(t, u, tau):
     n = len(t)
     z = np.zeros((n, 6))
     arrays = dict(t=t, x=z, y=z, x_ref=z, y_ref=z, z1=z, z2=z, theta_est=np.zeros((n, 8)), u=u, tau=tau)
-    return st.SimulationResult(arrays, st.paper_scenario("A"), dt_s=1e-3, record_every=1)
+    return st.SimulationResult(arrays, st.paper_scenario("ii"), dt_s=1e-3, record_every=1)
 
 
 def test_energy_against_closed_form():
@@ -198,8 +198,8 @@ def test_energy_against_closed_form():
 def test_energy_of_a_run_matches_independent_quadrature(short_runs):
     # dense recording (0.01 s), compared with the trapezoid of a 10x finer recording:
     # the pipeline's cadence is fine enough for three significant digits
-    r = short_runs["adaptive-A"].result
-    fine = st.Simulator(st.paper_scenario("A")).run(t_final_s=10.0, dt_s=1e-3, record_every=1)
+    r = short_runs["ii-A"].result
+    fine = st.Simulator(st.paper_scenario("ii")).run(t_final_s=10.0, dt_s=1e-3, record_every=1)
     assert r.energy(10.0) == pytest.approx(_trapezoid(fine.t, fine.u, 10.0), rel=1e-3)
     assert r.energy(10.0, "tau") == pytest.approx(_trapezoid(fine.t, fine.tau, 10.0), rel=1e-3)
 
@@ -245,16 +245,16 @@ def test_summary_pid_verdicts(full_summary):
 def test_summary_adaptive_beats_converging_pid(full_summary):
     cases = full_summary["cases"]
     pid = cases["pid-acceleration"]
-    comp = {(c["adaptive"], c["pid"]): c for c in full_summary["comparison"]}
-    for name in ("adaptive-A", "adaptive-B"):
+    comp = {(c["ii"], c["pid"]): c for c in full_summary["comparison"]}
+    for name in ("ii-A", "ii-B"):
         a = cases[name]
         assert a["status"] == "ok" and a["converged"]
         assert a["band"]["t_enter_both_s"] < pid["band"]["t_enter_both_s"]
         assert a["final"]["position_error_m"] < pid["final"]["position_error_m"]
         assert a["final"]["attitude_error_rad"] < pid["final"]["attitude_error_rad"]
-        assert comp[(name, "pid-acceleration")]["adaptive_better"] is True
+        assert comp[(name, "pid-acceleration")]["ii_better"] is True
     # gain set A is faster than the smaller gain set B
-    assert cases["adaptive-A"]["band"]["t_enter_both_s"] < cases["adaptive-B"]["band"]["t_enter_both_s"]
+    assert cases["ii-A"]["band"]["t_enter_both_s"] < cases["ii-B"]["band"]["t_enter_both_s"]
 
 
 def test_summary_ce_comparison(full_summary):
@@ -264,14 +264,14 @@ def test_summary_ce_comparison(full_summary):
     cases = full_summary["cases"]
     ce = cases["ce"]
     assert ce["status"] == "ok" and ce["converged"] and ce["controller"]["kind"] == "ce"
-    comp = {c["adaptive"]: c for c in full_summary["ce_comparison"]}
-    assert set(comp) == {"adaptive-A", "adaptive-B"}
-    a = comp["adaptive-A"]
-    ta, tc = cases["adaptive-A"]["band"]["t_enter_both_s"], ce["band"]["t_enter_both_s"]
+    comp = {c["ii"]: c for c in full_summary["ce_comparison"]}
+    assert set(comp) == {"ii-A", "ii-B"}
+    a = comp["ii-A"]
+    ta, tc = cases["ii-A"]["band"]["t_enter_both_s"], ce["band"]["t_enter_both_s"]
     assert a["t_enter_band_s"] == [ta, tc] and abs(tc - ta) <= 0.2 * ta
     assert a["band_time_ratio"] == pytest.approx(tc / ta)
-    assert a["energy_u"] == [cases["adaptive-A"]["energy"]["u"], ce["energy"]["u"]]
-    assert a["peak_norm_u"] == [cases["adaptive-A"]["peak"]["norm_u"], ce["peak"]["norm_u"]]
+    assert a["energy_u"] == [cases["ii-A"]["energy"]["u"], ce["energy"]["u"]]
+    assert a["peak_norm_u"] == [cases["ii-A"]["peak"]["norm_u"], ce["peak"]["norm_u"]]
     md = paper.summary_markdown(full_summary)
     assert "certainty-equivalence baseline" in md and "`ce`" in md
 
@@ -279,7 +279,7 @@ def test_summary_ce_comparison(full_summary):
 def test_summary_energy_is_far_from_the_paper(full_summary):
     """The paper's E = 4.334e9 is not reproducible with its gains (docs/model.md section 7): the
     actuator energy of gain set A is millions of times larger."""
-    e = full_summary["cases"]["adaptive-A"]["energy"]
+    e = full_summary["cases"]["ii-A"]["energy"]
     assert e["complete"] and e["t_end_s"] == 10.0
     assert e["u"] > 1e3 * 4.334e9 and e["tau"] > e["u"]
     assert math.isfinite(full_summary["cases"]["pid-acceleration"]["energy"]["u"])
@@ -290,8 +290,8 @@ def test_progress_bars_reach_the_end_and_close(capsys):
     bar is left unterminated when a case stops early (the literal PID diverges)."""
     from stratotrack.experiments import paper
 
-    runs = paper.run_cases(t_final_s=1.0, cases=["adaptive-A", "pid-actuator"], progress=True)
+    runs = paper.run_cases(t_final_s=1.0, cases=["ii-A", "pid-actuator"], progress=True)
     err = capsys.readouterr().err
-    assert runs["adaptive-A"].error is None and runs["pid-actuator"].error is not None
-    assert "adaptive-A" in err and "100.0%" in err
+    assert runs["ii-A"].error is None and runs["pid-actuator"].error is not None
+    assert "ii-A" in err and "100.0%" in err
     assert err.endswith("\n")

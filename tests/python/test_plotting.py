@@ -16,7 +16,7 @@ from stratotrack.plot import figures as plotting  # noqa: E402
 
 @pytest.fixture(scope="module")
 def res_a():
-    return st.Simulator(st.paper_scenario("A")).run(t_final_s=3.0, dt_s=1e-3, record_every=10)
+    return st.Simulator(st.paper_scenario("ii")).run(t_final_s=3.0, dt_s=1e-3, record_every=10)
 
 
 @pytest.fixture(scope="module")
@@ -56,10 +56,10 @@ def test_path_3d(res_a):
     assert ax.name == "3d"
     assert "(m)" in ax.get_xlabel() and "(m)" in ax.get_ylabel() and "(m)" in ax.get_zlabel()
     labels = [ln.get_label() for ln in _labelled_lines(ax)]
-    assert "reference" in labels and "airship (adaptive-A)" in labels
+    assert "reference" in labels and "airship (ii-A)" in labels
     assert ax.get_legend() is not None
     # altitude axis is -z_D; the airship line draws the recorded positions
-    line = next(ln for ln in ax.get_lines() if ln.get_label() == "airship (adaptive-A)")
+    line = next(ln for ln in ax.get_lines() if ln.get_label() == "airship (ii-A)")
     xs, ys, zs = line.get_data_3d()
     np.testing.assert_array_equal(xs, res_a.x[:, 3])
     np.testing.assert_array_equal(zs, -res_a.x[:, 5])
@@ -137,13 +137,13 @@ def test_estimates(res_a, indices, n):
 
 
 def test_comparison(res_a, res_pid, res_diverged):
-    fig = plotting.plot_comparison({"adaptive-A": res_a, "pid-acceleration": res_pid, "pid-actuator": res_diverged})
+    fig = plotting.plot_comparison({"ii-A": res_a, "pid-acceleration": res_pid, "pid-actuator": res_diverged})
     axs = _data_axes(fig)
     assert len(axs) == 4
     assert all(a.get_yscale() == "log" for a in axs)
     assert all(_has_unit(a.get_ylabel()) or "int" in a.get_ylabel() for a in axs)
     labels = [ln.get_label() for ln in _labelled_lines(axs[0])]
-    assert "adaptive-A" in labels and "pid-acceleration" in labels
+    assert "ii-A" in labels and "pid-acceleration" in labels
     assert any(lab.startswith("pid-actuator (diverged at") for lab in labels)
     np.testing.assert_allclose(_labelled_lines(axs[0])[0].get_ydata(), np.linalg.norm(res_a.z1[:, 3:], axis=1))
     # the paper's energy figures are marked in the energy panel
@@ -151,7 +151,7 @@ def test_comparison(res_a, res_pid, res_diverged):
     assert any("4.385e+09" in ln.get_label() for ln in _labelled_lines(axs[3]))
     # a sequence of results works too (names from the scenarios)
     fig2 = plotting.plot_comparison([res_a, res_pid])
-    assert [ln.get_label() for ln in _labelled_lines(_data_axes(fig2)[0])][:2] == ["adaptive-A", "pid-acceleration"]
+    assert [ln.get_label() for ln in _labelled_lines(_data_axes(fig2)[0])][:2] == ["ii-A", "pid-acceleration"]
 
 
 def test_actuators(res_a):

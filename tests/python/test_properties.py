@@ -43,11 +43,13 @@ WRONG_TYPES = ("1.0", None, True, [1.0], 10**400, 1j, object())
 
 # --------------------------------------------------------------------------- outcome checks
 def base_scenario(name: str) -> st.Scenario:
-    if name in ("A", "B", "ce"):
+    if name in ("A", "B"):
+        return st.paper_scenario("ii", gains=name)
+    if name == "ce":
         return st.paper_scenario(name)
     if name.startswith("pid-"):
         return st.paper_scenario("pid", name[4:])
-    return dc.replace(st.paper_scenario("A"), trajectory=st.Line(velocity_m_s=(5.0, 0.0, -1.0)),
+    return dc.replace(st.paper_scenario("ii"), trajectory=st.Line(velocity_m_s=(5.0, 0.0, -1.0)),
                       attitude_mode="level", initial=st.InitialState(zeta_m=(-50.0, 20.0, -19990.0)))
 
 
@@ -234,20 +236,19 @@ def _log_gain():
 @settings(max_examples=100, **SETTINGS)
 @given(_log_gain(), _log_gain(), _log_gain(), _log_gain(), hs.sampled_from([1e-3, 0.01, 0.1, 0.5]))
 def test_extreme_adaptive_gains(k_p, k_d, k_z, delta, dt):
-    """The gain conditions of docs/model.md section 6.1 are enforced exactly; accepted gains run finite or raise."""
+    """The gain conditions of docs/model.md section 6.1 are enforced exactly, by the dataclass
+    when it is built; accepted gains run finite or raise."""
     gains, err = outcome(lambda: st.AdaptiveGains(k_p, k_d, k_z, delta))
-    if err is not None:  # non-finite values are rejected by the dataclass
-        assert not all(map(math.isfinite, (k_p, k_d, k_z, delta)))
-        check_config_error(err, {"gains"})
-        return
-    scn, err = outcome(lambda: dc.replace(st.paper_scenario("A"), controller=gains))
+    finite = all(map(math.isfinite, (k_p, k_d, k_z, delta)))
     positive = k_p > 0 and k_d > 0 and k_z > 0 and delta > 0
     d = k_z * (k_z - k_d) + k_p
-    valid = positive and delta >= 1.0 / k_d and abs(d) > 1e-9 * max(k_z * k_z, k_z * k_d, k_p)
+    valid = finite and positive and delta >= 1.0 / k_d and abs(d) > 1e-9 * max(k_z * k_z, k_z * k_d, k_p)
     if not valid:
         assert isinstance(err, st.ConfigurationError), (k_p, k_d, k_z, delta)
-        check_config_error(err, {"gains"})
+        check_config_error(err, {"controller"})
         return
+    assert err is None, err
+    scn, err = outcome(lambda: dc.replace(st.paper_scenario("ii"), controller=gains))
     if err is not None:  # valid gains, but the closed loop is undefined at t = 0 (overflow)
         check_config_error(err, {"scenario"})
         return

@@ -106,18 +106,19 @@ def test_no_import_cycles_between_modules():
 
 
 def test_controller_kind_is_the_type():
-    assert controllers.CONTROLLERS == {"adaptive": st.AdaptiveGains, "pid": st.PidGains, "ce": st.CEGains,
+    assert controllers.CONTROLLERS == {"ii": st.AdaptiveGains, "pid": st.PidGains, "ce": st.CEGains,
                                        "open_loop": st.OpenLoop}
     for cls in controllers.CONTROLLER_TYPES:
         assert issubclass(cls, controllers.ControllerGains)
         c = cls()
-        assert c.to_config()["kind"] == cls.kind
+        # the core's key; "adaptive" for ii until the binding reads "ii" (rust/python/config.rs)
+        assert c.to_config()["kind"] == ("adaptive" if cls is st.AdaptiveGains else cls.kind)
         d = c.describe()
         assert d["kind"] == cls.kind and d["adaptive"] is cls.estimates_theta and d["label"] == c.label()
     assert st.AdaptiveGains.estimates_theta and not st.PidGains.estimates_theta
     assert st.paper_scenario("pid").controller_kind == "pid"
     with pytest.raises(st.ConfigurationError) as info:
-        dc.replace(st.paper_scenario("A"), controller=controllers.ControllerGains())
+        dc.replace(st.paper_scenario("ii"), controller=controllers.ControllerGains())
     assert info.value.param == "controller"
 
 
@@ -129,7 +130,7 @@ def test_no_module_compares_controller_kind_strings():
 
 
 def test_one_name_per_signal():
-    arrays, err = st.paper_scenario("A")._core_simulator().run(0.01, 1e-3, 1)
+    arrays, err = st.paper_scenario("ii")._core_simulator().run(0.01, 1e-3, 1)
     assert err is None and "tau" in arrays and "raw" not in arrays
     res = st.Simulator().run(0.01, record_every=1)
     assert np.array_equal(res.tau, arrays["tau"])

@@ -15,7 +15,7 @@ def _run(scn, t=3.0, dt=1e-3, every=10):
 
 
 def test_zero_wind_and_unreached_limits_are_the_ideal_loop_bit_for_bit():
-    base = st.paper_scenario("A")
+    base = st.paper_scenario("ii")
     ref = _run(base)
     calm = dataclasses.replace(base, wind=st.Wind())
     far = dataclasses.replace(base, actuators=st.Actuators(thrust_max_n=1e15, rudder_max_rad=1e9, elevator_max_rad=1e9))
@@ -29,8 +29,8 @@ def test_zero_wind_and_unreached_limits_are_the_ideal_loop_bit_for_bit():
 
 
 def test_air_mode_without_wind_is_level():
-    a = _run(dataclasses.replace(st.paper_scenario("A"), attitude_mode="level"))
-    b = _run(dataclasses.replace(st.paper_scenario("A"), attitude_mode="air"))
+    a = _run(dataclasses.replace(st.paper_scenario("ii"), attitude_mode="level"))
+    b = _run(dataclasses.replace(st.paper_scenario("ii"), attitude_mode="air"))
     assert np.array_equal(a.x_ref, b.x_ref) and np.array_equal(a.x, b.x)
 
 
@@ -61,7 +61,7 @@ def test_limits_wind_and_air_data_are_recorded_and_exported(tmp_path):
 
 
 def test_open_loop_is_the_passive_airship_and_moves_with_the_wind():
-    base = dataclasses.replace(st.paper_scenario("A"), controller=st.OpenLoop(), attitude_mode="level")
+    base = dataclasses.replace(st.paper_scenario("ii"), controller=st.OpenLoop(), attitude_mode="level")
     still = _run(base, t=10.0, dt=1e-2, every=100)
     windy = _run(dataclasses.replace(base, wind=st.Wind(mean_m_s=(1.0, -2.0, 0.0))), t=10.0, dt=1e-2, every=100)
     drift = windy.x[-1, 3:] - still.x[-1, 3:]
@@ -82,10 +82,10 @@ def test_bad_actuators_name_the_parameter(kw, param):
 
 def test_bad_scenario_options_are_configuration_errors():
     with pytest.raises(st.ConfigurationError) as e:
-        dataclasses.replace(st.paper_scenario("A"), attitude_mode="banked")
+        dataclasses.replace(st.paper_scenario("ii"), attitude_mode="banked")
     assert e.value.param == "attitude_mode"
     with pytest.raises(st.ConfigurationError) as e:
-        dataclasses.replace(st.paper_scenario("A"), wind={"mean": 3})
+        dataclasses.replace(st.paper_scenario("ii"), wind={"mean": 3})
     assert e.value.param == "wind"
     # a mean wind as fast as the path makes the air-relative path speed vanish in mode "air"
     line = st.Line(start_m=(0.0, 0.0, -20000.0), velocity_m_s=(5.0, 0.0, 0.0))

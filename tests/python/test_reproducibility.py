@@ -22,10 +22,10 @@ T_FINAL, DT, EVERY = 5.0, 1e-3, 50
 
 
 def scenarios():
-    a = st.paper_scenario("A")
+    a = st.paper_scenario("ii")
     return {
         "A": a,
-        "B": st.paper_scenario("B"),
+        "B": st.paper_scenario("ii", gains="B"),
         "pid-acceleration": st.paper_scenario("pid"),
         "pid-force": st.paper_scenario("pid", "force"),
         "munk-mismatched": dc.replace(a, munk=True, model=dc.replace(a.plant, rho_kg_m3=0.08, c_x=(600.0, 700.0))),
@@ -93,7 +93,7 @@ def test_threads_match_serial_bit_for_bit(serial):
 
 
 def test_one_simulator_shared_by_threads():
-    sim = st.Simulator(st.paper_scenario("A"))
+    sim = st.Simulator(st.paper_scenario("ii"))
     ref = sim.run(T_FINAL, DT, EVERY)
     with ThreadPoolExecutor(max_workers=4) as pool:
         for res in pool.map(lambda _: sim.run(T_FINAL, DT, EVERY), range(8)):
@@ -101,7 +101,7 @@ def test_one_simulator_shared_by_threads():
 
 
 def test_failures_are_reproducible_across_threads():
-    scn = dc.replace(st.paper_scenario("A"), limits=st.Limits(min_airspeed_m_s=4.99))
+    scn = dc.replace(st.paper_scenario("ii"), limits=st.Limits(min_airspeed_m_s=4.99))
 
     def fail(_):
         with pytest.raises(st.SingularityError) as info:
@@ -194,7 +194,7 @@ def test_npz_round_trip_is_exact(tmp_path, serial):
 
 
 def test_partial_result_round_trips(tmp_path):
-    scn = dc.replace(st.paper_scenario("A"), limits=st.Limits(min_airspeed_m_s=4.99))
+    scn = dc.replace(st.paper_scenario("ii"), limits=st.Limits(min_airspeed_m_s=4.99))
     with pytest.raises(st.SingularityError) as info:
         st.Simulator(scn).run(10.0, DT, 10)
     p = info.value.partial

@@ -73,7 +73,7 @@ def test_study_command_writes_figures_and_a_consistent_summary(tmp_path):
     assert max(s["cases"]["ii"]["limits+wind"]["position_limited_fraction"]) > 0.5
     assert max(s["cases"]["ii"]["ideal"]["position_limited_fraction"]) == 0.0
     md = (out / "summary.md").read_text()
-    assert md.count("| I&I |") == 3 and "limits+wind" in md
+    assert md.count("| ii |") == 3 and "limits+wind" in md
 
 
 def test_study_command_errors(tmp_path, capsys):

@@ -28,7 +28,7 @@ def _bad_sweep():
 
 
 def test_sweep_paths_and_types_are_validated():
-    base = st.paper_scenario("A")
+    base = st.paper_scenario("ii")
     cases = [
         ({"controller.k_q": [1.0]}, "controller.k_q", "no field 'k_q'"),
         ({"plant.mass": [1.0]}, "plant.mass", "mass_kg"),
@@ -51,13 +51,13 @@ def test_sweep_paths_and_types_are_validated():
 
 
 def test_sweep_grid_is_c_ordered_and_sets_every_path():
-    plan = st.sweep(st.paper_scenario("A"), {"controller.k_p": [1, 2.0], "plant.k[2]": [0.5, 0.6, 0.7],
+    plan = st.sweep(st.paper_scenario("ii"), {"controller.k_p": [1, 2.0], "plant.k[2]": [0.5, 0.6, 0.7],
                                              "attitude_mode": ["frenet"]})
     assert plan.shape == (2, 3, 1) and len(plan) == 6
     got = [(s.controller.k_p, s.plant.k, s.attitude_mode) for s in plan.scenarios]
     assert got == [(kp, (0.17, 0.83, k2), "frenet") for kp in (1.0, 2.0) for k2 in (0.5, 0.6, 0.7)]
     assert all(isinstance(s.controller.k_p, float) for s in plan.scenarios)
-    assert plan.scenarios[0].plant.mass_kg == st.paper_scenario("A").plant.mass_kg
+    assert plan.scenarios[0].plant.mass_kg == st.paper_scenario("ii").plant.mass_kg
 
 
 class _Fake:
@@ -111,7 +111,7 @@ def test_a_result_field_that_exists_adds_its_metric():
     np.testing.assert_array_equal(row["position_limited_fraction"], [0.4, 0, 0, 0, 0, 1.0])
     np.testing.assert_array_equal(row["rate_limited_fraction"], np.arange(1, 7) / 1000)
     # ... and lands in the dataset with its channel dimension, NaN for runs without the field
-    plan = st.study.runs([st.paper_scenario("A")] * 2)
+    plan = st.study.runs([st.paper_scenario("ii")] * 2)
     ds = st.study.runner._dataset(plan, [row, mt.extract(_Fake(t, np.zeros((5, 6)), np.ones((5, 6))),
                                                         mt.MetricSettings())], mt.MetricSettings(), None)
     assert ds["position_limited_fraction"].dims == ("run", "actuator")
@@ -136,7 +136,7 @@ def test_bad_runs_are_statuses_and_good_runs_are_unaffected():
     assert np.isnan(bad.final_position_error_m).all() and all("t = 0" in str(m) for m in bad.message.values)
     # the good runs alone give the same numbers
     alone = st.run_study([plan.scenarios[0], plan.scenarios[4]], t_final_s=T, record_every=100)
-    for name in ("final_position_error_m", "rms_attitude_error_rad", "energy_u", "peak_thrust_1_N"):
+    for name in ("final_position_error_m", "rms_attitude_error_rad", "energy_u", "peak_thrust_1_n"):
         assert ds[name].values[0, 0] == alone[name].values[0] and ds[name].values[2, 0] == alone[name].values[1]
     assert alone["status"].values.tolist() == ["ok", "ok"]
 
@@ -146,7 +146,7 @@ def _strip(ds):
 
 
 def test_results_do_not_depend_on_chunking_or_threads():
-    scns = st.monte_carlo(st.paper_scenario("A"), 5, seed=4)
+    scns = st.monte_carlo(st.paper_scenario("ii"), 5, seed=4)
     a = st.run_study(scns, t_final_s=T, record_every=50, traces_every=3)
     b = st.run_study(scns, t_final_s=T, record_every=50, traces_every=3, chunk_size=2, threads=1)
     xr.testing.assert_identical(_strip(a), _strip(b))
@@ -204,7 +204,7 @@ def test_study_and_run_commands_write_their_files(tmp_path, capsys):
     s = json.loads((out / "summary.json").read_text())
     assert s["runs"] == 4 and s["status"] == {"DivergenceError": 2, "ok": 2}  # mode "actuator" diverges at 0.31 s
     assert "small: " in capsys.readouterr().out
-    scn = dataclasses.replace(st.paper_scenario("B"), name="b")
+    scn = dataclasses.replace(st.paper_scenario("ii", gains="B"), name="b")
     (tmp_path / "b.toml").write_text(scn.to_toml())
     assert main(["run", str(tmp_path / "b.toml"), "--out", str(tmp_path / "run"), "--t-final", "1", "-q"]) == 0
     assert {p.name for p in (tmp_path / "run").iterdir()} == {"overview.png", "result.csv", "result.npz",
@@ -218,11 +218,11 @@ def test_study_and_run_commands_write_their_files(tmp_path, capsys):
 def test_a_grid_point_is_built_in_one_step():
     """delta >= 1/k_d: from (k_d, delta) = (3, 0.5), k_d = 1 alone is invalid, and so is a
     half-applied grid point; (k_d, delta) = (1, 1) together is valid and must be built."""
-    base = dataclasses.replace(st.paper_scenario("A"), controller=st.AdaptiveGains(3.0, 3.0, 10.0, 0.5))
+    base = dataclasses.replace(st.paper_scenario("ii"), controller=st.AdaptiveGains(3.0, 3.0, 10.0, 0.5))
     with pytest.raises(st.ConfigurationError, match="delta"):
         dataclasses.replace(base, controller=dataclasses.replace(base.controller, k_d=1.0))
     plan = st.sweep(base, {"controller.k_d": [1.0, 4.0], "controller.delta": [0.5, 1.0]})
     status = ["invalid" if isinstance(s, st.ConfigurationError) else "ok" for s in plan.scenarios]
     assert status == ["invalid", "ok", "ok", "ok"]
     assert plan.scenarios[1].controller == st.AdaptiveGains(3.0, 1.0, 10.0, 1.0)
-    assert plan.scenarios[1].name == "adaptive-A[controller.k_d=1.0, controller.delta=1.0]"
+    assert plan.scenarios[1].name == "ii-A[controller.k_d=1.0, controller.delta=1.0]"

@@ -18,7 +18,7 @@ from stratotrack.study.spec import MonteCarloSpec, RunSettings, Study, loads_stu
 
 tomllib = pytest.importorskip("tomllib")
 
-PRESETS = [st.paper_scenario("A"), st.paper_scenario("B")] + [st.paper_scenario("pid", m) for m in st.PID_MODES]
+PRESETS = [st.paper_scenario("ii"), st.paper_scenario("ii", gains="B")] + [st.paper_scenario("pid", m) for m in st.PID_MODES]
 
 
 @pytest.mark.parametrize("scn", PRESETS, ids=lambda s: s.name)
@@ -31,7 +31,7 @@ def test_every_preset_round_trips_exactly(scn):
 
 
 def test_round_trip_of_awkward_values():
-    base = st.paper_scenario("A")
+    base = st.paper_scenario("ii")
     scn = dataclasses.replace(
         base,
         trajectory=st.Fourier(offset_m=(0.1, -0.0, -20000.0), velocity_m_s=(0.0, 0.0, -2.0),
@@ -84,7 +84,7 @@ def test_unknown_key_is_an_error_with_key_and_line():
 def test_wrong_types_are_errors_with_key_and_line():
     e = _err('[plant]\nmass_kg = "heavy"\n')
     assert (e.param, e.line) == ("plant.mass_kg", 2) and "real number" in str(e)
-    e = _err('[controller]\nkind = "adaptive"\nk_p = true\n')
+    e = _err('[controller]\nkind = "ii"\nk_p = true\n')
     assert (e.param, e.line) == ("controller.k_p", 3)
     e = _err('[initial]\nzeta_m = [1.0, 2.0]\n')
     assert e.param == "initial.zeta_m" and "exactly 3" in str(e)
@@ -108,14 +108,14 @@ def test_union_tables_need_a_known_kind():
 def test_range_errors_from_the_dataclasses_and_the_core_pass_through():
     e = _err('[controller]\nkind = "pid"\nmode = "magic"\n')
     assert "controller" in str(e) and "magic" in str(e)
-    e = _err('[controller]\nkind = "adaptive"\nk_p = -1.0\n')
+    e = _err('[controller]\nkind = "ii"\nk_p = -1.0\n')
     assert "k_p" in str(e)
 
 
 def test_load_scenario_reads_files_and_reports_unreadable_ones(tmp_path):
     p = tmp_path / "s.toml"
-    p.write_text(st.paper_scenario("B").to_toml())
-    assert st.load_scenario(p) == st.paper_scenario("B")
+    p.write_text(st.paper_scenario("ii", gains="B").to_toml())
+    assert st.load_scenario(p) == st.paper_scenario("ii", gains="B")
     with pytest.raises(st.ConfigurationError, match="cannot read"):
         st.load_scenario(tmp_path / "missing.toml")
     (tmp_path / "bin.toml").write_bytes(b"name = \"\xff\"\n")
@@ -207,10 +207,10 @@ def test_study_file_errors_name_the_key_and_line():
 
 
 def test_study_with_scenario_file_relative_to_the_study(tmp_path):
-    (tmp_path / "base.toml").write_text(st.paper_scenario("B").to_toml())
+    (tmp_path / "base.toml").write_text(st.paper_scenario("ii", gains="B").to_toml())
     (tmp_path / "study.toml").write_text('scenario_file = "base.toml"\n[sweep]\n"controller.k_p" = [1.0, 2.0]\n')
     study = st.load_study(tmp_path / "study.toml")
-    assert study.scenario == st.paper_scenario("B") and study.scenario_file == "base.toml"
+    assert study.scenario == st.paper_scenario("ii", gains="B") and study.scenario_file == "base.toml"
     assert [s.controller.k_p for s in study.plan().scenarios] == [1.0, 2.0]
 
 

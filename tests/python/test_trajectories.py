@@ -15,7 +15,7 @@ PAPER_AS_FOURIER = st.Fourier(offset_m=(0, 0, -20000), velocity_m_s=(0, 0, -2),
 
 
 def test_fourier_helix_equals_builtin_helix():
-    base = st.paper_scenario("A")
+    base = st.paper_scenario("ii")
     a = st.Simulator(dataclasses.replace(base, trajectory=PAPER_AS_FOURIER)).run(t_final_s=20.0, record_every=50)
     b = st.Simulator(base).run(t_final_s=20.0, record_every=50)
     np.testing.assert_allclose(a.x_ref, b.x_ref, rtol=0, atol=1e-10)
@@ -42,7 +42,7 @@ def test_figure_eight_frame_flip_is_reported_when_it_happens():
     assert cz[0] != 0
     t_flip = t[np.argmax(np.sign(cz) != np.sign(cz[0]))]
     start = st.InitialState(zeta_m=(400 * math.sin(1.0), 200 * math.sin(2.0), -20000.0), upsilon_m_s=(4.0, 0, 0))
-    scn = dataclasses.replace(st.paper_scenario("A"), trajectory=EIGHT, initial=start)
+    scn = dataclasses.replace(st.paper_scenario("ii"), trajectory=EIGHT, initial=start)
     with pytest.raises(st.TrajectoryError) as info:
         st.Simulator(scn).run(t_final_s=400.0, dt_s=1e-2, record_every=10)
     e = info.value
@@ -55,7 +55,7 @@ def test_figure_eight_frame_flip_is_reported_when_it_happens():
 
 def test_figure_eight_in_level_mode_tracks():
     start = st.InitialState(zeta_m=(400 * math.sin(1.0), 200 * math.sin(2.0), -20000.0), upsilon_m_s=(4.0, 0, 0))
-    scn = dataclasses.replace(st.paper_scenario("A"), trajectory=EIGHT, initial=start, attitude_mode="level")
+    scn = dataclasses.replace(st.paper_scenario("ii"), trajectory=EIGHT, initial=start, attitude_mode="level")
     res = st.Simulator(scn).run(t_final_s=400.0, dt_s=1e-2, record_every=100)
     assert res.success
     np.testing.assert_array_equal(res.x_ref[:, 0], 0.0)  # level: no desired roll
@@ -66,12 +66,12 @@ def test_figure_eight_in_level_mode_tracks():
 @pytest.mark.parametrize(
     "terms, param",
     [
-        ([(3, 1.0, 0.1, 0.0)], "fourier.terms[0].axis"),
-        ([("w", 1.0, 0.1, 0.0)], "fourier.terms[0].axis"),
-        ([(0, float("nan"), 0.1, 0.0)], "fourier.terms[0].amplitude_m"),
-        ([(0, 1.0, 0.1)], "fourier.terms[0]"),
-        ("x", "fourier.terms"),
-        ([(0, 1.0, 0.1, 0.0)] * 65, "fourier.terms"),
+        ([(3, 1.0, 0.1, 0.0)], "trajectory.terms[0].axis"),
+        ([("w", 1.0, 0.1, 0.0)], "trajectory.terms[0].axis"),
+        ([(0, float("nan"), 0.1, 0.0)], "trajectory.terms[0].amplitude_m"),
+        ([(0, 1.0, 0.1)], "trajectory.terms[0]"),
+        ("x", "trajectory.terms"),
+        ([(0, 1.0, 0.1, 0.0)] * 65, "trajectory.terms"),
     ],
 )
 def test_bad_fourier_terms(terms, param):
@@ -83,6 +83,6 @@ def test_bad_fourier_terms(terms, param):
 def test_fourier_line_needs_level_mode():
     line = st.Fourier(offset_m=(0, 0, -20000), velocity_m_s=(5, 0, 0))
     with pytest.raises(st.ConfigurationError, match="curvature"):
-        dataclasses.replace(st.paper_scenario("A"), trajectory=line)
-    scn = dataclasses.replace(st.paper_scenario("A"), trajectory=line, attitude_mode="level")
+        dataclasses.replace(st.paper_scenario("ii"), trajectory=line)
+    scn = dataclasses.replace(st.paper_scenario("ii"), trajectory=line, attitude_mode="level")
     assert st.Simulator(scn).run(t_final_s=2.0).success

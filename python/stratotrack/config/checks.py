@@ -1,13 +1,18 @@
 """Type and shape checks shared by the configuration dataclasses and the run arguments.
 
 Every check raises :class:`~stratotrack.errors.ConfigurationError` with ``param`` (the dotted
-name of the input), ``value`` (as text) and ``reason`` set.
+name of the input), ``value`` (as text) and ``reason`` set. A configuration dataclass names its
+fields by their path in a :class:`~stratotrack.Scenario` (``plant.mass_kg``, ``controller.k_p``,
+``trajectory.radius_m``: the paths sweeps use); where the scenario holds it elsewhere (an
+:class:`~stratotrack.AirshipParams` as ``model``), the code that builds it there renames the
+error with :func:`renamed`.
 """
 
 from __future__ import annotations
 
 import math
 import numbers
+import warnings
 from collections.abc import Mapping, Set
 from typing import Any, Iterable, Sequence, Tuple
 
@@ -86,3 +91,43 @@ def coerce_fields(obj: Any, prefix: str, scalars: Iterable[str] = (), vectors: S
         object.__setattr__(obj, name, finite_real(f"{prefix}.{name}", getattr(obj, name)))
     for name, n in vectors:
         object.__setattr__(obj, name, finite_vector(f"{prefix}.{name}", getattr(obj, name), n))
+
+
+def positive(obj: Any, prefix: str, names: Iterable[str]) -> None:
+    """Each field of ``names`` (already a float) must be > 0."""
+    for name in names:
+        v = getattr(obj, name)
+        if not v > 0.0:
+            raise invalid(f"{prefix}.{name}", v, "must be > 0")
+
+
+def non_negative(param: str, values: Sequence[float], reason: str = "must be >= 0") -> None:
+    """Each entry of ``values`` must be >= 0 (``param[i]`` names the first that is not)."""
+    for i, v in enumerate(values):
+        if not v >= 0.0:
+            raise invalid(f"{param}[{i}]", v, reason)
+
+
+def renamed(e: ConfigurationError, key: str, fields: Iterable[str]) -> ConfigurationError:
+    """The error of a dataclass built as the part ``key`` of a configuration (``model``), its
+    ``param`` made the path of that part: ``plant.mass_kg`` becomes ``model.mass_kg`` when
+    ``mass_kg`` is one of ``fields``; a ``param`` already under ``key`` stays."""
+    param = str(getattr(e, "param", None) or "")
+    if not key or param == key or param.startswith(f"{key}.") or param.startswith(f"{key}["):
+        return e
+    rest = param.partition(".")[2] if "." in param else param
+    new = f"{key}.{rest}" if rest.split("[")[0].split(".")[0] in set(fields) else key
+    value, reason = getattr(e, "value", None), str(getattr(e, "reason", None) or e)
+    out = ConfigurationError(f"invalid {new} = {value}: {reason}")
+    out.param, out.value, out.reason = new, value, reason
+    for k, v in vars(e).items():  # e.g. the line of a file
+        if k not in ("param", "value", "reason"):
+            setattr(out, k, v)
+    out.__cause__ = e.__cause__  # e.g. the TrajectoryError of a reference undefined at t = 0
+    return out
+
+
+def warn_renamed(old: str, new: str, stacklevel: int = 3) -> None:
+    """The DeprecationWarning of a former spelling (``old``) still read for one release."""
+    warnings.warn(f"{old} is deprecated and will be removed in the next release: use {new}", DeprecationWarning,
+                  stacklevel=stacklevel)

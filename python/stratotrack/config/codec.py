@@ -28,7 +28,7 @@ import typing
 from typing import Any, Callable, Dict, List, Optional, Tuple, Type, Union
 
 from ..errors import ConfigurationError
-from .checks import short_repr
+from .checks import short_repr, warn_renamed
 
 __all__ = ["register_kind", "kind_of", "to_data", "from_data", "convert", "field_hints", "config_error"]
 
@@ -67,9 +67,11 @@ def kind_of(cls: type) -> str:
     return _KIND_OF[cls]
 
 
-def config_error(param: str, value: Any, reason: str, line: Optional[int] = None) -> ConfigurationError:
-    """A :class:`ConfigurationError` with ``param``, ``value``, ``reason`` (and ``line``)."""
-    text = short_repr(value)
+def config_error(param: str, value: Any, reason: str, line: Optional[int] = None,
+                 value_is_text: bool = False) -> ConfigurationError:
+    """A :class:`ConfigurationError` with ``param``, ``value``, ``reason`` (and ``line``);
+    ``value_is_text``: ``value`` is already the text of the value (of another error)."""
+    text = str(value) if value_is_text else short_repr(value)
     where = f" (line {line})" if line is not None else ""
     e = ConfigurationError(f"invalid {param} = {text}{where}: {reason}")
     e.param, e.value, e.reason = param, text, reason
@@ -235,6 +237,12 @@ def _from_union(options: List[type], v: Any, key: str, locate) -> Any:
     if "kind" not in v:
         raise config_error(f"{key}.kind", None, f"missing: one of {sorted(kinds)}", locate(key))
     kind = v["kind"]
+    if kind not in kinds:  # a former name of a kind (a class's deprecated_kinds) still reads, with a warning
+        for c in options:
+            if kind in getattr(c, "deprecated_kinds", ()):
+                warn_renamed(f"{key}.kind = {kind!r}", repr(kind_of(c)), stacklevel=2)
+                kind = kind_of(c)
+                break
     if kind not in kinds:
         raise config_error(f"{key}.kind", kind, f"must be one of {sorted(kinds)}", locate(f"{key}.kind"))
     return from_data(kinds[kind], {k: x for k, x in v.items() if k != "kind"}, key, locate)
@@ -275,4 +283,5 @@ def _rekey(e: ConfigurationError, key: str, hints, locate) -> ConfigurationError
     else:
         new = key
     reason = str(getattr(e, "reason", None) or e)
-    return config_error(new, getattr(e, "value", None), reason, locate(new))
+    value = getattr(e, "value", None)
+    return config_error(new, value, reason, locate(new), value_is_text=value is not None)

@@ -7,12 +7,17 @@ controller does asks its class (``controller.estimates_theta``, ``controller.des
 Adding a controller kind is a local change:
 
 1. a frozen dataclass here that subclasses :class:`ControllerGains`: its fields (checked in
-   ``__post_init__`` with the ``_checks`` helpers), the class attributes ``kind`` (the key the
+   ``__post_init__`` with the :mod:`~stratotrack.config.checks` helpers), the class attributes
+   ``kind`` (its one name: in code, scenario files, the CLI and summaries; also the key the
    Rust core's configuration parser reads, ``rust/python/config.rs``) and
    ``estimates_theta``, and the methods ``to_config()``, ``describe()`` and ``label()``;
 2. its entry in :data:`CONTROLLER_TYPES` (and the export in ``stratotrack/__init__.py``).
 
 ``Scenario``, the plots, the paper summary and the CLI need no change.
+
+The kinds: ``"ii"`` (immersion and invariance, the paper's adaptive controller), ``"ce"``
+(certainty equivalence), ``"pid"`` and ``"open_loop"``. The I&I controller's former kind
+``"adaptive"`` is read for one more release (with a DeprecationWarning).
 """
 
 from __future__ import annotations
@@ -20,7 +25,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any, ClassVar, Dict, Tuple, Type
 
-from .checks import coerce_fields, invalid
+from .checks import coerce_fields, invalid, non_negative, positive, warn_renamed
 
 __all__ = [
     "ControllerGains",
@@ -32,6 +37,7 @@ __all__ = [
     "CE_DAMPINGS",
     "CONTROLLER_TYPES",
     "CONTROLLERS",
+    "controller_type",
 ]
 
 PID_MODES: Tuple[str, ...] = ("actuator", "force", "acceleration")
@@ -41,8 +47,10 @@ CE_DAMPINGS: Tuple[str, ...] = ("inertial", "diagonal")
 class ControllerGains:
     """Base class of the controller configurations (not instantiated itself)."""
 
-    #: Key of the controller in the core's configuration dict (``{"kind": ...}``).
+    #: The controller's one name (the ``kind`` of its ``[controller]`` table in a scenario file).
     kind: ClassVar[str]
+    #: Former names of ``kind``, read for one more release with a DeprecationWarning.
+    deprecated_kinds: ClassVar[Tuple[str, ...]] = ()
     #: Whether the controller adapts a parameter estimate (``theta_est`` moves); a controller
     #: that does not holds the nominal ``theta_hat0``.
     estimates_theta: ClassVar[bool]
@@ -68,7 +76,8 @@ class AdaptiveGains(ControllerGains):
     ``k_p, k_d, k_z > 0``, ``delta >= 1/k_d`` and ``k_z^2 - k_z k_d + k_p != 0``.
     Defaults: the paper's set A."""
 
-    kind: ClassVar[str] = "adaptive"
+    kind: ClassVar[str] = "ii"
+    deprecated_kinds: ClassVar[Tuple[str, ...]] = ("adaptive",)
     estimates_theta: ClassVar[bool] = True
 
     k_p: float = 3.0
@@ -77,10 +86,19 @@ class AdaptiveGains(ControllerGains):
     delta: float = 100.0
 
     def __post_init__(self) -> None:
-        coerce_fields(self, "gains", ("k_p", "k_d", "k_z", "delta"))
+        coerce_fields(self, "controller", ("k_p", "k_d", "k_z", "delta"))
+        positive(self, "controller", ("k_p", "k_d", "k_z", "delta"))
+        if self.delta < 1.0 / self.k_d:
+            raise invalid("controller.delta", self.delta,
+                          f"must satisfy delta >= 1/k_d = {1.0 / self.k_d!r} (Lyapunov condition of Theorem 1)")
+        d = self.k_z * (self.k_z - self.k_d) + self.k_p
+        if abs(d) <= 1e-9 * max(self.k_z * self.k_z, self.k_z * self.k_d, self.k_p):
+            raise invalid("controller.k_z", self.k_z,
+                          f"k_z^2 - k_z k_d + k_p = {d:e} must be non-zero (initial conditions (16) divide by it)")
 
     def to_config(self) -> Dict[str, Any]:
-        return {"kind": self.kind, "k_p": self.k_p, "k_d": self.k_d, "k_z": self.k_z, "delta": self.delta}
+        # "adaptive": the core's key of this kind (rust/python/config.rs) until the binding reads "ii"
+        return {"kind": "adaptive", "k_p": self.k_p, "k_d": self.k_d, "k_z": self.k_z, "delta": self.delta}
 
     def describe(self) -> Dict[str, Any]:
         return {"kind": self.kind, "adaptive": self.estimates_theta, "label": self.label(),
@@ -89,7 +107,7 @@ class AdaptiveGains(ControllerGains):
     def label(self, math: bool = False) -> str:
         if math:
             return rf"$k_p$ = {self.k_p:g}, $k_d$ = {self.k_d:g}, $k_z$ = {self.k_z:g}, $\delta$ = {self.delta:g}"
-        return f"adaptive, k_p = {self.k_p:g}, k_d = {self.k_d:g}, k_z = {self.k_z:g}, delta = {self.delta:g}"
+        return f"ii (I&I adaptive), k_p = {self.k_p:g}, k_d = {self.k_d:g}, k_z = {self.k_z:g}, delta = {self.delta:g}"
 
 
 @dataclass(frozen=True)
@@ -110,7 +128,9 @@ class PidGains(ControllerGains):
     mode: str = "acceleration"
 
     def __post_init__(self) -> None:
-        coerce_fields(self, "pid", (), (("k_p", 6), ("k_i", 6), ("k_d", 6)))
+        coerce_fields(self, "controller", (), (("k_p", 6), ("k_i", 6), ("k_d", 6)))
+        for name in ("k_p", "k_i", "k_d"):
+            non_negative(f"controller.{name}", getattr(self, name), "PID gains must be >= 0")
         if not isinstance(self.mode, str) or self.mode not in PID_MODES:
             raise invalid("controller.mode", self.mode, f"must be one of {PID_MODES}")
 
@@ -145,7 +165,10 @@ class CEGains(ControllerGains):
     damping: str = "inertial"
 
     def __post_init__(self) -> None:
-        coerce_fields(self, "gains", ("lambda_per_s", "k_s_per_s", "gamma_per_j"))
+        coerce_fields(self, "controller", ("lambda_per_s", "k_s_per_s", "gamma_per_j"))
+        positive(self, "controller", ("lambda_per_s", "k_s_per_s"))
+        if not self.gamma_per_j >= 0.0:
+            raise invalid("controller.gamma_per_j", self.gamma_per_j, "must be >= 0 (Gamma must be positive semi-definite)")
         if not isinstance(self.damping, str) or self.damping not in CE_DAMPINGS:
             raise invalid("controller.damping", self.damping, f"must be one of {CE_DAMPINGS}")
 
@@ -178,7 +201,7 @@ class OpenLoop(ControllerGains):
     u_trim: Tuple[float, ...] = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
 
     def __post_init__(self) -> None:
-        coerce_fields(self, "open_loop", (), (("u_trim", 6),))
+        coerce_fields(self, "controller", (), (("u_trim", 6),))
 
     def to_config(self) -> Dict[str, Any]:
         return {"kind": self.kind, "u_trim": self.u_trim}
@@ -195,3 +218,14 @@ class OpenLoop(ControllerGains):
 CONTROLLER_TYPES: Tuple[Type[ControllerGains], ...] = (AdaptiveGains, PidGains, CEGains, OpenLoop)
 #: Controller class by its ``kind`` key.
 CONTROLLERS: Dict[str, Type[ControllerGains]] = {c.kind: c for c in CONTROLLER_TYPES}
+
+
+def controller_type(kind: str) -> Type[ControllerGains]:
+    """The controller class of ``kind`` (a former name warns with a DeprecationWarning)."""
+    if kind in CONTROLLERS:
+        return CONTROLLERS[kind]
+    for cls in CONTROLLER_TYPES:
+        if kind in cls.deprecated_kinds:
+            warn_renamed(f"controller kind {kind!r}", repr(cls.kind))
+            return cls
+    raise invalid("controller.kind", kind, f"must be one of {sorted(CONTROLLERS)}")

@@ -15,6 +15,8 @@ import re
 import typing
 from typing import Any, Dict, List, Tuple, Union
 
+from ..errors import ConfigurationError
+from .checks import renamed
 from .codec import config_error, field_hints
 
 __all__ = ["parse_path", "resolve", "get_path", "set_path", "set_paths", "flatten"]
@@ -89,10 +91,12 @@ def set_path(obj: Any, segs: List[Segment], value: Any) -> Any:
     return dataclasses.replace(obj, **{s: set_path(getattr(obj, s), rest, value)})
 
 
-def set_paths(obj: Any, changes: List[Tuple[List[Segment], Any]]) -> Any:
+def set_paths(obj: Any, changes: List[Tuple[List[Segment], Any]], key: str = "") -> Any:
     """A copy of ``obj`` with every ``(segments, value)`` of ``changes`` applied at once: each
     dataclass on the way is rebuilt (and validated) once, with all its changes, so values that
-    are only valid together (a gain condition on k_p and k_z) never meet a half-changed state."""
+    are only valid together (a gain condition on k_p and k_z) never meet a half-changed state.
+    ``key``: the path of ``obj`` (an error of a part rebuilt there names its path: a plant
+    given as ``model`` says ``model.mass_kg``)."""
     if not changes:
         return obj
     for segs, value in changes:
@@ -104,9 +108,14 @@ def set_paths(obj: Any, changes: List[Tuple[List[Segment], Any]]) -> Any:
     if isinstance(obj, tuple):
         items = list(obj)
         for i, sub in groups.items():
-            items[int(i)] = set_paths(items[int(i)], sub)
+            items[int(i)] = set_paths(items[int(i)], sub, f"{key}[{int(i)}]")
         return tuple(items)
-    return dataclasses.replace(obj, **{str(k): set_paths(getattr(obj, str(k)), sub) for k, sub in groups.items()})
+    dot = f"{key}." if key else ""
+    parts = {str(k): set_paths(getattr(obj, str(k)), sub, f"{dot}{k}") for k, sub in groups.items()}
+    try:
+        return dataclasses.replace(obj, **parts)
+    except ConfigurationError as e:
+        raise renamed(e, key, [f.name for f in dataclasses.fields(obj)]) from None
 
 
 def flatten(obj: Any, prefix: str = "") -> Dict[str, Any]:

@@ -19,38 +19,53 @@ from __future__ import annotations
 import math
 from typing import Dict
 
-from .checks import invalid
+from .checks import invalid, warn_renamed
 from .controllers import AdaptiveGains, CEGains, ControllerGains, PidGains
 from .realism import Actuators, Dryden, Wind
 from .scenario import AirshipParams, InitialState, Scenario
 from .trajectories import Helix
 
-__all__ = ["paper_scenario", "stratosphere_scenario", "STRATOSPHERE_GAINS"]
+__all__ = ["paper_scenario", "PAPER_II_GAINS", "stratosphere_scenario", "STRATOSPHERE_GAINS"]
 
 
-def paper_scenario(controller: str = "A", pid_mode: str = "acceleration") -> Scenario:
-    """The paper's helix scenario (docs/model.md section 8).
+#: The paper's gain sets of the I&I controller (docs/model.md section 8).
+PAPER_II_GAINS: Dict[str, AdaptiveGains] = {
+    "A": AdaptiveGains(3.0, 3.0, 10.0, 100.0),  # Figs. 2-7
+    "B": AdaptiveGains(1.0, 1.0, 3.0, 10.0),  # Figs. 8-9
+}
 
-    ``controller``: ``"A"`` (k_p = 3, k_d = 3, k_z = 10, delta = 100; Figs. 2-7), ``"B"``
-    (k_p = 1, k_d = 1, k_z = 3, delta = 10; Figs. 8-9) or ``"pid"`` (Figs. 10-11) with
-    ``pid_mode`` one of ``"actuator"``, ``"force"``, ``"acceleration"`` (default), or ``"ce"``
-    (the certainty-equivalence baseline of docs/model.md section 13 with the tuned :class:`CEGains`).
+
+def paper_scenario(controller: str = "ii", pid_mode: str = "acceleration", gains: str = "A") -> Scenario:
+    """The paper's helix scenario (docs/model.md section 8) with the controller of kind
+    ``controller``:
+
+    * ``"ii"``: the I&I adaptive controller with the paper's gain set ``gains``, ``"A"``
+      (k_p = 3, k_d = 3, k_z = 10, delta = 100; Figs. 2-7) or ``"B"`` (k_p = 1, k_d = 1, k_z = 3,
+      delta = 10; Figs. 8-9); the scenario is named ``"ii-A"`` / ``"ii-B"``;
+    * ``"pid"`` (Figs. 10-11) with ``pid_mode`` one of ``"actuator"``, ``"force"``,
+      ``"acceleration"`` (default); named ``"pid-<mode>"``;
+    * ``"ce"``: the certainty-equivalence baseline of docs/model.md section 13 with the tuned
+      :class:`CEGains`; named ``"ce"``.
+
+    ``paper_scenario("ii", gains="B")``; ``paper_scenario("pid", "force")``. The former spellings
+    ``paper_scenario("A")`` / ``("B")`` (the I&I controller with that gain set) still work for one
+    release, with a DeprecationWarning.
     """
-    key = str(controller).upper()
-    if key == "A":
-        ctrl: ControllerGains = AdaptiveGains(3.0, 3.0, 10.0, 100.0)
-        name = "adaptive-A"
-    elif key == "B":
-        ctrl = AdaptiveGains(1.0, 1.0, 3.0, 10.0)
-        name = "adaptive-B"
-    elif key == "PID":
-        ctrl = PidGains(mode=pid_mode)
-        name = f"pid-{pid_mode}"
-    elif key == "CE":
-        ctrl = CEGains()
-        name = "ce"
-    else:
-        raise invalid("controller", controller, 'must be "A", "B", "pid" or "ce"')
+    key = str(controller)
+    if key.upper() in PAPER_II_GAINS:
+        warn_renamed(f"paper_scenario({controller!r})", f"paper_scenario(\"ii\", gains={key.upper()!r})")
+        key, gains = "ii", key.upper()
+    presets = {
+        "ii": lambda: (PAPER_II_GAINS.get(gains) if isinstance(gains, str) else None, f"ii-{gains}"),
+        "pid": lambda: (PidGains(mode=pid_mode), f"pid-{pid_mode}"),
+        "ce": lambda: (CEGains(), "ce"),
+    }
+    preset = presets.get(key.lower())
+    if preset is None:
+        raise invalid("controller", controller, 'must be "ii", "pid" or "ce"')
+    ctrl, name = preset()
+    if ctrl is None:
+        raise invalid("gains", gains, f"must be one of {sorted(PAPER_II_GAINS)} (the paper's gain sets)")
     return Scenario(controller=ctrl, name=name)
 
 

@@ -8,12 +8,17 @@ volume (x forward, y right, z down). Vectors of the plant state use the order of
 Make variants with :func:`dataclasses.replace`::
 
     import dataclasses, stratotrack as st
-    scn = st.paper_scenario("A")
+    scn = st.paper_scenario("ii")
     heavy = dataclasses.replace(scn, plant=dataclasses.replace(scn.plant, mass_kg=6.0e4))
 
-Every dataclass checks types, shapes and finiteness when built; a :class:`Scenario` is also
-validated as a whole by the Rust core (ranges, gain conditions, the reference at t = 0), so a
-bad configuration raises :class:`~stratotrack.errors.ConfigurationError` immediately.
+Every dataclass checks its own fields when it is built (types, shapes, finiteness, ranges and
+the conditions among its own fields: ``AirshipParams(mass_kg=-5.6e4)`` raises at once); a
+:class:`Scenario` is also validated as a whole by the Rust core (what needs several parts: the
+initial state within the limits, the mass matrix, the reference at t = 0), so a bad
+configuration raises :class:`~stratotrack.errors.ConfigurationError` immediately. Errors name
+the dotted path of the field in a scenario (``plant.mass_kg``, ``controller.k_p``), the path
+sweeps and scenario files use; an :class:`AirshipParams` built on its own is named ``plant``,
+and ``model`` where a sweep or a file builds it as the scenario's model.
 """
 
 from __future__ import annotations
@@ -24,8 +29,9 @@ from dataclasses import dataclass, field
 from typing import Any, Dict, Optional, Tuple
 
 from .._core import Simulator as CoreSimulator
+from ..errors import ConfigurationError
 from . import toml_writer
-from .checks import coerce_fields, finite_vector, invalid
+from .checks import coerce_fields, finite_vector, invalid, positive, renamed
 from .codec import to_data
 from .controllers import CONTROLLER_TYPES, AdaptiveGains, ControllerGains
 from .realism import Actuators, Dryden, Wind
@@ -84,7 +90,23 @@ class AirshipParams:
     _VECTORS = (("k", 3), ("c_m", 4), ("c_n", 4), ("c_x", 2), ("c_y", 4), ("c_z", 4))
 
     def __post_init__(self):
-        coerce_fields(self, "airship", self._SCALARS, self._VECTORS)
+        coerce_fields(self, "plant", self._SCALARS, self._VECTORS)
+        # the checks of the core's AirshipParams::validate that need no other part (its last
+        # one, a positive definite mass matrix, is left to the core)
+        positive(self, "plant", ("mass_kg", "volume_m3", "rho_kg_m3"))
+        if abs(self.y_p_m) < 1e-6:
+            raise invalid("plant.y_p_m", self.y_p_m,
+                          "must be non-zero: the input matrix B is singular for y_p = 0 (det B is proportional to y_p)")
+        positive(self, "plant", ("i_x_kg_m2", "i_y_kg_m2", "i_z_kg_m2"))
+        if abs(math.cos(self.xi_rad)) < 1e-6:
+            raise invalid("plant.xi_rad", self.xi_rad, "cos(xi) must be non-zero: B is singular for cos(xi) = 0")
+        for i, k in enumerate(self.k):
+            if not 0.0 <= k <= 1.0:
+                raise invalid(f"plant.k[{i}]", k, "added-mass factor must lie in [0, 1]")
+        th = self.theta()
+        if th[0] * th[2] <= th[3] * th[3]:
+            raise invalid("plant.i_xz_kg_m2", self.i_xz_kg_m2, "|I_xz| too large: I_x (I_z + rho Vol k3) must exceed "
+                          "I_xz^2 for a positive definite mass matrix")
 
     def theta(self) -> Tuple[float, ...]:
         """The parameter vector theta of docs/model.md section 3.2 (the 'true values' of the estimates)."""
@@ -134,7 +156,11 @@ class Limits:
     max_position_error_m: float = 1.0e6
 
     def __post_init__(self):
-        coerce_fields(self, "limits", [f.name for f in dataclasses.fields(self)])
+        names = [f.name for f in dataclasses.fields(self)]
+        coerce_fields(self, "limits", names)
+        positive(self, "limits", names)
+        if self.max_pitch_rad >= math.pi / 2:
+            raise invalid("limits.max_pitch_rad", self.max_pitch_rad, "must be < pi/2 (Euler singularity)")
 
     def to_config(self) -> dict:
         return {f.name: getattr(self, f.name) for f in dataclasses.fields(self)}
@@ -205,7 +231,11 @@ class Scenario:
         # Whole-scenario validation by the core (ranges, gains, reference at t = 0). The
         # validated core simulator is kept: Simulator(scn) and run_batch reuse it instead of
         # building (and validating) it again.
-        object.__setattr__(self, "_core", CoreSimulator(self.to_config()))
+        try:
+            core = CoreSimulator(self.to_config())
+        except ConfigurationError as e:
+            raise _scenario_path(e)  # noqa: B904 (the same error, its param the scenario's path)
+        object.__setattr__(self, "_core", core)
 
     def _core_simulator(self) -> CoreSimulator:
         """The core simulator of this scenario, built once (again after unpickling)."""
@@ -224,7 +254,7 @@ class Scenario:
 
     @property
     def controller_kind(self) -> str:
-        """The controller's ``kind`` key (``"adaptive"``, ``"pid"``), for display and files;
+        """The controller's ``kind`` (``"ii"``, ``"ce"``, ``"pid"``, ``"open_loop"``), for display and files;
         code asks the controller's class (``scn.controller.estimates_theta``, ...)."""
         return self.controller.kind
 
@@ -250,3 +280,19 @@ class Scenario:
             "actuators": None if self.actuators is None else self.actuators.to_config(),
             "wind": None if self.wind is None else self.wind.to_config(),
         }
+
+
+#: The core's names of a part (its Rust type) -> the part's field in a Scenario.
+_CORE_PREFIXES = {"gains": "controller", "pid": "controller", "open_loop": "controller", "helix": "trajectory",
+                  "line": "trajectory", "fourier": "trajectory"}
+
+
+def _scenario_path(e: ConfigurationError) -> ConfigurationError:
+    """A core error about a part named by its type (``gains.k_p``) named by its path in the
+    scenario (``controller.k_p``), the path sweeps and files use; other errors unchanged."""
+    param = str(getattr(e, "param", None) or "")
+    head = param.split(".")[0].split("[")[0]
+    if head not in _CORE_PREFIXES:
+        return e
+    key = _CORE_PREFIXES[head]
+    return renamed(e, key, [param[len(head):].lstrip(".").split("[")[0].split(".")[0]])

@@ -14,7 +14,7 @@ import math
 from dataclasses import dataclass
 from typing import Any, ClassVar, Dict, Optional, Tuple, Type
 
-from .checks import coerce_fields, finite_real, invalid
+from .checks import coerce_fields, finite_real, invalid, positive
 
 __all__ = ["Trajectory", "Helix", "Line", "Fourier", "circle", "TRAJECTORY_TYPES", "TRAJECTORIES", "AXES"]
 
@@ -51,7 +51,10 @@ class Helix(Trajectory):
     kind: ClassVar[str] = "helix"
 
     def __post_init__(self):
-        coerce_fields(self, "helix", ("radius_m", "rate_rad_s", "climb_m_s", "phase_rad"), (("center_m", 3),))
+        coerce_fields(self, "trajectory", ("radius_m", "rate_rad_s", "climb_m_s", "phase_rad"), (("center_m", 3),))
+        positive(self, "trajectory", ("radius_m",))
+        if self.rate_rad_s == 0.0:
+            raise invalid("trajectory.rate_rad_s", self.rate_rad_s, "must be nonzero (a zero rate is a fixed point; use a Line)")
 
     def to_config(self) -> dict:
         return {"kind": "helix", **{f.name: getattr(self, f.name) for f in dataclasses.fields(self)}}
@@ -76,7 +79,9 @@ class Line(Trajectory):
     kind: ClassVar[str] = "line"
 
     def __post_init__(self):
-        coerce_fields(self, "line", (), (("start_m", 3), ("velocity_m_s", 3)))
+        coerce_fields(self, "trajectory", (), (("start_m", 3), ("velocity_m_s", 3)))
+        if not math.sqrt(sum(v * v for v in self.velocity_m_s)) > 0.0:
+            raise invalid("trajectory.velocity_m_s", self.velocity_m_s, "speed must be > 0 (the desired attitude is undefined at rest)")
 
     def to_config(self) -> dict:
         return {"kind": "line", "start_m": self.start_m, "velocity_m_s": self.velocity_m_s}
@@ -107,18 +112,18 @@ class Fourier(Trajectory):
     kind: ClassVar[str] = "fourier"
 
     def __post_init__(self):
-        coerce_fields(self, "fourier", (), (("offset_m", 3), ("velocity_m_s", 3)))
+        coerce_fields(self, "trajectory", (), (("offset_m", 3), ("velocity_m_s", 3)))
         if isinstance(self.terms, (str, bytes)):
-            raise invalid("fourier.terms", self.terms, "must be a sequence of (axis, amplitude_m, omega_rad_s, phase_rad)")
+            raise invalid("trajectory.terms", self.terms, "must be a sequence of (axis, amplitude_m, omega_rad_s, phase_rad)")
         try:
             raw = list(self.terms)
         except TypeError:
-            raise invalid("fourier.terms", self.terms, "must be a sequence of (axis, amplitude_m, omega_rad_s, phase_rad)") from None
+            raise invalid("trajectory.terms", self.terms, "must be a sequence of (axis, amplitude_m, omega_rad_s, phase_rad)") from None
         if len(raw) > 64:
-            raise invalid("fourier.terms", len(raw), "at most 64 terms")
+            raise invalid("trajectory.terms", len(raw), "at most 64 terms")
         terms = []
         for k, t in enumerate(raw):
-            name = f"fourier.terms[{k}]"
+            name = f"trajectory.terms[{k}]"
             try:
                 axis, amp, omega, phase = t
             except (TypeError, ValueError):

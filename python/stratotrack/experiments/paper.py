@@ -4,16 +4,17 @@ compute the summary, write figures, ``summary.json`` and ``summary.md``.
 ``stratotrack paper --out DIR`` (:mod:`stratotrack.cli`) is a thin wrapper around
 :func:`reproduce`; the steps are usable on their own::
 
-    from stratotrack import paper
+    from stratotrack.experiments import paper
     runs = paper.run_cases(t_final_s=100.0)          # {name: CaseRun}
     summary = paper.summarize(runs)                  # plain, JSON-ready dict
     paper.write_outputs(runs, summary, "out/")       # figures, summary.json, summary.md
 
-Cases (:data:`CASES`): the adaptive controller with gain set A (Figs. 2-7) and B (Figs. 8-9),
+Cases (:data:`CASES`): the I&I adaptive controller (kind ``"ii"``) with gain set A (``"ii-A"``, Figs.
+2-7) and B (``"ii-B"``, Figs. 8-9),
 the PID baseline (Figs. 10-11) in each output mode of docs/model.md section 7 (the paper's figures
 are reproduced with the default mode, ``"acceleration"``), and the certainty-equivalence
 (Slotine-Li) baseline of docs/model.md section 13 with its tuned gains (case ``"ce"``; the summary's
-``ce_comparison`` sets it against each I&I case). A run that stops early (a
+``ce_comparison`` sets it against each ``"ii"`` case). A run that stops early (a
 :class:`~stratotrack.SimulationError`) is kept with its partial result and reported as
 "diverged at t = ...".
 
@@ -40,6 +41,7 @@ from ..errors import SimulationError
 from .report import verdict, summary_markdown, write_summary_json, write_summary_md  # noqa: F401 (re-exported)
 from ..results.metrics import attitude_error, band_entry_time, position_error
 from ..results.result import ACTUATOR_LABELS, ACTUATOR_UNITS, SimulationResult
+from ..config.checks import warn_renamed
 from ..config.controllers import AdaptiveGains, CEGains, PidGains
 from ..config.controllers import PID_MODES
 from ..config.presets import paper_scenario
@@ -70,15 +72,17 @@ __all__ = [
 
 #: Case name -> scenario factory, in run order.
 CASES: Dict[str, Callable[[], Scenario]] = {
-    "adaptive-A": lambda: paper_scenario("A"),
-    "adaptive-B": lambda: paper_scenario("B"),
+    "ii-A": functools.partial(paper_scenario, "ii", gains="A"),
+    "ii-B": functools.partial(paper_scenario, "ii", gains="B"),
     **{f"pid-{m}": functools.partial(paper_scenario, "pid", pid_mode=m) for m in PID_MODES},
     "ce": functools.partial(paper_scenario, "ce"),
 }
 #: The PID case drawn in the paper-style Figs. 10-11 (the default PID output mode).
-PAPER_FIGURE_CASE = {"A": "adaptive-A", "B": "adaptive-B", "pid": "pid-acceleration"}
-#: Energy index E = int_0^10 |u|^2 dt printed in the paper (Sect. 4).
-PAPER_ENERGY = {"adaptive": 4.334e9, "pid": 4.385e9}
+PAPER_FIGURE_CASE = {"A": "ii-A", "B": "ii-B", "pid": "pid-acceleration"}
+#: Former case names, read for one release (with a DeprecationWarning).
+DEPRECATED_CASES = {"adaptive-A": "ii-A", "adaptive-B": "ii-B"}
+#: Energy index E = int_0^10 |u|^2 dt printed in the paper (Sect. 4), by controller kind.
+PAPER_ENERGY = {"ii": 4.334e9, "pid": 4.385e9}
 PAPER_ENERGY_T_S = 10.0
 POSITION_BAND_M = 1.0
 ATTITUDE_BAND_RAD = 0.01
@@ -164,6 +168,10 @@ def run_cases(t_final_s: float = 100.0, dt_s: float = DEFAULT_DT_S, record_every
     text bar per case. ``on_done(run)`` is called after each case. ``integrator``: see
     :meth:`Simulator.run` (None: RK4 of ``dt_s``)."""
     names = list(CASES) if cases is None else list(cases)
+    for i, n in enumerate(names):
+        if n in DEPRECATED_CASES:
+            warn_renamed(f"case {n!r}", repr(DEPRECATED_CASES[n]))
+            names[i] = DEPRECATED_CASES[n]
     out: Dict[str, CaseRun] = {}
     for name in names:
         if name not in CASES:
@@ -232,7 +240,7 @@ def case_summary(run: CaseRun, times_s: Sequence[float] = DEFAULT_TIMES_S,
     t_e = min(float(energy_t_s), t_end)
     e_u = res.energy(t_e, "u")
     e_tau = res.energy(t_e, "tau")
-    # the paper prints E for its adaptive controller and its PID only
+    # the paper prints E for its I&I controller and its PID only
     paper_e = PAPER_ENERGY.get(scn.controller.kind)
 
     converged = run.error is None and t_both is not None
@@ -248,7 +256,7 @@ def case_summary(run: CaseRun, times_s: Sequence[float] = DEFAULT_TIMES_S,
         "t_final_s": _f(run.t_final_s),
         "t_end_s": _f(t_end),
         "n_samples": int(res.n),
-        "sample_dt_s": _f(res.dt_s * res.record_every),
+        "record_dt_s": _f(res.dt_s * res.record_every),
         "wall_time_s": _f(res.wall_time_s),
         "final": {
             "position_error_m": _f(pe[-1]),
@@ -293,18 +301,18 @@ def summarize(runs: Dict[str, CaseRun], times_s: Sequence[float] = DEFAULT_TIMES
               position_band_m: float = POSITION_BAND_M, attitude_band_rad: float = ATTITUDE_BAND_RAD,
               energy_t_s: float = PAPER_ENERGY_T_S) -> Dict[str, Any]:
     """The whole summary: settings, one :func:`case_summary` per case, the PID-mode verdicts
-    and the adaptive-vs-PID comparison. Plain types only (``json.dump`` ready)."""
+    and the ii-vs-PID comparison. Plain types only (``json.dump`` ready)."""
     from .._core import __version__
 
     cases = {name: case_summary(r, times_s, position_band_m, attitude_band_rad, energy_t_s)
              for name, r in runs.items()}
     any_run = next(iter(runs.values()))
     # controller roles from the controllers' types: the PID modes get a verdict each; every
-    # adaptive controller is compared with every converging PID mode
+    # I&I case is compared with every converging PID mode
     is_pid = {name: isinstance(r.scenario.controller, PidGains) for name, r in runs.items()}
     # the immersion-and-invariance controller (the paper's); the certainty-equivalence baseline
     # is compared with it below
-    is_adaptive = {name: isinstance(r.scenario.controller, AdaptiveGains) for name, r in runs.items()}
+    is_ii = {name: isinstance(r.scenario.controller, AdaptiveGains) for name, r in runs.items()}
     is_ce = {name: isinstance(r.scenario.controller, CEGains) for name, r in runs.items()}
     pid_modes = {}
     for name, c in cases.items():
@@ -321,29 +329,29 @@ def summarize(runs: Dict[str, CaseRun], times_s: Sequence[float] = DEFAULT_TIMES
 
     comparison = []
     for name, c in cases.items():
-        if not is_adaptive[name]:
+        if not is_ii[name]:
             continue
         for p in converging_pid:
             ta, tp = inf(c["band"]["t_enter_both_s"]), inf(p["band"]["t_enter_both_s"])
             fa, fp = c["final"]["position_error_m"], p["final"]["position_error_m"]
             aa, ap = c["final"]["attitude_error_rad"], p["final"]["attitude_error_rad"]
             comparison.append({
-                "adaptive": name, "pid": p["name"],
+                "ii": name, "pid": p["name"],
                 "t_enter_band_s": [_f(ta), _f(tp)],
                 "final_position_error_m": [fa, fp],
                 "final_attitude_error_rad": [aa, ap],
                 "faster_transient": bool(ta < tp),
                 "smaller_final_error": bool(fa < fp and aa < ap),
-                "adaptive_better": bool(ta < tp and fa < fp and aa < ap),
+                "ii_better": bool(ta < tp and fa < fp and aa < ap),
             })
     ce_comparison = []
     for name, c in cases.items():
-        if not is_adaptive[name]:
+        if not is_ii[name]:
             continue
         for p in (cases[n] for n in cases if is_ce[n]):
             ta, tc = c["band"]["t_enter_both_s"], p["band"]["t_enter_both_s"]
             ce_comparison.append({
-                "adaptive": name, "ce": p["name"],
+                "ii": name, "ce": p["name"],
                 "t_enter_band_s": [ta, tc],
                 "band_time_ratio": None if (ta is None or tc is None or ta == 0) else _f(tc / ta),
                 "final_position_error_m": [c["final"]["position_error_m"], p["final"]["position_error_m"]],
@@ -360,7 +368,7 @@ def summarize(runs: Dict[str, CaseRun], times_s: Sequence[float] = DEFAULT_TIMES
             "t_final_s": _f(any_run.t_final_s),
             "dt_s": _f(any_run.result.dt_s),
             "record_every": int(any_run.result.record_every),
-            "sample_dt_s": _f(any_run.result.dt_s * any_run.result.record_every),
+            "record_dt_s": _f(any_run.result.dt_s * any_run.result.record_every),
             "times_s": [float(v) for v in times_s],
             "position_band_m": position_band_m,
             "attitude_band_rad": attitude_band_rad,
@@ -370,7 +378,7 @@ def summarize(runs: Dict[str, CaseRun], times_s: Sequence[float] = DEFAULT_TIMES
             "band_entry": "first recorded time after which the error stays inside the band until the end",
             "energy": "trapezoid of |s|^2 over the recorded samples, s = u (actuator vector) or tau (raw controller output)",
         },
-        "paper": {"energy_adaptive": PAPER_ENERGY["adaptive"], "energy_pid": PAPER_ENERGY["pid"],
+        "paper": {"energy_ii": PAPER_ENERGY["ii"], "energy_pid": PAPER_ENERGY["pid"],
                   "energy_t_s": PAPER_ENERGY_T_S},
         "cases": cases,
         "pid_modes": pid_modes,

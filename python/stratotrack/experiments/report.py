@@ -59,7 +59,7 @@ def summary_markdown(summary: Dict[str, Any]) -> str:
 
     w("# stratotrack: reproduction of the paper's simulation section\n")
     w(f"stratotrack {summary['stratotrack_version']}; paper helix scenario (docs/model.md section 8); "
-      f"RK4 with dt = {s['dt_s']:g} s over 0-{s['t_final_s']:g} s, recorded every {s['sample_dt_s']:g} s. "
+      f"RK4 with dt = {s['dt_s']:g} s over 0-{s['t_final_s']:g} s, recorded every {s['record_dt_s']:g} s. "
       f"Position error = {s['position_error']}; attitude error = {s['attitude_error']}. "
       f"Band entry = {s['band_entry']}.\n")
 
@@ -108,8 +108,8 @@ def summary_markdown(summary: Dict[str, Any]) -> str:
     ]
     table("Control energy", rows,
           "E = int_0^T |s|^2 dt (trapezoid over the recorded samples). The paper prints "
-          f"{summary['paper']['energy_adaptive']:.4g} (adaptive) and {summary['paper']['energy_pid']:.4g} (PID). "
-          "tau is the raw controller output: the adaptive controller's tau (error coordinates), the PID's u_pid.")
+          f"{summary['paper']['energy_ii']:.4g} (ii) and {summary['paper']['energy_pid']:.4g} (PID). "
+          "tau is the raw controller output: the I&I controller's tau (error coordinates), the PID's u_pid.")
 
     rows = [("peak \\|u\\|", [_sci(cases[n]["peak"]["norm_u"]) for n in names])]
     for j in range(6):
@@ -135,27 +135,27 @@ def summary_markdown(summary: Dict[str, Any]) -> str:
     w("")
     if summary["comparison"]:
         w("## Adaptive against the converging PID\n")
-        w("| adaptive | PID | inside both bands from (adaptive / PID) | final position error (m) | final attitude error (rad) | adaptive better |")
+        w("| ii | PID | inside both bands from (ii / PID) | final position error (m) | final attitude error (rad) | ii better |")
         w("|---|---|---|---|---|---|")
         for c in summary["comparison"]:
             ta, tp = c["t_enter_band_s"]
-            w(f"| `{c['adaptive']}` | `{c['pid']}` | {_time(ta)} / {_time(tp)} | "
+            w(f"| `{c['ii']}` | `{c['pid']}` | {_time(ta)} / {_time(tp)} | "
               f"{_sci(c['final_position_error_m'][0])} / {_sci(c['final_position_error_m'][1])} | "
               f"{_sci(c['final_attitude_error_rad'][0])} / {_sci(c['final_attitude_error_rad'][1])} | "
-              f"{'yes' if c['adaptive_better'] else 'no'} |")
+              f"{'yes' if c['ii_better'] else 'no'} |")
         w("")
     else:
-        w("No PID mode converged within the horizon: no adaptive-vs-PID comparison.\n")
+        w("No PID mode converged within the horizon: no ii-vs-PID comparison.\n")
     if summary.get("ce_comparison"):
-        w("## I&I against the certainty-equivalence baseline\n")
-        w("| I&I | CE | inside both bands from (I&I / CE) | final position error (m) | final attitude error (rad) "
+        w("## ii against the certainty-equivalence baseline (ce)\n")
+        w("| ii | ce | inside both bands from (ii / ce) | final position error (m) | final attitude error (rad) "
           "| E(u) over 0-10 s | peak \\|u\\| | final max relative estimate error |")
         w("|---|---|---|---|---|---|---|---|")
         for c in summary["ce_comparison"]:
             pair = [(c[k][0], c[k][1]) for k in ("final_position_error_m", "final_attitude_error_rad", "energy_u",
                                                   "peak_norm_u", "final_max_relative_estimate_error")]
             ta, tc = c["t_enter_band_s"]
-            w(f"| `{c['adaptive']}` | `{c['ce']}` | {_time(ta)} / {_time(tc)} | "
+            w(f"| `{c['ii']}` | `{c['ce']}` | {_time(ta)} / {_time(tc)} | "
               + " | ".join(f"{_sci(a)} / {_sci(b)}" for a, b in pair) + " |")
         w("")
     return "\n".join(lines)

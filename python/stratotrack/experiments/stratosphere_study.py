@@ -41,7 +41,6 @@ DEFAULT_T_FINAL_S = 1800.0
 #: 0.01 s agree to 1e-3 m on this scenario.
 DEFAULT_DT_S = 0.02
 DEFAULT_RECORD_DT_S = 1.0
-CONTROLLER_NAMES = {"ii": "I&I", "ce": "CE", "pid": "PID"}
 
 
 def _record_every(dt_s: float, record_dt_s: float) -> int:
@@ -131,11 +130,11 @@ def markdown(summary: Dict[str, Any]) -> str:
             f = m["position_limited_fraction"]
             beta = None if m["max_abs_sideslip_rad"] is None else math.degrees(m["max_abs_sideslip_rad"])
             lines.append(
-                f"| {CONTROLLER_NAMES.get(c, c)} | {k} | {m['status'][:40]} | {_g(m['final_position_error_m'])} | "
+                f"| {c} | {k} | {m['status'][:40]} | {_g(m['final_position_error_m'])} | "
                 f"{_g(m['rms_position_error_second_half_m'])} | {_g(m['peak_position_error_m'], '.4g')} at "
                 f"{_g(m['t_peak_s'], '.0f')} | {_g(m['final_attitude_error_rad'])} | {_g(m['peak_thrust_cmd_n'])} | "
                 f"{100 * f[0]:.0f} / {100 * f[1]:.0f} % | {100 * f[4]:.0f} / {100 * f[5]:.0f} % | {_g(beta)} |")
-    lines += ["", "Gains: " + "; ".join(f"{CONTROLLER_NAMES.get(c, c)}: {case['controller']['label']}"
+    lines += ["", "Gains: " + "; ".join(f"{c}: {case['controller']['label']}"
                                         for c, case in summary["cases"].items())]
     return "\n".join(lines) + "\n"
 
@@ -151,7 +150,7 @@ def write_figures(runs: Dict[Tuple[str, str], SimulationResult], out_dir: str, d
                                 plot_ground_track)
 
     ctrls = list(dict.fromkeys(c for c, _ in runs))
-    full = {f"{CONTROLLER_NAMES.get(c, c)}": runs[(c, "limits+wind")] for c in ctrls if (c, "limits+wind") in runs}
+    full = {c: runs[(c, "limits+wind")] for c in ctrls if (c, "limits+wind") in runs}
     files = []
 
     def save(fig, name):
@@ -166,7 +165,7 @@ def write_figures(runs: Dict[Tuple[str, str], SimulationResult], out_dir: str, d
     fig, axs = plt.subplots(2, len(CONFIGURATIONS), figsize=(5.0 * len(CONFIGURATIONS), 6.5), sharex=True,
                             sharey="row", layout="constrained", squeeze=False)
     for j, k in enumerate(CONFIGURATIONS):
-        plot_error_norms({CONTROLLER_NAMES.get(c, c): runs[(c, k)] for c in ctrls if (c, k) in runs},
+        plot_error_norms({c: runs[(c, k)] for c in ctrls if (c, k) in runs},
                          ax=axs[:, j], title=k)
     save(fig, "errors.png")
     for c in ctrls:

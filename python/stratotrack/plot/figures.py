@@ -15,7 +15,7 @@ helper                             paper figure
                                    u/v/w
 :func:`plot_estimates`             Figs. 5-7: estimates thetahat + kappa (solid) against the
                                    true values (dashed)
-:func:`plot_comparison`            adaptive A vs B vs PID: error norms on log scales, |u|
+:func:`plot_comparison`            ii-A vs ii-B vs PID: error norms on log scales, |u|
 :func:`plot_actuators`             Remark 3 actuator outputs F_1, F_2, mu_1, mu_2, delta_R/E
 :func:`plot_overview`              ``res.plot()``: path, error norms, estimates, |u|
 =================================  ==========================================================
@@ -70,8 +70,8 @@ _ACT_TEX = ("$F_1$", "$F_2$", r"$\mu_1$", r"$\mu_2$", r"$\delta_R$", r"$\delta_E
 
 #: Colours and styles by case name (others cycle through matplotlib's defaults).
 _CASE_STYLE = {
-    "adaptive-A": dict(color="C0", lw=1.6),
-    "adaptive-B": dict(color="C2", lw=1.4),
+    "ii-A": dict(color="C0", lw=1.6),
+    "ii-B": dict(color="C2", lw=1.4),
     "pid-acceleration": dict(color="C3", lw=1.4),
     "pid-force": dict(color="C1", lw=1.0, ls="--"),
     "pid-actuator": dict(color="C4", lw=1.0, ls=":"),
@@ -248,11 +248,11 @@ def plot_comparison(results: Results, ax=None, time_range=None,
     """Adaptive A vs B vs PID (vs the certainty-equivalence case when run): position error norm ``|z1[3:6]|`` (m), largest attitude
     error ``max |z1[0:3]|`` (rad) and ``|u|`` on logarithmic axes, plus the cumulative
     control energy ``int_0^t |u|^2 dt`` with the paper's E at T = ``energy_t_s`` (``paper_energy``:
-    label -> value; default the paper's 4.334e9 adaptive and 4.385e9 PID). Runs that stopped
+    label -> value; default the paper's 4.334e9 ii and 4.385e9 PID). Runs that stopped
     early end with an 'x'. ``results``: a mapping name -> result or a sequence of results.
     ``ax``: 4 Axes (2 x 2) or None."""
     if paper_energy is None:
-        paper_energy = {"paper E, adaptive": 4.334e9, "paper E, PID": 4.385e9}
+        paper_energy = {"paper E, ii": 4.334e9, "paper E, PID": 4.385e9}
     items = [(n, thin(r)) for n, r in case_items(results)]
     fig, axs = new_axes(ax, 2, 2, (11, 7.5))
     panels = (
@@ -296,7 +296,7 @@ def plot_comparison(results: Results, ax=None, time_range=None,
         if time_range is not None:
             a.set_xlim(*time_range)
     axs[0].legend(loc="upper right", fontsize="small")
-    fig.suptitle("I&I adaptive controller (gain sets A, B), certainty-equivalence baseline (ce) and PID "
+    fig.suptitle("I&I adaptive controller ii (gain sets A, B), certainty-equivalence baseline (ce) and PID "
                  "(every output mode), paper helix",
                  fontsize="medium")
     return fig

@@ -2,7 +2,7 @@
 sampling of uncertain plant parameters.
 
 >>> import stratotrack as st
->>> scns = st.monte_carlo(st.paper_scenario("A"), n=100, seed=1)
+>>> scns = st.monte_carlo(st.paper_scenario("ii"), n=100, seed=1)
 >>> results = st.run_batch(scns, t_final_s=50.0, record_every=1000, progress=True)
 >>> [r.status for r in results if not r.success]      # per-run status, nothing dropped
 

@@ -1,7 +1,7 @@
 """Integrators of a run: fixed-step RK4 (the default) or the adaptive Tsitouras 5(4) pair.
 
 >>> import stratotrack as st
->>> sim = st.Simulator(st.paper_scenario("A"))
+>>> sim = st.Simulator(st.paper_scenario("ii"))
 >>> res = sim.run(t_final_s=100.0, integrator=st.Adaptive(rtol=1e-9))   # records every 0.1 s
 >>> res.step_stats                          # {'accepted': ..., 'rejected': ..., 'rhs_evals': ...}
 >>> res = sim.run(t_final_s=100.0, integrator=st.RK4(dt_s=1e-3))       # same as dt_s=1e-3

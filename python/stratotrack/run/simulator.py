@@ -31,12 +31,12 @@ class Simulator:
     """Closed-loop simulator of one scenario (the paper's helix with gain set A by default).
 
     >>> import stratotrack as st
-    >>> res = st.Simulator(st.paper_scenario("A")).run(t_final_s=10.0)
+    >>> res = st.Simulator(st.paper_scenario("ii")).run(t_final_s=10.0)
     """
 
     def __init__(self, scenario: Optional[Scenario] = None):
         if scenario is None:
-            scenario = paper_scenario("A")
+            scenario = paper_scenario("ii")
         if not isinstance(scenario, Scenario):
             raise _err("scenario", scenario, "must be a stratotrack.Scenario")
         self.scenario = scenario

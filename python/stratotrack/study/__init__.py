@@ -2,9 +2,9 @@
 and scenario and study files (TOML). See ``docs/scaling.md``.
 
 >>> import stratotrack as st
->>> plan = st.sweep(st.paper_scenario("A"), {"controller.k_p": [1.0, 3.0], "plant.mass_kg": [5.0e4, 6.0e4]})
+>>> plan = st.sweep(st.paper_scenario("ii"), {"controller.k_p": [1.0, 3.0], "plant.mass_kg": [5.0e4, 6.0e4]})
 >>> ds = plan.run(t_final_s=20.0, record_every=100)              # xarray.Dataset, dims k_p x mass
->>> ds = st.run_study(st.monte_carlo(st.paper_scenario("A"), 50, seed=1), t_final_s=20.0)
+>>> ds = st.run_study(st.monte_carlo(st.paper_scenario("ii"), 50, seed=1), t_final_s=20.0)
 >>> ds = plan.run(t_final_s=20.0, client=dask_client)            # same dataset, on a cluster
 
 ``xarray`` (and ``dask[distributed]`` for ``client=``) come with ``pip install "stratotrack[scale]"``.

@@ -12,7 +12,8 @@ trapezoidal rule over the recorded samples, ``sqrt(int e^2 dt / T)``; the band-e
 the first recorded time after which the error stays inside the band until the end (NaN if the
 last sample is outside, or the run failed). Energy ``E = int_0^T |u|^2 dt`` over
 ``T = min(energy_t_s, t_end)``, as :meth:`SimulationResult.energy`. With physical actuators,
-the fraction of steps each channel spent at its position limit and rate-limited.
+the fraction of steps each channel spent at its position limit and rate-limited. Units are
+suffixed to the names in lower case (``_m``, ``_rad``, ``_s``, ``_n`` for newtons).
 """
 
 from __future__ import annotations
@@ -166,8 +167,13 @@ for _m in (
     Metric("rms_attitude_error_rad", _rms(attitude_error), "rad", "time-RMS of max |z1[0:3]| over the run"),
     Metric("energy_u", _energy, "N^2 s", "int_0^T |u|^2 dt, T = min(energy_t_s, t_end)", ("t", "u")),
     Metric("peak_u", _peak_u, "N", "max over samples of |u|_2", ("t", "u")),
-    Metric("peak_thrust_1_N", _peak_thrust(0), "N", "max |F_1| (Remark 3 actuators)", ("t", "u")),
-    Metric("peak_thrust_2_N", _peak_thrust(1), "N", "max |F_2| (Remark 3 actuators)", ("t", "u")),
+    Metric("peak_thrust_1_n", _peak_thrust(0), "N", "max |F_1| (Remark 3 actuators)", ("t", "u")),
+    Metric("peak_thrust_2_n", _peak_thrust(1), "N", "max |F_2| (Remark 3 actuators)", ("t", "u")),
+    # the former names (units are suffixed in lower case everywhere: _n, _m, _s), for one release
+    Metric("peak_thrust_1_N", _peak_thrust(0), "N", "deprecated: the same as peak_thrust_1_n (removed in the next "
+           "release)", ("t", "u")),
+    Metric("peak_thrust_2_N", _peak_thrust(1), "N", "deprecated: the same as peak_thrust_2_n (removed in the next "
+           "release)", ("t", "u")),
     # Physical actuators (docs/model.md section 10): the run's counts of steps that started with
     # a channel at its position limit / rate-limited, next to the number of steps. They appear
     # for results that carry those counts (attributes named as in the core's record).
