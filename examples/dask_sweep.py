@@ -22,7 +22,7 @@ T_FINAL_S = float(os.environ.get("STRATOTRACK_EXAMPLE_T_FINAL", "100"))
 OUT = pathlib.Path(os.environ.get("STRATOTRACK_EXAMPLE_OUT") or tempfile.mkdtemp(prefix="stratotrack-"))
 OUT.mkdir(parents=True, exist_ok=True)
 
-base = st.paper_scenario("A")
+base = st.paper_scenario("ii")
 plan = st.sweep(base, {"controller.k_p": [1.0, 2.0, 3.0], "plant.mass_kg": [5.0e4, 5.6e4, 6.2e4]})
 print(f"{len(plan)} runs on the grid {plan.shape}")
 

@@ -22,7 +22,7 @@ N_RUNS = int(os.environ.get("STRATOTRACK_EXAMPLE_RUNS", "50"))
 OUT = pathlib.Path(os.environ.get("STRATOTRACK_EXAMPLE_OUT") or tempfile.mkdtemp(prefix="stratotrack-"))
 OUT.mkdir(parents=True, exist_ok=True)
 
-base = st.paper_scenario("A")
+base = st.paper_scenario("ii")
 print(f"relative standard deviations of the draw: {st.DEFAULT_SPREAD}")
 scenarios = st.monte_carlo(base, n=N_RUNS, seed=1)  # reproducible: the same seed, the same plants
 results = st.run_batch(scenarios, t_final_s=T_FINAL_S, record_every=1000)  # a failed run is a status

@@ -24,7 +24,7 @@ T_FINAL_S = float(os.environ.get("STRATOTRACK_EXAMPLE_T_FINAL", "320"))
 OUT = pathlib.Path(os.environ.get("STRATOTRACK_EXAMPLE_OUT") or tempfile.mkdtemp(prefix="stratotrack-"))
 OUT.mkdir(parents=True, exist_ok=True)
 
-base = st.paper_scenario("A")
+base = st.paper_scenario("ii")
 
 # zeta_c(t) = offset + velocity t + sum_k a_k sin(w_k t + ph_k) e_axis_k (m, NED): 400 m north-south,
 # 200 m east-west at twice the rate (one loop in 314 s), at 20 km altitude (z is down)

@@ -22,7 +22,7 @@ T_FINAL_S = float(os.environ.get("STRATOTRACK_EXAMPLE_T_FINAL", "100"))
 OUT = pathlib.Path(os.environ.get("STRATOTRACK_EXAMPLE_OUT") or tempfile.mkdtemp(prefix="stratotrack-"))
 OUT.mkdir(parents=True, exist_ok=True)
 
-scenario = st.paper_scenario("A")  # k_p = 3, k_d = 3, k_z = 10, delta = 100; "B", "pid", "ce"
+scenario = st.paper_scenario("ii")  # gain set A: k_p = 3, k_d = 3, k_z = 10, delta = 100; gains="B", or "pid", "ce"
 result = st.Simulator(scenario).run(t_final_s=T_FINAL_S, dt_s=1e-3, record_every=100)
 
 summary = result.summary()

@@ -43,7 +43,7 @@ def test_every_example_is_tested():
 
 def test_paper_replay(tmp_path):
     out = _run("paper_replay.py", tmp_path)
-    assert "adaptive-A: ok" in out
+    assert "ii-A: ok" in out
     _image(tmp_path / "paper_A.png")
     rows = _rows(tmp_path / "paper_A.csv")
     assert len(rows) == round(T_FINAL_S / 0.1) + 1  # dt 1e-3 s, every 100 steps, and t = 0
