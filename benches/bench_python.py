@@ -82,7 +82,7 @@ def main() -> None:
     fig["numpy_us_per_step"] = t_np / steps_np * 1e6
 
     # Rust core: 100 s, timed inside Rust.
-    sim = st.Simulator(st.paper_scenario("A"))
+    sim = st.Simulator(st.paper_scenario("ii"))
     t_final = 20.0 if args.quick else 100.0
     t_rs = sim._core.time_run(t_final, dt, 1000, rep)
     steps_rs = round(t_final / dt)
@@ -126,8 +126,8 @@ def main() -> None:
     # alternate, best of 3 each, so that a drift of the VM's speed hits both alike.
     horizon = 5.0 if args.quick else 20.0
     n_runs = 16 if args.quick else 32
-    for label, scns in (("paper", [st.paper_scenario("A")] * n_runs),
-                        ("monte_carlo", st.monte_carlo(st.paper_scenario("A"), n=n_runs, seed=0))):
+    for label, scns in (("paper", [st.paper_scenario("ii")] * n_runs),
+                        ("monte_carlo", st.monte_carlo(st.paper_scenario("ii"), n=n_runs, seed=0))):
         t1 = tn = float("inf")
         for _ in range(max(1, rep // 2) + 1):
             t1 = min(t1, best_of(lambda: st.run_batch(scns, t_final_s=horizon, record_every=1000, threads=1), 1))

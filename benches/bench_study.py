@@ -66,7 +66,7 @@ def main() -> None:
         dask.config.set({"distributed.worker.profile.enabled": False})
 
     load0 = ", ".join(f"{x:.1f}" for x in os.getloadavg())
-    scns = st.monte_carlo(st.paper_scenario("A"), a.runs, seed=1)
+    scns = st.monte_carlo(st.paper_scenario("ii"), a.runs, seed=1)
     kw = dict(t_final_s=a.t_final, dt_s=a.dt, record_every=a.record_every)
     t0 = time.perf_counter()
     cluster = distributed.LocalCluster(n_workers=a.workers, threads_per_worker=1, processes=True,

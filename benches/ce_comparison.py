@@ -30,10 +30,10 @@ from typing import Dict, List
 import numpy as np
 
 import stratotrack as st
-from stratotrack.paper import band_entry_time
+from stratotrack.experiments.paper import band_entry_time
 
 CASES = {
-    "I&I A": lambda: st.paper_scenario("A"),
+    "I&I A": lambda: st.paper_scenario("ii"),
     "CE (tuned)": lambda: st.paper_scenario("ce"),
     # the diagonal K of docs/model.md section 13 at its protocol point without the roll constraint
     "CE (diagonal K)": lambda: dataclasses.replace(
@@ -117,9 +117,9 @@ def figures(runs: Dict[str, st.SimulationResult], img: str) -> None:
     import matplotlib.pyplot as plt
 
     os.makedirs(img, exist_ok=True)
-    from stratotrack.plotting import plot_comparison
+    from stratotrack.plot.figures import plot_comparison
 
-    fig = plot_comparison({"adaptive-A": runs["I&I A"], "ce": runs["CE (tuned)"],
+    fig = plot_comparison({"ii-A": runs["I&I A"], "ce": runs["CE (tuned)"],
                            "ce-diagonal": runs["CE (diagonal K)"], "pid-acceleration": runs["PID (acceleration)"]})
     fig.savefig(os.path.join(img, "comparison_ce.png"), dpi=100)
     plt.close(fig)

@@ -40,7 +40,7 @@ from typing import Dict, List, Optional
 import numpy as np
 
 import stratotrack as st
-from stratotrack.paper import ATTITUDE_BAND_RAD, POSITION_BAND_M, band_entry_time
+from stratotrack.experiments.paper import ATTITUDE_BAND_RAD, POSITION_BAND_M, band_entry_time
 
 LAMBDAS_PER_S = (1.0, 1.5, 2.0, 2.5, 3.0, 4.0)
 K_S_PER_S = (1.0, 1.5, 2.0, 3.0, 4.0, 6.0)
@@ -83,7 +83,7 @@ def metrics(res: st.SimulationResult) -> Dict[str, object]:
 
 
 def sweep(threads: Optional[int] = None, damping: str = "inertial") -> Dict[str, object]:
-    ia = st.run_batch([st.paper_scenario("A")], T_FINAL_S, DT_S, RECORD_EVERY, threads=threads)[0]
+    ia = st.run_batch([st.paper_scenario("ii")], T_FINAL_S, DT_S, RECORD_EVERY, threads=threads)[0]
     t_a = band_entry_both(ia)
     assert t_a is not None, "I&I gain set A must enter the band"
     base = st.paper_scenario("ce")
@@ -119,7 +119,7 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--csv", help="write the whole grid to this CSV file")
     ap.add_argument("--threads", type=int, default=None)
-    ap.add_argument("--damping", choices=st.scenario.CE_DAMPINGS, default="inertial")
+    ap.add_argument("--damping", choices=st.controllers.CE_DAMPINGS, default="inertial")
     args = ap.parse_args()
     out = sweep(args.threads, args.damping)
     rows = out["rows"]

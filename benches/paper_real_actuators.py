@@ -22,19 +22,19 @@ from typing import Any, Dict
 import numpy as np
 
 import stratotrack as st
-from stratotrack.paper import band_entry_time
+from stratotrack.experiments.paper import band_entry_time
 
 DT_S = 1e-3
 RECORD_EVERY = 100
-CASES = {"A": ("A", "acceleration"), "B": ("B", "acceleration"), "ce": ("ce", "acceleration"),
-         "pid": ("pid", "acceleration")}
+#: case -> (controller kind, I&I gain set); the PID in its acceleration mode
+CASES = {"A": ("ii", "A"), "B": ("ii", "B"), "ce": ("ce", "A"), "pid": ("pid", "A")}
 
 
 def scenarios() -> Dict[tuple, st.Scenario]:
     strato = st.stratosphere_scenario("ii")
     out = {}
-    for name, (c, mode) in CASES.items():
-        base = st.paper_scenario(c, pid_mode=mode)
+    for name, (c, gains) in CASES.items():
+        base = st.paper_scenario(c, pid_mode="acceleration", gains=gains)
         out[(name, "ideal")] = base
         out[(name, "limits")] = dataclasses.replace(base, actuators=strato.actuators, name=f"{base.name}-limits")
         out[(name, "limits+wind")] = dataclasses.replace(base, actuators=strato.actuators, wind=strato.wind,

@@ -24,7 +24,7 @@ import sys
 import numpy as np
 
 import stratotrack as st
-from stratotrack.paper import band_entry_time
+from stratotrack.experiments.paper import band_entry_time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from stratosphere_tuning import DT_S, RECORD_EVERY, T_FINAL_S, WINDOW_S, mc_scenarios, metrics  # noqa: E402
