@@ -145,7 +145,7 @@ impl Scenario {
     /// 3 m/s west wind with 2 m/s per km of shear and Dryden turbulence (sigma 0.9 m/s, seed
     /// `seed`), the hull along the air-relative path (attitude mode `Air`), starting 100 m
     /// outside the path, heading 20 deg away from the centre, at 6 m/s airspeed. Gains tuned
-    /// for it by a batch sweep: `STRATOSPHERE_GAINS` in `python/stratotrack/stratosphere.py`
+    /// for it by a batch sweep: `STRATOSPHERE_GAINS` in `python/stratotrack/config/presets.py`
     /// (docs/realism.md, "Gains for the stratosphere scenario").
     pub fn stratosphere(controller: ControllerConfig, seed: u64) -> Result<Self, SimError> {
         use crate::actuation::{ActuatorConfig, ChannelDynamics};

@@ -1,4 +1,4 @@
-//! The adaptive Tsitouras 5(4) integrator on the closed loop (rust/simulator/adaptive_run.rs):
+//! The adaptive Tsitouras 5(4) integrator on the closed loop (rust/integrator/tsit5_driver.rs):
 //! convergence order on the known-parameter run (docs/model.md section 9.4), agreement with fine RK4 on the
 //! paper scenario (gain sets A and B), the PID modes' behaviour (including divergence times),
 //! determinism (reruns, threads, batch vs single), configuration errors and cancellation.

@@ -1,5 +1,5 @@
 //! The adaptive integrator's step loop is compiled for the baseline instruction set and for
-//! AVX2 like the RK4 loop (rust/simulator/adaptive_run.rs): both builds must give
+//! AVX2 like the RK4 loop (rust/integrator/tsit5_driver.rs): both builds must give
 //! bit-identical records and step counts. Its own test process because `set_baseline_only`
 //! is process-wide.
 

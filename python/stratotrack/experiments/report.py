@@ -1,5 +1,5 @@
 """Text outputs of the paper reproduction: the ``summary.md`` table and ``summary.json``
-(the summary dict itself is computed by :func:`stratotrack.paper.summarize`)."""
+(the summary dict itself is computed by :func:`stratotrack.experiments.paper.summarize`)."""
 
 from __future__ import annotations
 

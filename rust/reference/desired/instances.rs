@@ -1,5 +1,5 @@
 //! Tests of the reference's instances: `eval_x` and `eval_x2` in both instruction-set builds
-//! (instances of the one lane-generic formula, `desired_lanes.rs`) against each other, bit for
+//! (instances of the one lane-generic formula, `desired/lanes.rs`) against each other, bit for
 //! bit and error for error, and against an independent dense formulation on the jets of
 //! [`super::super::jet`] (the Frenet frame and the Euler angles as jets), to round-off.
 

@@ -20,7 +20,7 @@
 //! `Rdot_c = d/dt R(gamma_c(t))`. `gamma_c(t)` is evaluated on second-order jets of `zd, zdd`
 //! and their derivatives, written out so that the three atan2 share their sums, so
 //! `gammadot_c`, `gammaddot_c` and everything derived from them are exact (no finite
-//! differences). The formula is written once (`desired_lanes.rs`), generic over lanes:
+//! differences). The formula is written once (`lanes.rs`), generic over lanes:
 //! [`ReferenceGenerator::eval_x`] is its one-time instance (the three atan2 on four lanes),
 //! [`ReferenceGenerator::eval_x2`] its two-time instance (the two new stages of an RK4 step,
 //! on two SIMD lanes, bit-identical to two `eval_x` calls).
@@ -198,7 +198,7 @@ impl ReferenceGenerator {
     }
 
     /// `(eval_x(t_a_s, psi_hint_rad)?, eval_x(t_b_s, psi_hint_rad)?)`, bit for bit and error
-    /// for error, evaluated on two lanes (cheaper than two calls; in `desired_lanes.rs`).
+    /// for error, evaluated on two lanes (cheaper than two calls; in `lanes.rs`).
     pub fn eval_x2(
         &self,
         t_a_s: f64,
