@@ -15,8 +15,6 @@ __all__ = [
     "set_baseline_only",
     "theta_of",
     "__version__",
-    "ADAPTIVE_STATES",
-    "PID_STATES",
     "check_actuators",
     "dryden_sinusoids",
     "wind_eval",
@@ -27,8 +25,6 @@ __all__ = [
 ]
 
 __version__: str
-ADAPTIVE_STATES: int
-PID_STATES: int
 
 _Arrays = Dict[str, npt.NDArray[np.float64]]
 

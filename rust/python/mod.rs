@@ -31,8 +31,6 @@ mod _core {
     #[pymodule_init]
     fn init(m: &Bound<'_, PyModule>) -> PyResult<()> {
         m.add("__version__", env!("CARGO_PKG_VERSION"))?;
-        m.add("ADAPTIVE_STATES", crate::simulator::ADAPTIVE_N)?;
-        m.add("PID_STATES", crate::simulator::PID_N)?;
         super::cancel::install_sigint_handler();
         Ok(())
     }
