@@ -6,9 +6,9 @@
 //! derivative and returns a [`Command`] for the actuation. Its states sit in the closed loop's
 //! state vector right after the twelve plant states ([`crate::simulator::layout`]).
 //!
-//! Adding a controller: a new file in `control/` with a type implementing [`Controller`], a
-//! variant of [`crate::scenario::ControllerConfig`], and one line in the simulator's dispatch
-//! (`rust/simulator/mod.rs`). Nothing in the step loop changes.
+//! Adding a controller: a new file in `control/` with a type implementing [`Controller`], its
+//! export in `control/mod.rs`, a variant of [`crate::scenario::ControllerConfig`], and one line
+//! in the registry (`rust/simulator/registry.rs`). Nothing in the step loop changes.
 
 use std::fmt::Debug;
 
