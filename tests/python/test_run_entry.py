@@ -8,7 +8,7 @@ import stratotrack as st
 from stratotrack import _core
 from stratotrack.results.result import SimulationResult
 
-PAPER = st.paper_scenario("A")
+PAPER = st.paper_scenario("ii")
 INTEGRATORS = [None, st.RK4(dt_s=1e-3), st.Adaptive(rtol=1e-8)]
 IDS = ["default", "rk4", "adaptive"]
 

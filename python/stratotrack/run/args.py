@@ -18,7 +18,7 @@ from typing import Any, Dict, Optional, Sequence, Tuple
 
 import numpy as np
 
-from ..config.checks import _err, _real
+from ..config.checks import finite_real as _real, invalid as _err
 from ..results.result import BYTES_PER_SAMPLE
 from .integrators import RK4, Integrator, check_integrator
 

@@ -17,7 +17,7 @@ from typing import Any, Callable, List, Optional, Sequence, Tuple
 import numpy as np
 
 from .. import _core
-from ..config.checks import _err
+from ..config.checks import invalid as _err
 from ..config.scenario import Scenario
 from ..results.result import SimulationResult
 from .args import RunPlan

@@ -5,7 +5,7 @@ diffrax's ``ConstantStepSize`` is); both kinds run through the core's one entry 
 (``_core.run``, see :mod:`stratotrack.run.execute`) with the dict of their ``to_config``.
 
 >>> import stratotrack as st
->>> sim = st.Simulator(st.paper_scenario("A"))
+>>> sim = st.Simulator(st.paper_scenario("ii"))
 >>> res = sim.run(t_final_s=100.0, integrator=st.Adaptive(rtol=1e-9))   # records every 0.1 s
 >>> res.step_stats                          # {'accepted': ..., 'rejected': ..., 'rhs_evals': ...}
 >>> res = sim.run(t_final_s=100.0, integrator=st.RK4(dt_s=1e-3))       # same as dt_s=1e-3
@@ -26,7 +26,7 @@ from typing import TYPE_CHECKING, Any, ClassVar, Dict, List, Optional, Sequence,
 import numpy as np
 
 from .. import _core
-from ..config.checks import _err, _real
+from ..config.checks import finite_real as _real, invalid as _err
 
 if TYPE_CHECKING:  # pragma: no cover
     from .simulator import Simulator

@@ -14,8 +14,9 @@ from typing import Callable, Optional, Union
 import numpy as np
 
 from . import batch
-from ..config.checks import _err
-from ..config.scenario import Scenario, paper_scenario
+from ..config.checks import invalid as _err
+from ..config.presets import paper_scenario
+from ..config.scenario import Scenario
 from ..results.result import SimulationResult
 from .args import DEFAULT_DT_S, check_run_args, plan_run
 from .execute import run_one
@@ -30,12 +31,12 @@ class Simulator:
     """Closed-loop simulator of one scenario (the paper's helix with gain set A by default).
 
     >>> import stratotrack as st
-    >>> res = st.Simulator(st.paper_scenario("A")).run(t_final_s=10.0)
+    >>> res = st.Simulator(st.paper_scenario("ii")).run(t_final_s=10.0)
     """
 
     def __init__(self, scenario: Optional[Scenario] = None):
         if scenario is None:
-            scenario = paper_scenario("A")
+            scenario = paper_scenario("ii")
         if not isinstance(scenario, Scenario):
             raise _err("scenario", scenario, "must be a stratotrack.Scenario")
         self.scenario = scenario
@@ -77,6 +78,3 @@ class Simulator:
     def __repr__(self) -> str:
         return f"<stratotrack.Simulator {self.scenario.name!r}, {self.n_states} states>"
 
-
-# Former name, kept for code that imported it from here.
-_check_run_args = check_run_args

@@ -1,4 +1,7 @@
-"""The "stratosphere" scenario (docs/model.md section 14): a task a real airship could fly.
+"""The preset scenarios: the paper's helix (:func:`paper_scenario`, docs/model.md section 8) and
+the "stratosphere" scenario (:func:`stratosphere_scenario`, docs/model.md section 14).
+
+The stratosphere scenario is a task a real airship could fly:
 
 Table 1 with ``x_g = 0`` (trimmed: with 5 m the centre-of-gravity couple alone needs 2.7e6 N m
 of pitch moment at level attitude), a level circle of 3 km radius at 20 km altitude flown at
@@ -16,12 +19,55 @@ from __future__ import annotations
 import math
 from typing import Dict
 
-from .checks import _err
+from .checks import invalid, warn_renamed
 from .controllers import AdaptiveGains, CEGains, ControllerGains, PidGains
 from .realism import Actuators, Dryden, Wind
-from .scenario import AirshipParams, Helix, InitialState, Scenario
+from .scenario import AirshipParams, InitialState, Scenario
+from .trajectories import Helix
 
-__all__ = ["stratosphere_scenario", "STRATOSPHERE_GAINS"]
+__all__ = ["paper_scenario", "PAPER_II_GAINS", "stratosphere_scenario", "STRATOSPHERE_GAINS"]
+
+
+#: The paper's gain sets of the I&I controller (docs/model.md section 8).
+PAPER_II_GAINS: Dict[str, AdaptiveGains] = {
+    "A": AdaptiveGains(3.0, 3.0, 10.0, 100.0),  # Figs. 2-7
+    "B": AdaptiveGains(1.0, 1.0, 3.0, 10.0),  # Figs. 8-9
+}
+
+
+def paper_scenario(controller: str = "ii", pid_mode: str = "acceleration", gains: str = "A") -> Scenario:
+    """The paper's helix scenario (docs/model.md section 8) with the controller of kind
+    ``controller``:
+
+    * ``"ii"``: the I&I adaptive controller with the paper's gain set ``gains``, ``"A"``
+      (k_p = 3, k_d = 3, k_z = 10, delta = 100; Figs. 2-7) or ``"B"`` (k_p = 1, k_d = 1, k_z = 3,
+      delta = 10; Figs. 8-9); the scenario is named ``"ii-A"`` / ``"ii-B"``;
+    * ``"pid"`` (Figs. 10-11) with ``pid_mode`` one of ``"actuator"``, ``"force"``,
+      ``"acceleration"`` (default); named ``"pid-<mode>"``;
+    * ``"ce"``: the certainty-equivalence baseline of docs/model.md section 13 with the tuned
+      :class:`CEGains`; named ``"ce"``.
+
+    ``paper_scenario("ii", gains="B")``; ``paper_scenario("pid", "force")``. The former spellings
+    ``paper_scenario("A")`` / ``("B")`` (the I&I controller with that gain set) still work for one
+    release, with a DeprecationWarning.
+    """
+    key = str(controller)
+    if key.upper() in PAPER_II_GAINS:
+        warn_renamed(f"paper_scenario({controller!r})", f"paper_scenario(\"ii\", gains={key.upper()!r})")
+        key, gains = "ii", key.upper()
+    presets = {
+        "ii": lambda: (PAPER_II_GAINS.get(gains) if isinstance(gains, str) else None, f"ii-{gains}"),
+        "pid": lambda: (PidGains(mode=pid_mode), f"pid-{pid_mode}"),
+        "ce": lambda: (CEGains(), "ce"),
+    }
+    preset = presets.get(key.lower())
+    if preset is None:
+        raise invalid("controller", controller, 'must be "ii", "pid" or "ce"')
+    ctrl, name = preset()
+    if ctrl is None:
+        raise invalid("gains", gains, f"must be one of {sorted(PAPER_II_GAINS)} (the paper's gain sets)")
+    return Scenario(controller=ctrl, name=name)
+
 
 RADIUS_M = 3000.0
 SPEED_M_S = 8.0
@@ -48,7 +94,7 @@ def stratosphere_scenario(controller: str = "ii", seed: int = 0, wind: bool = Tr
     :data:`STRATOSPHERE_GAINS`) and the turbulence seed ``seed``. ``wind=False`` / ``actuators=False``
     give still air / ideal actuators on the same path (for comparisons)."""
     if controller not in STRATOSPHERE_GAINS:
-        raise _err("controller", controller, f"must be one of {tuple(STRATOSPHERE_GAINS)}")
+        raise invalid("controller", controller, f"must be one of {tuple(STRATOSPHERE_GAINS)}")
     plant = AirshipParams(x_g_m=0.0)
     mean = (0.0, 3.0, 0.0)
     surface = dict(lag_s=0.5, rate=math.radians(10.0))
