@@ -21,9 +21,12 @@ from ..config.scenario import Scenario
 from ..config.codec import config_error, convert
 from ..config.paths import flatten, resolve, set_paths
 
-__all__ = ["StudyPlan", "sweep", "runs", "check_axes"]
+__all__ = ["StudyPlan", "sweep", "runs", "check_axes", "MAX_STUDY_RUNS"]
 
 _SCALARS = (bool, int, float, str)
+#: Most grid points one :func:`sweep` builds: each is a validated Scenario held in memory
+#: (about 5 kB and 0.4 ms to build), the same cap as :data:`stratotrack.MAX_MONTE_CARLO_N`.
+MAX_STUDY_RUNS = 100_000
 
 
 @dataclass
@@ -48,6 +51,13 @@ class StudyPlan:
     def __len__(self) -> int:
         return len(self.scenarios)
 
+    def __repr__(self) -> str:
+        n_bad = sum(1 for s in self.scenarios if not isinstance(s, Scenario))
+        dims = ", ".join(f"{d}: {n}" for d, n in zip(self.dim_names, self.shape))
+        extra = f", coords={list(self.coords)}" if self.coords else ""
+        bad = f", {n_bad} invalid" if n_bad else ""
+        return f"StudyPlan(base={self.base.name!r}, {len(self.scenarios)} runs{bad}, dims={{{dims}}}{extra})"
+
     def run(self, **kwargs):
         """Run the study: :func:`stratotrack.run_study` with this plan."""
         from .runner import run_study
@@ -59,7 +69,8 @@ def sweep(base: Scenario, axes: Mapping[str, Sequence[Any]]) -> StudyPlan:
     """The cartesian grid of ``base`` over ``axes`` (``{"controller.k_p": [1, 2, 3],
     "plant.mass_kg": [...]}``; the first path varies slowest). Paths are validated against the
     dataclasses' fields and every value against the field's type
-    (:class:`ConfigurationError` naming the path and the value otherwise)."""
+    (:class:`ConfigurationError` naming the path and the value otherwise). The grid has at most
+    :data:`MAX_STUDY_RUNS` points (checked before any scenario is built)."""
     leaves, dims = check_axes(base, axes)
     scenarios: List[Union[Scenario, ConfigurationError]] = []
     for point in itertools.product(*dims.values()):
@@ -99,6 +110,12 @@ def check_axes(base: Scenario, axes: Mapping[str, Sequence[Any]]):
             raise config_error(f"sweep[{path!r}]", values, "has repeated values")
         leaves.append(segs)
         dims[path] = conv
+    size = math.prod(len(v) for v in dims.values())
+    if size > MAX_STUDY_RUNS:
+        shape = " x ".join(str(len(v)) for v in dims.values())
+        raise config_error("axes", f"{shape} grid", f"gives {size} runs, over the limit of {MAX_STUDY_RUNS} (each "
+                                                    "is a validated Scenario held in memory); split the sweep "
+                                                    "into several studies")
     return leaves, dims
 
 
@@ -112,10 +129,15 @@ def runs(scenarios: Sequence[Scenario], coords: Optional[Sequence[str]] = None,
             raise config_error(f"scenarios[{i}]", s, "must be a stratotrack.Scenario")
     if not scenarios and base is None:
         raise config_error("scenarios", scenarios, "must not be empty (or give base)")
+    if len(scenarios) > MAX_STUDY_RUNS:
+        raise config_error("scenarios", f"{len(scenarios)} scenarios", f"over the limit of {MAX_STUDY_RUNS} runs "
+                                                                      "of one study; split it")
     flat = [flatten(s) for s in scenarios]
     if coords is None:
-        keys = list(flat[0]) if flat else []
-        coords = [k for k in keys if k != "name" and any(f.get(k) != flat[0][k] for f in flat[1:])]
+        # the scalar fields every scenario has (scenarios of different kinds, a helix and a
+        # line say, have different fields) whose value differs between them
+        keys = [k for k in (flat[0] if flat else {}) if all(k in f for f in flat[1:])]
+        coords = [k for k in keys if k != "name" and any(f[k] != flat[0][k] for f in flat[1:])]
     else:
         for c in coords:
             resolve(scenarios[0] if scenarios else base, c)

@@ -13,6 +13,13 @@ scheduler holds little data however long the study. Every run is
 deterministic and independent of the others, so the dataset is the same bit for bit whatever
 the executor, the chunk size or the number of threads (``wall_time_s`` aside, a measurement).
 A run that fails is a status in the dataset, never an exception of the study.
+
+Ctrl-C (or an exception of the ``progress`` callback) stops the study; the exception re-raised
+carries ``.partial``: the dataset of every run that had finished (runs not run, or stopped
+mid-way, have the status ``KeyboardInterrupt``, or the class of the exception). A ``client``
+is checked first (a closed client is an error naming it; a cluster with no worker is waited
+for at most :data:`WORKER_TIMEOUT_S`), and the traces a study gathers are checked against
+:data:`MAX_TRACE_SAMPLES` and the machine's available memory before anything runs.
 """
 
 from __future__ import annotations
@@ -28,35 +35,109 @@ import numpy as np
 from ..errors import ConfigurationError
 from ..results.result import STATE_LABELS, U_LABELS
 from ..config.scenario import Scenario
+from ..run.args import available_memory_bytes
 from ..run.simulator import DEFAULT_DT_S, _check_run_args
 from .metrics import STATUS_OK, MetricSettings, extract, registered_metrics
 from .plan import StudyPlan, runs
 
-__all__ = ["run_study", "split_traces", "DEFAULT_CHUNK_SIZE", "TRACE_SIGNALS"]
+__all__ = ["run_study", "split_traces", "DEFAULT_CHUNK_SIZE", "TRACE_SIGNALS", "WORKER_TIMEOUT_S",
+           "MAX_TRACE_SAMPLES"]
 
 #: Runs per Dask task (see docs/scaling.md for the trade-off).
 DEFAULT_CHUNK_SIZE = 8
 #: Signals kept in the thinned traces: name -> (labels dimension, labels).
 TRACE_SIGNALS = {"x": ("state", STATE_LABELS), "z1": ("state", STATE_LABELS), "u": ("u_channel", U_LABELS)}
 
+#: Seconds a study waits for a first worker on a cluster that has none.
+WORKER_TIMEOUT_S = 60.0
+#: Most trace samples (one time step of one run: t, x, z1, u) a study gathers in memory.
+MAX_TRACE_SAMPLES = 100_000_000
+#: Bytes of one gathered trace sample (t, x 6, z1 6, u 6 float64) held twice (the per-run rows
+#: and the dataset's arrays).
+_TRACE_BYTES = 2 * 8 * (1 + 3 * 6)
+
 Progress = Union[bool, Callable[[int, int], None], None]
+
+
+def _is_interrupted(res: Any) -> bool:
+    return isinstance(getattr(res, "error", None), KeyboardInterrupt)
+
+
+def _row(res: Any, settings: MetricSettings, traces_every: Optional[int]) -> Dict[str, Any]:
+    row = extract(res, settings)
+    if traces_every:
+        row["trace_t"] = res.t[::traces_every].copy()
+        for name in TRACE_SIGNALS:
+            row[f"trace_{name}"] = getattr(res, name)[::traces_every].copy()
+    return row
 
 
 def _run_chunk(scenarios: Sequence[Any], t_final_s: float, dt_s: float, record_every: int,
                threads: Optional[int], settings: MetricSettings, traces_every: Optional[int]) -> List[Dict[str, Any]]:
     """One batch: the metrics (and thinned traces) of each run, in order. Never raises for a
-    failing run."""
+    failing run. When the batch is stopped (Ctrl-C), the exception carries ``.rows``: the rows
+    of the runs that had finished, ``None`` for the others."""
     from ..run.batch import run_batch
 
-    out = []
-    for res in run_batch(list(scenarios), t_final_s, dt_s, record_every, threads=threads):
-        row = extract(res, settings)
-        if traces_every:
-            row["trace_t"] = res.t[::traces_every].copy()
-            for name in TRACE_SIGNALS:
-                row[f"trace_{name}"] = getattr(res, name)[::traces_every].copy()
-        out.append(row)
-    return out
+    try:
+        results = run_batch(list(scenarios), t_final_s, dt_s, record_every, threads=threads)
+    except BaseException as e:
+        partial = getattr(e, "partial", None)
+        if isinstance(partial, list):
+            try:
+                e.rows = [None if _is_interrupted(r) else _row(r, settings, traces_every)  # type: ignore[attr-defined]
+                          for r in partial]
+            except Exception:  # keep the original exception whatever happens
+                pass
+        raise
+    return [_row(res, settings, traces_every) for res in results]
+
+
+def _check_client(client) -> int:
+    """The number of worker threads of ``client``; waits up to :data:`WORKER_TIMEOUT_S` for a
+    first worker. A closed client, or no worker in time, is an error naming the problem."""
+    if not callable(getattr(client, "submit", None)):
+        raise ConfigurationError(f"invalid client = {client!r}: must be a dask.distributed.Client (or None)")
+    status = getattr(client, "status", "running")
+    if status in ("closing", "closed"):
+        e = ConfigurationError(f"invalid client = {client!r}: the Dask client is {status}; "
+                               "create a new Client (or reconnect it) before running the study")
+        e.param, e.value, e.reason = "client", repr(client), f"the Dask client is {status}"
+        raise e
+    try:
+        nthreads = sum(client.nthreads().values())
+        if nthreads == 0:
+            client.wait_for_workers(1, timeout=WORKER_TIMEOUT_S)
+            nthreads = sum(client.nthreads().values())
+    except (TimeoutError, OSError) as err:
+        raise TimeoutError(f"the Dask cluster of {client!r} has no worker: none joined within "
+                           f"{WORKER_TIMEOUT_S:g} s (start workers, e.g. dask worker <scheduler address>, "
+                           "or run without client)") from err
+    if nthreads == 0:
+        raise TimeoutError(f"the Dask cluster of {client!r} has no worker thread (start workers, or run "
+                           "without client)")
+    return nthreads
+
+
+def _check_traces(n_runs: int, t_final_s: float, dt_s: float, record_every: int, traces_every: int) -> None:
+    """Refuse traces that would not fit: the whole study's gathered trace samples."""
+    per_run = (int(round(t_final_s / dt_s)) // record_every + 1 + traces_every - 1) // traces_every
+    samples = n_runs * per_run
+    what = f"{n_runs} runs x {per_run} samples = {samples} trace samples"
+    if samples > MAX_TRACE_SAMPLES:
+        e = ConfigurationError(f"invalid traces_every = {traces_every}: the study would gather {what}, over the "
+                               f"limit of {MAX_TRACE_SAMPLES}; keep fewer samples (a larger traces_every or "
+                               "record_every) or split the study")
+        e.param, e.value, e.reason = "traces_every", str(traces_every), "too many trace samples"
+        raise e
+    need = samples * _TRACE_BYTES
+    avail = available_memory_bytes()
+    if avail is not None and need > avail:
+        e = ConfigurationError(f"invalid traces_every = {traces_every}: the study would gather {what} "
+                               f"({need / 1e9:.3g} GB), more than the memory available now "
+                               f"({avail / 1e9:.3g} GB); keep fewer samples or split the study")
+        e.param, e.value, e.reason = "traces_every", str(traces_every), "not enough memory for the traces"
+        raise e
 
 
 def _progress(progress: Progress, label: str):
@@ -102,35 +183,80 @@ def run_study(plan: Union[StudyPlan, Sequence[Scenario]], t_final_s: float = 100
         traces_every = _positive_int("traces_every", traces_every)
     if threads is not None:
         threads = _positive_int("threads", threads)
-    if client is not None and not callable(getattr(client, "submit", None)):
-        raise ConfigurationError(f"invalid client = {client!r}: must be a dask.distributed.Client (or None)")
     cb = _progress(progress, "study")
     valid = [i for i, s in enumerate(plan.scenarios) if isinstance(s, Scenario)]
     if chunk_size is None:
         chunk_size = DEFAULT_CHUNK_SIZE if client is not None else 4 * (threads or os.cpu_count() or 1)
     chunk_size = _positive_int("chunk_size", chunk_size)
+    if traces_every:
+        _check_traces(len(valid), t_final_s, dt_s, record_every, traces_every)
+    nthreads = _check_client(client) if client is not None else 0
     chunks = [valid[k:k + chunk_size] for k in range(0, len(valid), chunk_size)]
     rows: List[Optional[Dict[str, Any]]] = [None] * len(plan.scenarios)
     total = len(valid)
-    done = 0
     args = (t_final_s, dt_s, record_every)
-    if client is None:
-        for idx in chunks:
-            chunk = [plan.scenarios[i] for i in idx]
-            for i, row in zip(idx, _run_chunk(chunk, *args, threads, settings, traces_every)):
+    try:
+        if client is None:
+            _run_local(plan, chunks, rows, args, threads, settings, traces_every, cb, total)
+        else:
+            _run_dask(client, nthreads, plan, chunks, rows, args, settings, traces_every, cb, total)
+    except BaseException as e:
+        _attach_partial(e, plan, rows, valid, settings, traces_every, args)
+        raise
+    missing = [i for i in valid if rows[i] is None]
+    if missing:
+        raise RuntimeError(f"runs {missing[:10]} returned no result")
+    ds = _dataset(plan, rows, settings, traces_every)
+    ds.attrs.update({"t_final_s": t_final_s, "dt_s": dt_s, "record_every": record_every,
+                     **{k: v for k, v in asdict(settings).items()}})
+    return ds
+
+
+def _attach_partial(e: BaseException, plan: StudyPlan, rows: List[Optional[Dict[str, Any]]], valid: List[int],
+                    settings: MetricSettings, traces_every: Optional[int], args) -> None:
+    """Put the dataset of the finished runs on ``e.partial`` (Ctrl-C, a progress callback that
+    raised, a lost cluster): nothing that finished is lost."""
+    try:
+        finished = sum(1 for i in valid if rows[i] is not None)
+        ds = _dataset(plan, rows, settings, traces_every, stopped=e)
+        t_final_s, dt_s, record_every = args
+        ds.attrs.update({"t_final_s": t_final_s, "dt_s": dt_s, "record_every": record_every,
+                         **{k: v for k, v in asdict(settings).items()}, "interrupted": 1})
+        e.partial = ds  # type: ignore[attr-defined]
+        if isinstance(e, KeyboardInterrupt):
+            e.args = (f"study interrupted: {finished} of {len(valid)} runs had finished (their metrics are on "
+                      ".partial)",)
+    except Exception:  # never hide the original exception
+        pass
+
+
+def _run_local(plan, chunks, rows, args, threads, settings, traces_every, cb, total) -> None:
+    done = 0
+    for idx in chunks:
+        chunk = [plan.scenarios[i] for i in idx]
+        try:
+            out = _run_chunk(chunk, *args, threads, settings, traces_every)
+        except BaseException as e:
+            for i, row in zip(idx, getattr(e, "rows", None) or []):
                 rows[i] = row
-            done += len(idx)
-            if cb is not None:
-                cb(done, total)
-    else:
-        from distributed import as_completed
+            raise
+        for i, row in zip(idx, out):
+            rows[i] = row
+        done += len(idx)
+        if cb is not None:
+            cb(done, total)
 
-        token = uuid.uuid4().hex[:12]
-        # at most a few chunks per worker thread in flight: the scheduler holds little data
-        # however long the study (see docs/scaling.md)
-        window = max(4, 3 * sum(client.nthreads().values()))
-        futures: Dict[Any, List[int]] = {}
 
+def _run_dask(client, nthreads, plan, chunks, rows, args, settings, traces_every, cb, total) -> None:
+    from distributed import as_completed
+
+    done = 0
+    token = uuid.uuid4().hex[:12]
+    # at most a few chunks per worker thread in flight: the scheduler holds little data
+    # however long the study (see docs/scaling.md)
+    window = max(4, 3 * nthreads)
+    futures: Dict[Any, List[int]] = {}
+    try:
         def submit(c: int):
             idx = chunks[c]
             fut = client.submit(_run_chunk, [plan.scenarios[i] for i in idx], *args, 1, settings, traces_every,
@@ -153,17 +279,13 @@ def run_study(plan: Union[StudyPlan, Sequence[Scenario]], t_final_s: float = 100
             done += len(idx)
             if cb is not None:
                 cb(done, total)
-    missing = [i for i in valid if rows[i] is None]
-    if missing:
-        raise RuntimeError(f"runs {missing[:10]} returned no result")
-    ds = _dataset(plan, rows, settings, traces_every)
-    ds.attrs.update({"t_final_s": t_final_s, "dt_s": dt_s, "record_every": record_every,
-                     **{k: v for k, v in asdict(settings).items()}})
-    return ds
+    finally:
+        for fut in list(futures):  # stopped early: nothing left running for this study
+            fut.cancel()
 
 
 def _dataset(plan: StudyPlan, rows: List[Optional[Dict[str, Any]]], settings: MetricSettings,
-             traces_every: Optional[int]):
+             traces_every: Optional[int], stopped: Optional[BaseException] = None):
     import xarray as xr
 
     from .. import __version__
@@ -176,7 +298,10 @@ def _dataset(plan: StudyPlan, rows: List[Optional[Dict[str, Any]]], settings: Me
     status = np.empty(n, dtype=object)
     message = np.empty(n, dtype=object)
     for i, (s, row) in enumerate(zip(plan.scenarios, rows)):
-        if row is None:
+        if row is None and stopped is not None and isinstance(s, Scenario):
+            status[i] = type(stopped).__name__
+            message[i] = f"not run, or stopped mid-way: the study stopped ({type(stopped).__name__})"
+        elif row is None:
             status[i], message[i] = "ConfigurationError", str(s)
         else:
             status[i], message[i] = row["status"], row["message"]
