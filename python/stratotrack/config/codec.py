@@ -236,6 +236,8 @@ def _from_union(options: List[type], v: Any, key: str, locate) -> Any:
     if "kind" not in v:
         raise config_error(f"{key}.kind", None, f"missing: one of {sorted(kinds)}", locate(key))
     kind = v["kind"]
+    if isinstance(kind, str) and kind not in kinds:  # the core's own names ("dryden" for Dryden)
+        kind = {k.lower(): k for k in kinds}.get(kind.lower(), kind)
     if kind not in kinds:
         raise config_error(f"{key}.kind", kind, f"must be one of {sorted(kinds)}", locate(f"{key}.kind"))
     return from_data(kinds[kind], {k: x for k, x in v.items() if k != "kind"}, key, locate)

@@ -78,6 +78,11 @@ def parse_toml(text: str, source: str = "<string>") -> Dict[str, Any]:
         err.param, err.value, err.reason = source, None, str(e)
         err.line = int(m.group(1)) if m else None  # type: ignore[attr-defined]
         raise err from None
+    except RecursionError:
+        err = ConfigurationError(f"{source}: malformed TOML: arrays or tables nested too deeply")
+        err.param, err.value, err.reason = source, None, "arrays or tables nested too deeply"
+        err.line = None  # type: ignore[attr-defined]
+        raise err from None
 
 
 def _read(path) -> str:

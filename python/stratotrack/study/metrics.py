@@ -34,11 +34,29 @@ _ACTUATORS = ("F_1", "F_2", "mu_1", "mu_2", "delta_R", "delta_E")
 
 @dataclass(frozen=True)
 class MetricSettings:
-    """Thresholds of the metrics: the band of the band-entry time and the energy horizon."""
+    """Thresholds of the metrics: the band of the band-entry time (finite, > 0) and the energy
+    horizon (> 0 s; ``inf``: the whole run). Checked when built."""
 
     position_band_m: float = 1.0
     attitude_band_rad: float = 0.01
     energy_t_s: float = 10.0
+
+    def __post_init__(self) -> None:
+        from ..config.checks import _err, _real
+
+        for name in ("position_band_m", "attitude_band_rad"):
+            v = _real(name, getattr(self, name))
+            if not v > 0.0:
+                raise _err(name, getattr(self, name), "must be > 0 (the half-width of the band)")
+            object.__setattr__(self, name, v)
+        v = self.energy_t_s
+        if isinstance(v, (int, float)) and not isinstance(v, bool) and v == math.inf:
+            object.__setattr__(self, "energy_t_s", math.inf)
+        else:
+            v = _real("energy_t_s", v)
+            if not v > 0.0:
+                raise _err("energy_t_s", self.energy_t_s, "must be > 0 s (the energy horizon; inf: the whole run)")
+            object.__setattr__(self, "energy_t_s", v)
 
 
 @dataclass(frozen=True)

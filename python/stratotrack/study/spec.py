@@ -37,7 +37,8 @@ import re
 from dataclasses import dataclass, field
 from typing import Any, Dict, Optional, Tuple
 
-from ..run.batch import DEFAULT_SPREAD, monte_carlo
+from ..run.args import check_run_args
+from ..run.batch import DEFAULT_SPREAD, MAX_MONTE_CARLO_N, monte_carlo
 from ..errors import ConfigurationError
 from ..config.scenario import Scenario
 from ..config import toml_writer as tomlw
@@ -59,6 +60,15 @@ class RunSettings:
     record_every: int = 100
     chunk_size: int = DEFAULT_CHUNK_SIZE
 
+    def __post_init__(self):
+        # the simulator's own rules, when the file is read (not after a first chunk has run)
+        t_final_s, dt_s, record_every = check_run_args(self.t_final_s, self.dt_s, self.record_every)
+        object.__setattr__(self, "t_final_s", t_final_s)
+        object.__setattr__(self, "dt_s", dt_s)
+        object.__setattr__(self, "record_every", record_every)
+        if isinstance(self.chunk_size, bool) or not isinstance(self.chunk_size, int) or self.chunk_size < 1:
+            raise config_error("chunk_size", self.chunk_size, "must be an integer >= 1 (runs per Dask task)")
+
 
 @dataclass(frozen=True)
 class MonteCarloSpec:
@@ -68,6 +78,11 @@ class MonteCarloSpec:
     n: int = 100
     seed: Optional[int] = None
     spread: Dict[str, float] = field(default_factory=lambda: dict(DEFAULT_SPREAD))
+
+    def __post_init__(self):
+        if isinstance(self.n, bool) or not isinstance(self.n, int) or not 0 <= self.n <= MAX_MONTE_CARLO_N:
+            raise config_error("n", self.n, f"must be an integer in [0, {MAX_MONTE_CARLO_N}] (runs of the study; "
+                                            "split larger studies into several files with different seeds)")
 
 
 _FORMATS = (".nc", ".zarr")
@@ -115,8 +130,6 @@ class Study:
                 key = f"monte_carlo.spread.{bad[0]}" if bad else "monte_carlo.spread"
                 raise config_error(key, self.monte_carlo.spread.get(bad[0]) if bad else self.monte_carlo.spread,
                                    str(e)) from None
-            if self.monte_carlo.n < 0:
-                raise config_error("monte_carlo.n", self.monte_carlo.n, "must be >= 0")
         if self.sweep is not None:
             object.__setattr__(self, "sweep", {k: tuple(v) for k, v in dict(self.sweep).items()})
             check_axes(self.scenario, self.sweep)  # the paths and the values' types
