@@ -21,12 +21,16 @@ def add_subcommands(sub) -> None:
     """Register ``run`` and ``study`` on an argparse subparsers object."""
     p = sub.add_parser("run", help="simulate one scenario file",
                        description="Run one scenario (TOML) and write overview.png, summary.json, result.csv "
-                                   "and result.npz to DIR.")
+                                   "and result.npz to DIR. A [run] table in the file (t_final_s, dt_s, "
+                                   "record_every) sets the run; the options override it.")
     p.add_argument("scenario", metavar="SCENARIO.toml")
     p.add_argument("--out", required=True, metavar="DIR", help="output folder (created if missing)")
-    p.add_argument("--t-final", type=float, default=100.0, metavar="S", help="simulated horizon in s (default: 100)")
-    p.add_argument("--dt", type=float, default=1e-3, metavar="S", help="RK4 step in s (default: 0.001)")
-    p.add_argument("--record-every", type=int, default=100, metavar="N", help="record every N steps (default: 100)")
+    p.add_argument("--t-final", type=float, default=None, metavar="S",
+                   help="simulated horizon in s (default: the file's [run] t_final_s, else 100)")
+    p.add_argument("--dt", type=float, default=None, metavar="S",
+                   help="RK4 step in s (default: the file's [run] dt_s, else 0.001)")
+    p.add_argument("--record-every", type=int, default=None, metavar="N",
+                   help="record every N steps (default: the file's [run] record_every, else 100)")
     p.add_argument("--no-figures", action="store_true", help="write no figure")
     p.add_argument("-q", "--quiet", action="store_true", help="print nothing but errors")
 
@@ -55,8 +59,11 @@ BUILTIN_STUDIES = {"stratosphere": "every controller on the stratosphere scenari
 
 
 def _builtin(args) -> int:
+    from .cli_checks import check_destinations, check_run_options, short_status
+    from .config.stratosphere import STRATOSPHERE_GAINS
     from .errors import ConfigurationError
-    from .experiments.stratosphere_study import DEFAULT_DT_S, DEFAULT_T_FINAL_S, run_stratosphere_study
+    from .experiments.stratosphere_study import (CONFIGURATIONS, DEFAULT_DT_S, DEFAULT_RECORD_DT_S, DEFAULT_T_FINAL_S,
+                                                 _record_every, figure_names, run_stratosphere_study)
 
     say = _say(args)
     if args.scheduler or args.workers:
@@ -66,19 +73,36 @@ def _builtin(args) -> int:
     t_final = DEFAULT_T_FINAL_S if args.t_final is None else args.t_final
     dt = DEFAULT_DT_S if args.dt is None else args.dt
     seed = 0 if args.seed is None else args.seed
+    names = ("--t-final" if args.t_final is not None else "--t-final {v} (the default)",
+             "--dt" if args.dt is not None else "--dt {v} (the default)",
+             f"record_every = {{v}} (= {DEFAULT_RECORD_DT_S:g} s / --dt)")
+    # the options first, then what is derived from them (record_every = 1 s / dt), then the
+    # files: nothing is simulated before every check has passed
+    problem = check_run_options(t_final, dt, 1, n_runs=0, names=names)
+    if problem is None:
+        problem = check_run_options(t_final, dt, _record_every(dt, DEFAULT_RECORD_DT_S),
+                                    n_runs=len(STRATOSPHERE_GAINS) * len(CONFIGURATIONS), names=names,
+                                    derived_every=True)
+    if problem is None:
+        problem = check_destinations(args.out, ("summary.json", "summary.md") + (
+            () if args.no_plots else figure_names()))
+    if problem is not None:
+        print(f"stratotrack study: error: {problem}", file=sys.stderr)
+        return 2
     start = time.perf_counter()
     try:
         s = run_stratosphere_study(args.out, t_final_s=t_final, dt_s=dt, seed=seed, figures=not args.no_plots)
     except ConfigurationError as e:
         print(f"stratotrack study: error: {e}", file=sys.stderr)
         return 2
+
     def g(v):
         return "-" if v is None else f"{v:.4g}"
 
     for c, case in s["cases"].items():
         for k in s["configurations"]:
             m = case[k]
-            say(f"{c:<4} {k:<12} {m['status'][:30]:<30} final {g(m['final_position_error_m'])} m, "
+            say(f"{c:<4} {k:<12} {short_status(m['status'], 30):<30} final {g(m['final_position_error_m'])} m, "
                 f"RMS 2nd half {g(m['rms_position_error_second_half_m'])} m, peak {g(m['peak_position_error_m'])} m")
     say(f"stratosphere: wrote {len(s['files'])} files to {args.out} in {time.perf_counter() - start:.1f} s")
     return 0
@@ -88,29 +112,71 @@ def _say(args):
     return (lambda *a: None) if args.quiet else (lambda *a: print(*a, flush=True))
 
 
+def _run_values(args, settings, given, path):
+    """t_final_s, dt_s, record_every and the name of each one's source (the option given, the
+    file's [run] key, or the option's default) for error messages."""
+    out, names = [], []
+    for attr, key, option, default in (("t_final", "t_final_s", "--t-final", 100.0), ("dt", "dt_s", "--dt", 1e-3),
+                                       ("record_every", "record_every", "--record-every", 100)):
+        v = getattr(args, attr)
+        if v is not None:
+            out.append(v)
+            names.append(option)
+        elif key in given:
+            out.append(getattr(settings, key))
+            names.append(f"{key} = {{v}} ([run] of {path})")
+        else:
+            out.append(default)
+            names.append(f"{option} {{v}} (the default)")
+    return out, tuple(names)
+
+
+_RUN_FILES = ("scenario.toml", "result.csv", "result.npz", "summary.json")
+
+
 def _run(args) -> int:
+    from .cli_checks import check_destinations, check_run_options
     from .errors import ConfigurationError
     from .run.simulator import Simulator
-    from .config.toml_files import load_scenario
+    from .study.spec import load_scenario_with_run
 
     say = _say(args)
     try:
-        scn = load_scenario(args.scenario)
-        sim = Simulator(scn)
-        os.makedirs(args.out, exist_ok=True)
-        err = None
-        res: Any
-        try:
-            res = sim.run(args.t_final, args.dt, args.record_every, progress=not args.quiet)
-        except ConfigurationError:
-            raise
-        except Exception as e:  # a SimulationError: keep what was recorded
-            res, err = getattr(e, "partial", None), e
-            if res is None:
-                raise
+        scn, settings, given = load_scenario_with_run(args.scenario)
     except ConfigurationError as e:
         print(f"stratotrack run: error: {e}", file=sys.stderr)
         return 2
+    (t_final, dt, every), names = _run_values(args, settings, given, args.scenario)
+    files = _RUN_FILES + (() if args.no_figures else ("overview.png",))
+    problem = check_run_options(t_final, dt, every, names=names) or check_destinations(args.out, files)
+    if problem is not None:
+        print(f"stratotrack run: error: {problem}", file=sys.stderr)
+        return 2
+    err: Any = None
+    try:
+        res = Simulator(scn).run(t_final, dt, every, progress=not args.quiet)
+    except ConfigurationError as e:
+        print(f"stratotrack run: error: {e}", file=sys.stderr)
+        return 2
+    except (Exception, KeyboardInterrupt) as e:  # a SimulationError or Ctrl-C: keep what was recorded
+        res, err = getattr(e, "partial", None), e
+        if res is None:
+            raise
+    _write_run(args, scn, res)
+    summary = res.summary()
+    fe = summary.get("final_position_error_m")
+    fe_text = "-" if fe is None or not math.isfinite(fe) else f"{fe:#.4g}"
+    say(f"{scn.name}: {res.status}; final position error {fe_text} m; wrote {args.out}")
+    if isinstance(err, KeyboardInterrupt):
+        print(f"stratotrack run: interrupted; wrote what was recorded to {args.out}", file=sys.stderr)
+        return 130
+    if err is not None:
+        print(f"stratotrack run: the run stopped: {err}", file=sys.stderr)
+        return 1
+    return 0
+
+
+def _write_run(args, scn, res) -> None:
     with open(os.path.join(args.out, "scenario.toml"), "w") as f:
         f.write(scn.to_toml())
     res.to_csv(os.path.join(args.out, "result.csv"))
@@ -123,14 +189,11 @@ def _run(args) -> int:
         import matplotlib
 
         matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
         fig = res.plot()
         fig.savefig(os.path.join(args.out, "overview.png"), dpi=110)
-    say(f"{scn.name}: {res.status}; final position error {summary['final_position_error_m']} m; "
-        f"wrote {args.out}")
-    if err is not None:
-        print(f"stratotrack run: the run stopped: {err}", file=sys.stderr)
-        return 1
-    return 0
+        plt.close(fig)
 
 
 def study_summary(ds) -> Dict[str, Any]:
@@ -188,6 +251,7 @@ def _client(args):
 
 
 def _study(args) -> int:
+    from .cli_checks import MAX_LOCAL_WORKERS, check_destinations
     from .errors import ConfigurationError
     from .study.io import write_dataset
     from .study.runner import split_traces
@@ -200,8 +264,10 @@ def _study(args) -> int:
               f"({', '.join(BUILTIN_STUDIES)}) only; a study file sets its own run settings", file=sys.stderr)
         return 2
     say = _say(args)
-    if args.workers is not None and args.workers < 1:
-        print("stratotrack study: error: --workers must be >= 1", file=sys.stderr)
+    if args.workers is not None and not 1 <= args.workers <= MAX_LOCAL_WORKERS:
+        print(f"stratotrack study: error: invalid --workers {args.workers}: must be between 1 and "
+              f"{MAX_LOCAL_WORKERS} on this machine (each worker is a process of about 100 MB); start a larger "
+              "cluster apart and give its --scheduler", file=sys.stderr)
         return 2
     try:
         study = load_study(args.study)
@@ -210,27 +276,41 @@ def _study(args) -> int:
         return 2
     import importlib.util
 
-    for name in (study.outputs.dataset, study.outputs.traces if study.outputs.traces_every else ""):
+    out = study.outputs
+    for name in (out.dataset, out.traces if out.traces_every else ""):
         if name.endswith(".zarr") and importlib.util.find_spec("zarr") is None:
             print(f"stratotrack study: error: {name}: writing zarr needs the zarr package (pip install zarr)",
                   file=sys.stderr)
             return 2
-    os.makedirs(args.out, exist_ok=True)
+    names = [out.dataset, "summary.json", "summary.md"] + ([out.traces] if out.traces_every else [])
+    if os.path.abspath(args.study) != os.path.abspath(os.path.join(args.out, "study.toml")):
+        names.append("study.toml")
+    problem = check_destinations(args.out, names)
+    if problem is not None:
+        print(f"stratotrack study: error: {problem}", file=sys.stderr)
+        return 2
     try:
         client, cluster = _client(args)
     except (OSError, TimeoutError) as e:
         print(f"stratotrack study: error: cannot reach the Dask scheduler {args.scheduler}: {e}", file=sys.stderr)
         return 2
     start = time.perf_counter()
+    interrupted = None
     try:
         ds = study.execute(client=client, progress=not (args.no_progress or args.quiet))
+    except KeyboardInterrupt as e:  # keep every finished run: write the partial dataset
+        ds, interrupted = getattr(e, "partial", None), e
+        if ds is None:
+            raise
+    except TimeoutError as e:
+        print(f"stratotrack study: error: {e}", file=sys.stderr)
+        return 2
     finally:
         if client is not None:
             client.close()
         if cluster is not None:
             cluster.close()
     seconds = time.perf_counter() - start
-    out = study.outputs
     metrics, traces = split_traces(ds)
     files = [write_dataset(metrics, os.path.join(args.out, out.dataset))]
     if traces is not None:
@@ -241,6 +321,11 @@ def _study(args) -> int:
         json.dump(summary, f, indent=2)
     with open(os.path.join(args.out, "summary.md"), "w") as f:
         f.write(_markdown(study.name, summary, seconds))
+    if interrupted is not None:
+        if "study.toml" in names:
+            shutil.copyfile(args.study, os.path.join(args.out, "study.toml"))
+        print(f"stratotrack study: {interrupted}; wrote the finished runs to {args.out}", file=sys.stderr)
+        return 130
     shutil.copyfile(args.study, os.path.join(args.out, "study.toml")) if os.path.abspath(args.study) != \
         os.path.abspath(os.path.join(args.out, "study.toml")) else None
     files += [os.path.join(args.out, n) for n in ("summary.json", "summary.md", "study.toml")]

@@ -83,7 +83,7 @@ def test_study_command_errors(tmp_path, capsys):
     assert main(["study", str(f), "--out", str(tmp_path / "y"), "--t-final", "5"]) == 2
     assert "built-in studies" in capsys.readouterr().err
     assert main(["study", "stratosphere", "--out", str(tmp_path / "z"), "--t-final", "-1", "-q"]) == 2
-    assert "t_final" in capsys.readouterr().err
+    assert "--t-final -1" in capsys.readouterr().err
 
 
 def test_realism_plot_helpers_return_figures_and_draw_on_given_axes():

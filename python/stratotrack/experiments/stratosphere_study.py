@@ -31,7 +31,8 @@ from ..run.batch import run_batch
 from ..results.result import SimulationResult
 from ..config.stratosphere import STRATOSPHERE_GAINS, stratosphere_scenario
 
-__all__ = ["CONFIGURATIONS", "DEFAULT_T_FINAL_S", "DEFAULT_DT_S", "run_runs", "summarize", "run_stratosphere_study"]
+__all__ = ["CONFIGURATIONS", "DEFAULT_T_FINAL_S", "DEFAULT_DT_S", "run_runs", "summarize", "run_stratosphere_study",
+           "figure_names"]
 
 #: The three configurations: name -> (wind, actuators).
 CONFIGURATIONS: Dict[str, Tuple[bool, bool]] = {"ideal": (False, False), "limits": (False, True),
@@ -110,6 +111,12 @@ def summarize(runs: Dict[Tuple[str, str], SimulationResult], seed: int) -> Dict[
             "cases": cases}
 
 
+def _short(text: str, width: int) -> str:
+    from ..cli_checks import short_status
+
+    return short_status(text, width)
+
+
 def _g(v: Any, fmt: str = ".3g") -> str:
     return "-" if v is None else format(v, fmt)
 
@@ -131,13 +138,19 @@ def markdown(summary: Dict[str, Any]) -> str:
             f = m["position_limited_fraction"]
             beta = None if m["max_abs_sideslip_rad"] is None else math.degrees(m["max_abs_sideslip_rad"])
             lines.append(
-                f"| {CONTROLLER_NAMES.get(c, c)} | {k} | {m['status'][:40]} | {_g(m['final_position_error_m'])} | "
+                f"| {CONTROLLER_NAMES.get(c, c)} | {k} | {_short(m['status'], 40)} | {_g(m['final_position_error_m'])} | "
                 f"{_g(m['rms_position_error_second_half_m'])} | {_g(m['peak_position_error_m'], '.4g')} at "
                 f"{_g(m['t_peak_s'], '.0f')} | {_g(m['final_attitude_error_rad'])} | {_g(m['peak_thrust_cmd_n'])} | "
                 f"{100 * f[0]:.0f} / {100 * f[1]:.0f} % | {100 * f[4]:.0f} / {100 * f[5]:.0f} % | {_g(beta)} |")
     lines += ["", "Gains: " + "; ".join(f"{CONTROLLER_NAMES.get(c, c)}: {case['controller']['label']}"
                                         for c, case in summary["cases"].items())]
     return "\n".join(lines) + "\n"
+
+
+def figure_names(controllers: Sequence[str] = tuple(STRATOSPHERE_GAINS)) -> Tuple[str, ...]:
+    """The files :func:`write_figures` writes (``estimates.png`` only with an adaptive one)."""
+    return ("ground_track.png", "errors.png") + tuple(f"actuators_{c}.png" for c in controllers) + (
+        "air_data.png", "estimates.png")
 
 
 def write_figures(runs: Dict[Tuple[str, str], SimulationResult], out_dir: str, dpi: int = 110) -> List[str]:

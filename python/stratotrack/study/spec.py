@@ -43,12 +43,14 @@ from ..errors import ConfigurationError
 from ..config.scenario import Scenario
 from ..config import toml_writer as tomlw
 from ..config.codec import config_error, from_data, to_data
-from ..config.toml_files import _read, _with_source, key_locator, load_scenario, parse_toml, scenario_data
+from ..config.toml_files import (_read, _with_source, key_locator, load_scenario, parse_toml, scenario_data,
+                                 scenario_from_data)
 from .metrics import MetricSettings
 from .plan import StudyPlan, check_axes, runs, sweep
 from .runner import DEFAULT_CHUNK_SIZE
 
-__all__ = ["Study", "RunSettings", "MonteCarloSpec", "Outputs", "load_study", "loads_study"]
+__all__ = ["Study", "RunSettings", "MonteCarloSpec", "Outputs", "load_study", "loads_study",
+           "load_scenario_with_run"]
 
 
 @dataclass(frozen=True)
@@ -195,3 +197,28 @@ def loads_study(text: str, source: str = "<string>", base_dir: Optional[str] = N
 def load_study(path) -> Study:
     """Read a study file (see the module documentation)."""
     return loads_study(_read(path), os.fspath(path), os.path.dirname(os.path.abspath(path)))
+
+
+def load_scenario_with_run(path) -> Tuple[Scenario, Optional[RunSettings], Dict[str, Any]]:
+    """A scenario file that may carry a ``[run]`` table (``t_final_s``, ``dt_s``,
+    ``record_every``, as in a study file), for ``stratotrack run``: ``(scenario, run settings or
+    None, the keys the table gave)``. Errors name the file, the key and its line."""
+    source = os.fspath(path)
+    text = _read(path)
+    data = parse_toml(text, source)
+    locate = key_locator(text)
+    run = data.pop("run", None)
+
+    def build():
+        scn = scenario_from_data(data, "", locate)
+        if run is None:
+            return scn, None, {}
+        if not isinstance(run, dict):
+            raise config_error("run", run, "must be a table ([run])", locate("run"))
+        if "chunk_size" in run:
+            raise config_error("run.chunk_size", run["chunk_size"], "only in a study file (runs per Dask task)",
+                               locate("run.chunk_size"))
+        settings = from_data(RunSettings, run, "run", locate)
+        return scn, settings, dict(run)
+
+    return _with_source(build, source)
