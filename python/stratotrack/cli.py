@@ -134,6 +134,7 @@ def _check_out_dir(out: str) -> Optional[str]:
 def _paper(args) -> int:
     from .errors import ConfigurationError
     from .experiments.paper import reproduce
+    from .experiments.report import outcome
 
     problem = _check_run_options(args) or _check_out_dir(args.out)
     if problem is not None:
@@ -144,9 +145,10 @@ def _paper(args) -> int:
     formats = () if args.no_figures else (("png",) if args.no_pdf else ("png", "pdf"))
 
     def on_done(run):
+        # the verdict (converges or not) is the summary's, printed in the table below
         if run.error is None:
             c = run.result
-            say(f"{run.name}: ok, {c.t[-1]:g} s simulated in {c.wall_time_s:.2f} s")
+            say(f"{run.name}: completed, {c.t[-1]:g} s simulated in {c.wall_time_s:.2f} s")
         else:
             say(f"{run.name}: {run.status_text}")
 
@@ -165,12 +167,12 @@ def _paper(args) -> int:
         return 2
     cases = summary["cases"]
     say("")
-    say(f"{'case':<18} {'outcome':<10} {'pos err (m)':>12} {'att err (rad)':>13} {'band from':>10} "
+    say(f"{'case':<18} {'outcome':<17} {'pos err (m)':>12} {'att err (rad)':>13} {'band from':>10} "
         f"{'E(u) 0-10s':>11} {'E(tau)':>10}")
     for name, c in cases.items():
         tb = c["band"]["t_enter_both_s"]
         en = c["energy"]
-        say(f"{name:<18} {c['status']:<10} {c['final']['position_error_m']:>12.4g} "
+        say(f"{name:<18} {outcome(c):<17} {c['final']['position_error_m']:>12.4g} "
             f"{c['final']['attitude_error_rad']:>13.4g} {('-' if tb is None else f'{tb:.3g} s'):>10} "
             f"{en['u']:>11.4g} {en['tau']:>10.4g}" + ("" if en["complete"] else f"  (E over 0-{en['t_end_s']:.3g} s only)"))
     say(f"paper: E = {summary['paper']['energy_adaptive']:.4g} (adaptive), {summary['paper']['energy_pid']:.4g} (PID)")

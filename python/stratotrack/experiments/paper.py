@@ -147,7 +147,7 @@ class _FinishingBar:
         self._bar(done, total)
 
     def finish(self) -> None:
-        if not self._closed and self._total:
+        if not self._closed and self._total and self._bar.tty:  # a plain log ends every line already
             self._bar._last = 0.0
             self._bar.stream.write("\n")
             self._bar.stream.flush()

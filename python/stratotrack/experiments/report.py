@@ -9,7 +9,15 @@ from typing import Any, Dict, List, Optional, Tuple
 from ..results.result import ACTUATOR_LABELS
 from ..config.scenario import THETA_LABELS
 
-__all__ = ["summary_markdown", "write_summary_json", "write_summary_md"]
+__all__ = ["summary_markdown", "write_summary_json", "write_summary_md", "outcome"]
+
+
+def outcome(c: Dict[str, Any]) -> str:
+    """One word for a case: ``converges``, ``does not converge`` or ``diverged`` (the verdict
+    of :func:`_verdict`, the same on the console and in ``summary.md``)."""
+    if c["status"] != "ok":
+        return "diverged"
+    return "converges" if c["converged"] else "does not converge"
 
 
 def _verdict(c: Dict[str, Any]) -> str:
@@ -90,9 +98,14 @@ def summary_markdown(summary: Dict[str, Any]) -> str:
                 return _sci(a[key])
         return "—"
 
-    rows = [(f"position error at t = {tt:g} s (m)", [at(n, tt, "position_error_m") for n in names]) for tt in s["times_s"]]
-    rows += [(f"attitude error at t = {tt:g} s (rad)", [at(n, tt, "attitude_error_rad") for n in names]) for tt in s["times_s"]]
-    table("Errors at chosen times", rows, "'—': the run had stopped before that time.")
+    # times past the horizon (--t-final shorter than the chosen times) have no value in any
+    # case: no row for them
+    times = [tt for tt in s["times_s"] if tt <= s["t_final_s"] + 1e-9]
+    rows = [(f"position error at t = {tt:g} s (m)", [at(n, tt, "position_error_m") for n in names]) for tt in times]
+    rows += [(f"attitude error at t = {tt:g} s (rad)", [at(n, tt, "attitude_error_rad") for n in names]) for tt in times]
+    rows = [r for r in rows if any(v != "—" for v in r[1])]
+    if rows:
+        table("Errors at chosen times", rows, "'—': the run had stopped before that time.")
 
     def e_txt(n, key):
         e = cases[n]["energy"]

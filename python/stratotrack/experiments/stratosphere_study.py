@@ -85,7 +85,8 @@ def run_metrics(res: SimulationResult) -> Dict[str, Any]:
         "status": res.status,
         "t_end_s": _f(t[-1]),
         "final_position_error_m": _f(e[-1]),
-        "rms_position_error_second_half_m": _f(rms_half),
+        # a run that stopped has no second half of the horizon: no RMS (not that of a part)
+        "rms_position_error_second_half_m": _f(rms_half) if res.status == "ok" else None,
         "peak_position_error_m": _f(e[i]),
         "t_peak_s": _f(t[i]),
         "final_attitude_error_rad": _f(np.abs(res.z1[-1, :3]).max()),

@@ -37,6 +37,7 @@ from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple
 import numpy as np
 
 from ..results.result import ARRAY_NAMES, COUNT_NAMES, SimulationResult
+from ..results.angles import wrapped_degrees_for_plot
 
 __all__ = [
     "plot_path_3d",
@@ -198,6 +199,32 @@ def _error_panels(res: SimulationResult, ax, first: str, log: bool, rates: str, 
     return fig
 
 
+#: Smallest altitude span of the 3-D view, as a fraction of its horizontal span (and at least
+#: PATH_MIN_Z_SPAN_M): a level path is drawn flat, its millimetre errors not blown up.
+PATH_MIN_Z_FRACTION = 0.1
+PATH_MIN_Z_SPAN_M = 1.0
+
+
+def _sane_z_span(results, ax, reference: bool) -> None:
+    """At least a sane altitude span (a level path autoscales z to about 1 mm otherwise, and a
+    5 mm error looks like a separate path), and plain tick labels (no offset text over the
+    axis label)."""
+    pts = [r.x[:, 3:6] for r in results if r.n] + ([r.x_ref[:, 3:6] for r in results if r.n] if reference else [])
+    if pts:
+        p = np.concatenate(pts)
+        p = p[np.all(np.isfinite(p), axis=1)]
+        if p.size:
+            h = -p[:, 2]
+            horiz = max(float(np.ptp(p[:, 0])), float(np.ptp(p[:, 1])))
+            span = max(float(np.ptp(h)), PATH_MIN_Z_FRACTION * horiz, PATH_MIN_Z_SPAN_M)
+            mid = 0.5 * (float(h.min()) + float(h.max()))
+            ax.set_zlim(mid - 0.5 * span, mid + 0.5 * span)
+    for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
+        fmt = axis.get_major_formatter()
+        if hasattr(fmt, "set_useOffset"):
+            fmt.set_useOffset(False)
+
+
 # ---------------------------------------------------------------------------- paper figures
 def plot_path_3d(res: SimulationResult, ax=None, label: Optional[str] = None, reference: bool = True,
                  others: Optional[Results] = None):
@@ -231,6 +258,7 @@ def plot_path_3d(res: SimulationResult, ax=None, label: Optional[str] = None, re
                 label="reference")
         ax.scatter([res.x_ref[0, 3]], [res.x_ref[0, 4]], [-res.x_ref[0, 5]], color="k", marker="s", s=25,
                    label="reference at t = 0")
+    _sane_z_span([r for _, r in items] + ([res] if reference else []), ax, reference)
     ax.set_xlabel("north $x_N$ (m)", labelpad=8)
     ax.set_ylabel("east $y_E$ (m)", labelpad=8)
     ax.set_zlabel("altitude $h = -z_D$ (m)", labelpad=14)
@@ -367,8 +395,9 @@ def plot_comparison(results: Results, ax=None, time_range=None,
 
 def plot_actuators(res: SimulationResult, ax=None, time_range=None):
     """Remark 3 actuator outputs: thrusts F_1, F_2 (N, log scale), vectoring angles mu_1,
-    mu_2 (deg, as atan2 gives them, in (-180, 180]) and |rudder/elevator deflections|
-    delta_R, delta_E (log scale). ``ax``: 3 Axes or None."""
+    mu_2 (deg, wrapped into (-180, 180], the line broken where it wraps; ``res.actuators``
+    holds them unwrapped, see :mod:`stratotrack.results.angles`) and |rudder/elevator
+    deflections| delta_R, delta_E (rad, log scale). ``ax``: 3 Axes or None."""
     res = _thin(res)
     fig, axs = _new_axes(ax, 3, 1, (8, 7))
     act = res.actuators
@@ -376,11 +405,11 @@ def plot_actuators(res: SimulationResult, ax=None, time_range=None):
         axs[0].semilogy(res.t, _positive(act[:, j]), lw=1.2, label=_ACT_TEX[j])
     axs[0].set_ylabel("thrust (N)")
     for j in (2, 3):
-        axs[1].plot(res.t, np.degrees(act[:, j]), lw=1.2, label=_ACT_TEX[j])
+        axs[1].plot(*wrapped_degrees_for_plot(res.t, act[:, j]), lw=1.2, label=_ACT_TEX[j])
     axs[1].set_ylabel("vectoring angle (deg)")
     for j in (4, 5):
         axs[2].semilogy(res.t, _positive(act[:, j]), lw=1.2, label=f"|{_ACT_TEX[j]}|")
-    axs[2].set_ylabel("|deflection input| (-)")
+    axs[2].set_ylabel("|deflection| (rad)")
     axs[2].set_xlabel("time t (s)")
     for a in axs:
         _mark_stop(a, res)
@@ -426,9 +455,16 @@ def plot_overview(res: SimulationResult, fig=None, time_range=None):
     e.set_title("position errors", fontsize="medium")
     c = fig.add_subplot(gs[1, 1])
     true = res.theta_true
+    zero = []
     for i in range(8):
-        c.plot(res.t, res.theta_est[:, i] / true[i], lw=1.0, label=THETA_TEX[i])
+        if true[i] != 0.0:
+            c.plot(res.t, res.theta_est[:, i] / true[i], lw=1.0, label=THETA_TEX[i])
+        else:  # no ratio to a true value of 0 (theta_7 = m x_g with x_g = 0)
+            zero.append(THETA_TEX[i])
     c.axhline(1.0, color="k", ls="--", lw=1.0, label="true")
+    if zero:
+        c.text(0.01, 0.02, f"true value 0, not shown: {', '.join(zero)}", transform=c.transAxes,
+               fontsize="x-small", va="bottom")
     c.set_ylabel("estimate / true value (-)")
     c.set_title("parameter estimates", fontsize="medium")
     d = fig.add_subplot(gs[1, 2])

@@ -17,6 +17,7 @@ import numpy as np
 
 from .figures import THETA_TEX, THETA_UNITS, Results, _case_items, _mark_stop, _new_axes, _positive, _thin
 from ..results.result import SimulationResult
+from ..results.angles import wrapped_degrees_for_plot
 
 __all__ = ["plot_ground_track", "plot_error_norms", "plot_actuator_limits", "plot_air_data", "plot_estimate_ratios"]
 
@@ -93,13 +94,14 @@ def plot_actuator_limits(res: SimulationResult, ax=None):
         [getattr(act, "rudder_max_rad", None), getattr(act, "elevator_max_rad", None)]
     for j, a in enumerate(axs):
         scale, unit = (1e-3, "kN") if j < 2 else (180.0 / np.pi, "deg")
+        t_cmd = t_app = r.t
         cmd, app = r.actuators_cmd[:, j] * scale, r.actuators[:, j] * scale
-        if 2 <= j < 4:  # angles on the circle: draw in (-180, 180]
-            cmd, app = np.degrees(np.angle(np.exp(1j * r.actuators_cmd[:, j]))), \
-                np.degrees(np.angle(np.exp(1j * r.actuators[:, j])))
+        if 2 <= j < 4:  # angles on the circle: (-180, 180], the line broken where it wraps
+            t_cmd, cmd = wrapped_degrees_for_plot(r.t, r.actuators_cmd[:, j])
+            t_app, app = wrapped_degrees_for_plot(r.t, r.actuators[:, j])
         peak = float(np.max(np.abs(res.actuators_cmd[:, j]))) * scale if res.n else 0.0
-        a.plot(r.t, cmd, color="C1", ls="--", lw=1.0, label=f"commanded (largest |value| {peak:.3g} {unit})")
-        a.plot(r.t, app, color="C0", lw=1.3, label="applied")
+        a.plot(t_cmd, cmd, color="C1", ls="--", lw=1.0, label=f"commanded (largest |value| {peak:.3g} {unit})")
+        a.plot(t_app, app, color="C0", lw=1.3, label="applied")
         lim = limits[j]
         if lim is not None:
             lo = 0.0 if j < 2 else -lim * scale

@@ -84,10 +84,21 @@ def plot_histogram(ds, metric: str = "final_position_error_m", ax=None, bins: in
     v = ds[metric].values.reshape(ok.size, -1)[ok].ravel()
     v = v[np.isfinite(v)]
     fig, ax = _axes(ax)
-    if v.size:
-        edges = np.geomspace(v[v > 0].min(), v.max(), bins + 1) if log and np.any(v > 0) else bins
-        ax.hist(v, bins=edges, color="C0", alpha=0.85)
-        if log:
+    lo, hi = (float(v.min()), float(v.max())) if v.size else (0.0, 0.0)
+    if v.size and hi - lo <= 1e-9 * max(abs(lo), abs(hi), 1e-300):
+        # a constant metric (every run at a limit, say): one bin around the value, and a note
+        # (numpy cannot cut a range narrower than float spacing into bins)
+        half = max(abs(lo) * 1e-3, 1e-12)
+        ax.hist(v, bins=1, range=(lo - half, hi + half), color="C0", alpha=0.85)
+        ax.text(0.5, 0.95, f"every run: {lo:.6g} (one bin)", transform=ax.transAxes, ha="center", va="top",
+                fontsize="small")
+    elif v.size:
+        edges = np.geomspace(v[v > 0].min(), hi, bins + 1) if log and np.any(v > 0) and v[v > 0].min() < hi else bins
+        try:
+            ax.hist(v, bins=edges, color="C0", alpha=0.85)
+        except ValueError:  # a range too narrow for ``bins`` bins
+            ax.hist(v, bins=1, color="C0", alpha=0.85)
+        if log and not isinstance(edges, int):
             ax.set_xscale("log")
     ax.set_xlabel(_label(ds, metric))
     ax.set_ylabel("runs")
