@@ -153,6 +153,7 @@ def _run(args) -> int:
         print(f"stratotrack run: error: {problem}", file=sys.stderr)
         return 2
     err: Any = None
+    res: Any
     try:
         res = Simulator(scn).run(t_final, dt, every, progress=not args.quiet)
     except ConfigurationError as e:

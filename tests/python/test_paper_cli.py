@@ -49,7 +49,7 @@ def test_cli_writes_every_file(tmp_path, capsys):
     printed = capsys.readouterr().out
     # the literal PID diverges within 2 s: reported, and the other cases carry on
     assert "pid-actuator: diverged at t = " in printed
-    assert "pid-acceleration: ok" in printed
+    assert "pid-acceleration: completed" in printed  # the verdict is the summary's, in the table
     assert summary["cases"]["pid-actuator"]["status"] == "diverged"
     assert summary["cases"]["pid-actuator"]["status_text"].startswith("diverged at t = ")
     # a 2 s horizon cannot give E over 0-10 s: flagged, not extrapolated

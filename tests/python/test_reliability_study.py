@@ -152,3 +152,21 @@ def test_a_cluster_with_no_worker_times_out_with_a_clear_message(monkeypatch):
     finally:
         client.close()
         cluster.close()
+
+
+def test_ctrl_c_during_a_dask_study_keeps_the_finished_runs():
+    cluster = distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=False, dashboard_address=None)
+    client = distributed.Client(cluster)
+    scns = st.monte_carlo(st.paper_scenario("A"), 6, seed=3)
+
+    def stop(done, total):
+        raise KeyboardInterrupt
+
+    try:
+        with pytest.raises(KeyboardInterrupt) as e:
+            st.run_study(scns, t_final_s=1.0, record_every=100, chunk_size=2, client=client, progress=stop)
+        status = e.value.partial["status"].values
+        assert (status == "ok").sum() == 2 and (status == "KeyboardInterrupt").sum() == 4
+    finally:
+        client.close()
+        cluster.close()

@@ -28,7 +28,7 @@ import math
 import os
 import uuid
 from dataclasses import asdict
-from typing import Any, Callable, Dict, List, Optional, Sequence, Union
+from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
@@ -230,7 +230,9 @@ def _attach_partial(e: BaseException, plan: StudyPlan, rows: List[Optional[Dict[
         pass
 
 
-def _run_local(plan, chunks, rows, args, threads, settings, traces_every, cb, total) -> None:
+def _run_local(plan: StudyPlan, chunks: List[List[int]], rows: List[Optional[Dict[str, Any]]],
+               args: Tuple[float, float, int], threads: Optional[int], settings: MetricSettings,
+               traces_every: Optional[int], cb, total: int) -> None:
     done = 0
     for idx in chunks:
         chunk = [plan.scenarios[i] for i in idx]
