@@ -17,7 +17,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 from stratotrack.plot.figures import plot_actuators, plot_path_3d  # noqa: E402
-from stratotrack.results.angles import wrap_angle, wrapped_actuators, wrapped_degrees_for_plot  # noqa: E402
+from stratotrack.results.angles import (unwrapped_actuators, wrap_angle, wrapped_actuators,  # noqa: E402
+                                        wrapped_degrees_for_plot)
 
 
 @pytest.fixture(scope="module")
@@ -95,6 +96,9 @@ def test_res_actuators_convention_unwrapped_and_the_wrapped_view():
     w = wrapped_actuators(a)
     assert np.all(np.abs(w[:, 2]) <= np.pi) and np.allclose(np.cos(w[:, 2]), np.cos(a[:, 2]))
     assert np.array_equal(w[:, 0], a[:, 0]) and wrap_angle(np.pi) == np.pi and wrap_angle(-np.pi) == np.pi
+    turns = np.zeros((50, 6))
+    turns[:, 3] = np.linspace(0.0, 5 * np.pi, 50)
+    assert np.allclose(unwrapped_actuators(wrapped_actuators(turns)), turns)
 
 
 def test_paper_summary_has_no_all_empty_rows_past_the_horizon():

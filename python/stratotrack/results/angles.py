@@ -1,11 +1,17 @@
 """Angles of the recorded actuators: the vectoring angles ``mu_1``, ``mu_2`` (columns 2 and 3
 of ``res.actuators`` and ``res.actuators_cmd``).
 
-Convention: the result holds them **unwrapped** (continuous, in rad, as the core integrates
-them: a vectoring servo that has turned twice around reads about 4 pi, e.g. 19 or 52 rad on a
-long circling run), because that is the state the lag and rate limits act on. The wrapped
-values, in ``(-pi, pi]``, are :func:`wrapped_actuators` (or :func:`wrap_angle` of any angle);
-the figures draw wrapped angles in degrees, with the line broken where it wraps
+Convention of the recorded arrays: the angle **as the actuator holds it**. With ideal
+actuators that is the ``atan2`` of the input, in ``(-pi, pi]``; with physical actuators
+(lags, rates, limits: docs/model.md section 10) it is the lag's state, which is continuous and
+**unwrapped**: a vectoring servo that has turned twice around reads about 4 pi (19 or 52 rad on
+a long circling run), because that is the state the lag and the rate limit act on. The arrays
+are kept as recorded (bit-identical records); both views are one call away for any result:
+
+* :func:`wrapped_actuators`: the angles wrapped into ``(-pi, pi]`` (:func:`wrap_angle`);
+* :func:`unwrapped_actuators`: the angles continuous in time (no jump of 2 pi between samples).
+
+The figures draw wrapped angles in degrees, the line broken where it wraps
 (:func:`wrapped_degrees_for_plot`), never a vertical spike across the panel.
 """
 
@@ -13,7 +19,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["VECTORING_COLUMNS", "wrap_angle", "wrapped_actuators", "wrapped_degrees_for_plot"]
+__all__ = ["VECTORING_COLUMNS", "wrap_angle", "wrapped_actuators", "unwrapped_actuators", "wrapped_degrees_for_plot"]
 
 #: Columns of the actuator arrays that are angles on the circle (mu_1, mu_2).
 VECTORING_COLUMNS = (2, 3)
@@ -32,6 +38,17 @@ def wrapped_actuators(actuators):
     out = np.array(actuators, dtype=float, copy=True)
     for j in VECTORING_COLUMNS:
         out[..., j] = wrap_angle(out[..., j])
+    return out
+
+
+def unwrapped_actuators(actuators):
+    """A copy of an ``(n, 6)`` actuator array with the vectoring angles made continuous along
+    the samples (``numpy.unwrap``: no step of more than pi between consecutive samples); the
+    other channels unchanged. Unwrapped angles (physical actuators) stay as they are."""
+    out = np.array(actuators, dtype=float, copy=True)
+    for j in VECTORING_COLUMNS:
+        if out.shape[0]:
+            out[:, j] = np.unwrap(out[:, j])
     return out
 
 
