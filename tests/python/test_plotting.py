@@ -163,7 +163,9 @@ def test_actuators(res_a):
     l0 = _labelled_lines(axs[0])
     assert [ln.get_label() for ln in l0] == ["$F_1$", "$F_2$"]
     np.testing.assert_allclose(l0[0].get_ydata(), act[:, 0])
-    np.testing.assert_allclose(_labelled_lines(axs[1])[1].get_ydata(), np.degrees(act[:, 3]))
+    y = np.asarray(_labelled_lines(axs[1])[1].get_ydata(), dtype=float)
+    # wrapped into (-180, 180], the line broken (NaN) where it wraps
+    np.testing.assert_allclose(y[np.isfinite(y)], np.degrees(act[:, 3]))
 
 
 def test_overview_is_res_plot(res_a, res_diverged):
