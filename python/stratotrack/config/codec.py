@@ -237,6 +237,8 @@ def _from_union(options: List[type], v: Any, key: str, locate) -> Any:
     if "kind" not in v:
         raise config_error(f"{key}.kind", None, f"missing: one of {sorted(kinds)}", locate(key))
     kind = v["kind"]
+    if isinstance(kind, str) and kind not in kinds:  # the core's own names ("dryden" for Dryden)
+        kind = {k.lower(): k for k in kinds}.get(kind.lower(), kind)
     if kind not in kinds:  # a former name of a kind (a class's deprecated_kinds) still reads, with a warning
         for c in options:
             if kind in getattr(c, "deprecated_kinds", ()):

@@ -31,7 +31,8 @@ from ..run.batch import run_batch
 from ..results.result import SimulationResult
 from ..config.presets import STRATOSPHERE_GAINS, stratosphere_scenario
 
-__all__ = ["CONFIGURATIONS", "DEFAULT_T_FINAL_S", "DEFAULT_DT_S", "run_runs", "summarize", "run_stratosphere_study"]
+__all__ = ["CONFIGURATIONS", "DEFAULT_T_FINAL_S", "DEFAULT_DT_S", "run_runs", "summarize", "run_stratosphere_study",
+           "figure_names"]
 
 #: The three configurations: name -> (wind, actuators).
 CONFIGURATIONS: Dict[str, Tuple[bool, bool]] = {"ideal": (False, False), "limits": (False, True),
@@ -83,7 +84,8 @@ def run_metrics(res: SimulationResult) -> Dict[str, Any]:
         "status": res.status,
         "t_end_s": _f(t[-1]),
         "final_position_error_m": _f(e[-1]),
-        "rms_position_error_second_half_m": _f(rms_half),
+        # a run that stopped has no second half of the horizon: no RMS (not that of a part)
+        "rms_position_error_second_half_m": _f(rms_half) if res.status == "ok" else None,
         "peak_position_error_m": _f(e[i]),
         "t_peak_s": _f(t[i]),
         "final_attitude_error_rad": _f(np.abs(res.z1[-1, :3]).max()),
@@ -109,6 +111,12 @@ def summarize(runs: Dict[Tuple[str, str], SimulationResult], seed: int) -> Dict[
             "cases": cases}
 
 
+def _short(text: str, width: int) -> str:
+    from ..cli_checks import short_status
+
+    return short_status(text, width)
+
+
 def _g(v: Any, fmt: str = ".3g") -> str:
     return "-" if v is None else format(v, fmt)
 
@@ -130,13 +138,19 @@ def markdown(summary: Dict[str, Any]) -> str:
             f = m["position_limited_fraction"]
             beta = None if m["max_abs_sideslip_rad"] is None else math.degrees(m["max_abs_sideslip_rad"])
             lines.append(
-                f"| {c} | {k} | {m['status'][:40]} | {_g(m['final_position_error_m'])} | "
+                f"| {c} | {k} | {_short(m['status'], 40)} | {_g(m['final_position_error_m'])} | "
                 f"{_g(m['rms_position_error_second_half_m'])} | {_g(m['peak_position_error_m'], '.4g')} at "
                 f"{_g(m['t_peak_s'], '.0f')} | {_g(m['final_attitude_error_rad'])} | {_g(m['peak_thrust_cmd_n'])} | "
                 f"{100 * f[0]:.0f} / {100 * f[1]:.0f} % | {100 * f[4]:.0f} / {100 * f[5]:.0f} % | {_g(beta)} |")
     lines += ["", "Gains: " + "; ".join(f"{c}: {case['controller']['label']}"
                                         for c, case in summary["cases"].items())]
     return "\n".join(lines) + "\n"
+
+
+def figure_names(controllers: Sequence[str] = tuple(STRATOSPHERE_GAINS)) -> Tuple[str, ...]:
+    """The files :func:`write_figures` writes (``estimates.png`` only with an adaptive one)."""
+    return ("ground_track.png", "errors.png") + tuple(f"actuators_{c}.png" for c in controllers) + (
+        "air_data.png", "estimates.png")
 
 
 def write_figures(runs: Dict[Tuple[str, str], SimulationResult], out_dir: str, dpi: int = 110) -> List[str]:

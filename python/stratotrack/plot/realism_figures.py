@@ -17,6 +17,8 @@ import numpy as np
 
 from .common import THETA_TEX, THETA_UNITS, Results, case_items, mark_stop, new_axes, positive, thin
 
+from .angles import wrapped_degrees_for_plot
+
 if TYPE_CHECKING:
     from ..results.result import SimulationResult
 
@@ -95,13 +97,14 @@ def plot_actuator_limits(res: "SimulationResult", ax=None):
         [getattr(act, "rudder_max_rad", None), getattr(act, "elevator_max_rad", None)]
     for j, a in enumerate(axs):
         scale, unit = (1e-3, "kN") if j < 2 else (180.0 / np.pi, "deg")
+        t_cmd = t_app = r.t
         cmd, app = r.actuators_cmd[:, j] * scale, r.actuators[:, j] * scale
-        if 2 <= j < 4:  # angles on the circle: draw in (-180, 180]
-            cmd, app = np.degrees(np.angle(np.exp(1j * r.actuators_cmd[:, j]))), \
-                np.degrees(np.angle(np.exp(1j * r.actuators[:, j])))
+        if 2 <= j < 4:  # angles on the circle: (-180, 180], the line broken where it wraps
+            t_cmd, cmd = wrapped_degrees_for_plot(r.t, r.actuators_cmd[:, j])
+            t_app, app = wrapped_degrees_for_plot(r.t, r.actuators[:, j])
         peak = float(np.max(np.abs(res.actuators_cmd[:, j]))) * scale if res.n else 0.0
-        a.plot(r.t, cmd, color="C1", ls="--", lw=1.0, label=f"commanded (largest |value| {peak:.3g} {unit})")
-        a.plot(r.t, app, color="C0", lw=1.3, label="applied")
+        a.plot(t_cmd, cmd, color="C1", ls="--", lw=1.0, label=f"commanded (largest |value| {peak:.3g} {unit})")
+        a.plot(t_app, app, color="C0", lw=1.3, label="applied")
         lim = limits[j]
         if lim is not None:
             lo = 0.0 if j < 2 else -lim * scale

@@ -37,17 +37,20 @@ import re
 from dataclasses import dataclass, field
 from typing import Any, Dict, Optional, Tuple
 
-from ..run.batch import DEFAULT_SPREAD, monte_carlo
+from ..run.args import check_run_args
+from ..run.batch import DEFAULT_SPREAD, MAX_MONTE_CARLO_N, monte_carlo
 from ..errors import ConfigurationError
 from ..config.scenario import Scenario
 from ..config import toml_writer as tomlw
 from ..config.codec import config_error, from_data, to_data
-from ..config.toml_files import read_text, with_source, key_locator, load_scenario, parse_toml, scenario_data
+from ..config.toml_files import (read_text, with_source, key_locator, load_scenario, parse_toml, scenario_data,
+                                 scenario_from_data)
 from .metrics import MetricSettings
 from .plan import StudyPlan, check_axes, run_study, runs, sweep
 from .runner import DEFAULT_CHUNK_SIZE
 
-__all__ = ["Study", "RunSettings", "MonteCarloSpec", "Outputs", "load_study", "loads_study"]
+__all__ = ["Study", "RunSettings", "MonteCarloSpec", "Outputs", "load_study", "loads_study",
+           "load_scenario_with_run"]
 
 
 @dataclass(frozen=True)
@@ -59,6 +62,15 @@ class RunSettings:
     record_every: int = 100
     chunk_size: int = DEFAULT_CHUNK_SIZE
 
+    def __post_init__(self):
+        # the simulator's own rules, when the file is read (not after a first chunk has run)
+        t_final_s, dt_s, record_every = check_run_args(self.t_final_s, self.dt_s, self.record_every)
+        object.__setattr__(self, "t_final_s", t_final_s)
+        object.__setattr__(self, "dt_s", dt_s)
+        object.__setattr__(self, "record_every", record_every)
+        if isinstance(self.chunk_size, bool) or not isinstance(self.chunk_size, int) or self.chunk_size < 1:
+            raise config_error("chunk_size", self.chunk_size, "must be an integer >= 1 (runs per Dask task)")
+
 
 @dataclass(frozen=True)
 class MonteCarloSpec:
@@ -68,6 +80,11 @@ class MonteCarloSpec:
     n: int = 100
     seed: Optional[int] = None
     spread: Dict[str, float] = field(default_factory=lambda: dict(DEFAULT_SPREAD))
+
+    def __post_init__(self):
+        if isinstance(self.n, bool) or not isinstance(self.n, int) or not 0 <= self.n <= MAX_MONTE_CARLO_N:
+            raise config_error("n", self.n, f"must be an integer in [0, {MAX_MONTE_CARLO_N}] (runs of the study; "
+                                            "split larger studies into several files with different seeds)")
 
 
 _FORMATS = (".nc", ".zarr")
@@ -115,8 +132,6 @@ class Study:
                 key = f"monte_carlo.spread.{bad[0]}" if bad else "monte_carlo.spread"
                 raise config_error(key, self.monte_carlo.spread.get(bad[0]) if bad else self.monte_carlo.spread,
                                    str(e)) from None
-            if self.monte_carlo.n < 0:
-                raise config_error("monte_carlo.n", self.monte_carlo.n, "must be >= 0")
         if self.sweep is not None:
             object.__setattr__(self, "sweep", {k: tuple(v) for k, v in dict(self.sweep).items()})
             check_axes(self.scenario, self.sweep)  # the paths and the values' types
@@ -180,3 +195,28 @@ def loads_study(text: str, source: str = "<string>", base_dir: Optional[str] = N
 def load_study(path) -> Study:
     """Read a study file (see the module documentation)."""
     return loads_study(read_text(path), os.fspath(path), os.path.dirname(os.path.abspath(path)))
+
+
+def load_scenario_with_run(path) -> Tuple[Scenario, Optional[RunSettings], Dict[str, Any]]:
+    """A scenario file that may carry a ``[run]`` table (``t_final_s``, ``dt_s``,
+    ``record_every``, as in a study file), for ``stratotrack run``: ``(scenario, run settings or
+    None, the keys the table gave)``. Errors name the file, the key and its line."""
+    source = os.fspath(path)
+    text = read_text(path)
+    data = parse_toml(text, source)
+    locate = key_locator(text)
+    run = data.pop("run", None)
+
+    def build():
+        scn = scenario_from_data(data, "", locate)
+        if run is None:
+            return scn, None, {}
+        if not isinstance(run, dict):
+            raise config_error("run", run, "must be a table ([run])", locate("run"))
+        if "chunk_size" in run:
+            raise config_error("run.chunk_size", run["chunk_size"], "only in a study file (runs per Dask task)",
+                               locate("run.chunk_size"))
+        settings = from_data(RunSettings, run, "run", locate)
+        return scn, settings, dict(run)
+
+    return with_source(build, source)
