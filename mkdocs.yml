@@ -106,6 +106,7 @@ nav:
       - Scenarios: api/scenarios.md
       - Controllers: api/controllers.md
       - Actuators and wind: api/realism.md
+      - The model: api/model.md
       - Studies: api/studies.md
       - Errors: api/errors.md
   - Lab notes:

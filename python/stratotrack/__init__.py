@@ -14,11 +14,12 @@ The package is in layers, each importing only those below it (checked by ``lint-
 ``[tool.importlinter]`` of pyproject.toml): :mod:`stratotrack.cli` > :mod:`~stratotrack.experiments`
 (the paper, its report, the stratosphere study) > :mod:`~stratotrack.study` > :mod:`~stratotrack.run`
 (simulator, batches, integrators) > :mod:`~stratotrack.results` > :mod:`~stratotrack.plot` (every
-figure) > :mod:`~stratotrack.config` (the scenario and its parts, presets, TOML files). Every public
+figure) > :mod:`~stratotrack.model` (the airship model's pieces as functions) > :mod:`~stratotrack.config`
+(the scenario and its parts, presets, TOML files). Every public
 name is importable from ``stratotrack`` itself.
 """
 
-from . import controllers, errors
+from . import controllers, errors, model
 from ._core import __version__, cancel_runs
 from .errors import (
     ConfigurationError,
@@ -60,6 +61,7 @@ __all__ = [
     "__version__",
     "errors",
     "controllers",
+    "model",
     "cancel_runs",
     "ControllerGains",
     "CONTROLLER_TYPES",

@@ -24,6 +24,14 @@ __all__ = [
     "run_batch_adaptive",
     "default_atol",
     "time_run_adaptive",
+    "model_mass_matrix",
+    "model_coriolis_gravity",
+    "model_aero",
+    "model_input_matrix",
+    "model_u_to_actuators",
+    "model_actuators_to_u",
+    "model_plant_rhs",
+    "model_closed_loop_rhs",
 ]
 
 __version__: str
@@ -96,3 +104,23 @@ def wind_eval(
     zetadot_m_s: List[float],
 ) -> Tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]: ...
 def cancel_runs() -> None: ...
+
+# the model as functions (rust/python/model.rs, for stratotrack.model)
+_F64 = npt.NDArray[np.float64]
+
+def model_mass_matrix(params_dict: Dict[str, Any]) -> _F64: ...
+def model_coriolis_gravity(params_dict: Dict[str, Any], gamma: _F64, y: _F64, munk: bool) -> Tuple[_F64, _F64]: ...
+def model_aero(params_dict: Dict[str, Any], y_air: _F64) -> Tuple[_F64, _F64]: ...
+def model_input_matrix(params_dict: Dict[str, Any], q_pa: _F64) -> _F64: ...
+def model_u_to_actuators(u: _F64) -> _F64: ...
+def model_actuators_to_u(a: _F64) -> _F64: ...
+def model_plant_rhs(
+    params_dict: Dict[str, Any],
+    x: _F64,
+    y: _F64,
+    u: _F64,
+    wind: Optional[Dict[str, Any]] = None,
+    t_s: float = 0.0,
+    munk: bool = False,
+) -> Tuple[_F64, _F64]: ...
+def model_closed_loop_rhs(sim: Simulator, t_s: float, state: _F64, psi_c_near: Optional[float] = None) -> _F64: ...

@@ -3,6 +3,8 @@
 //! * [`Environment`] (this file): the seam every environment model implements;
 //! * [`still_air`]: [`StillAir`], the paper's: no wind;
 //! * [`air_relative`]: the wind field as an [`Environment`]: the air-relative plant;
+//! * [`plant_rhs`]: the plant's derivative at a given input in any environment (the model as
+//!   a function, for trim and linearisation);
 //! * the wind field itself: [`wind_field`] (the configuration, validation, and the cheap
 //!   per-stage evaluation; `w(t, zeta) = w_mean + w_shear (h - h_ref) + w_turb(t)`),
 //!   [`sinusoids`] (turbulence as explicit sums of sinusoids, exact evaluation), [`dryden`]
@@ -29,6 +31,7 @@
 pub mod air_relative;
 pub mod dryden;
 pub mod gust;
+pub mod plant_rhs;
 pub mod rng;
 pub mod sinusoids;
 pub mod still_air;

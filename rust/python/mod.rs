@@ -11,6 +11,7 @@ mod adaptive;
 mod cancel;
 mod config;
 mod errors;
+mod model;
 mod realism;
 mod simulator;
 mod supervise;
@@ -34,6 +35,7 @@ mod _core {
         m.add("ADAPTIVE_STATES", crate::simulator::ADAPTIVE_N)?;
         m.add("PID_STATES", crate::simulator::PID_N)?;
         super::cancel::install_sigint_handler();
+        super::model::register(m)?;
         Ok(())
     }
 

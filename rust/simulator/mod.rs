@@ -10,6 +10,8 @@
 //! * [`batch`]: many runs on a thread pool;
 //! * [`registry`]: the one declaration of the controllers, actuations and environments, and
 //!   the dispatch from a scenario to its monomorphized loop.
+//! * `rhs_at`: the closed loop's right-hand side at one time and state (documented layout),
+//!   [`Simulator::closed_loop_rhs`].
 //!
 //! Time runs from 0 to `t_final_s`; psi_c is kept continuous by choosing the 2 pi branch
 //! nearest the previous psi_c (at t = 0: nearest the plant's initial psi). A failing run keeps
@@ -23,6 +25,7 @@ mod record;
 pub mod registry;
 #[cfg(test)]
 mod registry_tests;
+mod rhs_at;
 pub mod signals;
 
 use std::sync::Arc;

@@ -69,6 +69,15 @@ pub trait AnyLoop: std::fmt::Debug + Send + Sync {
         chunk: usize,
         hook: Hook,
     ) -> AdaptiveRunResult;
+    /// The right-hand side at `t_s` and `state` (documented layout), the reference heading
+    /// nearest `psi_hint_rad` ([`super::rhs_at`]).
+    fn rhs(
+        &self,
+        refgen: &ReferenceGenerator,
+        t_s: f64,
+        psi_hint_rad: f64,
+        state: &[f64],
+    ) -> Result<Vec<f64>, SimError>;
 }
 
 impl<const N: usize, C: Controller, A: Actuation, E: Environment> AnyLoop for Loop<N, C, A, E> {
@@ -114,6 +123,17 @@ impl<const N: usize, C: Controller, A: Actuation, E: Environment> AnyLoop for Lo
         hook: Hook,
     ) -> AdaptiveRunResult {
         tsit5_driver::run_adaptive(self, refgen, scn, cfg, n_rec, atol_full, chunk, hook)
+    }
+
+    fn rhs(
+        &self,
+        refgen: &ReferenceGenerator,
+        t_s: f64,
+        psi_hint_rad: f64,
+        state: &[f64],
+    ) -> Result<Vec<f64>, SimError> {
+        let n = AnyLoop::n_states(self);
+        super::rhs_at::rhs_full(self, refgen, n, t_s, psi_hint_rad, state)
     }
 }
 
