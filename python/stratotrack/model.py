@@ -70,20 +70,32 @@ Array = npt.NDArray[np.float64]
 
 
 class Aero(NamedTuple):
-    """The aerodynamics at one air-relative velocity (or a batch): ``N3`` and ``Q``."""
+    """The aerodynamics at one air-relative velocity (or a batch), as :func:`aero` returns it.
 
-    #: Aerodynamic wrench ``[L_a, M_a, N_a, X_a, Y_a, Z_a]`` (N m, N; body frame), shape ``(..., 6)``.
+    Attributes
+    ----------
+    N3 : numpy.ndarray, shape (6,) or (n, 6)
+        Aerodynamic wrench ``[L_a, M_a, N_a, X_a, Y_a, Z_a]`` (N m, N; body frame).
+    Q : numpy.ndarray, shape () or (n,)
+        Dynamic pressure ``Q = rho V^2 / 2`` (Pa).
+    """
+
     N3: Array
-    #: Dynamic pressure ``Q = rho V^2 / 2`` (Pa), shape ``(...)``.
     Q: Array
 
 
 class PlantRhs(NamedTuple):
-    """The plant's state derivative."""
+    """The plant's state derivative, as :func:`plant_rhs` returns it.
 
-    #: ``xdot = [gammadot, zetadot]`` (rad/s, m/s NED), shape ``(..., 6)``.
+    Attributes
+    ----------
+    xdot : numpy.ndarray, shape (6,) or (n, 6)
+        ``[phidot, thetadot, psidot, x_n dot, y_e dot, z_d dot]`` (rad/s, m/s NED).
+    ydot : numpy.ndarray, shape (6,) or (n, 6)
+        ``[pdot, qdot, rdot, udot, vdot, wdot]`` (rad/s^2, m/s^2).
+    """
+
     xdot: Array
-    #: ``ydot = [pdot, qdot, rdot, udot, vdot, wdot]`` (rad/s^2, m/s^2), shape ``(..., 6)``.
     ydot: Array
 
 
