@@ -115,6 +115,15 @@ def _array(name: str, value: Any) -> Array:
         raise invalid(name, value, "must be an array of real numbers") from e
 
 
+def _real(name: str, value: Any) -> float:
+    if isinstance(value, (str, bytes, bool, np.bool_)) or np.iscomplexobj(value):
+        raise invalid(name, value, "must be a real number")
+    try:
+        return float(value)
+    except (TypeError, ValueError) as e:
+        raise invalid(name, value, "must be a real number") from e
+
+
 def _flag(name: str, value: Any) -> bool:
     if not isinstance(value, (bool, np.bool_)):
         raise invalid(name, value, "must be True or False")
@@ -344,10 +353,7 @@ def plant_rhs(
     """
     if wind is not None and not isinstance(wind, Wind):
         raise invalid("wind", wind, "must be a stratotrack.Wind or None")
-    try:
-        t_s = float(t)
-    except (TypeError, ValueError) as e:
-        raise invalid("t", t, "must be a real number") from e
+    t_s = _real("t", t)
     xdot, ydot = model_plant_rhs(
         _params(p), _array("x", x), _array("y", y), _array("u", u),
         None if wind is None else wind.to_config(), t_s, _flag("munk", munk),
@@ -395,9 +401,6 @@ def closed_loop_rhs(scenario: Scenario, t: float, state: Any, *, psi_c_near: Opt
     """
     if not isinstance(scenario, Scenario):
         raise invalid("scenario", scenario, "must be a stratotrack.Scenario")
-    try:
-        t_s = float(t)
-        hint = None if psi_c_near is None else float(psi_c_near)
-    except (TypeError, ValueError) as e:
-        raise invalid("t", t, "must be a real number") from e
+    t_s = _real("t", t)
+    hint = None if psi_c_near is None else _real("psi_c_near", psi_c_near)
     return model_closed_loop_rhs(scenario._core_simulator(), t_s, _array("state", state), hint)

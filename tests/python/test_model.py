@@ -411,6 +411,10 @@ def test_bad_closed_loop_states():
         sm.closed_loop_rhs(scn, float("inf"), s)
     with raises("psi_c_near"):
         sm.closed_loop_rhs(scn, 0.0, s, psi_c_near=float("nan"))
+    with raises("psi_c_near"):
+        sm.closed_loop_rhs(scn, 0.0, s, psi_c_near="north")
+    with raises("t"):
+        sm.closed_loop_rhs(scn, "0", s)
     with raises("scenario"):
         sm.closed_loop_rhs(st.Simulator(scn), 0.0, s)
     # zero airspeed with a model that differs from the plant: B_model is singular, the wrench
@@ -420,3 +424,16 @@ def test_bad_closed_loop_states():
     stopped[9:12] = 0.0
     with pytest.raises(st.SingularityError):
         sm.closed_loop_rhs(mismatched, 0.0, stopped)
+
+
+def test_closed_loop_rhs_reference_heading_branch():
+    """The reference heading is taken on the 2 pi branch nearest psi_c_near (default: the
+    state's psi): another branch moves z1's heading entry by 2 pi, and so d zf1 / dt."""
+    scn = st.paper_scenario("ii")
+    s = st.Simulator(scn).states(0.1, 1e-2)[-1]
+    f = sm.closed_loop_rhs(scn, 0.1, s)
+    np.testing.assert_array_equal(sm.closed_loop_rhs(scn, 0.1, s, psi_c_near=s[2]), f)
+    g = sm.closed_loop_rhs(scn, 0.1, s, psi_c_near=s[2] + 2 * math.pi)
+    assert g[14] - f[14] == pytest.approx(-2 * math.pi, rel=1e-12)
+    np.testing.assert_array_equal(g[:6], f[:6])  # the kinematics do not see the reference
+    assert np.abs(g[6:12] - f[6:12]).max() > 1e-3  # the controller does (k_p z1 in its law)
