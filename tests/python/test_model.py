@@ -437,3 +437,24 @@ def test_closed_loop_rhs_reference_heading_branch():
     assert g[14] - f[14] == pytest.approx(-2 * math.pi, rel=1e-12)
     np.testing.assert_array_equal(g[:6], f[:6])  # the kinematics do not see the reference
     assert np.abs(g[6:12] - f[6:12]).max() > 1e-3  # the controller does (k_p z1 in its law)
+
+
+@pytest.mark.parametrize("windy", [False, True])
+def test_plant_rhs_is_the_derivative_of_an_open_loop_run(windy):
+    """plant_rhs at the states of an open-loop run (input held, RK4, dt = 1 ms) equals a 5-point
+    central difference of the run, in still air and in a sheared, turbulent wind (observed 2e-10;
+    leaving out the turbulence gives 6e-2)."""
+    u_trim = (3e3, 1e3, -2e3, 5e2, 0.1, -0.05)
+    wind = st.Wind(mean_m_s=(4.0, -1.0, 0.0), shear_per_m=(2e-3, 0.0, 0.0),
+                   turbulence=st.WindSinusoids(((0, 0.6, 0.5, 0.2), (2, 0.3, 0.8, 1.0)))) if windy else None
+    scn = st.Scenario(plant=PERTURBED, controller=st.OpenLoop(u_trim=u_trim), wind=wind,
+                      trajectory=st.Line(velocity_m_s=(5.0, 0.0, 0.0)), attitude_mode="level",
+                      initial=st.InitialState(omega_rad_s=(0.01, -0.02, 0.03), upsilon_m_s=(6.0, 0.5, -0.3)))
+    dt = 1e-3
+    s = st.Simulator(scn).states(0.5, dt)
+    for i in range(2, len(s) - 2, 60):
+        fd = (s[i - 2] - 8 * s[i - 1] + 8 * s[i + 1] - s[i + 2]) / (12 * dt)
+        xdot, ydot = sm.plant_rhs(PERTURBED, s[i, :6], s[i, 6:12], u_trim, wind=wind, t=i * dt)
+        for got, want in ((xdot[:3], fd[:3]), (xdot[3:], fd[3:6]), (ydot, fd[6:12])):
+            err = np.abs(got - want).max() / np.abs(got).max()
+            assert err < 1e-7, (i, err)
