@@ -19,6 +19,7 @@ mod cancel;
 mod config;
 mod convert;
 mod errors;
+mod model;
 mod realism;
 mod run;
 mod simulator;
@@ -48,6 +49,7 @@ mod _core {
             .collect();
         m.add("SIGNALS", pyo3::types::PyTuple::new(m.py(), signals)?)?;
         super::cancel::install_sigint_handler();
+        super::model::register(m)?;
         Ok(())
     }
 
