@@ -311,7 +311,7 @@ pub fn model_plant_rhs<'py>(
         if !t_s.is_finite() {
             return Err(SimError::config("t", t_s, "must be finite"));
         }
-        let w = wind.map(super::realism::wind).transpose()?;
+        let w = wind.map(|w| super::realism::wind(w)).transpose()?;
         Ok((p, args.0, args.1, args.2, w))
     })?;
     let n = parsed(py, || batch_size(&[("x", &x), ("y", &y), ("u", &u)]))?;
