@@ -170,3 +170,16 @@ def test_ctrl_c_during_a_dask_study_keeps_the_finished_runs():
     finally:
         client.close()
         cluster.close()
+
+
+def test_a_client_whose_scheduler_is_gone_is_named():
+    cluster = distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=False, dashboard_address=None)
+    client = distributed.Client(cluster)
+    cluster.close()  # the scheduler stops; the client object stays "running" for a moment or is closed
+    try:
+        with pytest.raises((st.ConfigurationError, TimeoutError)) as e:
+            st.run_study(st.monte_carlo(st.paper_scenario("A"), 2, seed=1), t_final_s=0.5, client=client)
+        assert not isinstance(e.value, AttributeError)
+        assert "client" in str(e.value) or "worker" in str(e.value)
+    finally:
+        client.close()

@@ -106,10 +106,18 @@ def _check_client(client) -> int:
         raise e
     try:
         nthreads = sum(client.nthreads().values())
+    except TimeoutError:
+        raise
+    except OSError as err:  # distributed's CommClosedError: the scheduler is gone
+        e = ConfigurationError(f"invalid client = {client!r}: cannot reach its Dask scheduler ({err}); "
+                               "is the scheduler still running?")
+        e.param, e.value, e.reason = "client", repr(client), "cannot reach its Dask scheduler"
+        raise e from err
+    try:
         if nthreads == 0:
             client.wait_for_workers(1, timeout=WORKER_TIMEOUT_S)
             nthreads = sum(client.nthreads().values())
-    except (TimeoutError, OSError) as err:
+    except TimeoutError as err:
         raise TimeoutError(f"the Dask cluster of {client!r} has no worker: none joined within "
                            f"{WORKER_TIMEOUT_S:g} s (start workers, e.g. dask worker <scheduler address>, "
                            "or run without client)") from err
