@@ -136,3 +136,33 @@ def test_progress_bars_print_plain_lines_when_not_a_tty():
     text = buf.getvalue()
     assert "\r" not in text and text.endswith("\n")
     assert 2 <= len(text.splitlines()) <= 12  # a line every 10 %, not one per update
+
+
+def test_statuses_are_shortened_at_a_word_boundary():
+    from stratotrack.cli_checks import short_status
+
+    text = "pitch theta = 1.5000212 rad reached the Euler singularity (limit |theta| < 1.5 rad) at t = 12.3 s"
+    short = short_status(text, 40)
+    assert len(short) <= 40 and short.endswith("…")
+    assert text.startswith(short[:-1]) and text[len(short) - 1] in " ,;:("  # cut between words
+    assert short_status("ok", 40) == "ok"
+
+
+def test_the_stratosphere_summary_gives_no_rms_for_a_run_that_stopped():
+    from stratotrack.experiments.stratosphere_study import markdown, run_metrics
+
+    def stop(done, total):
+        if done > total // 2:
+            raise RuntimeError("stopped")
+
+    with pytest.raises(RuntimeError) as e:
+        st.Simulator(st.stratosphere_scenario("pid")).run(60.0, 0.02, 5, progress=stop)
+    m = run_metrics(e.value.partial)
+    assert m["status"] != "ok" and m["rms_position_error_second_half_m"] is None
+    ok = run_metrics(st.Simulator(st.stratosphere_scenario("pid")).run(20.0, 0.02, 5))
+    assert ok["rms_position_error_second_half_m"] is not None
+    summary = {"t_final_s": 60.0, "dt_s": 0.02, "seed": 0, "configurations": ["ideal"],
+               "cases": {"pid": {"controller": {"label": "pid"}, "ideal": m}}}
+    row = [line for line in markdown(summary).splitlines() if line.startswith("| PID")][0]
+    status_cell = row.split(" | ")[2]
+    assert len(status_cell) <= 40 and (status_cell == m["status"] or status_cell.endswith("…"))
