@@ -105,7 +105,7 @@ def test_paper_summary_has_no_all_empty_rows_past_the_horizon():
     from stratotrack.experiments.paper import run_cases, summarize
     from stratotrack.experiments.report import outcome, summary_markdown
 
-    runs = run_cases(t_final_s=2.0, cases=["adaptive-A", "pid-force"])
+    runs = run_cases(t_final_s=2.0, cases=["ii-A", "pid-force"])
     summary = summarize(runs)
     md = summary_markdown(summary)
     assert "at t = 50 s" not in md and "at t = 100 s" not in md
@@ -163,6 +163,6 @@ def test_the_stratosphere_summary_gives_no_rms_for_a_run_that_stopped():
     assert ok["rms_position_error_second_half_m"] is not None
     summary = {"t_final_s": 60.0, "dt_s": 0.02, "seed": 0, "configurations": ["ideal"],
                "cases": {"pid": {"controller": {"label": "pid"}, "ideal": m}}}
-    row = [line for line in markdown(summary).splitlines() if line.startswith("| PID")][0]
+    row = [line for line in markdown(summary).splitlines() if line.startswith("| pid ")][0]
     status_cell = row.split(" | ")[2]
     assert len(status_cell) <= 40 and (status_cell == m["status"] or status_cell.endswith("…"))

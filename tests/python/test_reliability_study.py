@@ -19,7 +19,7 @@ xr = pytest.importorskip("xarray")
 def test_sweep_over_the_run_limit_is_refused_before_building_anything():
     from stratotrack.study.plan import MAX_STUDY_RUNS
 
-    base = st.paper_scenario("A")
+    base = st.paper_scenario("ii")
     n = 1000
     axes = {"plant.mass_kg": [5.0e4 + i for i in range(n)],
             "plant.rho_kg_m3": [0.1 + 1e-4 * i for i in range(MAX_STUDY_RUNS // n + 1)]}
@@ -31,7 +31,7 @@ def test_sweep_over_the_run_limit_is_refused_before_building_anything():
 
 
 def test_ctrl_c_between_chunks_keeps_the_finished_runs():
-    scns = st.monte_carlo(st.paper_scenario("A"), 6, seed=3)
+    scns = st.monte_carlo(st.paper_scenario("ii"), 6, seed=3)
 
     def stop(done, total):
         if done >= 2:
@@ -49,7 +49,7 @@ def test_ctrl_c_between_chunks_keeps_the_finished_runs():
 
 
 def test_an_exception_of_the_progress_callback_keeps_the_finished_runs_too():
-    scns = st.monte_carlo(st.paper_scenario("A"), 4, seed=3)
+    scns = st.monte_carlo(st.paper_scenario("ii"), 4, seed=3)
 
     def boom(done, total):
         raise RuntimeError("callback failed")
@@ -62,7 +62,7 @@ def test_an_exception_of_the_progress_callback_keeps_the_finished_runs_too():
 def test_ctrl_c_inside_a_chunk_keeps_the_runs_of_that_chunk_that_finished():
     import _thread
 
-    scns = st.monte_carlo(st.paper_scenario("A"), 6, seed=5)
+    scns = st.monte_carlo(st.paper_scenario("ii"), 6, seed=5)
     kw = dict(t_final_s=20.0, record_every=1000, threads=1)
     t0 = time.perf_counter()
     st.run_study(scns[:1], **kw)
@@ -83,7 +83,7 @@ def test_ctrl_c_inside_a_chunk_keeps_the_runs_of_that_chunk_that_finished():
 
 
 def test_a_list_of_scenarios_of_different_kinds_runs():
-    a = st.paper_scenario("A")
+    a = st.paper_scenario("ii")
     line = dataclasses.replace(a, trajectory=st.Line(), attitude_mode="level", name="line")
     ds = st.run_study([a, line], t_final_s=0.5, record_every=100)
     assert ds.sizes["run"] == 2 and ds["status"].values[0] == "ok"
@@ -91,17 +91,17 @@ def test_a_list_of_scenarios_of_different_kinds_runs():
 
 
 def test_print_plan_is_compact():
-    plan = st.sweep(st.paper_scenario("A"), {"controller.k_p": [1.0, 2.0, 3.0], "plant.mass_kg": [5e4, 6e4]})
+    plan = st.sweep(st.paper_scenario("ii"), {"controller.k_p": [1.0, 2.0, 3.0], "plant.mass_kg": [5e4, 6e4]})
     text = repr(plan)
     assert len(text) < 200 and "6 runs" in text and "controller.k_p: 3" in text
-    mc = st.study.runs(st.monte_carlo(st.paper_scenario("A"), 50, seed=1))
+    mc = st.study.runs(st.monte_carlo(st.paper_scenario("ii"), 50, seed=1))
     assert len(repr(mc)) < 400 and "50 runs" in repr(mc)
 
 
 def test_gathered_traces_over_the_cap_are_refused_before_anything_runs(monkeypatch):
     monkeypatch.setattr(runner, "MAX_TRACE_SAMPLES", 1000)
     seen = []
-    scns = st.monte_carlo(st.paper_scenario("A"), 4, seed=1)
+    scns = st.monte_carlo(st.paper_scenario("ii"), 4, seed=1)
     with pytest.raises(st.ConfigurationError, match="trace samples") as e:
         st.run_study(scns, t_final_s=10.0, record_every=10, traces_every=1, progress=lambda d, n: seen.append(d))
     assert e.value.param == "traces_every" and not seen
@@ -111,7 +111,7 @@ def test_gathered_traces_over_the_cap_are_refused_before_anything_runs(monkeypat
 def test_gathered_traces_larger_than_the_memory_are_refused(monkeypatch):
     monkeypatch.setattr(runner, "available_memory_bytes", lambda: 10_000)
     with pytest.raises(st.ConfigurationError, match="memory available"):
-        st.run_study(st.monte_carlo(st.paper_scenario("A"), 2, seed=1), t_final_s=1.0, record_every=1,
+        st.run_study(st.monte_carlo(st.paper_scenario("ii"), 2, seed=1), t_final_s=1.0, record_every=1,
                      traces_every=1)
 
 
@@ -124,7 +124,7 @@ def test_a_closed_dask_client_is_named():
     client.close()
     try:
         with pytest.raises(st.ConfigurationError, match="client is closed") as e:
-            st.run_study(st.monte_carlo(st.paper_scenario("A"), 2, seed=1), t_final_s=0.5, client=client)
+            st.run_study(st.monte_carlo(st.paper_scenario("ii"), 2, seed=1), t_final_s=0.5, client=client)
         assert e.value.param == "client"
     finally:
         cluster.close()
@@ -138,7 +138,7 @@ def test_a_cluster_with_no_worker_times_out_with_a_clear_message(monkeypatch):
 
     def go():
         try:
-            st.run_study(st.monte_carlo(st.paper_scenario("A"), 2, seed=1), t_final_s=0.5, client=client)
+            st.run_study(st.monte_carlo(st.paper_scenario("ii"), 2, seed=1), t_final_s=0.5, client=client)
         except BaseException as e:  # noqa: BLE001 - reported to the test thread
             box["error"] = e
 
@@ -157,7 +157,7 @@ def test_a_cluster_with_no_worker_times_out_with_a_clear_message(monkeypatch):
 def test_ctrl_c_during_a_dask_study_keeps_the_finished_runs():
     cluster = distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=False, dashboard_address=None)
     client = distributed.Client(cluster)
-    scns = st.monte_carlo(st.paper_scenario("A"), 6, seed=3)
+    scns = st.monte_carlo(st.paper_scenario("ii"), 6, seed=3)
 
     def stop(done, total):
         raise KeyboardInterrupt
@@ -178,7 +178,7 @@ def test_a_client_whose_scheduler_is_gone_is_named():
     cluster.close()  # the scheduler stops; the client object stays "running" for a moment or is closed
     try:
         with pytest.raises((st.ConfigurationError, TimeoutError)) as e:
-            st.run_study(st.monte_carlo(st.paper_scenario("A"), 2, seed=1), t_final_s=0.5, client=client)
+            st.run_study(st.monte_carlo(st.paper_scenario("ii"), 2, seed=1), t_final_s=0.5, client=client)
         assert not isinstance(e.value, AttributeError)
         assert "client" in str(e.value) or "worker" in str(e.value)
     finally:
