@@ -75,9 +75,9 @@ def check_run_options(t_final: float, dt: float, record_every: int, n_runs: int 
             # record_every derived (not an option): the horizon is what the user can change
             param = "t_final_s" if derived_every else "record_every"
             e = ConfigurationError(f"{param}: too many samples")
-            e.param, e.reason = param, (f"a run would record {per_run} samples, over the limit of "
-                                        f"{_CORE_MAX_RECORDS}; " + ("record less often" if param == "record_every"
-                                                                    else "simulate a shorter horizon"))
+            e.param, e.value = param, str(given[param])
+            e.reason = (f"a run would record {per_run} samples, over the limit of {_CORE_MAX_RECORDS}; "
+                        + ("record less often" if param == "record_every" else "simulate a shorter horizon"))
             raise e
         if n_runs:
             check_memory(n_runs, t_final_s, dt_s, every)

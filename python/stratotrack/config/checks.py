@@ -20,7 +20,7 @@ import numpy as np
 
 from ..errors import ConfigurationError
 
-__all__ = ["short_repr", "invalid", "finite_real", "finite_vector", "coerce_fields"]
+__all__ = ["short_repr", "invalid", "finite_real", "finite_vector", "flag", "coerce_fields"]
 
 
 def short_repr(value: Any) -> str:
@@ -67,6 +67,15 @@ def finite_real(param: str, v: Any) -> float:
     if not math.isfinite(f):
         raise invalid(param, v, "must be finite")
     return f
+
+
+def flag(param: str, v: Any) -> bool:
+    """``v`` as a Python bool: ``True``/``False`` and numpy's ``np.True_``/``np.False_`` are
+    accepted; anything else (strings such as ``"no"``, integers, None) is refused, not taken for
+    its truth value."""
+    if isinstance(v, (bool, np.bool_)):
+        return bool(v)
+    raise invalid(param, v, "must be True or False (a bool)")
 
 
 def finite_vector(param: str, v: Any, n: int) -> Tuple[float, ...]:

@@ -19,7 +19,7 @@ from __future__ import annotations
 import math
 from typing import Dict
 
-from .checks import invalid, warn_renamed
+from .checks import flag, invalid, warn_renamed
 from .controllers import AdaptiveGains, CEGains, ControllerGains, PidGains
 from .realism import Actuators, Dryden, Wind
 from .scenario import AirshipParams, InitialState, Scenario
@@ -95,6 +95,7 @@ def stratosphere_scenario(controller: str = "ii", seed: int = 0, wind: bool = Tr
     give still air / ideal actuators on the same path (for comparisons)."""
     if controller not in STRATOSPHERE_GAINS:
         raise invalid("controller", controller, f"must be one of {tuple(STRATOSPHERE_GAINS)}")
+    wind, actuators = flag("wind", wind), flag("actuators", actuators)
     plant = AirshipParams(x_g_m=0.0)
     mean = (0.0, 3.0, 0.0)
     surface = dict(lag_s=0.5, rate=math.radians(10.0))

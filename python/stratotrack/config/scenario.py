@@ -31,7 +31,7 @@ from typing import Any, Dict, Optional, Tuple
 from .._core import Simulator as CoreSimulator
 from ..errors import ConfigurationError
 from . import toml_writer
-from .checks import coerce_fields, finite_vector, invalid, positive, renamed
+from .checks import coerce_fields, finite_vector, flag, invalid, positive, renamed
 from .codec import to_data
 from .controllers import CONTROLLER_TYPES, AdaptiveGains, ControllerGains
 from .realism import Actuators, Dryden, Wind
@@ -223,8 +223,7 @@ class Scenario:
                               "must be given for a Fourier path (the default is the speed of a helix or line path)")
             object.__setattr__(self, "wind", dataclasses.replace(
                 self.wind, turbulence=dataclasses.replace(turb, v_ref_m_s=v_ref)))
-        if not isinstance(self.munk, bool):
-            raise invalid("munk", self.munk, "must be True or False")
+        object.__setattr__(self, "munk", flag("munk", self.munk))
         if not isinstance(self.name, str):
             raise invalid("name", self.name, "must be a string")
         object.__setattr__(self, "theta_hat0", finite_vector("theta_hat0", self.theta_hat0, 8))

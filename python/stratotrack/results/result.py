@@ -33,6 +33,7 @@ import numpy as np
 
 from .. import _core
 from ..config.checks import invalid as _err
+from ..errors import ConfigurationError
 from .._optional import require
 from ..config.controllers import CEGains
 from ..config.scenario import THETA_LABELS, Scenario
@@ -265,11 +266,17 @@ class SimulationResult:
         np.savetxt(path, data, delimiter=",", header=",".join(names), comments="", fmt="%.17g")
 
     def to_npz(self, path) -> None:
-        """Write the arrays and the run settings to a ``.npz`` file (see :meth:`from_npz`).
-        The scenario itself is not stored, only its name."""
+        """Write the arrays and the run settings to a ``.npz`` archive (see :meth:`from_npz`)
+        at exactly ``path`` (a path or a binary file object): unlike ``numpy.savez``, no
+        ``.npz`` is appended, so ``from_npz(path)`` reads what ``to_npz(path)`` wrote whatever
+        the name. The scenario itself is not stored, only its name."""
         entries: Dict[str, Any] = dict(self.to_dict(), dt_s=self.dt_s, record_every=self.record_every, status=self.status,
                                        name=self.name, t_final_s=np.nan if self.t_final_s is None else self.t_final_s)
-        np.savez(path, **entries)
+        if isinstance(path, (str, bytes, os.PathLike)):
+            with open(path, "wb") as fh:
+                np.savez(fh, **entries)
+        else:
+            np.savez(path, **entries)
 
     @classmethod
     def from_npz(cls, path, scenario: Optional[Scenario] = None) -> "SimulationResult":
@@ -294,6 +301,10 @@ class SimulationResult:
         if not isinstance(f, np.lib.npyio.NpzFile):
             raise bad("holds a single array, not an .npz archive")
         with f:
+            missing = [k for k in _REQUIRED_ENTRIES if k not in f.files]
+            if missing:
+                raise bad(f"{len(missing)} of its arrays {'is' if len(missing) == 1 else 'are'} missing: "
+                          f"{', '.join(missing)}")
             try:
                 arrays: Dict[str, Any] = {name: _load_array(f, name, bad) for name in ARRAY_NAMES}
                 arrays["steps"] = int(_load_scalar(f, "steps", "i", bad))
@@ -309,6 +320,8 @@ class SimulationResult:
                 status = str(_load_scalar(f, "status", "U", bad))
                 name = str(_load_scalar(f, "name", "U", bad)) if "name" in f.files else None
                 t_final = float(_load_scalar(f, "t_final_s", "f", bad)) if "t_final_s" in f.files else float("nan")
+            except ConfigurationError:
+                raise
             except (OSError, ValueError, EOFError, zipfile.BadZipFile, KeyError) as e:
                 raise bad(f"truncated or corrupted ({type(e).__name__}: {e})") from None
         n = arrays["t"].shape[0]
@@ -386,6 +399,10 @@ def _air_data(y: np.ndarray) -> np.ndarray:
     u, v, w = y[:, 3], y[:, 4], y[:, 5]
     alpha = np.arctan2(w, u)
     return np.column_stack([np.sqrt(u * u + v * v + w * w), alpha, np.arctan2(v * np.cos(alpha), u)])
+
+
+#: The entries :meth:`SimulationResult.from_npz` needs (``name`` and ``t_final_s`` are optional).
+_REQUIRED_ENTRIES = tuple(ARRAY_NAMES) + ("steps",) + tuple(COUNT_NAMES[1:]) + ("dt_s", "record_every", "status")
 
 
 def _load_array(f: Any, name: str, bad: Any) -> np.ndarray:

@@ -23,7 +23,7 @@ from ..results.result import BYTES_PER_SAMPLE
 from .integrators import RK4, Integrator, check_integrator
 
 __all__ = ["DEFAULT_DT_S", "BYTES_PER_SAMPLE", "MAX_BATCH_SAMPLES", "RunPlan", "plan_run", "check_run_args",
-           "check_memory", "available_memory_bytes"]
+           "check_memory", "check_adaptive_steps", "available_memory_bytes", "MAX_KEPT_STEPS"]
 
 #: Documented default step (s): see docs/step-size.md.
 DEFAULT_DT_S = 1e-3
@@ -36,6 +36,9 @@ MAX_BATCH_SAMPLES = 100_000_000
 # runs over them to the core's own error (naming dt_s or record_every), the clearer one.
 _CORE_MAX_STEPS = 100_000_000_000
 _CORE_MAX_RECORDS = 10_000_000
+#: Most accepted steps an adaptive run keeps with ``keep_steps=True`` (16 B each: 160 MB); the
+#: core stops a run whose history would grow past it (rust/integrator/tsit5_driver.rs).
+MAX_KEPT_STEPS = 10_000_000
 
 
 def check_run_args(t_final_s: Any, dt_s: Any, record_every: Any, fixed_step: bool = True) -> Tuple[float, float, int]:
@@ -63,7 +66,27 @@ def check_run_args(t_final_s: Any, dt_s: Any, record_every: Any, fixed_step: boo
         raise _err("dt_s", dt_s, f"t_final_s / dt_s = {float(n):e} steps exceeds the limit {float(_CORE_MAX_STEPS):e}")
     if abs(n * dt_s - t_final_s) > 1e-9 * max(t_final_s, dt_s):
         raise _err("t_final_s", t_final_s, f"must be a whole number of steps dt_s = {dt_s!r} (nearest: {n * dt_s!r} s)")
+    if 0 < n < record_every:
+        # the core records every record_every-th step: only t = 0 would be recorded
+        raise _err("record_every", record_every,
+                   f"exceeds the {n} steps of the run (t_final_s / dt_s = {t_final_s!r} / {dt_s!r}): only the "
+                   f"t = 0 sample would be recorded, no final state; use record_every <= {n}")
     return t_final_s, dt_s, record_every
+
+
+def check_adaptive_steps(t_final_s: float, integ: Any) -> None:
+    """The adaptive integrator's step limits known before it runs: it takes at least
+    ``t_final_s / h_max_s`` steps, which must stay within the RK4 limit (1e11 steps) and, with
+    ``keep_steps``, within :data:`MAX_KEPT_STEPS`. (The core enforces both while running, for
+    steps smaller than ``h_max_s``.)"""
+    least = t_final_s / integ.h_max_s
+    if least > _CORE_MAX_STEPS:
+        raise _err("h_max_s", integ.h_max_s, f"t_final_s / h_max_s = {least:e} steps at least, over the limit "
+                   f"{float(_CORE_MAX_STEPS):e}")
+    if integ.keep_steps and least > MAX_KEPT_STEPS:
+        raise _err("keep_steps", True, f"the run takes at least t_final_s / h_max_s = {least:e} steps, over the "
+                   f"limit of {MAX_KEPT_STEPS} kept steps ({MAX_KEPT_STEPS * 16 / 1e6:.0f} MB); keep_steps=False "
+                   "or a shorter run")
 
 
 def available_memory_bytes() -> Optional[int]:
@@ -85,10 +108,11 @@ def _gb(n_bytes: float) -> str:
     return f"{n_bytes / 1e9:.3g} GB"
 
 
-def check_memory(n_runs: int, t_final_s: float, dt_s: float, record_every: int) -> None:
+def check_memory(n_runs: int, t_final_s: float, dt_s: float, record_every: int, param: str = "record_every") -> None:
     """Refuse a run (``n_runs = 1``) or a batch whose recording would not fit: more than
     :data:`MAX_BATCH_SAMPLES` samples in a batch, or more bytes than the machine has available.
-    The error names the numbers (param ``record_every``, the knob that fixes it)."""
+    The error names the numbers (param ``record_every``, the knob that fixes it, or ``param``:
+    ``record_dt_s`` of an adaptive run that sets it)."""
     n_steps = t_final_s / dt_s
     if not n_steps <= _CORE_MAX_STEPS:
         return
@@ -101,12 +125,12 @@ def check_memory(n_runs: int, t_final_s: float, dt_s: float, record_every: int) 
     what = (f"{n_runs} runs x {per_run} samples = {samples} samples x {BYTES_PER_SAMPLE} B = {_gb(total)}"
             if n_runs > 1 else f"{per_run} samples x {BYTES_PER_SAMPLE} B = {_gb(total)}")
     if n_runs > 1 and samples > MAX_BATCH_SAMPLES:
-        raise _err("record_every", record_every,
+        raise _err(param, record_every if param == "record_every" else dt_s,
                    f"the batch would record {what}, over the batch limit of {MAX_BATCH_SAMPLES} samples "
                    f"({_gb(MAX_BATCH_SAMPLES * BYTES_PER_SAMPLE)}); record less often or split the batch")
     avail = available_memory_bytes()
     if avail is not None and total > avail:
-        raise _err("record_every", record_every,
+        raise _err(param, record_every if param == "record_every" else dt_s,
                    f"the {'batch' if n_runs > 1 else 'run'} would record {what}, more than the memory "
                    f"available now ({_gb(avail)}); record less often"
                    + (" or split the batch" if n_runs > 1 else ""))
@@ -140,5 +164,6 @@ def plan_run(t_final_s: Any, dt_s: Any, record_every: Any, integrator: Any,
         return RunPlan(t, rk4, dt, every, rk4.to_config(every))
     t, dt, every = check_run_args(t_final_s, dt_s, record_every, fixed_step=False)
     record_dt = integ.record_dt_s if integ.record_dt_s is not None else dt * every
-    check_memory(len(n_states), t, record_dt, 1)
+    check_memory(len(n_states), t, record_dt, 1, "record_every" if integ.record_dt_s is None else "record_dt_s")
+    check_adaptive_steps(t, integ)
     return RunPlan(t, integ, record_dt, 1, integ.to_config(record_dt, n_states))

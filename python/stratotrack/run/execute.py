@@ -28,6 +28,8 @@ __all__ = ["run_one", "run_many", "progress_callback"]
 
 def progress_callback(progress: Any, label: str) -> Optional[Callable[[int, int], Any]]:
     """``progress`` of a run: ``True`` (a text bar labelled ``label``), a callable, or off."""
+    if isinstance(progress, np.bool_):  # numpy's bools are bools
+        progress = bool(progress)
     if progress is True:
         return ProgressBar(label)
     if progress is None or progress is False:

@@ -26,7 +26,7 @@ from typing import TYPE_CHECKING, Any, ClassVar, Dict, List, Optional, Sequence,
 import numpy as np
 
 from .. import _core
-from ..config.checks import finite_real as _real, invalid as _err
+from ..config.checks import finite_real as _real, flag, invalid as _err
 
 if TYPE_CHECKING:  # pragma: no cover
     from .simulator import Simulator
@@ -63,7 +63,7 @@ class Adaptive:
     """Adaptive Tsitouras 5(4) with error control and dense output.
 
     ``rtol``: relative tolerance (finite, >= 1e-14). ``atol``: ``None`` (``rtol`` times the
-    block scales), one number for every state, or one per state (``Simulator.n_states``
+    block scales), one number (finite, > 0) for every state, or one per state (``Simulator.n_states``
     numbers, documented layout, SI units of each state). ``record_dt_s``: sample interval (``None``:
     ``dt_s * record_every`` of :meth:`Simulator.run`, 0.1 s by default). ``h_min_s``: steps
     below it stop the run with a :class:`~stratotrack.errors.SimulationError`. ``h_max_s``:
@@ -97,8 +97,11 @@ class Adaptive:
                 a = tuple(float(v) for v in arr)
                 vals = a
             for i, v in enumerate(vals):
-                if not (math.isfinite(v) and v >= 0.0):
-                    raise _err("atol" if np.ndim(self.atol) == 0 else f"atol[{i}]", v, "must be finite and >= 0")
+                if not (math.isfinite(v) and v > 0.0):
+                    # 0 would divide 0/0 in the error norm for a state that is zero
+                    raise _err("atol" if np.ndim(self.atol) == 0 else f"atol[{i}]", v,
+                               "must be finite and > 0 (a zero tolerance makes the error norm 0/0 "
+                               "for a state at zero)")
             object.__setattr__(self, "atol", a)
         if self.record_dt_s is not None:
             r = _real("record_dt_s", self.record_dt_s)
@@ -113,8 +116,7 @@ class Adaptive:
             raise _err("h_max_s", self.h_max_s, f"must be >= h_min_s = {hmin!r}")
         object.__setattr__(self, "h_min_s", hmin)
         object.__setattr__(self, "h_max_s", hmax)
-        if not isinstance(self.keep_steps, bool):
-            raise _err("keep_steps", self.keep_steps, "must be a bool")
+        object.__setattr__(self, "keep_steps", flag("keep_steps", self.keep_steps))
 
     def atol_for(self, n_states: int) -> Optional[List[float]]:
         """The per-state absolute tolerances for ``n_states`` states (None: the defaults)."""

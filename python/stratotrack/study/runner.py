@@ -32,6 +32,7 @@ from typing import TYPE_CHECKING, Any, Callable, Dict, List, Optional, Sequence,
 
 import numpy as np
 
+from ..config.checks import invalid as _err
 from ..errors import ConfigurationError
 from ..results.result import STATE_LABELS, U_LABELS
 from ..config.scenario import Scenario
@@ -99,7 +100,7 @@ def _check_client(client) -> int:
     """The number of worker threads of ``client``; waits up to :data:`WORKER_TIMEOUT_S` for a
     first worker. A closed client, or no worker in time, is an error naming the problem."""
     if not callable(getattr(client, "submit", None)):
-        raise ConfigurationError(f"invalid client = {client!r}: must be a dask.distributed.Client (or None)")
+        raise _err("client", client, "must be a dask.distributed.Client (or None)")
     status = getattr(client, "status", "running")
     if status in ("closing", "closed"):
         e = ConfigurationError(f"invalid client = {client!r}: the Dask client is {status}; "
@@ -151,18 +152,20 @@ def _check_traces(n_runs: int, t_final_s: float, dt_s: float, record_every: int,
 
 
 def _progress(progress: Progress, label: str):
+    if isinstance(progress, np.bool_):  # numpy's bools are bools
+        progress = bool(progress)
     if progress is True:
         return ProgressBar(label)
     if progress is None or progress is False:
         return None
     if not callable(progress):
-        raise ConfigurationError(f"invalid progress = {progress!r}: must be a bool or a callable f(done, total)")
+        raise _err("progress", progress, "must be a bool or a callable f(done, total)")
     return progress
 
 
 def _positive_int(name: str, v) -> int:
     if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < 1:
-        raise ConfigurationError(f"invalid {name} = {v!r}: must be a positive integer")
+        raise _err(name, v, "must be a positive integer")
     return int(v)
 
 
@@ -173,7 +176,7 @@ def run_plan(plan: "StudyPlan", t_final_s: float, dt_s: float, record_every: int
     t_final_s, dt_s, record_every = check_run_args(t_final_s, dt_s, record_every)
     settings = MetricSettings() if settings is None else settings
     if not isinstance(settings, MetricSettings):
-        raise ConfigurationError(f"invalid settings = {settings!r}: must be a MetricSettings")
+        raise _err("settings", settings, "must be a MetricSettings")
     if traces_every is not None:
         traces_every = _positive_int("traces_every", traces_every)
     if threads is not None:

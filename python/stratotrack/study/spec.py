@@ -37,6 +37,8 @@ import re
 from dataclasses import dataclass, field
 from typing import Any, Dict, Optional, Tuple
 
+import numpy as np
+
 from ..run.args import check_run_args
 from ..run.batch import DEFAULT_SPREAD, MAX_MONTE_CARLO_N, monte_carlo
 from ..errors import ConfigurationError
@@ -104,6 +106,9 @@ class Outputs:
             name = getattr(self, key)
             if not name or os.path.basename(name) != name or not name.endswith(_FORMATS):
                 raise config_error(f"outputs.{key}", name, f"must be a file name ending in one of {_FORMATS}")
+        if not isinstance(self.plots, (bool, np.bool_)):
+            raise config_error("outputs.plots", self.plots, "must be true or false")
+        object.__setattr__(self, "plots", bool(self.plots))
         if self.traces_every < 0:
             raise config_error("outputs.traces_every", self.traces_every, "must be >= 0 (0: no traces)")
 
