@@ -171,3 +171,39 @@ def test_level_mode_zero_horizontal_speed_says_level_needs_a_horizontal_speed():
     assert e.value.param == "trajectory"
     assert "non-zero horizontal path speed" in msg
     assert "Frenet" not in msg and 'use attitude_mode="level"' not in msg
+
+
+# --------------------------------------------------------------------------- NaN wind
+@pytest.mark.parametrize("change", [
+    lambda w: dataclasses.replace(w, turbulence=dataclasses.replace(w.turbulence, length_m=1e-300)),
+    lambda w: dataclasses.replace(w, shear_per_m=(0.0, 1e300, 0.0)),
+], ids=["vanishing-turbulence-length", "huge-shear"])
+def test_a_non_finite_wind_is_a_divergence_naming_the_wind(change):
+    base = st.stratosphere_scenario()
+    scn = dataclasses.replace(base, wind=change(base.wind))
+    with pytest.raises(st.DivergenceError) as e:
+        st.Simulator(scn).run(t_final_s=1.0)
+    assert e.value.state.startswith("wind") and "non-finite" in str(e.value)
+    assert "singular" not in str(e.value)
+    assert e.value.t_s > 0.0 and e.value.partial is not None
+
+
+# --------------------------------------------------------------------------- heading flips
+def _reversing(mode: str) -> st.Scenario:
+    # north and back (x = 100 sin(0.1 t + 0.3)) while climbing at 0.5 m/s: the horizontal path
+    # velocity passes through zero (between two steps) at t = (pi/2 - 0.3) / 0.1 = 12.7 s and
+    # the desired heading flips by pi there
+    path = st.Fourier(offset_m=(0.0, 0.0, -20000.0), velocity_m_s=(0.0, 0.0, -0.5),
+                      terms=[("x", 100.0, 0.1, 0.3)])
+    return dataclasses.replace(PAPER, trajectory=path, attitude_mode=mode,
+                               initial=dataclasses.replace(PAPER.initial, zeta_m=(100.0 * math.sin(0.3), 0.0, -20000.0),
+                                                           gamma_rad=(0.0, 0.0, 0.0), upsilon_m_s=(9.5, 0.0, 0.0)),
+                               limits=st.Limits(min_airspeed_m_s=1e-6))
+
+
+@pytest.mark.parametrize("mode", ["level", "air"])
+@pytest.mark.parametrize("integrator", [None, st.Adaptive(record_dt_s=0.1)], ids=["rk4", "adaptive"])
+def test_a_flip_of_the_desired_heading_is_a_trajectory_error_saying_when(mode, integrator):
+    with pytest.raises(st.TrajectoryError, match="desired heading flips at t = 12.7") as e:
+        st.Simulator(_reversing(mode)).run(t_final_s=20.0, integrator=integrator)
+    assert 12.6 < e.value.t_s < 12.8
