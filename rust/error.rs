@@ -59,8 +59,10 @@ pub enum SimError {
         detail: String,
     },
 
-    /// The Frenet frame of the reference does not exist (zero speed or zero curvature).
-    #[error("the reference's Frenet frame degenerates at t = {t_s} s: {what} = {value:e} (use attitude_mode=\"level\" for straight paths)")]
+    /// The desired attitude of the reference does not exist: zero curvature or a degenerate
+    /// Frenet frame (frenet mode), or zero horizontal path speed (level and air modes, where the
+    /// desired heading is that of the horizontal path velocity).
+    #[error("{}", degenerate_text(*.t_s, .what, *.value))]
     FrenetDegenerate { t_s: f64, what: String, value: f64 },
 
     /// The sign of e_b3 changed, which flips the desired body frame.
@@ -105,6 +107,32 @@ impl SimError {
             | SimError::StepTooSmall { t_s, .. }
             | SimError::Interrupted { t_s } => Some(*t_s),
         }
+    }
+}
+
+/// The message of [`SimError::FrenetDegenerate`]: a zero horizontal speed (level and air
+/// modes: the desired heading is undefined) is not about the Frenet frame.
+fn degenerate_text(t_s: f64, what: &str, value: f64) -> String {
+    if what.starts_with("desired heading") {
+        format!(
+            "the desired heading flips at t = {t_s} s: {what} = {value:e} rad in one step; \
+             the path reverses, or its (air-relative) horizontal speed passes near zero"
+        )
+    } else if what.starts_with("speed") || what.starts_with("air-relative speed") {
+        format!(
+            "the desired attitude is undefined at t = {t_s} s: {what} = {value:e}; \
+             the (air-relative) path velocity must not vanish (a path that stops or reverses)"
+        )
+    } else if what.starts_with("horizontal") {
+        format!(
+            "the desired heading is undefined at t = {t_s} s: {what} = {value:e}; \
+             attitude_mode=\"level\" and \"air\" need a non-zero horizontal path speed"
+        )
+    } else {
+        format!(
+            "the reference's Frenet frame degenerates at t = {t_s} s: {what} = {value:e} \
+             (use attitude_mode=\"level\" for straight paths)"
+        )
     }
 }
 

@@ -16,6 +16,15 @@ use crate::{Mat3, Mat6, Vec3, Vec6, Vec8};
 
 #[cold]
 fn singular_input(t_s: f64, q: f64, speed_m_s: f64) -> SimError {
+    if !speed_m_s.is_finite() {
+        // The states are finite (checked after every step): the air-relative velocity is not
+        // because the wind is not (a vanishing turbulence length, a huge shear, ...).
+        return SimError::NonFinite {
+            t_s,
+            state: "wind (non-finite, so is the airspeed of the air-relative velocity)".into(),
+            value: speed_m_s,
+        };
+    }
     SimError::SingularInput {
         t_s,
         matrix: "B".into(),

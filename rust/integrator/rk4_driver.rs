@@ -18,7 +18,7 @@ use crate::integrator::{rk4_step_info, Rk4Work};
 use crate::reference::{ReferenceGenerator, XRef};
 use crate::scenario::{Limits, Scenario};
 use crate::simd::isa::{self, Isa, Kernel};
-use crate::simulator::checks::{check_outputs, check_state};
+use crate::simulator::checks::{check_heading, check_outputs, check_state};
 use crate::simulator::{ClosedLoop, Hook, Record, RunConfig, RunResult, StageCtx};
 use crate::Vec6;
 
@@ -61,6 +61,7 @@ impl<const N: usize, L: ClosedLoop<N>> Kernel for Steps<'_, '_, N, L> {
             let (e_half, e1) = env.advance(&mut stepper, k);
             let (c1, flags) = step(&f, refgen, &c0, dt, t_next, e_half, e1, &mut s, &mut work)?;
             check_state(l, t_next, &s, &c1.xref, lim)?;
+            check_heading(t_next, c0.xref.x_c[2], c1.xref.x_c[2])?;
             on_step(k + 1, t_next, &s, &c1.xref, flags)?;
             c0 = c1;
         }

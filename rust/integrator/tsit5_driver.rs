@@ -26,8 +26,13 @@ use crate::error::SimError;
 use crate::reference::{Desired, ReferenceGenerator};
 use crate::scenario::{Limits, Scenario};
 use crate::simd::isa::{self, Isa, Kernel};
-use crate::simulator::checks::{check_outputs, check_state};
-use crate::simulator::{AdaptiveRunResult, ClosedLoop, Hook, Record, StageCtx};
+use crate::simulator::checks::{check_heading, check_outputs, check_state};
+use crate::simulator::{AdaptiveRunResult, ClosedLoop, Hook, Record, StageCtx, MAX_STEPS};
+
+/// Most accepted steps kept with [`AdaptiveConfig::keep_steps`] (16 B each: 160 MB); the
+/// run stops with a configuration error naming `keep_steps` beyond
+/// (python/stratotrack/run/args.py `MAX_KEPT_STEPS`).
+pub const MAX_KEPT_STEPS: usize = 10_000_000;
 
 /// A closed loop as a right-hand side whose contexts (time, reference, environment) can be
 /// built at any stage time, in build `I` (the environment's time part is evaluated exactly at
@@ -164,12 +169,30 @@ fn adaptive_steps<const N: usize, L: ClosedLoop<N>, I: Isa>(
     let mut it = Tsit5::new(f, 0.0, p.s0, p.c0, p.tol, p.ctl, t_end).map_err(step_error)?;
     let mut buf = SVector::<f64, N>::zeros();
     let (mut j, mut next_hook) = (1usize, sink.chunk as u64);
+    let mut psi_prev = p.c0.xref.x_c[2];
     let res = (|| {
         while it.t() < t_end {
             it.step(f, t_end).map_err(step_error)?;
             let (t, s, c) = (it.t(), it.y(), it.ctx());
             check_state(l, t, s, &c.xref, p.lim)?;
+            check_heading(t, psi_prev, c.xref.x_c[2])?;
+            psi_prev = c.xref.x_c[2];
+            let st = it.stats();
+            if st.accepted + st.rejected > MAX_STEPS {
+                return Err(SimError::config(
+                    "h_min_s",
+                    p.ctl.h_min_s,
+                    format!("the adaptive run exceeded {MAX_STEPS:e} steps (the RK4 limit) at t = {t} s; raise h_min_s or loosen rtol/atol"),
+                ));
+            }
             if let Some(v) = sink.steps.as_mut() {
+                if v.len() >= MAX_KEPT_STEPS {
+                    return Err(SimError::config(
+                        "keep_steps",
+                        true,
+                        format!("the step history reached {MAX_KEPT_STEPS} steps at t = {t} s; use keep_steps=False or a shorter run"),
+                    ));
+                }
                 v.push((t, it.last_step_s()));
             }
             let psi = c.xref.x_c[2];

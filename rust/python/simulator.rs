@@ -68,6 +68,9 @@ fn failure_at_t0(e: SimError) -> SimError {
         SimError::NonFinite { state, value, .. } if state.starts_with("reference") => {
             ("trajectory", format!("{state} = {value:?}"))
         }
+        SimError::NonFinite { state, value, .. } if state.starts_with("wind") => {
+            ("wind", format!("{state} = {value:?}"))
+        }
         SimError::NonFinite { state, value, .. } => ("scenario", format!("{state} = {value:?}")),
         SimError::EulerSingularity { theta_rad, .. } => {
             ("initial.gamma_rad", format!("theta = {theta_rad:?}"))

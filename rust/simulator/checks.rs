@@ -90,6 +90,32 @@ pub(crate) fn check_state<const N: usize, L: ClosedLoop<N>>(
     Ok(())
 }
 
+/// Largest change of the desired heading `psi_c` between two consecutive steps (rad): a
+/// larger one is a flip (by about pi: the path reverses, or its horizontal speed passes near
+/// zero between two steps), not a turn.
+pub(crate) const MAX_HEADING_STEP_RAD: f64 = std::f64::consts::FRAC_PI_2;
+
+/// The desired heading must not flip between two steps (`psi_0` at the start, `psi_1` at the
+/// end, on the branch nearest `psi_0`).
+#[inline(always)]
+pub(crate) fn check_heading(t_s: f64, psi_0: f64, psi_1: f64) -> Result<(), SimError> {
+    let d = psi_1 - psi_0;
+    if d.abs() > MAX_HEADING_STEP_RAD {
+        return Err(heading_flip(t_s, d));
+    }
+    Ok(())
+}
+
+#[cold]
+#[inline(never)]
+fn heading_flip(t_s: f64, d: f64) -> SimError {
+    SimError::FrenetDegenerate {
+        t_s,
+        what: "desired heading change psi_c(t) - psi_c(t - step)".into(),
+        value: d,
+    }
+}
+
 /// No NaN or infinity may be recorded: the outputs and the reference of a sample must be finite.
 pub(crate) fn check_outputs(t_s: f64, o: &Outputs, d: &Desired) -> Result<(), SimError> {
     let air = [o.airspeed_m_s, o.alpha_rad, o.beta_rad];

@@ -190,20 +190,26 @@ def test_a_non_finite_wind_is_a_divergence_naming_the_wind(change):
 
 # --------------------------------------------------------------------------- heading flips
 def _reversing(mode: str) -> st.Scenario:
-    # north and back (x = 100 sin(0.1 t + 0.3)) while climbing at 0.5 m/s: the horizontal path
-    # velocity passes through zero (between two steps) at t = (pi/2 - 0.3) / 0.1 = 12.7 s and
-    # the desired heading flips by pi there
-    path = st.Fourier(offset_m=(0.0, 0.0, -20000.0), velocity_m_s=(0.0, 0.0, -0.5),
-                      terms=[("x", 100.0, 0.1, 0.3)])
-    return dataclasses.replace(PAPER, trajectory=path, attitude_mode=mode,
-                               initial=dataclasses.replace(PAPER.initial, zeta_m=(100.0 * math.sin(0.3), 0.0, -20000.0),
-                                                           gamma_rad=(0.0, 0.0, 0.0), upsilon_m_s=(9.5, 0.0, 0.0)),
+    # north and back at constant altitude (x = 100 sin(0.1 t + 0.3)): the path velocity passes
+    # through zero at t = (pi/2 - 0.3) / 0.1 = 12.708 s, and the desired heading flips by pi
+    path = st.Fourier(offset_m=(0.0, 0.0, -20000.0), terms=[("x", 100.0, 0.1, 0.3)])
+    initial = dataclasses.replace(PAPER.initial, zeta_m=(100.0 * math.sin(0.3), 0.0, -20000.0),
+                                  gamma_rad=(0.0, 0.0, 0.0), upsilon_m_s=(10.0 * math.cos(0.3), 0.0, 0.0))
+    return dataclasses.replace(PAPER, trajectory=path, attitude_mode=mode, initial=initial,
                                limits=st.Limits(min_airspeed_m_s=1e-6))
 
 
 @pytest.mark.parametrize("mode", ["level", "air"])
-@pytest.mark.parametrize("integrator", [None, st.Adaptive(record_dt_s=0.1)], ids=["rk4", "adaptive"])
-def test_a_flip_of_the_desired_heading_is_a_trajectory_error_saying_when(mode, integrator):
-    with pytest.raises(st.TrajectoryError, match="desired heading flips at t = 12.7") as e:
-        st.Simulator(_reversing(mode)).run(t_final_s=20.0, integrator=integrator)
-    assert 12.6 < e.value.t_s < 12.8
+def test_a_flip_of_the_desired_heading_is_a_trajectory_error_saying_when(mode):
+    with pytest.raises(st.TrajectoryError, match="desired heading flips at t = 12.708 s") as e:
+        st.Simulator(_reversing(mode)).run(t_final_s=20.0)
+    assert e.value.t_s == pytest.approx(12.708) and e.value.partial.t[-1] < 12.708
+
+
+@pytest.mark.parametrize("mode", ["level", "air"])
+def test_the_adaptive_path_stops_where_the_path_velocity_vanishes(mode):
+    # the adaptive steps shrink towards the zero of the path velocity
+    with pytest.raises(st.TrajectoryError, match="path velocity must not vanish") as e:
+        st.Simulator(_reversing(mode)).run(t_final_s=20.0, integrator=st.Adaptive(record_dt_s=0.1))
+    assert e.value.t_s == pytest.approx(12.708, abs=1e-3)
+    assert "straight paths" not in str(e.value)
