@@ -97,6 +97,7 @@ def _check_run_options(args: argparse.Namespace) -> Optional[str]:
     from .errors import ConfigurationError
     from .experiments.paper import CASES, record_every_for
 
+    longer = args.t_final > 0 and args.record_dt > args.t_final
     try:
         record_every = record_every_for(args.dt, args.record_dt)
         t_final_s, dt_s, record_every = check_run_args(args.t_final, args.dt, record_every)
@@ -105,8 +106,11 @@ def _check_run_options(args: argparse.Namespace) -> Optional[str]:
     except (ConfigurationError, OverflowError) as e:
         if isinstance(e, OverflowError):
             return f"invalid --record-dt {args.record_dt:g} / --dt {args.dt:g}: too large a ratio"
+        if longer and str(e.reason).startswith("exceeds the"):  # record_every over the steps: the option
+            return (f"invalid --record-dt {args.record_dt:g}: longer than --t-final {args.t_final:g}, only the "
+                    "t = 0 sample would be recorded")
         return _option_error(e, args)
-    if args.t_final > 0 and args.record_dt > args.t_final:
+    if longer:
         return (f"invalid --record-dt {args.record_dt:g}: longer than --t-final {args.t_final:g}, only the "
                 "t = 0 sample would be recorded")
     return None

@@ -507,20 +507,25 @@ def test_cli_jobs_must_be_positive(tmp_path, capsys, jobs):
 
 # --------------------------------------------------------------------------- summary at t = 0 only
 def test_summary_of_a_run_that_recorded_only_t0():
-    res = st.Simulator(PAPER).run(1.0, 1e-3, record_every=5000)
+    # a record_every over the steps of the run is refused (issue 23); a run that stops before
+    # its first sample after t = 0 still has only t = 0
+    tight = dc.replace(PAPER, limits=st.Limits(max_pitch_rad=0.01))
+    with pytest.raises(st.SingularityError) as info:
+        st.Simulator(tight).run(2.0, 1e-3, record_every=2000)
+    res = info.value.partial
     assert res.n == 1 and res.t[-1] == 0.0
     s = res.summary()
-    assert s["t_end_s"] == 0.0 and s["t_final_s"] == 1.0
+    assert s["t_end_s"] == 0.0 and s["t_final_s"] == 2.0
     assert np.isnan(s["final_position_error_m"]) and np.isnan(s["final_attitude_error_rad"])
-    assert "only the t = 0 sample" in s["note"] and "record_every = 5000" in s["note"]
+    assert "only the t = 0 sample" in s["note"] and "record_every = 2000" in s["note"]
     # the same run recorded normally presents its final state
     full = st.Simulator(PAPER).run(1.0, 1e-3, record_every=100).summary()
     assert "note" not in full and full["t_end_s"] == 1.0
     assert full["final_position_error_m"] > 0
     # a zero-length run's only sample is its final state
     assert "note" not in st.Simulator(PAPER).run(0.0).summary()
-    b = st.run_batch([PAPER], 1.0, record_every=5000)[0].summary()
-    assert np.isnan(b["final_position_error_m"]) and "note" in b
+    with pytest.raises(st.ConfigurationError, match="only the t = 0 sample"):
+        st.run_batch([PAPER], 1.0, record_every=5000)
 
 
 # --------------------------------------------------------------------------- pandas message

@@ -222,10 +222,11 @@ def test_states_arguments_are_checked():
     assert s.shape == (11, sim.n_states) and np.isfinite(s).all()
 
 
-def test_huge_record_every_records_t0_only():
-    res = st.Simulator(PAPER).run(1.0, 1e-3, record_every=2**62)
-    assert res.n == 1 and res.t[0] == 0.0
-    assert_finite_result(res)
+def test_record_every_over_the_steps_is_refused():
+    # (issue 23: it recorded only t = 0, no final state)
+    with pytest.raises(st.ConfigurationError, match="exceeds the 1000 steps") as e:
+        st.Simulator(PAPER).run(1.0, 1e-3, record_every=2**62)
+    assert e.value.param == "record_every"
 
 
 def test_zero_horizon():

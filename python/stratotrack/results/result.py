@@ -302,9 +302,11 @@ class SimulationResult:
             raise bad("holds a single array, not an .npz archive")
         with f:
             missing = [k for k in _REQUIRED_ENTRIES if k not in f.files]
-            if missing:
-                raise bad(f"{len(missing)} of its arrays {'is' if len(missing) == 1 else 'are'} missing: "
-                          f"{', '.join(missing)}")
+            if missing:  # every one named (not "truncated or corrupted")
+                kind = "entry" if missing[0] in _SCALAR_ENTRIES else "array"
+                more = f", and {len(missing) - 1} more: {', '.join(missing[1:])}" if len(missing) > 1 else ""
+                holds = f" (the file holds {sorted(f.files)[:12]})" if len(missing) == len(_REQUIRED_ENTRIES) else ""
+                raise bad(f"{kind} {missing[0]!r} is missing{more}{holds}")
             try:
                 arrays: Dict[str, Any] = {name: _load_array(f, name, bad) for name in ARRAY_NAMES}
                 arrays["steps"] = int(_load_scalar(f, "steps", "i", bad))
@@ -402,6 +404,7 @@ def _air_data(y: np.ndarray) -> np.ndarray:
 
 
 #: The entries :meth:`SimulationResult.from_npz` needs (``name`` and ``t_final_s`` are optional).
+_SCALAR_ENTRIES = ("steps", "dt_s", "record_every", "status")
 _REQUIRED_ENTRIES = tuple(ARRAY_NAMES) + ("steps",) + tuple(COUNT_NAMES[1:]) + ("dt_s", "record_every", "status")
 
 
