@@ -14,9 +14,7 @@ simulated; an error is one line naming the option.
 from __future__ import annotations
 
 import argparse
-import os
 import sys
-import tempfile
 import time
 from typing import Any, List, Optional
 
@@ -116,31 +114,13 @@ def _check_run_options(args: argparse.Namespace) -> Optional[str]:
     return None
 
 
-def _check_out_dir(out: str) -> Optional[str]:
-    """Create ``out`` if needed and check that files can be written in it."""
-    if not out.strip():
-        return "invalid --out '': must name a directory"
-    if os.path.exists(out) and not os.path.isdir(out):
-        return f"invalid --out {out}: it is a file, not a directory"
-    try:
-        os.makedirs(out, exist_ok=True)
-    except OSError as e:
-        return f"invalid --out {out}: cannot create the directory ({e.strerror or e})"
-    try:
-        fd, probe = tempfile.mkstemp(dir=out, prefix=".stratotrack-write-test-")
-        os.close(fd)
-        os.remove(probe)
-    except OSError as e:
-        return f"invalid --out {out}: cannot write in the directory ({e.strerror or e})"
-    return None
-
-
 def _paper(args) -> int:
+    from .cli_checks import check_out_dir
     from .errors import ConfigurationError
     from .experiments.paper import reproduce
     from .experiments.report import outcome
 
-    problem = _check_run_options(args) or _check_out_dir(args.out)
+    problem = _check_run_options(args) or check_out_dir(args.out)
     if problem is not None:
         print(f"stratotrack paper: error: {problem}", file=sys.stderr)
         return 2

@@ -39,7 +39,7 @@ from ..config.scenario import Scenario
 from ..config.toml_files import scenario_to_toml
 from ..run.args import available_memory_bytes, check_run_args
 from ..run.batch import run_batch
-from ..run.progress import ProgressBar
+from ..run.execute import progress_callback
 from .metrics import STATUS_OK, MetricSettings, extract, registered_metrics
 
 if TYPE_CHECKING:  # the plan calls the runner, not the other way round
@@ -151,18 +151,6 @@ def _check_traces(n_runs: int, t_final_s: float, dt_s: float, record_every: int,
         raise e
 
 
-def _progress(progress: Progress, label: str):
-    if isinstance(progress, np.bool_):  # numpy's bools are bools
-        progress = bool(progress)
-    if progress is True:
-        return ProgressBar(label)
-    if progress is None or progress is False:
-        return None
-    if not callable(progress):
-        raise _err("progress", progress, "must be a bool or a callable f(done, total)")
-    return progress
-
-
 def _positive_int(name: str, v) -> int:
     if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < 1:
         raise _err(name, v, "must be a positive integer")
@@ -181,7 +169,7 @@ def run_plan(plan: "StudyPlan", t_final_s: float, dt_s: float, record_every: int
         traces_every = _positive_int("traces_every", traces_every)
     if threads is not None:
         threads = _positive_int("threads", threads)
-    cb = _progress(progress, "study")
+    cb = progress_callback(progress, "study")
     valid = [i for i, s in enumerate(plan.scenarios) if isinstance(s, Scenario)]
     if chunk_size is None:
         chunk_size = DEFAULT_CHUNK_SIZE if client is not None else 4 * (threads or os.cpu_count() or 1)
