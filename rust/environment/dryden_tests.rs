@@ -1,6 +1,8 @@
-//! Tests of the Dryden realisation: amplitudes against sigma and the spectrum, per-decade
-//! variances against the integral of Phi, seeds, the (u, v, w) frame and its NED replay, and
-//! the time-domain standard deviation.
+//! Tests of the Dryden realisation with a point hull (`hull_length_m = 0`, the first edition
+//! of docs/model.md section 11.1: band `[1e-2, 1e2] V/L`, variance `sigma^2`): amplitudes
+//! against sigma and the spectrum, per-decade variances against the integral of Phi, seeds,
+//! the (u, v, w) frame and its NED replay, and the time-domain standard deviation. The hull's
+//! cut is tested in `dryden_hull_tests.rs`.
 
 use super::*;
 use crate::{Mat3, Vec3};
@@ -13,6 +15,7 @@ fn dryden(seed: u64) -> DrydenConfig {
         seed,
         n_per_axis: 64,
         band_v_per_l: [1e-2, 1e2],
+        hull_length_m: 0.0,
     }
 }
 

@@ -38,13 +38,15 @@ pub mod still_air;
 pub mod turbulence_stepper;
 pub mod wind_field;
 
-pub use dryden::DrydenConfig;
+pub use dryden::{DrydenConfig, HULL_LENGTH_M};
 pub use gust::{gust_moment, gust_moment_body};
 pub use sinusoids::{Sinusoid, SinusoidSet, TurbSample, MAX_SINUSOIDS};
 pub use still_air::StillAir;
 pub use turbulence_stepper::{TurbulenceStepper, DEFAULT_RESYNC_EVERY};
 pub use wind_field::{Turbulence, Wind, WindConfig};
 
+#[cfg(test)]
+mod dryden_hull_tests;
 #[cfg(test)]
 mod dryden_tests;
 #[cfg(test)]

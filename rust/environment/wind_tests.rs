@@ -14,6 +14,7 @@ fn dryden(seed: u64) -> DrydenConfig {
         seed,
         n_per_axis: 64,
         band_v_per_l: [1e-2, 1e2],
+        hull_length_m: HULL_LENGTH_M,
     }
 }
 
@@ -249,6 +250,29 @@ fn validation_names_the_parameter() {
                 ..d
             }),
             "wind.turbulence.band_v_per_l",
+        ),
+        (
+            with(DrydenConfig {
+                hull_length_m: -1.0,
+                ..d
+            }),
+            "wind.turbulence.hull_length_m",
+        ),
+        (
+            with(DrydenConfig {
+                hull_length_m: f64::INFINITY,
+                ..d
+            }),
+            "wind.turbulence.hull_length_m",
+        ),
+        (
+            // The hull's cut, 2 pi 10 / 1e6 = 6.3e-5 rad/s, below the band's lower end on the
+            // w axis (1e-2 10 / 300 = 3.3e-4 rad/s).
+            with(DrydenConfig {
+                hull_length_m: 1e6,
+                ..d
+            }),
+            "wind.turbulence.hull_length_m",
         ),
         (
             WindConfig {

@@ -13,7 +13,7 @@
 //! * wind: `mean_m_s`, `shear_per_m` (3 numbers each, NED), `h_ref_m`, `turbulence`: `None`,
 //!   `{"kind": "sinusoids", "terms": [(axis, amplitude_m_s, omega_rad_s, phase_rad), ...]}` or
 //!   `{"kind": "dryden", "sigma_m_s": [u, v, w], "length_m": [u, v, w], "v_ref_m_s", "seed",
-//!   "n_per_axis", "band_v_per_l": [lo, hi]}`.
+//!   "n_per_axis", "band_v_per_l": [lo, hi], "hull_length_m"}`.
 
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
@@ -110,6 +110,7 @@ pub struct DrydenCfg {
     seed: Seed,
     n_per_axis: Count,
     band_v_per_l: [Real; 2],
+    hull_length_m: Real,
 }
 
 tagged! {
@@ -168,6 +169,7 @@ impl WindCfg {
                 seed: d.seed.0,
                 n_per_axis: d.n_per_axis.0,
                 band_v_per_l: reals(d.band_v_per_l),
+                hull_length_m: d.hull_length_m.0,
             }),
         };
         Ok(WindConfig {

@@ -109,11 +109,14 @@ def test_dryden_exposes_its_sinusoids():
     for axis, amp, omega, phase in terms:
         assert axis in (0, 1, 2) and omega > 0.0 and 0.0 <= phase < 2 * math.pi
         var[axis] += amp**2 / 2
-    # The rotation keeps the horizontal variance: sigma_u^2 + sigma_v^2; down: sigma_w^2.
-    assert var[0] + var[1] == pytest.approx(0.9**2 + 1.3**2, rel=1e-13)
-    assert var[2] == pytest.approx(0.5**2, rel=1e-13)
-    # Along the mean wind (0.6, 0.8): u variance plus nothing of v (orthogonal).
-    lo, hi = 1e-2 * 10.0 / 533.0, 1e2 * 10.0 / 533.0
+    # Cut at the hull (230 m): integral_0^omega_hull Phi, x = L omega_hull / V (closed form).
+    hi = 2 * math.pi * 10.0 / 230.0
+    x = 533.0 * hi / 10.0
+    kept_u, kept_vw = 2 / math.pi * math.atan(x), (2 * math.atan(x) - x / (1 + x * x)) / math.pi
+    # The rotation keeps the horizontal variance: u + v; down: w.
+    assert var[0] + var[1] == pytest.approx(0.9**2 * kept_u + 1.3**2 * kept_vw, rel=1e-13)
+    assert var[2] == pytest.approx(0.5**2 * kept_vw, rel=1e-13)
+    lo = 1e-2 * 10.0 / 533.0
     assert all(lo <= t[2] <= hi for t in terms)
     # Without a horizontal mean wind u = north: 64 terms per axis.
     plain = dryden_wind(mean=(0.0, 0.0, 1.0)).sinusoids().terms
@@ -164,6 +167,9 @@ WIND_CASES = [
     (lambda: st.Dryden(seed=1.5), "wind.turbulence.seed"),
     (lambda: st.Dryden(n_per_axis=0), "wind.turbulence.n_per_axis"),
     (lambda: st.Dryden(band_v_per_l=(1.0, 0.1)), "wind.turbulence.band_v_per_l"),
+    (lambda: st.Dryden(hull_length_m=-1.0), "wind.turbulence.hull_length_m"),
+    (lambda: st.Dryden(hull_length_m="long"), "wind.turbulence.hull_length_m"),
+    (lambda: st.Dryden(hull_length_m=math.inf), "wind.turbulence.hull_length_m"),
     (lambda: st.Wind(mean_m_s=(1.0, 2.0)), "wind.mean_m_s"),
     (lambda: st.Wind(shear_per_m=(0.0, float("inf"), 0.0)), "wind.shear_per_m[1]"),
     (lambda: st.Wind(h_ref_m="high"), "wind.h_ref_m"),
@@ -197,6 +203,7 @@ def test_wind_validation_names_the_parameter(make, param):
                 "seed": 0,
                 "n_per_axis": 64,
                 "band_v_per_l": [0.01, 100.0],
+                "hull_length_m": 230.0,
             },
             "wind.turbulence.sigma_m_s[0]",
         ),
@@ -209,6 +216,7 @@ def test_wind_validation_names_the_parameter(make, param):
                 "seed": 0,
                 "n_per_axis": 64,
                 "band_v_per_l": [0.01, 100.0],
+                "hull_length_m": 230.0,
             },
             "wind.turbulence.length_m[1]",
         ),
@@ -221,6 +229,7 @@ def test_wind_validation_names_the_parameter(make, param):
                 "seed": -3,
                 "n_per_axis": 64,
                 "band_v_per_l": [0.01, 100.0],
+                "hull_length_m": 230.0,
             },
             "wind.turbulence.seed",
         ),

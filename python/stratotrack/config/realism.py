@@ -243,10 +243,20 @@ class Dryden:
     ``(u, v, w)``: u along the mean wind's horizontal direction (north without one), v across
     it to the right, w down. ``v_ref_m_s`` (> 0) is the airspeed that turns the spatial spectra
     into temporal ones (the scenario's nominal airspeed; ``None`` until it is known).
+    ``hull_length_m`` (>= 0, default 230 m, the stratosphere airship's) is where the turbulence
+    ends: the hull averages out the gusts shorter than itself, so the band ends at the hull's
+    cut ``omega_hull = 2 pi v_ref / hull_length_m`` and the variance above it is not put back.
     ``n_per_axis`` frequencies per axis are spread logarithmically over ``band_v_per_l`` (in
-    units of ``v_ref / L``), jittered in their bins, with seeded phases; the amplitudes of each
-    axis are rescaled so that its variance is ``sigma^2`` exactly. Defaults: the stratosphere
-    values of docs/model.md section 11.1 (sigma 0.9 m/s, L = 533 m, N = 64, band [1e-2, 1e2]).
+    units of ``v_ref / L``; its upper end applies if it lies below the hull's cut), jittered in
+    their bins, with seeded phases; the amplitudes of each axis are rescaled so that its
+    variance is ``integral_0^omega_hull Phi`` exactly (about 96 % of ``sigma_u^2`` and 93 % of
+    ``sigma_v^2``, ``sigma_w^2`` for the stratosphere scenario). Defaults: the stratosphere
+    values of docs/model.md section 11.1 (sigma 0.9 m/s, L = 533 m, N = 64, band [1e-2, 1e2],
+    hull 230 m).
+
+    The first edition of section 11.1 (a point hull: the band ``[1e-2, 1e2] v_ref / L``,
+    variance ``sigma^2`` on each axis) is ``hull_length_m=0.0``: the same realisation to the
+    bit.
     """
 
     sigma_m_s: Union[float, Tuple[float, float, float]] = 0.9
@@ -255,6 +265,7 @@ class Dryden:
     seed: int = 0
     n_per_axis: int = 64
     band_v_per_l: Tuple[float, float] = (1e-2, 1e2)
+    hull_length_m: float = 230.0
 
     def __post_init__(self) -> None:
         p = "wind.turbulence"
@@ -275,6 +286,10 @@ class Dryden:
         if not 0.0 < lo < hi:
             raise invalid(f"{p}.band_v_per_l", self.band_v_per_l, "needs 0 < lo < hi")
         _set(self, "band_v_per_l", (lo, hi))
+        hull = finite_real(f"{p}.hull_length_m", self.hull_length_m)
+        if not hull >= 0.0:
+            raise invalid(f"{p}.hull_length_m", self.hull_length_m, "must be >= 0 (0: a point hull, no cut)")
+        _set(self, "hull_length_m", hull)
 
     def to_config(self) -> Dict[str, Any]:
         if self.v_ref_m_s is None:
@@ -291,6 +306,7 @@ class Dryden:
             "seed": self.seed,
             "n_per_axis": self.n_per_axis,
             "band_v_per_l": list(self.band_v_per_l),
+            "hull_length_m": self.hull_length_m,
         }
 
     def sinusoids(self, mean_m_s: Sequence[float] = (0.0, 0.0, 0.0)) -> WindSinusoids:
