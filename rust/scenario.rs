@@ -144,7 +144,8 @@ impl Scenario {
     /// altitude flown at 8 m/s, actuators with the limits, lags and rates of section 14, a
     /// 3 m/s west wind with 2 m/s per km of shear and Dryden turbulence (sigma 0.9 m/s, seed
     /// `seed`), the hull along the air-relative path (attitude mode `Air`), starting 100 m
-    /// outside the path, heading 20 deg away from the centre, at 6 m/s airspeed. Gains tuned
+    /// outside the path, heading 20 deg away from the centre, at 6 m/s airspeed, from the
+    /// paper's `thetahat(0)` with `thetahat_7(0) = m x_g = 0` (trimmed). Gains tuned
     /// for it by a batch sweep: `STRATOSPHERE_GAINS` in `python/stratotrack/config/presets.py`
     /// (docs/realism.md, "Gains for the stratosphere scenario").
     pub fn stratosphere(controller: ControllerConfig, seed: u64) -> Result<Self, SimError> {
@@ -207,7 +208,12 @@ impl Scenario {
                 omega_rad_s: Vec3::zeros(),
                 upsilon_m_s: Vec3::new(6.0, 0.0, 0.0),
             },
-            theta_hat0: Vec8::from(PAPER_THETA_HAT0),
+            // The paper's thetahat(0) except thetahat_7(0) = m x_g = 0, the trimmed airship's.
+            theta_hat0: {
+                let mut t = Vec8::from(PAPER_THETA_HAT0);
+                t[6] = 0.0;
+                t
+            },
             munk: false,
             limits: Limits::default(),
             actuators: Some(actuators),

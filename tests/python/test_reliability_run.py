@@ -175,7 +175,8 @@ def test_level_mode_zero_horizontal_speed_says_level_needs_a_horizontal_speed():
 
 # --------------------------------------------------------------------------- NaN wind
 @pytest.mark.parametrize("change", [
-    lambda w: dataclasses.replace(w, turbulence=dataclasses.replace(w.turbulence, length_m=1e-300)),
+    # a point hull (no cut at the hull, which would refuse the band at construction: below)
+    lambda w: dataclasses.replace(w, turbulence=dataclasses.replace(w.turbulence, length_m=1e-300, hull_length_m=0.0)),
     lambda w: dataclasses.replace(w, shear_per_m=(0.0, 1e300, 0.0)),
 ], ids=["vanishing-turbulence-length", "huge-shear"])
 def test_a_non_finite_wind_is_a_divergence_naming_the_wind(change):
@@ -186,6 +187,15 @@ def test_a_non_finite_wind_is_a_divergence_naming_the_wind(change):
     assert e.value.state.startswith("wind") and "non-finite" in str(e.value)
     assert "singular" not in str(e.value)
     assert e.value.t_s > 0.0 and e.value.partial is not None
+
+
+def test_a_vanishing_turbulence_length_with_a_hull_is_refused_naming_the_hull():
+    # the band's lower end 1e-2 V / L = 8e298 rad/s lies above the hull's cut 2 pi V / 230 m
+    base = st.stratosphere_scenario()
+    wind = dataclasses.replace(base.wind, turbulence=dataclasses.replace(base.wind.turbulence, length_m=1e-300))
+    with pytest.raises(st.ConfigurationError) as e:
+        dataclasses.replace(base, wind=wind)
+    assert e.value.param == "wind.turbulence.hull_length_m" and "band" in str(e.value)
 
 
 # --------------------------------------------------------------------------- heading flips

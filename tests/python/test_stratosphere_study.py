@@ -35,12 +35,13 @@ def test_preset_gains_track_the_stratosphere_path(controller):
 
 def test_paper_gains_do_worse_on_the_stratosphere_path():
     # the finding of docs/realism.md: the paper's PID gains leave the path (or fail), the CE gains
-    # tuned on the paper scenario end hundreds of metres off; the preset's gains are not those
+    # tuned on the paper scenario end hundreds of metres off (about 300 m with the hull-cut
+    # turbulence and thetahat_7(0) = 0, 553 m before); the preset's gains are not those
     for key, ctrl in (("pid", st.PidGains(mode="acceleration")), ("ce", st.CEGains())):
         scn = dataclasses.replace(st.stratosphere_scenario(key), controller=ctrl)
         res = st.Simulator(scn).run(600.0, DT_S, 50)
         e = np.linalg.norm(res.z1[:, 3:], axis=1)
-        assert (not res.success) or e[res.t >= 300.0].max() > 300.0, (key, e[-1])
+        assert (not res.success) or e[res.t >= 300.0].max() > 200.0, (key, e[-1])
         assert st.STRATOSPHERE_GAINS[key] != ctrl
 
 

@@ -9,7 +9,9 @@ of pitch moment at level attitude), a level circle of 3 km radius at 20 km altit
 over the whole circle at 0.5 rad/s; rudder and elevator +-20 deg, lag 0.5 s, 10 deg/s), a 3 m/s
 wind from the west with 2 m/s per km of shear and Dryden turbulence (sigma 0.9 m/s, L = 533 m),
 the hull along the air-relative path (attitude mode ``"air"``), starting 100 m outside the path,
-heading 20 deg away from the centre, at 6 m/s airspeed.
+heading 20 deg away from the centre, at 6 m/s airspeed. The initial estimate is the paper's
+``thetahat(0)`` except ``thetahat_7(0) = m x_g = 0``, the trimmed airship's
+(:data:`STRATOSPHERE_THETA_HAT0`).
 
 The same scenario is ``Scenario::stratosphere`` in the Rust core (benchmarks, tests).
 """
@@ -22,10 +24,10 @@ from typing import Dict
 from .checks import flag, invalid, warn_renamed
 from .controllers import AdaptiveGains, CEGains, ControllerGains, PidGains
 from .realism import Actuators, Dryden, Wind
-from .scenario import AirshipParams, InitialState, Scenario
+from .scenario import PAPER_THETA_HAT0, AirshipParams, InitialState, Scenario
 from .trajectories import Helix
 
-__all__ = ["paper_scenario", "PAPER_II_GAINS", "stratosphere_scenario", "STRATOSPHERE_GAINS"]
+__all__ = ["paper_scenario", "PAPER_II_GAINS", "stratosphere_scenario", "STRATOSPHERE_GAINS", "STRATOSPHERE_THETA_HAT0"]
 
 
 #: The paper's gain sets of the I&I controller (docs/model.md section 8).
@@ -73,6 +75,13 @@ RADIUS_M = 3000.0
 SPEED_M_S = 8.0
 ALTITUDE_M = 20000.0
 
+#: The stratosphere scenario's initial estimate ``thetahat(0)`` (docs/model.md section 14): the
+#: paper's :data:`PAPER_THETA_HAT0` except ``thetahat_7(0) = m x_g = 0``, the trimmed airship's
+#: (with the paper's 3e5 kg m the controllers fight a CG couple of 2.9e6 N m that is not there,
+#: and no adaptive law removes it on a level circle). The Monte-Carlo spread supplies the
+#: uncertainty. The former preset's value: ``dataclasses.replace(scn, theta_hat0=PAPER_THETA_HAT0)``.
+STRATOSPHERE_THETA_HAT0 = PAPER_THETA_HAT0[:6] + (0.0,) + PAPER_THETA_HAT0[7:]
+
 #: Gains per controller for this scenario (``"ii"``: the I&I adaptive controller; ``"ce"``:
 #: certainty equivalence; ``"pid"``: PID in acceleration mode), chosen by the batch sweep of
 #: ``benches/stratosphere_tuning.py`` (docs/realism.md, "Gains for the stratosphere scenario"):
@@ -92,7 +101,9 @@ STRATOSPHERE_GAINS: Dict[str, ControllerGains] = {
 def stratosphere_scenario(controller: str = "ii", seed: int = 0, wind: bool = True, actuators: bool = True) -> Scenario:
     """The "stratosphere" scenario with the controller ``"ii"``, ``"ce"`` or ``"pid"`` (gains from
     :data:`STRATOSPHERE_GAINS`) and the turbulence seed ``seed``. ``wind=False`` / ``actuators=False``
-    give still air / ideal actuators on the same path (for comparisons)."""
+    give still air / ideal actuators on the same path (for comparisons). The initial estimate is
+    :data:`STRATOSPHERE_THETA_HAT0` (``thetahat_7(0) = 0``); the former preset started from the
+    paper's: ``dataclasses.replace(stratosphere_scenario(), theta_hat0=st.PAPER_THETA_HAT0)``."""
     if controller not in STRATOSPHERE_GAINS:
         raise invalid("controller", controller, f"must be one of {tuple(STRATOSPHERE_GAINS)}")
     wind, actuators = flag("wind", wind), flag("actuators", actuators)
@@ -117,6 +128,7 @@ def stratosphere_scenario(controller: str = "ii", seed: int = 0, wind: bool = Tr
         controller=STRATOSPHERE_GAINS[controller],
         initial=InitialState(gamma_rad=(0.0, 0.0, math.radians(20.0)), zeta_m=(0.0, RADIUS_M + 100.0, -ALTITUDE_M),
                              upsilon_m_s=(6.0, 0.0, 0.0)),
+        theta_hat0=STRATOSPHERE_THETA_HAT0,
         actuators=act if actuators else None,
         wind=w if wind else None,
         name=f"stratosphere-{controller}",
