@@ -46,6 +46,8 @@ pub use physical::Physical;
 mod actuator_config_tests;
 #[cfg(test)]
 mod actuator_tests;
+#[cfg(test)]
+mod vectoring_branch_tests;
 
 use std::fmt::Debug;
 
