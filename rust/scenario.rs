@@ -22,6 +22,12 @@ pub enum ControllerConfig {
     },
     /// Certainty-equivalence (Slotine-Li) adaptive baseline, `docs/model.md` section 13.
     Ce(CeGains),
+    /// The command comes from outside and is held between updates
+    /// ([`crate::control::External`]); `initial` is held before the first update.
+    External {
+        output: crate::control::ExternalOutput,
+        initial: Vec6,
+    },
 }
 
 /// Initial plant state (the order of docs/model.md section 1: attitude, position, body rates, body velocity).
@@ -116,6 +122,9 @@ pub struct Scenario {
     pub actuators: Option<Actuators>,
     /// Wind (docs/model.md section 11); `None`: still air (the paper).
     pub wind: Option<Wind>,
+    /// Sampled-data control (docs/model.md section 15, sampled-data control): the controller reads the state at
+    /// `t_k = k T_s` and its command is held until `t_{k+1}`; `None`: continuous control.
+    pub sample_period_s: Option<f64>,
 }
 
 /// The paper's initial estimate thetahat(0).
@@ -136,6 +145,7 @@ impl Scenario {
             limits: Limits::default(),
             actuators: None,
             wind: None,
+            sample_period_s: None,
         }
     }
 
@@ -212,6 +222,7 @@ impl Scenario {
             limits: Limits::default(),
             actuators: Some(actuators),
             wind: Some(wind),
+            sample_period_s: None,
         })
     }
 
@@ -236,6 +247,11 @@ impl Scenario {
                 }
             }
             ControllerConfig::Ce(g) => g.validate()?,
+            ControllerConfig::External { initial, .. } => {
+                for i in 0..6 {
+                    check_finite(&format!("controller.initial[{i}]"), initial[i])?;
+                }
+            }
         }
         let names = ["phi", "theta", "psi", "x_n", "y_e", "z_d"];
         let rates = ["p", "q", "r", "u", "v", "w"];
@@ -276,6 +292,9 @@ impl Scenario {
             {
                 return Err(SimError::config("theta_hat0", "nominal", "the nominal mass matrix M(theta_hat0) must be positive definite for the PID acceleration mode"));
             }
+        }
+        if let Some(ts) = self.sample_period_s {
+            check_positive("sample_period_s", ts)?;
         }
         self.limits.validate()
     }

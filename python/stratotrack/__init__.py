@@ -32,7 +32,8 @@ from .errors import (
 )
 
 # the layers, bottom up: config, plot, results, run, study (experiments and the CLI are imported on use)
-from .config.controllers import CONTROLLER_TYPES, PID_MODES, AdaptiveGains, CEGains, ControllerGains, OpenLoop, PidGains
+from .config.controllers import (CONTROLLER_TYPES, EXTERNAL_OUTPUTS, PID_MODES, AdaptiveGains, CEGains, ControllerGains,
+                                 External, OpenLoop, PidGains)
 from .config.presets import STRATOSPHERE_GAINS, paper_scenario, stratosphere_scenario
 from .config.realism import ADAPT_MODES, Actuators, Dryden, Wind, WindSinusoids
 from .config.scenario import PAPER_THETA_HAT0, THETA_LABELS, AirshipParams, InitialState, Limits, Scenario
@@ -41,6 +42,7 @@ from .results.result import ACTUATOR_LABELS, RATE_LABELS, STATE_LABELS, U_LABELS
 from .run.batch import DEFAULT_SPREAD, monte_carlo, run_batch
 from .run.integrators import RK4, Adaptive
 from .run.simulator import DEFAULT_DT_S, Simulator
+from .run.stepping import Measurement, Run, Snapshot
 from .study import StudyPlan, load_scenario, run_study, sweep
 from .study.spec import Study, load_study
 
@@ -90,6 +92,11 @@ __all__ = [
     "AdaptiveGains",
     "CEGains",
     "OpenLoop",
+    "External",
+    "EXTERNAL_OUTPUTS",
+    "Run",
+    "Measurement",
+    "Snapshot",
     "PidGains",
     "InitialState",
     "Limits",

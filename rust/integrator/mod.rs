@@ -7,9 +7,10 @@
 //! * [`tsit5`]: the adaptive alternative: the Tsitouras 5(4) embedded pair with error control
 //!   and dense output, which builds its own stage contexts through [`StageRhs`];
 //! * the closed loop's drivers: [`loop_rhs`] (the closed loop as a right-hand side, one
-//!   out-of-line copy per instruction-set build), [`rk4_driver`] (the fixed-step run from
-//!   t = 0: the step loop as one kernel per build, recording, hooks) and [`tsit5_driver`] (the
-//!   adaptive run, configured by [`adaptive_config`]).
+//!   out-of-line copy per instruction-set build), [`rk4_run`] (the one fixed-step step loop,
+//!   as one kernel per build, over a resumable position), [`rk4_driver`] (the whole fixed-step
+//!   run from t = 0 on it: recording, hooks) and [`tsit5_driver`] (the adaptive run,
+//!   configured by [`adaptive_config`]).
 //!
 //! Adding an integrator: its step in a file here (on [`Rhs`] or [`StageRhs`]), its driver next
 //! to [`rk4_driver`] / [`tsit5_driver`] (the step loop over a [`crate::simulator::ClosedLoop`]
@@ -20,6 +21,7 @@ pub mod adaptive_config;
 pub mod loop_rhs;
 pub mod rk4;
 pub mod rk4_driver;
+pub mod rk4_run;
 pub mod tsit5;
 pub mod tsit5_driver;
 

@@ -15,7 +15,7 @@ use super::convert::{
 };
 use super::realism::{ActuatorsCfg, WindCfg, WIND_TUPLES};
 use crate::actuation::Actuators;
-use crate::control::{AdaptiveGains, CeDamping, CeGains, PidGains, PidMode};
+use crate::control::{AdaptiveGains, CeDamping, CeGains, ExternalOutput, PidGains, PidMode};
 use crate::error::SimError;
 use crate::params::AirshipParams;
 use crate::reference::fourier::MAX_TERMS;
@@ -113,13 +113,27 @@ pub struct OpenLoopCfg {
     pub u_trim: [Real; 6],
 }
 
+/// `{"kind": "external", "output": "tau" | "u" | "actuators", "initial": [6 numbers]}`.
+#[derive(Deserialize)]
+pub struct ExternalCfg {
+    pub output: Word<ExternalOutput>,
+    pub initial: [Real; 6],
+}
+
+impl Keyword for ExternalOutput {
+    fn parse_keyword(s: &str) -> Result<Self, SimError> {
+        ExternalOutput::parse(s)
+    }
+}
+
 tagged! {
-    /// `controller`: `{"kind": "adaptive" | "pid" | "ce" | "open_loop", gains...}`.
+    /// `controller`: `{"kind": "adaptive" | "pid" | "ce" | "open_loop" | "external", gains...}`.
     pub enum ControllerCfg {
         "adaptive" => Adaptive(AdaptiveCfg),
         "pid" => Pid(PidCfg),
         "ce" => Ce(CeCfg),
         "open_loop" => OpenLoop(OpenLoopCfg),
+        "external" => External(ExternalCfg),
     }
 }
 
@@ -131,6 +145,10 @@ impl From<ControllerCfg> for ControllerConfig {
             ControllerCfg::Ce(g) => ControllerConfig::Ce(g.into()),
             ControllerCfg::OpenLoop(g) => ControllerConfig::OpenLoop {
                 u_trim: g.u_trim.conv(),
+            },
+            ControllerCfg::External(g) => ControllerConfig::External {
+                output: g.output.conv(),
+                initial: g.initial.conv(),
             },
         }
     }
@@ -246,6 +264,8 @@ pub struct ScenarioCfg {
     actuators: Option<ActuatorsCfg>,
     #[serde(default)]
     wind: Option<WindCfg>,
+    #[serde(default)]
+    sample_period_s: Option<Real>,
 }
 
 /// Tuples named in the scenario dict's lists.
@@ -294,6 +314,7 @@ pub fn scenario(obj: &Bound<'_, PyAny>) -> Result<Scenario, SimError> {
             .map(|a| Actuators::new(a.build()?))
             .transpose()?,
         wind,
+        sample_period_s: cfg.sample_period_s.map(|r| r.0),
     };
     scn.validate()?;
     Ok(scn)

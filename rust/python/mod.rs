@@ -23,6 +23,7 @@ mod model;
 mod realism;
 mod run;
 mod simulator;
+mod stepping;
 mod supervise;
 
 use pyo3::prelude::*;
@@ -35,6 +36,8 @@ mod _core {
     use super::run::{default_atol, run, time_run};
     #[pymodule_export]
     use super::simulator::PySimulator;
+    #[pymodule_export]
+    use super::stepping::PyRun;
 
     use pyo3::prelude::*;
 
@@ -48,6 +51,12 @@ mod _core {
             .map(|s| (s.name, s.width, s.unit, s.label))
             .collect();
         m.add("SIGNALS", pyo3::types::PyTuple::new(m.py(), signals)?)?;
+        // The measurement of a stepped run: (name, width, unit) in order.
+        let fields: Vec<_> = crate::simulator::MEASUREMENT.to_vec();
+        m.add(
+            "MEASUREMENT_FIELDS",
+            pyo3::types::PyTuple::new(m.py(), fields)?,
+        )?;
         super::cancel::install_sigint_handler();
         super::model::register(m)?;
         Ok(())

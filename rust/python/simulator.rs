@@ -127,7 +127,8 @@ impl PySimulator {
         // finite controller output): a scenario that cannot even start is a configuration error.
         let probe = RunConfig {
             t_final_s: 0.0,
-            dt_s: 1.0,
+            // a sampled scenario's step must divide its sample period
+            dt_s: inner.scenario().sample_period_s.unwrap_or(1.0),
             record_every: 1,
         };
         let res = catch_unwind(AssertUnwindSafe(|| inner.run(&probe)))
@@ -180,6 +181,18 @@ impl PySimulator {
             .map_err(|e| to_pyerr(py, &e))?;
         let n = out.len();
         array2(py, out.into_iter().flatten().collect(), n, n_states)
+    }
+
+    /// A stepped fixed-step RK4 run from the initial state at `t0_s` (`_core.Run`).
+    #[pyo3(signature = (t0_s = 0.0, dt_s = 0.01, record_every = 1))]
+    fn start(
+        &self,
+        py: Python<'_>,
+        t0_s: f64,
+        dt_s: f64,
+        record_every: i64,
+    ) -> PyResult<super::stepping::PyRun> {
+        super::stepping::start(py, &self.inner, t0_s, dt_s, record_every)
     }
 
     fn __repr__(&self) -> String {

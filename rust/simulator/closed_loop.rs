@@ -142,7 +142,7 @@ impl<const N: usize, C: Controller, A: Actuation, E: Environment> Loop<N, C, A, 
 
     /// The kinematics, the ground-relative velocity and the tracking context at state `s`.
     #[inline(always)]
-    fn context<V: Lane4>(
+    pub(crate) fn context<V: Lane4>(
         &self,
         s: &SVector<f64, N>,
         xref: &XRef,

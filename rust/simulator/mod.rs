@@ -12,6 +12,8 @@
 //!   the dispatch from a scenario to its monomorphized loop.
 //! * `rhs_at`: the closed loop's right-hand side at one time and state (documented layout),
 //!   [`Simulator::closed_loop_rhs`].
+//! * `run_state`, [`stepped`], [`snapshot`]: a run you can step ([`Simulator::start`]), its
+//!   measurement and its snapshot as bytes.
 //!
 //! Time runs from 0 to `t_final_s`; psi_c is kept continuous by choosing the 2 pi branch
 //! nearest the previous psi_c (at t = 0: nearest the plant's initial psi). A failing run keeps
@@ -26,7 +28,11 @@ pub mod registry;
 #[cfg(test)]
 mod registry_tests;
 mod rhs_at;
+pub(crate) mod run_state;
+pub mod sampled;
 pub mod signals;
+pub mod snapshot;
+pub mod stepped;
 
 use std::sync::Arc;
 
@@ -41,6 +47,7 @@ pub use closed_loop::{ClosedLoop, Loop, Outputs, StageCtx};
 pub use record::Record;
 pub use registry::{AdaptiveLoop, CeLoop, IdealLoop, PidLoop, ADAPTIVE_N, CE_N, PID_N};
 pub use signals::{Signal, SignalId, SAMPLE_BYTES, SAMPLE_FLOATS, SIGNALS};
+pub use stepped::{AnyRun, MEASUREMENT, MEASUREMENT_FLOATS};
 
 use crate::error::SimError;
 use crate::integrator::tsit5::StepStats;
@@ -193,6 +200,18 @@ impl Simulator {
     /// Run to the end (no hook).
     pub fn run(&self, cfg: &RunConfig) -> RunResult {
         self.run_with(cfg, usize::MAX, &mut |_, _| Ok(()))
+    }
+
+    /// A fixed-step RK4 run from the initial state at `t0_s` (a whole number of steps
+    /// `dt_s`), recording every `record_every` steps, that advances on demand
+    /// ([`AnyRun::advance_to`]).
+    pub fn start(
+        &self,
+        t0_s: f64,
+        dt_s: f64,
+        record_every: usize,
+    ) -> Result<Box<dyn AnyRun>, SimError> {
+        Arc::clone(&self.kind).start(&self.refgen, &self.scenario, t0_s, dt_s, record_every)
     }
 
     /// The full closed-loop state after each step, for tests and diagnostics: returns the states

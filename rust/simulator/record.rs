@@ -71,6 +71,24 @@ impl Record {
         self.get(id)
     }
 
+    /// A record from its parts (a run state's snapshot, [`super::run_state`]): `data` in the
+    /// order of [`SIGNALS`], each `width * n` numbers (checked by the caller).
+    pub(crate) fn from_parts(
+        n: usize,
+        data: [Vec<f64>; N_SIGNALS],
+        steps: u64,
+        position_limited_steps: [u64; 6],
+        rate_limited_steps: [u64; 6],
+    ) -> Self {
+        Record {
+            n,
+            data,
+            steps,
+            position_limited_steps,
+            rate_limited_steps,
+        }
+    }
+
     /// The signals' vectors, in the order of [`SIGNALS`] (for the binding, without a copy).
     pub fn into_signals(self) -> [Vec<f64>; N_SIGNALS] {
         self.data

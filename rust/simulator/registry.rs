@@ -18,9 +18,13 @@
 
 use std::sync::Arc;
 
+use super::sampled::SampledLoop;
+use super::stepped::{AnyRun, Stepped};
 use super::{layout, AdaptiveRunResult, Hook, Loop, Plant, RunConfig, RunResult};
 use crate::actuation::{Actuation, Ideal, Physical};
-use crate::control::{AdaptiveController, CeController, Controller, OpenLoop, PidController};
+use crate::control::{
+    AdaptiveController, CeController, Controller, External, OpenLoop, PidController,
+};
 use crate::environment::{Environment, StillAir, Wind};
 use crate::error::SimError;
 use crate::integrator::adaptive_config::AdaptiveConfig;
@@ -48,6 +52,15 @@ pub trait AnyLoop: std::fmt::Debug + Send + Sync {
         chunk: usize,
         hook: Hook,
     ) -> RunResult;
+    /// A stepped RK4 run ([`super::stepped`]) from the initial state at `t0_s`.
+    fn start(
+        self: Arc<Self>,
+        refgen: &ReferenceGenerator,
+        scn: &Scenario,
+        t0_s: f64,
+        dt_s: f64,
+        record_every: usize,
+    ) -> Result<Box<dyn AnyRun>, SimError>;
     /// The state after each of `n` RK4 steps of `dt_s` (documented layout).
     fn states_fixed(
         &self,
@@ -80,7 +93,13 @@ pub trait AnyLoop: std::fmt::Debug + Send + Sync {
     ) -> Result<Vec<f64>, SimError>;
 }
 
-impl<const N: usize, C: Controller, A: Actuation, E: Environment> AnyLoop for Loop<N, C, A, E> {
+impl<const N: usize, C, A, E> AnyLoop for Loop<N, C, A, E>
+where
+    C: Controller + 'static,
+    A: Actuation + 'static,
+    E: Environment + 'static,
+    E::Stepper: Send + Sync,
+{
     fn n_states(&self) -> usize {
         layout::PLANT_N + C::FULL_N + A::N
     }
@@ -99,6 +118,24 @@ impl<const N: usize, C: Controller, A: Actuation, E: Environment> AnyLoop for Lo
         hook: Hook,
     ) -> RunResult {
         rk4_driver::run_fixed(self, refgen, scn, cfg, n_steps, chunk, hook)
+    }
+
+    fn start(
+        self: Arc<Self>,
+        refgen: &ReferenceGenerator,
+        scn: &Scenario,
+        t0_s: f64,
+        dt_s: f64,
+        record_every: usize,
+    ) -> Result<Box<dyn AnyRun>, SimError> {
+        Ok(Box::new(Stepped::start(
+            self,
+            refgen,
+            scn,
+            t0_s,
+            dt_s,
+            record_every,
+        )?))
     }
 
     fn states_fixed(
@@ -219,8 +256,17 @@ macro_rules! registry {
         match &$scn.wind {
             $($epat => {
                 let e: $E = $enew;
-                let l: Arc<dyn AnyLoop> =
-                    Arc::new(Loop::<{ loop_n::<$C, $A>() }, $C, $A, $E>::new($plant, $c, $a, e));
+                // Sampled-data control of a built-in controller: the external loop with the
+                // controller as a discrete update (`sampled.rs`); an external command is
+                // sampled by whoever gives it.
+                let l: Arc<dyn AnyLoop> = match $scn.sample_period_s {
+                    Some(ts) if !matches!($scn.controller, ControllerConfig::External { .. }) => {
+                        Arc::new(SampledLoop::<{ loop_n::<External, $A>() }, $C, $A, $E>::new(
+                            $plant, $c, $a, e, &$scn.controller, ts, $scn.theta_hat0,
+                        ))
+                    }
+                    _ => Arc::new(Loop::<{ loop_n::<$C, $A>() }, $C, $A, $E>::new($plant, $c, $a, e)),
+                };
                 Ok(l)
             })*
         }
@@ -244,6 +290,14 @@ registry! {
             u_trim: *u_trim,
             theta_nom: scn.theta_hat0,
         }; example: ControllerConfig::OpenLoop { u_trim: crate::Vec6::zeros() },
+        External: ControllerConfig::External { output, initial } => External {
+            output: *output,
+            initial: *initial,
+            theta_nom: scn.theta_hat0,
+        }; example: ControllerConfig::External {
+            output: crate::control::ExternalOutput::Tau,
+            initial: crate::Vec6::zeros(),
+        },
     }
     actuations {
         Ideal: None => Ideal; example: None,

@@ -16,7 +16,8 @@ Adding a controller kind is a local change:
 ``Scenario``, the plots, the paper summary and the CLI need no change.
 
 The kinds: ``"ii"`` (immersion and invariance, the paper's adaptive controller), ``"ce"``
-(certainty equivalence), ``"pid"`` and ``"open_loop"``. The I&I controller's former kind
+(certainty equivalence), ``"pid"``, ``"open_loop"`` and ``"external"`` (a held command from
+outside, :class:`External`). The I&I controller's former kind
 ``"adaptive"`` is read for one more release (with a DeprecationWarning).
 """
 
@@ -33,6 +34,8 @@ __all__ = [
     "PidGains",
     "CEGains",
     "OpenLoop",
+    "External",
+    "EXTERNAL_OUTPUTS",
     "PID_MODES",
     "CE_DAMPINGS",
     "CONTROLLER_TYPES",
@@ -214,8 +217,45 @@ class OpenLoop(ControllerGains):
         return f"open loop, u = {list(self.u_trim)}"
 
 
+EXTERNAL_OUTPUTS: Tuple[str, ...] = ("tau", "u", "actuators")
+
+
+@dataclass(frozen=True)
+class External(ControllerGains):
+    """A command from outside the loop, held between updates (zero-order hold): a Python
+    controller, a policy, or ``Run.advance(t_s, command)`` (docs/stepping.md).
+
+    ``output`` says what the six numbers are: ``"tau"``, a body wrench ``N3 + B u`` (N m and
+    N, realised through the model's ``B`` and ``N3`` as the built-in laws' wrench commands
+    are); ``"u"``, the input vector (docs/model.md section 3.6); ``"actuators"``, the
+    set-points ``[F_1, F_2, mu_1, mu_2, delta_R, delta_E]`` (N and rad, converted by ``u(a)``).
+    ``initial`` is the command held before the first update.
+    """
+
+    kind: ClassVar[str] = "external"
+    estimates_theta: ClassVar[bool] = False
+
+    output: str = "u"
+    initial: Tuple[float, ...] = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+
+    def __post_init__(self) -> None:
+        if self.output not in EXTERNAL_OUTPUTS:
+            raise invalid("controller.output", self.output, f"must be one of {EXTERNAL_OUTPUTS}")
+        coerce_fields(self, "controller", (), (("initial", 6),))
+
+    def to_config(self) -> Dict[str, Any]:
+        return {"kind": self.kind, "output": self.output, "initial": self.initial}
+
+    def describe(self) -> Dict[str, Any]:
+        return {"kind": self.kind, "adaptive": self.estimates_theta, "label": self.label(),
+                "output": self.output, "initial": list(self.initial)}
+
+    def label(self, math: bool = False) -> str:
+        return f"external ({self.output})"
+
+
 #: The registry: every controller kind a Scenario accepts.
-CONTROLLER_TYPES: Tuple[Type[ControllerGains], ...] = (AdaptiveGains, PidGains, CEGains, OpenLoop)
+CONTROLLER_TYPES: Tuple[Type[ControllerGains], ...] = (AdaptiveGains, PidGains, CEGains, OpenLoop, External)
 #: Controller class by its ``kind`` key.
 CONTROLLERS: Dict[str, Type[ControllerGains]] = {c.kind: c for c in CONTROLLER_TYPES}
 

@@ -31,7 +31,7 @@ from typing import Any, Dict, Optional, Tuple
 from .._core import Simulator as CoreSimulator
 from ..errors import ConfigurationError
 from . import toml_writer
-from .checks import coerce_fields, finite_vector, flag, invalid, positive, renamed
+from .checks import coerce_fields, finite_real, finite_vector, flag, invalid, positive, renamed
 from .codec import to_data
 from .controllers import CONTROLLER_TYPES, AdaptiveGains, ControllerGains
 from .realism import Actuators, Dryden, Wind
@@ -195,6 +195,10 @@ class Scenario:
     #: the initial body velocity ``initial.upsilon_m_s`` is the air-relative one.
     wind: Optional[Wind] = None
     name: str = "custom"
+    #: Sampled-data control (docs/model.md section 15, sampled-data control): the controller reads the state at
+    #: ``t_k = k sample_period_s`` and its command is held until ``t_{k+1}`` (zero-order hold);
+    #: with RK4 a whole number of steps ``dt_s``. ``None``: continuous control.
+    sample_period_s: Optional[float] = None
 
     def __post_init__(self):
         for fname, types in (
@@ -223,6 +227,11 @@ class Scenario:
                               "must be given for a Fourier path (the default is the speed of a helix or line path)")
             object.__setattr__(self, "wind", dataclasses.replace(
                 self.wind, turbulence=dataclasses.replace(turb, v_ref_m_s=v_ref)))
+        if self.sample_period_s is not None:
+            ts = finite_real("sample_period_s", self.sample_period_s)
+            if not ts > 0.0:
+                raise invalid("sample_period_s", ts, "must be > 0 (or None: continuous control)")
+            object.__setattr__(self, "sample_period_s", ts)
         object.__setattr__(self, "munk", flag("munk", self.munk))
         if not isinstance(self.name, str):
             raise invalid("name", self.name, "must be a string")
@@ -278,6 +287,7 @@ class Scenario:
             "limits": self.limits.to_config(),
             "actuators": None if self.actuators is None else self.actuators.to_config(),
             "wind": None if self.wind is None else self.wind.to_config(),
+            "sample_period_s": self.sample_period_s,
         }
 
 

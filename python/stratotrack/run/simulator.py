@@ -14,6 +14,7 @@ from typing import Callable, Optional, Union
 import numpy as np
 
 from . import batch
+from ..config.checks import finite_real
 from ..config.checks import invalid as _err
 from ..config.presets import paper_scenario
 from ..config.scenario import Scenario
@@ -21,6 +22,7 @@ from ..results.result import SimulationResult
 from .args import DEFAULT_DT_S, check_run_args, plan_run
 from .execute import run_one
 from .integrators import Integrator
+from .stepping import Run
 
 __all__ = ["Simulator", "DEFAULT_DT_S"]
 
@@ -63,6 +65,15 @@ class Simulator:
         """
         plan = plan_run(t_final_s, dt_s, record_every, integrator, [self.n_states])
         return run_one(self._core, self.scenario, plan, progress)
+
+    def start(self, t0_s: float = 0.0, dt_s: float = DEFAULT_DT_S, record_every: int = 1) -> Run:
+        """A fixed-step RK4 run from the scenario's initial state at ``t0_s`` (a whole number
+        of steps ``dt_s``) that advances on demand, recording every ``record_every`` steps
+        (and ``t0_s``): see :class:`~stratotrack.Run` and docs/stepping.md."""
+        if isinstance(record_every, bool) or not isinstance(record_every, (int, np.integer)) or record_every < 1:
+            raise _err("record_every", record_every, "must be an integer >= 1")
+        t0_s, dt_s = finite_real("t0_s", t0_s), finite_real("dt_s", dt_s)
+        return Run(self._core.start(t0_s, dt_s, int(record_every)), self.scenario)
 
     def states(self, t_final_s: float, dt_s: float = DEFAULT_DT_S) -> np.ndarray:
         """Every closed-loop state at every step, (n_steps + 1, n_states) (diagnostics)."""
