@@ -125,6 +125,9 @@ pub struct Scenario {
     /// Sampled-data control (docs/model.md section 15, sampled-data control): the controller reads the state at
     /// `t_k = k T_s` and its command is held until `t_{k+1}`; `None`: continuous control.
     pub sample_period_s: Option<f64>,
+    /// Sensors of the sampled controller (docs/model.md section 16); `None`: exact
+    /// measurements. Requires `sample_period_s`.
+    pub sensors: Option<crate::simulator::sensors::Sensors>,
 }
 
 /// The paper's initial estimate thetahat(0).
@@ -146,6 +149,7 @@ impl Scenario {
             actuators: None,
             wind: None,
             sample_period_s: None,
+            sensors: None,
         }
     }
 
@@ -223,6 +227,7 @@ impl Scenario {
             actuators: Some(actuators),
             wind: Some(wind),
             sample_period_s: None,
+            sensors: None,
         })
     }
 
@@ -295,6 +300,16 @@ impl Scenario {
         }
         if let Some(ts) = self.sample_period_s {
             check_positive("sample_period_s", ts)?;
+        }
+        if let Some(s) = &self.sensors {
+            if self.sample_period_s.is_none() {
+                return Err(SimError::config(
+                    "sensors",
+                    "set",
+                    "sensors need a sample period (sample_period_s): noise in a continuous ODE is not defined",
+                ));
+            }
+            s.validate()?;
         }
         self.limits.validate()
     }

@@ -36,6 +36,7 @@ from .config.controllers import (CONTROLLER_TYPES, EXTERNAL_OUTPUTS, PID_MODES, 
                                  External, OpenLoop, PidGains)
 from .config.presets import STRATOSPHERE_GAINS, paper_scenario, stratosphere_scenario
 from .config.realism import ADAPT_MODES, Actuators, Dryden, Wind, WindSinusoids
+from .config.sensors import SENSOR_QUANTITIES, Sensors
 from .config.scenario import PAPER_THETA_HAT0, THETA_LABELS, AirshipParams, InitialState, Limits, Scenario
 from .config.trajectories import Fourier, Helix, Line, circle
 from .results.result import ACTUATOR_LABELS, RATE_LABELS, STATE_LABELS, U_LABELS, SimulationResult
@@ -97,6 +98,8 @@ __all__ = [
     "Run",
     "Measurement",
     "Snapshot",
+    "Sensors",
+    "SENSOR_QUANTITIES",
     "PidGains",
     "InitialState",
     "Limits",

@@ -11,7 +11,7 @@ use pyo3::prelude::*;
 use serde::Deserialize;
 
 use super::convert::{
-    from_py, reals, reason_error, tagged, vec3, Flag, Keyword, Real, TupleNames, Word,
+    from_py, reals, reason_error, tagged, vec3, Flag, Keyword, Real, Seed, TupleNames, Word,
 };
 use super::realism::{ActuatorsCfg, WindCfg, WIND_TUPLES};
 use crate::actuation::Actuators;
@@ -21,6 +21,7 @@ use crate::params::AirshipParams;
 use crate::reference::fourier::MAX_TERMS;
 use crate::reference::{AttitudeMode, Fourier, Helix, Line, Term, Trajectory};
 use crate::scenario::{ControllerConfig, InitialState, Limits, Scenario};
+use crate::simulator::sensors::{Sensors, CHANNELS, MAX_DELAY};
 use crate::{Vec3, Vec6, Vec8};
 
 /// Declare a configuration struct whose fields convert one by one (`Into`) into the core
@@ -266,6 +267,41 @@ pub struct ScenarioCfg {
     wind: Option<WindCfg>,
     #[serde(default)]
     sample_period_s: Option<Real>,
+    #[serde(default)]
+    sensors: Option<SensorsCfg>,
+}
+
+/// `sensors`: per channel (docs of `crate::simulator::sensors`) noise sigma, bias and delay
+/// (whole samples), and the seed.
+#[derive(Deserialize)]
+pub struct SensorsCfg {
+    sigma: [Real; CHANNELS],
+    bias: [Real; CHANNELS],
+    delay: [Real; CHANNELS],
+    seed: Seed,
+}
+
+impl SensorsCfg {
+    fn build(self) -> Result<Sensors, SimError> {
+        let mut delay = [0usize; CHANNELS];
+        for (c, d) in self.delay.iter().enumerate() {
+            let v = d.0;
+            if !(v >= 0.0 && v.fract() == 0.0 && v <= MAX_DELAY as f64) {
+                return Err(SimError::config(
+                    format!("sensors.delay[{c}]"),
+                    v,
+                    format!("must be a whole number of samples in [0, {MAX_DELAY}]"),
+                ));
+            }
+            delay[c] = v as usize;
+        }
+        Ok(Sensors {
+            sigma: reals(self.sigma),
+            bias: reals(self.bias),
+            delay,
+            seed: self.seed.0,
+        })
+    }
 }
 
 /// Tuples named in the scenario dict's lists.
@@ -315,6 +351,7 @@ pub fn scenario(obj: &Bound<'_, PyAny>) -> Result<Scenario, SimError> {
             .transpose()?,
         wind,
         sample_period_s: cfg.sample_period_s.map(|r| r.0),
+        sensors: cfg.sensors.map(SensorsCfg::build).transpose()?,
     };
     scn.validate()?;
     Ok(scn)

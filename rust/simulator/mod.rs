@@ -30,6 +30,7 @@ mod registry_tests;
 mod rhs_at;
 pub(crate) mod run_state;
 pub mod sampled;
+pub mod sensors;
 pub mod signals;
 pub mod snapshot;
 pub mod stepped;

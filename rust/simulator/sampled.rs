@@ -25,24 +25,26 @@ use nalgebra::SVector;
 
 use super::registry::AnyLoop;
 use super::run_state::{HookClock, RunState};
+use super::sensors::Sampler;
 use super::snapshot::{self, Snapshot};
 use super::stepped::{grid_step, measurement, start_actuators, AnyRun};
 use super::{AdaptiveRunResult, Hook, Loop, Record, RunConfig, RunResult};
 use crate::actuation::Actuation;
 use crate::control::{Command, Controller, External, ExternalOutput, PidMode, TrackingContext};
-use crate::dynamics::Plant;
+use crate::dynamics::{Plant, PlantTerms};
 use crate::environment::Environment;
 use crate::error::SimError;
 use crate::integrator::adaptive_config::AdaptiveConfig;
 use crate::integrator::rk4_run::Rk4Pos;
 use crate::integrator::tsit5::StepStats;
+use crate::kinematics::Kinematics;
 use crate::reference::ReferenceGenerator;
 use crate::scenario::{ControllerConfig, Limits, Scenario};
 use crate::simd::isa::Baseline;
 use crate::simd::F4;
 use crate::simulator::layout::{CONTROLLER, PLANT_N};
 use crate::simulator::ClosedLoop;
-use crate::{Vec6, Vec8};
+use crate::{Vec3, Vec6, Vec8};
 
 /// What the held command of a sampled controller is: a wrench for the laws that command one,
 /// the input vector for those that command `u`.
@@ -86,22 +88,39 @@ impl<const M: usize, C: Controller, A: Actuation, E: Environment> SampledLoop<M,
         }
     }
 
-    /// Steps of `dt_s` per sample period, or an error naming `sample_period_s`.
     fn steps_per_sample(&self, dt_s: f64) -> Result<usize, SimError> {
-        let ts = self.sample_period_s;
-        let m = (ts / dt_s).round();
-        if m < 1.0 || (m * dt_s - ts).abs() > 1e-9 * ts {
-            return Err(SimError::config(
-                "sample_period_s",
-                ts,
-                format!(
-                    "must be a whole number of RK4 steps dt_s = {dt_s} s (nearest: {} s)",
-                    m.max(1.0) * dt_s
-                ),
-            ));
-        }
-        Ok(m as usize)
+        steps_per_sample(self.sample_period_s, dt_s)
     }
+}
+
+/// Steps of `dt_s` per sample period `ts`, or an error naming `sample_period_s`.
+pub(crate) fn steps_per_sample(ts: f64, dt_s: f64) -> Result<usize, SimError> {
+    let m = (ts / dt_s).round();
+    if m < 1.0 || (m * dt_s - ts).abs() > 1e-9 * ts {
+        return Err(SimError::config(
+            "sample_period_s",
+            ts,
+            format!(
+                "must be a whole number of RK4 steps dt_s = {dt_s} s (nearest: {} s)",
+                m.max(1.0) * dt_s
+            ),
+        ));
+    }
+    Ok(m as usize)
+}
+
+/// The tracking context of a measurement (the [`super::MEASUREMENT`] layout: attitude,
+/// position, body rates and ground-relative body velocity as measured) and the reference.
+fn measured_context(plant: &Plant, m: &[f64], xref: &crate::reference::XRef) -> TrackingContext {
+    let x = Vec6::from_column_slice(&m[1..7]);
+    let y = Vec6::from_column_slice(&m[7..13]);
+    let kin =
+        Kinematics::on_lanes::<F4>(&Vec3::new(x[0], x[1], x[2]), &Vec3::new(y[0], y[1], y[2]));
+    let terms = PlantTerms {
+        t_rows: crate::dynamics::rows::coriolis(&kin.trig, &y, plant.prm.g_m_s2, plant.munk),
+        kin,
+    };
+    TrackingContext::from_terms(terms, &x, &y, xref)
 }
 
 fn rk4_only(what: &str) -> SimError {
@@ -234,6 +253,8 @@ pub(crate) struct SampledRun<const M: usize, E: Environment, A: Actuation> {
     xi: Vec<f64>,
     /// RK4 work of the controller's states: k1..k4 and the stage state.
     work: [Vec<f64>; 5],
+    /// The sensors, if the scenario has them (the controller then reads their measurement).
+    sampler: Option<Sampler>,
     failure: Option<SimError>,
 }
 
@@ -253,9 +274,6 @@ where
         let m = l.steps_per_sample(dt_s)?;
         let k0 = super::stepped::start_step(t0_s, dt_s, record_every)?;
         let st = RunState::start(&l.held, refgen, scn, dt_s, record_every, k0, 1, true)?;
-        let mut xi = vec![0.0; C::N];
-        let ctx = context(&l.held, &st.pos);
-        l.controller.initial_state(&ctx, &mut xi);
         let mut run = SampledRun {
             st,
             refgen: refgen.clone(),
@@ -263,18 +281,33 @@ where
             fingerprint: snapshot::fingerprint(scn),
             m,
             next_sample: k0,
-            xi,
+            xi: vec![0.0; C::N],
             work: Default::default(),
+            sampler: scn.sensors.clone().map(Sampler::new),
             failure: None,
         };
-        run.update(l)?;
+        run.update(l, true)?;
         Ok(run)
     }
 
-    /// The update at the sample instant `t_j` (steps 1-3 of the module documentation).
-    fn update<C: Controller>(&mut self, l: &SampledLoop<M, C, A, E>) -> Result<(), SimError> {
+    /// The update at the sample instant `t_j` (steps 1-3 of the module documentation; at the
+    /// start, `init`, the controller's states are initialised from the first context).
+    fn update<C: Controller>(
+        &mut self,
+        l: &SampledLoop<M, C, A, E>,
+        init: bool,
+    ) -> Result<(), SimError> {
         let held = &l.held;
-        let ctx = context(held, &self.st.pos);
+        let ctx = match &mut self.sampler {
+            None => context(held, &self.st.pos),
+            Some(smp) => {
+                let truth = measurement(held, &self.refgen, &self.st.pos)?;
+                measured_context(&held.plant, smp.sample(truth), &self.st.pos.c0.xref)
+            }
+        };
+        if init {
+            l.controller.initial_state(&ctx, &mut self.xi);
+        }
         let o = l.controller.outputs(&ctx, &self.xi);
         let v = match (o.command, held.controller.output) {
             (Command::Wrench(f), ExternalOutput::Tau) => f,
@@ -324,7 +357,7 @@ where
         self.st.flush(&l.held, &self.refgen)?;
         loop {
             if self.st.pos.k == self.next_sample {
-                self.update(l)?;
+                self.update(l, false)?;
             }
             if self.st.pos.k >= n_to {
                 return Ok(());
@@ -447,7 +480,11 @@ where
     }
 
     fn measure(&self) -> Result<Vec<f64>, SimError> {
-        measurement(&self.l.held, &self.run.refgen, &self.run.st.pos)
+        match &self.run.sampler {
+            // what the controller read at its last sample
+            Some(smp) => Ok(smp.held.clone()),
+            None => measurement(&self.l.held, &self.run.refgen, &self.run.st.pos),
+        }
     }
 
     fn record(&self) -> Result<Record, SimError> {
@@ -468,11 +505,19 @@ where
     fn snapshot(&self) -> Result<Vec<u8>, SimError> {
         super::stepped::check_snapshot(self.run.failure.as_ref(), self.t_s())?;
         let (r, p) = (&self.run, &self.run.st.pos);
+        // [next_sample, xi (C::N), has patch, patch (14), sensors...]
         let mut extra = vec![r.next_sample as f64];
         extra.extend_from_slice(&r.xi);
-        if let Some((tau, th)) = r.st.patch {
-            extra.extend_from_slice(tau.as_slice());
-            extra.extend_from_slice(th.as_slice());
+        match r.st.patch {
+            Some((tau, th)) => {
+                extra.push(1.0);
+                extra.extend_from_slice(tau.as_slice());
+                extra.extend_from_slice(th.as_slice());
+            }
+            None => extra.extend_from_slice(&[0.0; 15]),
+        }
+        if let Some(smp) = &r.sampler {
+            extra.extend(smp.to_numbers());
         }
         Ok(snapshot::encode(&Snapshot {
             fingerprint: r.fingerprint,
@@ -494,23 +539,34 @@ where
         let snap = snapshot::decode(bytes, self.run.fingerprint, M)?;
         let n = C::N;
         let e = &snap.extra;
-        if !(e.len() == 1 + n || e.len() == 1 + n + 14) {
-            return Err(SimError::config(
+        let malformed = || {
+            SimError::config(
                 "snapshot",
                 "bytes",
                 format!(
                     "is not a snapshot of a sampled run of this controller ({} extra numbers)",
                     e.len()
                 ),
-            ));
+            )
+        };
+        if e.len() < 16 + n {
+            return Err(malformed());
+        }
+        let mut sampler = self.run.sampler.clone();
+        let ok = match &mut sampler {
+            Some(smp) => smp.restore(&e[16 + n..]),
+            None => e.len() == 16 + n,
+        };
+        if !ok {
+            return Err(malformed());
         }
         let m = self.l.steps_per_sample(snap.dt_s)?;
         let s = SVector::<f64, M>::from_column_slice(&snap.state);
         let pos = Rk4Pos::resume(&self.l.held, snap.dt_s, snap.k_start, snap.k, s, snap.xref)?;
-        let patch = (e.len() > 1 + n).then(|| {
+        let patch = (e[1 + n] == 1.0).then(|| {
             (
-                Vec6::from_column_slice(&e[1 + n..7 + n]),
-                Vec8::from_column_slice(&e[7 + n..15 + n]),
+                Vec6::from_column_slice(&e[2 + n..8 + n]),
+                Vec8::from_column_slice(&e[8 + n..16 + n]),
             )
         });
         let r = &mut self.run;
@@ -526,6 +582,7 @@ where
         r.m = m;
         r.next_sample = e[0] as usize;
         r.xi = e[1..1 + n].to_vec();
+        r.sampler = sampler;
         r.failure = None;
         Ok(())
     }

@@ -14,6 +14,8 @@ use std::sync::Arc;
 use nalgebra::SVector;
 
 use super::run_state::{HookClock, RunState};
+use super::sampled::steps_per_sample;
+use super::sensors::Sampler;
 use super::snapshot::{self, Snapshot};
 use super::{Hook, Record};
 use crate::actuation::Actuation;
@@ -25,6 +27,8 @@ use crate::reference::ReferenceGenerator;
 use crate::scenario::{ControllerConfig, Limits, Scenario};
 use crate::simulator::layout::{self, CONTROLLER, X, Y};
 use crate::simulator::{ClosedLoop, Loop, MAX_STEPS};
+use crate::dynamics::AirData;
+use crate::simd::F4;
 use crate::Vec6;
 
 /// The measurement of a stepped run (name, numbers, unit), in the order of
@@ -86,22 +90,24 @@ pub(crate) fn start_actuators<const N: usize, C: Controller, A: Actuation, E: En
     )
 }
 
-/// The [`MEASUREMENT`] of loop `l` at the position `pos`.
-pub(crate) fn measurement<const N: usize, L: ClosedLoop<N>>(
-    l: &L,
+/// The [`MEASUREMENT`] of loop `l` at the position `pos`: the state, the ground-relative
+/// velocity and the air data of the tracking context the loop itself evaluates there (the
+/// step loop's environment stage; the record takes the exact one, equal to round-off).
+pub(crate) fn measurement<const N: usize, C: Controller, A: Actuation, E: Environment>(
+    l: &Loop<N, C, A, E>,
     refgen: &ReferenceGenerator,
-    pos: &Rk4Pos<N, L>,
+    pos: &Rk4Pos<N, Loop<N, C, A, E>>,
 ) -> Result<Vec<f64>, SimError> {
     let (t, s) = (pos.time_of(pos.k), &pos.s);
     let d = refgen.eval(t, pos.c0.xref.x_c[2])?;
-    let o = l.outputs(t, s, &d)?;
+    let (ctx, y_air, _) = l.context::<F4>(s, &pos.c0.xref, &pos.c0.env);
+    let ad = AirData::new(&y_air);
     let mut m = Vec::with_capacity(MEASUREMENT_FLOATS);
     m.push(t);
     m.extend_from_slice(&s.as_slice()[X..X + 6]);
-    m.extend_from_slice(&s.as_slice()[Y..Y + 3]);
-    m.extend_from_slice(&o.y.as_slice()[3..6]);
-    m.extend_from_slice(&s.as_slice()[Y + 3..Y + 6]);
-    m.extend_from_slice(&[o.airspeed_m_s, o.alpha_rad, o.beta_rad]);
+    m.extend_from_slice(&ctx.y.as_slice()[0..6]);
+    m.extend_from_slice(&y_air.as_slice()[3..6]);
+    m.extend_from_slice(&[ad.speed_m_s, ad.alpha_rad(), ad.beta_rad()]);
     for v in [&d.x_c, &d.y_c, &d.xdot_c, &d.xddot_c, &d.ydot_c] {
         m.extend_from_slice(v.as_slice());
     }
@@ -153,7 +159,17 @@ pub(crate) struct Stepped<const N: usize, C: Controller, A: Actuation, E: Enviro
     fingerprint: u64,
     external: Option<ExternalOutput>,
     st: RunState<N, Loop<N, C, A, E>>,
+    /// The sensors at the sample instants, if the scenario has them.
+    sampling: Option<Sampling>,
     failure: Option<SimError>,
+}
+
+/// The sensors of an external controller's run: sampled every `m` steps.
+#[derive(Clone)]
+struct Sampling {
+    m: usize,
+    next_sample: usize,
+    sampler: Sampler,
 }
 
 /// The step of `t_s` on the grid of `dt_s`, or an error naming `t_s`.
@@ -271,15 +287,59 @@ where
         };
         let defer = external.is_some();
         let st = RunState::start(&*l, refgen, scn, dt_s, record_every, k0, 1, defer)?;
-        Ok(Stepped {
+        let sampling = match (&scn.sensors, scn.sample_period_s) {
+            (Some(s), Some(ts)) => Some(Sampling {
+                m: steps_per_sample(ts, dt_s)?,
+                next_sample: k0,
+                sampler: Sampler::new(s.clone()),
+            }),
+            _ => None,
+        };
+        let mut run = Stepped {
             l,
             refgen: refgen.clone(),
             limits: scn.limits,
             fingerprint: snapshot::fingerprint(scn),
             external,
             st,
+            sampling,
             failure: None,
-        })
+        };
+        run.sample()?;
+        Ok(run)
+    }
+
+    /// The sensors' sample at the current step, if it is a sample instant.
+    fn sample(&mut self) -> Result<(), SimError> {
+        if let Some(smp) = &mut self.sampling {
+            if self.st.pos.k == smp.next_sample {
+                smp.sampler
+                    .sample(measurement(&*self.l, &self.refgen, &self.st.pos)?);
+                smp.next_sample += smp.m;
+            }
+        }
+        Ok(())
+    }
+
+    /// Take the steps to `n_to`, stopping at the sensors' sample instants.
+    fn advance_steps(
+        &mut self,
+        n_to: usize,
+        clock: &mut HookClock,
+        hook: Hook,
+    ) -> Result<(), SimError> {
+        loop {
+            let seg = match &self.sampling {
+                Some(smp) => smp.next_sample.min(n_to),
+                None => n_to,
+            };
+            self.st
+                .advance(&*self.l, &self.refgen, &self.limits, seg, clock, &mut *hook)?;
+            self.sample()?;
+            if self.st.pos.k >= n_to {
+                return Ok(());
+            }
+        }
     }
 
     /// Write the held command (checked) at the current time.
@@ -365,9 +425,7 @@ where
         }
         self.st.flush(&*self.l, &self.refgen)?;
         let mut clock = HookClock::new(self.st.pos.k, chunk, n_to);
-        let res = self
-            .st
-            .advance(&*self.l, &self.refgen, &self.limits, n_to, &mut clock, hook);
+        let res = self.advance_steps(n_to, &mut clock, hook);
         if let Err(e) = &res {
             if !matches!(e, SimError::Interrupted { .. }) {
                 self.failure = Some(e.clone());
@@ -377,7 +435,11 @@ where
     }
 
     fn measure(&self) -> Result<Vec<f64>, SimError> {
-        measurement(&*self.l, &self.refgen, &self.st.pos)
+        match &self.sampling {
+            // the sensors' measurement of the last sample instant
+            Some(smp) => Ok(smp.sampler.held.clone()),
+            None => measurement(&*self.l, &self.refgen, &self.st.pos),
+        }
     }
 
     fn record(&self) -> Result<Record, SimError> {
@@ -406,13 +468,37 @@ where
             pending: self.st.pending,
             state: p.s.as_slice().to_vec(),
             xref: p.c0.xref,
-            extra: Vec::new(),
+            extra: match &self.sampling {
+                Some(smp) => {
+                    let mut v = vec![smp.next_sample as f64];
+                    v.extend(smp.sampler.to_numbers());
+                    v
+                }
+                None => Vec::new(),
+            },
             record: self.st.record.clone(),
         }))
     }
 
     fn restore(&mut self, bytes: &[u8]) -> Result<(), SimError> {
         let snap = snapshot::decode(bytes, self.fingerprint, N)?;
+        let mut sampling = self.sampling.clone();
+        let ok = match &mut sampling {
+            Some(smp) => {
+                !snap.extra.is_empty() && {
+                    smp.next_sample = snap.extra[0] as usize;
+                    smp.sampler.restore(&snap.extra[1..])
+                }
+            }
+            None => snap.extra.is_empty(),
+        };
+        if !ok {
+            return Err(SimError::config(
+                "snapshot",
+                "bytes",
+                "is not a snapshot of a run of this loop (its sensors' part does not match)",
+            ));
+        }
         let s = SVector::<f64, N>::from_column_slice(&snap.state);
         let pos = Rk4Pos::resume(&*self.l, snap.dt_s, snap.k_start, snap.k, s, snap.xref)?;
         self.st = RunState {
@@ -424,6 +510,7 @@ where
             pending: snap.pending && self.st.defer,
             patch: None,
         };
+        self.sampling = sampling;
         self.failure = None;
         Ok(())
     }

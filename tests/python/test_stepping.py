@@ -152,11 +152,18 @@ def test_measure_matches_the_record():
     np.testing.assert_array_equal(m.attitude_rad, res.x[-1, :3])
     np.testing.assert_array_equal(m.position_m, res.x[-1, 3:])
     np.testing.assert_array_equal(m.rates_rad_s, res.y[-1, :3])
-    np.testing.assert_array_equal(m.velocity_m_s, res.y[-1, 3:])
     np.testing.assert_array_equal(m.desired_x, res.x_ref[-1])
     np.testing.assert_array_equal(m.desired_y, res.y_ref[-1])
-    assert m.airspeed_m_s == res.airspeed_m_s[-1]
-    assert m.alpha_rad == res.alpha_rad[-1] and m.beta_rad == res.beta_rad[-1]
+    # the measurement takes the wind at the step loop's turbulence sample (the phasor
+    # stepper), the record the exact one: equal to round-off
+    np.testing.assert_allclose(m.velocity_m_s, res.y[-1, 3:], rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose([m.airspeed_m_s, m.alpha_rad, m.beta_rad],
+                               [res.airspeed_m_s[-1], res.alpha_rad[-1], res.beta_rad[-1]], rtol=1e-12, atol=1e-12)
+    still = st.Simulator(strato("pid", wind=False)).start(dt_s=DT)
+    still.advance(2.0)
+    ms, rs = still.measure(), still.result()
+    np.testing.assert_array_equal(ms.velocity_m_s, rs.y[-1, 3:])
+    assert ms.airspeed_m_s == rs.airspeed_m_s[-1] and ms.beta_rad == rs.beta_rad[-1]
     # wind: the air-relative velocity differs from the ground-relative one
     assert not np.allclose(m.air_velocity_m_s, m.velocity_m_s)
     np.testing.assert_allclose(np.linalg.norm(m.air_velocity_m_s), m.airspeed_m_s, rtol=1e-14)

@@ -35,6 +35,7 @@ from .checks import coerce_fields, finite_real, finite_vector, flag, invalid, po
 from .codec import to_data
 from .controllers import CONTROLLER_TYPES, AdaptiveGains, ControllerGains
 from .realism import Actuators, Dryden, Wind
+from .sensors import Sensors
 from .trajectories import TRAJECTORY_TYPES, Helix, Trajectory
 
 __all__ = ["AirshipParams", "InitialState", "Limits", "Scenario", "ATTITUDE_MODES", "PAPER_THETA_HAT0", "THETA_LABELS"]
@@ -199,6 +200,9 @@ class Scenario:
     #: ``t_k = k sample_period_s`` and its command is held until ``t_{k+1}`` (zero-order hold);
     #: with RK4 a whole number of steps ``dt_s``. ``None``: continuous control.
     sample_period_s: Optional[float] = None
+    #: Sensors of the sampled controller (noise, bias, delay; docs/model.md section 16);
+    #: ``None``: exact measurements. Needs ``sample_period_s``.
+    sensors: Optional[Sensors] = None
 
     def __post_init__(self):
         for fname, types in (
@@ -232,6 +236,12 @@ class Scenario:
             if not ts > 0.0:
                 raise invalid("sample_period_s", ts, "must be > 0 (or None: continuous control)")
             object.__setattr__(self, "sample_period_s", ts)
+        if self.sensors is not None:
+            if not isinstance(self.sensors, Sensors):
+                raise invalid("sensors", self.sensors, "must be a stratotrack.Sensors or None")
+            if self.sample_period_s is None:
+                raise invalid("sensors", self.sensors,
+                              "sensors need a sample period (sample_period_s): noise in a continuous ODE is not defined")
         object.__setattr__(self, "munk", flag("munk", self.munk))
         if not isinstance(self.name, str):
             raise invalid("name", self.name, "must be a string")
@@ -288,6 +298,7 @@ class Scenario:
             "actuators": None if self.actuators is None else self.actuators.to_config(),
             "wind": None if self.wind is None else self.wind.to_config(),
             "sample_period_s": self.sample_period_s,
+            "sensors": None if self.sensors is None else self.sensors.to_config(),
         }
 
 
