@@ -2,8 +2,9 @@
 
     python benches/stepping.py [--repeats 5] [--t-final 1800]
 
-Prints, best of ``--repeats`` (variants alternate inside each repeat, so a change of machine
-load hits them alike):
+Prints, best of ``--repeats`` of the process's CPU time (``time.process_time``: on a shared
+machine the wall time measures the other processes; variants alternate inside each repeat, so
+a change of machine load hits them alike):
 * the per-``advance`` overhead: a run advanced one step per call against the same run in one
   ``Simulator.run`` (the difference per call, in microseconds), for the paper's I&I loop and
   for an external controller (``st.External``: the command written at each call);
@@ -25,16 +26,16 @@ import stratotrack as st
 def per_advance(scn, n: int, dt: float, command) -> float:
     """Wall time of n single-step advances (s)."""
     run = st.Simulator(scn).start(dt_s=dt, record_every=n)
-    t0 = time.perf_counter()
+    t0 = time.process_time()
     for k in range(1, n + 1):
         run.advance(k * dt, command)
-    return time.perf_counter() - t0
+    return time.process_time() - t0
 
 
 def one_run(scn, t_final: float, dt: float, every: int) -> float:
-    t0 = time.perf_counter()
+    t0 = time.process_time()
     st.Simulator(scn).run(t_final_s=t_final, dt_s=dt, record_every=every)
-    return time.perf_counter() - t0
+    return time.process_time() - t0
 
 
 def main() -> None:
@@ -42,7 +43,7 @@ def main() -> None:
     ap.add_argument("--repeats", type=int, default=5)
     ap.add_argument("--t-final", type=float, default=1800.0)
     a = ap.parse_args()
-    n, dt = 20_000, 0.001
+    n, dt = 4_000, 0.001
     ii = st.paper_scenario("ii")
     ext = dataclasses.replace(ii, controller=st.External(output="u", initial=(1e6, 1e6, 0, 0, 0, 0)))
     cmd = np.array([1e6, 1e6, 0, 0, 0, 0.0])
