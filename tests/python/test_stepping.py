@@ -275,3 +275,29 @@ def test_run_repr_and_properties():
     with pytest.raises(st.ConfigurationError) as e:
         st.Simulator(run.scenario).start(record_every=0)
     assert e.value.param == "record_every"
+
+
+def test_cancel_stops_an_advance_and_the_run_goes_on():
+    import threading
+    import time
+
+    run = st.Simulator(st.paper_scenario("ii")).start(dt_s=0.001, record_every=1000)
+    caught = []
+
+    def go():
+        try:
+            run.advance(10_000.0)
+        except KeyboardInterrupt as e:
+            caught.append(e)
+
+    th = threading.Thread(target=go)
+    th.start()
+    time.sleep(0.3)
+    st.cancel_runs()
+    th.join(timeout=60)
+    assert not th.is_alive() and len(caught) == 1
+    t = run.t
+    assert 0.0 < t < 10_000.0
+    # consistent: it goes on, and the result has the samples so far
+    run.advance(round(t + 1.0, 3))
+    assert run.result().t[-1] <= run.t
