@@ -5,7 +5,11 @@
 
 use super::tsit5::StepControl;
 use crate::error::{check_finite, SimError};
-use crate::simulator::MAX_RECORDS;
+use crate::simulator::{MAX_RECORDS, MAX_STEPS};
+
+/// Most accepted steps kept with [`AdaptiveConfig::keep_steps`] by default (16 B each: 160 MB;
+/// python/stratotrack/run/args.py `MAX_KEPT_STEPS`).
+pub const MAX_KEPT_STEPS: usize = 10_000_000;
 
 /// Horizon, recording grid, tolerances and step limits of one adaptive run.
 #[derive(Debug, Clone, PartialEq)]
@@ -27,10 +31,18 @@ pub struct AdaptiveConfig {
     pub h_max_s: f64,
     /// Keep the (t, h) of every accepted step in the result (for step-size plots).
     pub keep_steps: bool,
+    /// Most steps (accepted + rejected) before the run stops with a configuration error
+    /// naming `h_min_s`; default [`MAX_STEPS`] (1e11, the RK4 limit). A run's limit, settable
+    /// so that tests reach it without 1e11 steps.
+    pub max_steps: u64,
+    /// Most steps kept with `keep_steps` before the run stops with a configuration error
+    /// naming `keep_steps`; default [`MAX_KEPT_STEPS`].
+    pub max_kept_steps: usize,
 }
 
 impl AdaptiveConfig {
-    /// Defaults: h_min = 1e-10 s, no step limit, no step history.
+    /// Defaults: h_min = 1e-10 s, no step-size limit, no step history, the documented step
+    /// limits ([`MAX_STEPS`], [`MAX_KEPT_STEPS`]).
     pub fn new(t_final_s: f64, record_dt_s: f64, rtol: f64) -> Self {
         AdaptiveConfig {
             t_final_s,
@@ -40,6 +52,8 @@ impl AdaptiveConfig {
             h_min_s: StepControl::default().h_min_s,
             h_max_s: f64::INFINITY,
             keep_steps: false,
+            max_steps: MAX_STEPS,
+            max_kept_steps: MAX_KEPT_STEPS,
         }
     }
 

@@ -211,7 +211,8 @@ pub(crate) fn run_fixed<const N: usize, L: ClosedLoop<N>>(
     hook: Hook,
 ) -> RunResult {
     let every = cfg.record_every;
-    let mut rec = match Record::try_with_capacity(n / every + 1) {
+    // Every `every`-th step and the last one (t_final_s), also when `every` does not divide n.
+    let mut rec = match Record::try_with_capacity(n.div_ceil(every) + 1) {
         Ok(r) => r,
         Err(e) => {
             return RunResult {
@@ -227,7 +228,7 @@ pub(crate) fn run_fixed<const N: usize, L: ClosedLoop<N>>(
         if k > 0 {
             rec.count_limits(flags);
         }
-        if k == next_record {
+        if k == next_record || k == n {
             next_record += every;
             // The full desired state (body rates, R_c) only where it is recorded.
             let d = refgen.eval(t, xr.x_c[2])?;

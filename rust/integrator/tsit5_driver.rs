@@ -26,13 +26,12 @@ use crate::error::SimError;
 use crate::reference::{Desired, ReferenceGenerator};
 use crate::scenario::{Limits, Scenario};
 use crate::simd::isa::{self, Isa, Kernel};
-use crate::simulator::checks::{check_heading, check_outputs, check_state};
-use crate::simulator::{AdaptiveRunResult, ClosedLoop, Hook, Record, StageCtx, MAX_STEPS};
+use crate::simulator::checks::{check_heading, check_outputs, check_state, wind_cause};
+use crate::simulator::{AdaptiveRunResult, ClosedLoop, Hook, Record, StageCtx};
 
-/// Most accepted steps kept with [`AdaptiveConfig::keep_steps`] (16 B each: 160 MB); the
-/// run stops with a configuration error naming `keep_steps` beyond
-/// (python/stratotrack/run/args.py `MAX_KEPT_STEPS`).
-pub const MAX_KEPT_STEPS: usize = 10_000_000;
+/// The default limit of the step history ([`AdaptiveConfig::max_kept_steps`]); the run stops
+/// with a configuration error naming `keep_steps` beyond it.
+pub use super::adaptive_config::MAX_KEPT_STEPS;
 
 /// A closed loop as a right-hand side whose contexts (time, reference, environment) can be
 /// built at any stage time, in build `I` (the environment's time part is evaluated exactly at
@@ -111,6 +110,9 @@ struct Plan<'a, const N: usize, L: ClosedLoop<N>> {
     n_rec: usize,
     tol: Tolerances<N>,
     ctl: StepControl,
+    /// [`AdaptiveConfig::max_steps`] and [`AdaptiveConfig::max_kept_steps`].
+    max_steps: u64,
+    max_kept_steps: usize,
 }
 
 /// Mutable outputs of a run.
@@ -172,25 +174,32 @@ fn adaptive_steps<const N: usize, L: ClosedLoop<N>, I: Isa>(
     let mut psi_prev = p.c0.xref.x_c[2];
     let res = (|| {
         while it.t() < t_end {
-            it.step(f, t_end).map_err(step_error)?;
+            it.step(f, t_end).map_err(|e| match e {
+                // steps shrunk to nothing on a non-finite error norm: a wind gone non-finite?
+                StepError::StepTooSmall { .. } => {
+                    wind_cause(l, it.t(), it.y(), p.lim).unwrap_or_else(|| step_error(e))
+                }
+                e => step_error(e),
+            })?;
             let (t, s, c) = (it.t(), it.y(), it.ctx());
             check_state(l, t, s, &c.xref, p.lim)?;
             check_heading(t, psi_prev, c.xref.x_c[2])?;
             psi_prev = c.xref.x_c[2];
             let st = it.stats();
-            if st.accepted + st.rejected > MAX_STEPS {
+            if st.accepted + st.rejected > p.max_steps {
+                let max = p.max_steps as f64;
                 return Err(SimError::config(
                     "h_min_s",
                     p.ctl.h_min_s,
-                    format!("the adaptive run exceeded {MAX_STEPS:e} steps (the RK4 limit) at t = {t} s; raise h_min_s or loosen rtol/atol"),
+                    format!("the adaptive run exceeded {max:e} steps (the RK4 limit) at t = {t} s; raise h_min_s or loosen rtol/atol"),
                 ));
             }
             if let Some(v) = sink.steps.as_mut() {
-                if v.len() >= MAX_KEPT_STEPS {
+                if v.len() >= p.max_kept_steps {
                     return Err(SimError::config(
                         "keep_steps",
                         true,
-                        format!("the step history reached {MAX_KEPT_STEPS} steps at t = {t} s; use keep_steps=False or a shorter run"),
+                        format!("the step history reached {} steps at t = {t} s; use keep_steps=False or a shorter run", p.max_kept_steps),
                     ));
                 }
                 v.push((t, it.last_step_s()));
@@ -281,6 +290,8 @@ pub(crate) fn run_adaptive<const N: usize, L: ClosedLoop<N>>(
                 h_max_s: cfg.h_max_s,
                 ..StepControl::default()
             },
+            max_steps: cfg.max_steps,
+            max_kept_steps: cfg.max_kept_steps,
         };
         isa::select(AdaptiveSteps {
             l,

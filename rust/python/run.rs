@@ -131,6 +131,7 @@ impl Integration {
                 h_min_s: c.h_min_s.0,
                 h_max_s: c.h_max_s.0,
                 keep_steps: c.keep_steps.is_some_and(|f| f.0),
+                ..AdaptiveConfig::new(t_final_s, c.record_dt_s.0, c.rtol.0)
             }),
         })
     }

@@ -79,7 +79,9 @@ fn failure_at_t0(e: SimError) -> SimError {
             ("initial.upsilon_m_s", format!("airspeed = {speed_m_s:?}"))
         }
         SimError::Diverged { state, value, .. } => {
-            let p = if state.starts_with("airspeed") {
+            let p = if state.starts_with("wind") {
+                "wind"
+            } else if state.starts_with("airspeed") {
                 "initial.upsilon_m_s"
             } else if state.starts_with("position error") {
                 "initial.zeta_m"

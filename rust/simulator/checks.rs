@@ -1,15 +1,17 @@
 //! The run-time checks of the step loop: after every step the state (finite, Euler
 //! singularity, airspeed, divergence bounds against the reference), and every recorded
 //! sample (finite outputs and reference). Each failure is a [`SimError`] saying when and which
-//! state.
+//! state; a non-finite state caused by a non-finite (or absurdly fast) wind names the wind.
 
 use nalgebra::SVector;
 
+use crate::environment::Environment;
 use crate::error::SimError;
 use crate::reference::{Desired, XRef};
 use crate::scenario::Limits;
 use crate::simulator::closed_loop::{ClosedLoop, Outputs};
-use crate::simulator::layout::{OMEGA, THETA, UPSILON, ZETA};
+use crate::simulator::layout::{OMEGA, THETA, UPSILON, X, ZETA};
+use crate::Vec6;
 
 /// Checks after every step: finite states, Euler singularity, airspeed, divergence bounds.
 #[inline(always)]
@@ -35,12 +37,7 @@ pub(crate) fn check_state<const N: usize, L: ClosedLoop<N>>(
         }
     }
     if !acc.iter().sum::<f64>().is_finite() {
-        let i = sl.iter().position(|v| !v.is_finite()).unwrap_or(0);
-        return Err(SimError::NonFinite {
-            t_s,
-            state: l.state_label(i),
-            value: s[i],
-        });
+        return Err(non_finite_state(l, t_s, s, lim));
     }
     if s[THETA].abs() >= lim.max_pitch_rad {
         return Err(SimError::EulerSingularity {
@@ -88,6 +85,64 @@ pub(crate) fn check_state<const N: usize, L: ClosedLoop<N>>(
         }
     }
     Ok(())
+}
+
+/// The error for a non-finite state: the wind's when the wind at the (finite) plant pose is
+/// itself non-finite or faster than `lim.max_speed_m_s` (a huge shear, a vanishing turbulence
+/// length: the state is non-finite because the wind is, docs/errors.md), else the first
+/// non-finite state's. Off the hot path.
+#[cold]
+#[inline(never)]
+fn non_finite_state<const N: usize, L: ClosedLoop<N>>(
+    l: &L,
+    t_s: f64,
+    s: &SVector<f64, N>,
+    lim: &Limits,
+) -> SimError {
+    if let Some(e) = wind_cause(l, t_s, s, lim) {
+        return e;
+    }
+    let i = s.iter().position(|v| !v.is_finite()).unwrap_or(0);
+    SimError::NonFinite {
+        t_s,
+        state: l.state_label(i),
+        value: s[i],
+    }
+}
+
+/// The wind at time `t_s` and the plant pose of `s` as the cause of a failure there: a
+/// `NonFinite` error naming the non-finite wind component, or `Diverged` for a finite wind
+/// faster than `lim.max_speed_m_s`; `None` when the wind is sane or the pose itself is not
+/// finite (then the wind says nothing).
+pub(crate) fn wind_cause<const N: usize, L: ClosedLoop<N>>(
+    l: &L,
+    t_s: f64,
+    s: &SVector<f64, N>,
+    lim: &Limits,
+) -> Option<SimError> {
+    let x: Vec6 = s.fixed_rows::<6>(X).into_owned();
+    if !x.iter().all(|v| v.is_finite()) {
+        return None;
+    }
+    let env = l.environment();
+    let w = env.wind_m_s(&env.stage_at(t_s), &x);
+    if let Some(i) = w.iter().position(|v| !v.is_finite()) {
+        return Some(SimError::NonFinite {
+            t_s,
+            state: format!("wind w[{i}] (NED, m/s) at the airship"),
+            value: w[i],
+        });
+    }
+    let speed = w.norm();
+    if speed > lim.max_speed_m_s {
+        return Some(SimError::Diverged {
+            t_s,
+            state: "wind |w| (m/s) at the airship".into(),
+            value: speed,
+            limit: lim.max_speed_m_s,
+        });
+    }
+    None
 }
 
 /// Largest change of the desired heading `psi_c` between two consecutive steps (rad): a

@@ -21,6 +21,8 @@ pub mod batch;
 pub(crate) mod checks;
 pub mod closed_loop;
 pub mod layout;
+#[cfg(test)]
+mod limits_tests;
 mod record;
 pub mod registry;
 #[cfg(test)]
@@ -53,7 +55,9 @@ pub const MAX_RECORDS: usize = 10_000_000;
 /// Most steps one run may take.
 pub const MAX_STEPS: u64 = 100_000_000_000;
 
-/// Step size, horizon and recording cadence of one run.
+/// Step size, horizon and recording cadence of one run: samples at steps 0, `record_every`,
+/// `2 record_every`, ... and at the last step (t = `t_final_s`) also when `record_every` does
+/// not divide the number of steps, `n.div_ceil(record_every) + 1` samples in all.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RunConfig {
     pub t_final_s: f64,
@@ -104,14 +108,12 @@ impl RunConfig {
             ));
         }
         let n = n as usize;
-        if n / self.record_every + 1 > MAX_RECORDS {
+        let samples = n.div_ceil(self.record_every) + 1;
+        if samples > MAX_RECORDS {
             return Err(SimError::config(
                 "record_every",
                 self.record_every,
-                format!(
-                    "would record {} samples (limit {MAX_RECORDS}); record less often",
-                    n / self.record_every + 1
-                ),
+                format!("would record {samples} samples (limit {MAX_RECORDS}); record less often"),
             ));
         }
         Ok(n)
