@@ -104,13 +104,10 @@ def _check_run_options(args: argparse.Namespace) -> Optional[str]:
     except (ConfigurationError, OverflowError) as e:
         if isinstance(e, OverflowError):
             return f"invalid --record-dt {args.record_dt:g} / --dt {args.dt:g}: too large a ratio"
-        if longer and str(e.reason).startswith("exceeds the"):  # record_every over the steps: the option
-            return (f"invalid --record-dt {args.record_dt:g}: longer than --t-final {args.t_final:g}, only the "
-                    "t = 0 sample would be recorded")
         return _option_error(e, args)
-    if longer:
-        return (f"invalid --record-dt {args.record_dt:g}: longer than --t-final {args.t_final:g}, only the "
-                "t = 0 sample would be recorded")
+    if longer:  # the figures would have two samples: t = 0 and --t-final
+        return (f"invalid --record-dt {args.record_dt:g}: longer than --t-final {args.t_final:g} (the figures "
+                "would hold only t = 0 and the final state); use --record-dt <= --t-final")
     return None
 
 

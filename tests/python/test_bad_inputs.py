@@ -507,8 +507,8 @@ def test_cli_jobs_must_be_positive(tmp_path, capsys, jobs):
 
 # --------------------------------------------------------------------------- summary at t = 0 only
 def test_summary_of_a_run_that_recorded_only_t0():
-    # a record_every over the steps of the run is refused (issue 23); a run that stops before
-    # its first sample after t = 0 still has only t = 0
+    # a run that stops before its first sample after t = 0 has only t = 0 (a run that goes to
+    # the end records its final state whatever record_every, issue 23)
     tight = dc.replace(PAPER, limits=st.Limits(max_pitch_rad=0.01))
     with pytest.raises(st.SingularityError) as info:
         st.Simulator(tight).run(2.0, 1e-3, record_every=2000)
@@ -524,8 +524,9 @@ def test_summary_of_a_run_that_recorded_only_t0():
     assert full["final_position_error_m"] > 0
     # a zero-length run's only sample is its final state
     assert "note" not in st.Simulator(PAPER).run(0.0).summary()
-    with pytest.raises(st.ConfigurationError, match="only the t = 0 sample"):
-        st.run_batch([PAPER], 1.0, record_every=5000)
+    # a record_every over the steps records t = 0 and the final state (issue 23)
+    (res,) = st.run_batch([PAPER], 1.0, record_every=5000)
+    assert res.success and list(res.t) == [0.0, 1.0] and "note" not in res.summary()
 
 
 # --------------------------------------------------------------------------- pandas message

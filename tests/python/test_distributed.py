@@ -38,7 +38,10 @@ def test_sweep_on_the_cluster_is_bit_identical_to_the_local_run(client):
     local = plan.run(**kw)
     xr.testing.assert_identical(_strip(remote), _strip(local))
     assert set(remote["status"].values.ravel()) == {"ok", "DivergenceError", "ConfigurationError"}
-    assert seen[-1] == (9, 9) and len(seen) == 5  # 9 valid runs in 5 chunks of <= 2
+    # 9 valid runs in 5 chunks of <= 2; the 9 invalid points count as done when the lazy
+    # sweep reaches them (they are not built before)
+    assert seen[-1] == (18, 18) and 5 <= len(seen) <= 6
+    assert [d for d, _ in seen] == sorted(d for d, _ in seen)
 
 
 def test_monte_carlo_on_the_cluster_is_bit_identical_to_the_local_run(client):

@@ -222,11 +222,10 @@ def test_states_arguments_are_checked():
     assert s.shape == (11, sim.n_states) and np.isfinite(s).all()
 
 
-def test_record_every_over_the_steps_is_refused():
+def test_record_every_over_the_steps_records_the_final_state():
     # (issue 23: it recorded only t = 0, no final state)
-    with pytest.raises(st.ConfigurationError, match="exceeds the 1000 steps") as e:
-        st.Simulator(PAPER).run(1.0, 1e-3, record_every=2**62)
-    assert e.value.param == "record_every"
+    res = st.Simulator(PAPER).run(1.0, 1e-3, record_every=2**62)
+    assert list(res.t) == [0.0, 1.0] and res.success
 
 
 def test_zero_horizon():

@@ -147,11 +147,11 @@ def test_from_npz_names_every_missing_array(short_run, tmp_path):
 
 
 # --------------------------------------------------------------------------- earlier round
-def test_record_every_over_the_steps_of_the_run_is_refused():
-    with pytest.raises(st.ConfigurationError, match="only the t = 0 sample") as e:
-        st.Simulator(PAPER).run(t_final_s=0.5, dt_s=1e-3, record_every=1000)
-    assert e.value.param == "record_every" and "record_every <= 500" in str(e.value)
+def test_record_every_over_the_steps_of_the_run_records_the_final_state():
+    # (refused in the previous round; the core now records the last step whatever record_every)
+    over = st.Simulator(PAPER).run(t_final_s=0.5, dt_s=1e-3, record_every=1000)
     res = st.Simulator(PAPER).run(t_final_s=0.5, dt_s=1e-3, record_every=500)
+    assert list(over.t) == [0.0, 0.5] and np.array_equal(over.x, res.x) and np.array_equal(over.u, res.u)
     assert res.n == 2 and res.t[-1] == 0.5
     assert st.Simulator(PAPER).run(t_final_s=0.0, record_every=1000).n == 1
 

@@ -23,7 +23,7 @@ from ..results.result import BYTES_PER_SAMPLE
 from .integrators import RK4, Integrator, check_integrator
 
 __all__ = ["DEFAULT_DT_S", "BYTES_PER_SAMPLE", "MAX_BATCH_SAMPLES", "RunPlan", "plan_run", "check_run_args",
-           "check_memory", "check_adaptive_steps", "available_memory_bytes", "MAX_KEPT_STEPS"]
+           "check_memory", "check_adaptive_steps", "available_memory_bytes", "MAX_KEPT_STEPS", "recorded_samples"]
 
 #: Documented default step (s): see docs/step-size.md.
 DEFAULT_DT_S = 1e-3
@@ -37,7 +37,8 @@ MAX_BATCH_SAMPLES = 100_000_000
 _CORE_MAX_STEPS = 100_000_000_000
 _CORE_MAX_RECORDS = 10_000_000
 #: Most accepted steps an adaptive run keeps with ``keep_steps=True`` (16 B each: 160 MB); the
-#: core stops a run whose history would grow past it (rust/integrator/tsit5_driver.rs).
+#: core stops a run whose history would grow past it (rust/integrator/adaptive_config.rs
+#: ``max_kept_steps``, whose default this is).
 MAX_KEPT_STEPS = 10_000_000
 
 
@@ -66,12 +67,14 @@ def check_run_args(t_final_s: Any, dt_s: Any, record_every: Any, fixed_step: boo
         raise _err("dt_s", dt_s, f"t_final_s / dt_s = {float(n):e} steps exceeds the limit {float(_CORE_MAX_STEPS):e}")
     if abs(n * dt_s - t_final_s) > 1e-9 * max(t_final_s, dt_s):
         raise _err("t_final_s", t_final_s, f"must be a whole number of steps dt_s = {dt_s!r} (nearest: {n * dt_s!r} s)")
-    if 0 < n < record_every:
-        # the core records every record_every-th step: only t = 0 would be recorded
-        raise _err("record_every", record_every,
-                   f"exceeds the {n} steps of the run (t_final_s / dt_s = {t_final_s!r} / {dt_s!r}): only the "
-                   f"t = 0 sample would be recorded, no final state; use record_every <= {n}")
     return t_final_s, dt_s, record_every
+
+
+def recorded_samples(n_steps: int, record_every: int) -> int:
+    """Samples a run of ``n_steps`` records: steps 0, ``record_every``, ``2 record_every``, ...
+    and the last step (the final state at ``t_final_s``) also when ``record_every`` does not
+    divide ``n_steps`` (rust/simulator/mod.rs ``RunConfig``)."""
+    return -(-n_steps // record_every) + 1
 
 
 def check_adaptive_steps(t_final_s: float, integ: Any) -> None:
@@ -117,7 +120,7 @@ def check_memory(n_runs: int, t_final_s: float, dt_s: float, record_every: int, 
     if not n_steps <= _CORE_MAX_STEPS:
         return
     n_steps = int(round(n_steps))
-    per_run = n_steps // record_every + 1
+    per_run = recorded_samples(n_steps, record_every)
     if per_run > _CORE_MAX_RECORDS:
         return
     samples = n_runs * per_run

@@ -4,6 +4,11 @@ become the dimensions of the result); :func:`runs` takes any list of scenarios (
 from :func:`stratotrack.monte_carlo`) on one ``run`` dimension, with the parameters that vary
 between them as coordinates.
 
+A sweep's points are built lazily: ``plan.scenarios`` is a :class:`SweepPoints` sequence that
+builds (and validates) the scenario of a grid point when it is asked for and keeps none, and the
+study runner asks for them chunk by chunk, so the memory of a study does not grow with its grid
+(only its per-run metrics do: :data:`MAX_STUDY_RUNS`).
+
 A grid point whose configuration is invalid (a gain condition broken, a negative mass, ...) is
 not an error of the study: it becomes a run with status ``ConfigurationError``. A path that does
 not exist, or a value of the wrong type, is an error at once (it is a mistake in the study).
@@ -13,8 +18,10 @@ from __future__ import annotations
 
 import itertools
 import math
+import operator
+from collections.abc import Sequence as SequenceABC
 from dataclasses import dataclass, field
-from typing import Any, Dict, List, Mapping, Optional, Sequence, Union
+from typing import Any, Dict, Iterator, List, Mapping, Optional, Sequence, Union
 
 from ..errors import ConfigurationError
 from ..config.scenario import Scenario
@@ -24,22 +31,80 @@ from ..run.args import DEFAULT_DT_S
 from .metrics import MetricSettings
 from .runner import Progress, run_plan
 
-__all__ = ["StudyPlan", "sweep", "runs", "check_axes", "run_study", "MAX_STUDY_RUNS"]
+__all__ = ["StudyPlan", "SweepPoints", "sweep", "runs", "check_axes", "run_study", "MAX_STUDY_RUNS"]
 
 _SCALARS = (bool, int, float, str)
-#: Most grid points one :func:`sweep` builds: each is a validated Scenario held in memory
-#: (about 5 kB and 0.4 ms to build), the same cap as :data:`stratotrack.MAX_MONTE_CARLO_N`.
+#: Most runs of one study (grid points of one :func:`sweep`, scenarios of one :func:`runs`),
+#: checked before any scenario is built. A deliberate limit on what one study holds and takes,
+#: not on the grid's memory (its points are built chunk by chunk, see :class:`SweepPoints`):
+#: every run's metrics are held until the dataset is built (about 3 kB each with the dataset's
+#: arrays: 0.3 GB at the limit) and a run of the paper case takes about 0.1 s of one core per
+#: 10 s simulated (1e5 runs: about a day on a laptop). The same cap as
+#: :data:`stratotrack.MAX_MONTE_CARLO_N`; split larger studies.
 MAX_STUDY_RUNS = 100_000
+
+
+class SweepPoints(SequenceABC):
+    """The grid points of a :func:`sweep` in C order (the first path varies slowest), as a
+    read-only sequence that builds the scenario of a point (or the
+    :class:`ConfigurationError` of an invalid one) each time it is asked for and stores none:
+    ``len(points)`` is the grid's size, ``points[i]`` one point, iteration builds them one by
+    one. Equal points are built equal (the same ``set_paths`` on the same base)."""
+
+    def __init__(self, base: Scenario, leaves: List[Any], dims: Dict[str, List[Any]]):
+        self._base, self._leaves, self._dims = base, leaves, dims
+        self._shape = tuple(len(v) for v in dims.values())
+        self._n = math.prod(self._shape)
+
+    def __len__(self) -> int:
+        return self._n
+
+    def _build(self, point) -> Union[Scenario, ConfigurationError]:
+        label = ", ".join(f"{p}={v!r}" for p, v in zip(self._dims, point))
+        changes = list(zip(self._leaves, point)) + [(["name"], f"{self._base.name}[{label}]")]
+        try:
+            return set_paths(self._base, changes)
+        except ConfigurationError as e:
+            return e
+
+    def __getitem__(self, i):  # type: ignore[override]
+        if isinstance(i, slice):
+            return [self[j] for j in range(*i.indices(self._n))]
+        k = operator.index(i)
+        if k < 0:
+            k += self._n
+        if not 0 <= k < self._n:
+            raise IndexError(f"grid point {i} out of range ({self._n} points)")
+        point = []
+        for size, values in zip(reversed(self._shape), reversed(list(self._dims.values()))):
+            k, r = divmod(k, size)
+            point.append(values[r])
+        return self._build(tuple(reversed(point)))
+
+    def __iter__(self) -> Iterator[Union[Scenario, ConfigurationError]]:
+        for point in itertools.product(*self._dims.values()):
+            yield self._build(point)
+
+    def __eq__(self, other) -> bool:
+        if not isinstance(other, SweepPoints):
+            return NotImplemented
+        return (self._base, self._leaves, self._dims) == (other._base, other._leaves, other._dims)
+
+    __hash__ = None  # type: ignore[assignment]
+
+    def __repr__(self) -> str:
+        return f"SweepPoints({self._n} points of {self._base.name!r}, built when asked for)"
 
 
 @dataclass
 class StudyPlan:
     """Scenarios of a study in C order over ``dims`` (``{name: values}``; empty: one ``run``
     dimension), ``coords`` (``{path: value per run}``: sampled or varying parameters). Entries of
-    ``scenarios`` that are a :class:`ConfigurationError` are invalid configurations."""
+    ``scenarios`` that are a :class:`ConfigurationError` are invalid configurations; a sweep's
+    ``scenarios`` are :class:`SweepPoints`, built when asked for."""
 
     base: Scenario
-    scenarios: List[Union[Scenario, ConfigurationError]]
+    scenarios: Sequence[Union[Scenario, ConfigurationError]]
     dims: Dict[str, List[Any]] = field(default_factory=dict)
     coords: Dict[str, List[Any]] = field(default_factory=dict)
 
@@ -55,7 +120,8 @@ class StudyPlan:
         return len(self.scenarios)
 
     def __repr__(self) -> str:
-        n_bad = sum(1 for s in self.scenarios if not isinstance(s, Scenario))
+        # a sweep's points are not built to be counted (they are built when the study runs)
+        n_bad = sum(1 for s in self.scenarios if not isinstance(s, Scenario)) if isinstance(self.scenarios, list) else 0
         dims = ", ".join(f"{d}: {n}" for d, n in zip(self.dim_names, self.shape))
         extra = f", coords={list(self.coords)}" if self.coords else ""
         bad = f", {n_bad} invalid" if n_bad else ""
@@ -71,17 +137,11 @@ def sweep(base: Scenario, axes: Mapping[str, Sequence[Any]]) -> StudyPlan:
     "plant.mass_kg": [...]}``; the first path varies slowest). Paths are validated against the
     dataclasses' fields and every value against the field's type
     (:class:`ConfigurationError` naming the path and the value otherwise). The grid has at most
-    :data:`MAX_STUDY_RUNS` points (checked before any scenario is built)."""
+    :data:`MAX_STUDY_RUNS` points (checked before any scenario is built). No point is built
+    here: ``plan.scenarios`` is a :class:`SweepPoints` sequence, built chunk by chunk when the
+    study runs."""
     leaves, dims = check_axes(base, axes)
-    scenarios: List[Union[Scenario, ConfigurationError]] = []
-    for point in itertools.product(*dims.values()):
-        label = ", ".join(f"{p}={v!r}" for p, v in zip(dims, point))
-        changes = list(zip(leaves, point)) + [(["name"], f"{base.name}[{label}]")]
-        try:
-            scenarios.append(set_paths(base, changes))
-        except ConfigurationError as e:
-            scenarios.append(e)
-    return StudyPlan(base, scenarios, dims, {})
+    return StudyPlan(base, SweepPoints(base, leaves, dims), dims, {})
 
 
 def check_axes(base: Scenario, axes: Mapping[str, Sequence[Any]]):
@@ -114,9 +174,10 @@ def check_axes(base: Scenario, axes: Mapping[str, Sequence[Any]]):
     size = math.prod(len(v) for v in dims.values())
     if size > MAX_STUDY_RUNS:
         shape = " x ".join(str(len(v)) for v in dims.values())
-        raise config_error("axes", f"{shape} grid", f"gives {size} runs, over the limit of {MAX_STUDY_RUNS} (each "
-                                                    "is a validated Scenario held in memory); split the sweep "
-                                                    "into several studies")
+        raise config_error("axes", f"{shape} grid", f"gives {size} runs, over the limit of {MAX_STUDY_RUNS} runs of "
+                                                    "one study (MAX_STUDY_RUNS: the per-run metrics are held in "
+                                                    "memory, and the runs take hours); split the sweep into "
+                                                    "several studies")
     return leaves, dims
 
 

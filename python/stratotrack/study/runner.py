@@ -24,11 +24,12 @@ for at most :data:`WORKER_TIMEOUT_S`), and the traces a study gathers are checke
 
 from __future__ import annotations
 
+import itertools
 import math
 import os
 import uuid
 from dataclasses import asdict
-from typing import TYPE_CHECKING, Any, Callable, Dict, List, Optional, Sequence, Tuple, Union
+from typing import TYPE_CHECKING, Any, Callable, Dict, Iterator, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
@@ -37,7 +38,7 @@ from ..errors import ConfigurationError
 from ..results.result import STATE_LABELS, U_LABELS
 from ..config.scenario import Scenario
 from ..config.toml_files import scenario_to_toml
-from ..run.args import available_memory_bytes, check_run_args
+from ..run.args import available_memory_bytes, check_run_args, recorded_samples
 from ..run.batch import run_batch
 from ..run.execute import progress_callback
 from .metrics import STATUS_OK, MetricSettings, extract, registered_metrics
@@ -132,7 +133,7 @@ def _check_client(client) -> int:
 
 def _check_traces(n_runs: int, t_final_s: float, dt_s: float, record_every: int, traces_every: int) -> None:
     """Refuse traces that would not fit: the whole study's gathered trace samples."""
-    per_run = (int(round(t_final_s / dt_s)) // record_every + 1 + traces_every - 1) // traces_every
+    per_run = -(-recorded_samples(int(round(t_final_s / dt_s)), record_every) // traces_every)
     samples = n_runs * per_run
     what = f"{n_runs} runs x {per_run} samples = {samples} trace samples"
     if samples > MAX_TRACE_SAMPLES:
@@ -170,26 +171,25 @@ def run_plan(plan: "StudyPlan", t_final_s: float, dt_s: float, record_every: int
     if threads is not None:
         threads = _positive_int("threads", threads)
     cb = progress_callback(progress, "study")
-    valid = [i for i, s in enumerate(plan.scenarios) if isinstance(s, Scenario)]
     if chunk_size is None:
         chunk_size = DEFAULT_CHUNK_SIZE if client is not None else 4 * (threads or os.cpu_count() or 1)
     chunk_size = _positive_int("chunk_size", chunk_size)
-    if traces_every:
-        _check_traces(len(valid), t_final_s, dt_s, record_every, traces_every)
+    total = len(plan.scenarios)
+    if traces_every:  # every point counted as a run: a sweep's points are not built yet
+        _check_traces(total, t_final_s, dt_s, record_every, traces_every)
     nthreads = _check_client(client) if client is not None else 0
-    chunks = [valid[k:k + chunk_size] for k in range(0, len(valid), chunk_size)]
-    rows: List[Optional[Dict[str, Any]]] = [None] * len(plan.scenarios)
-    total = len(valid)
+    rows: List[Optional[Dict[str, Any]]] = [None] * total
+    chunks = _chunks(plan, chunk_size, rows)
     args = (t_final_s, dt_s, record_every)
     try:
         if client is None:
-            _run_local(plan, chunks, rows, args, threads, settings, traces_every, cb, total)
+            _run_local(chunks, rows, args, threads, settings, traces_every, cb, total)
         else:
-            _run_dask(client, nthreads, plan, chunks, rows, args, settings, traces_every, cb, total)
+            _run_dask(client, nthreads, chunks, rows, args, settings, traces_every, cb, total)
     except BaseException as e:
-        _attach_partial(e, plan, rows, valid, settings, traces_every, args)
+        _attach_partial(e, plan, rows, settings, traces_every, args)
         raise
-    missing = [i for i in valid if rows[i] is None]
+    missing = [i for i, r in enumerate(rows) if r is None]
     if missing:
         raise RuntimeError(f"runs {missing[:10]} returned no result")
     ds = _dataset(plan, rows, settings, traces_every)
@@ -198,62 +198,97 @@ def run_plan(plan: "StudyPlan", t_final_s: float, dt_s: float, record_every: int
     return ds
 
 
-def _attach_partial(e: BaseException, plan: "StudyPlan", rows: List[Optional[Dict[str, Any]]], valid: List[int],
+def _attach_partial(e: BaseException, plan: "StudyPlan", rows: List[Optional[Dict[str, Any]]],
                     settings: MetricSettings, traces_every: Optional[int], args) -> None:
     """Put the dataset of the finished runs on ``e.partial`` (Ctrl-C, a progress callback that
     raised, a lost cluster): nothing that finished is lost."""
     try:
-        finished = sum(1 for i in valid if rows[i] is not None)
+        finished = sum(1 for r in rows if r is not None and not r.get("invalid"))
+        n_runs = sum(1 for r in rows if r is None or not r.get("invalid"))
         ds = _dataset(plan, rows, settings, traces_every, stopped=e)
         t_final_s, dt_s, record_every = args
         ds.attrs.update({"t_final_s": t_final_s, "dt_s": dt_s, "record_every": record_every,
                          **{k: v for k, v in asdict(settings).items()}, "interrupted": 1})
         e.partial = ds  # type: ignore[attr-defined]
         if isinstance(e, KeyboardInterrupt):
-            e.args = (f"study interrupted: {finished} of {len(valid)} runs had finished (their metrics are on "
+            e.args = (f"study interrupted: {finished} of {n_runs} runs had finished (their metrics are on "
                       ".partial)",)
     except Exception:  # never hide the original exception
         pass
 
 
-def _run_local(plan: "StudyPlan", chunks: List[List[int]], rows: List[Optional[Dict[str, Any]]],
-               args: Tuple[float, float, int], threads: Optional[int], settings: MetricSettings,
-               traces_every: Optional[int], cb, total: int) -> None:
-    done = 0
-    for idx in chunks:
-        chunk = [plan.scenarios[i] for i in idx]
+#: A chunk: the plan's indices of its runs and their (valid) scenarios.
+Chunk = Tuple[List[int], List[Scenario]]
+
+
+def _chunks(plan: "StudyPlan", chunk_size: int, rows: List[Optional[Dict[str, Any]]]) -> Iterator[Chunk]:
+    """The plan's valid scenarios, ``chunk_size`` at a time, built as they are asked for (a
+    sweep's points are built here, one chunk ahead of the runs: the memory of a study does
+    not grow with its grid). An invalid point gets its row (status ``ConfigurationError``) at
+    once and is not run."""
+    idx: List[int] = []
+    chunk: List[Scenario] = []
+    for i, s in enumerate(plan.scenarios):
+        if isinstance(s, Scenario):
+            idx.append(i)
+            chunk.append(s)
+            if len(chunk) == chunk_size:
+                yield idx, chunk
+                idx, chunk = [], []
+        else:
+            rows[i] = {"status": "ConfigurationError", "message": str(s), "invalid": True}
+    if chunk:
+        yield idx, chunk
+
+
+def _done(rows: List[Optional[Dict[str, Any]]]) -> int:
+    return sum(1 for r in rows if r is not None)
+
+
+def _run_local(chunks: Iterator[Chunk], rows: List[Optional[Dict[str, Any]]], args: Tuple[float, float, int],
+               threads: Optional[int], settings: MetricSettings, traces_every: Optional[int], cb, total: int) -> None:
+    reported = 0
+    for idx, chunk in chunks:
         try:
             out = _run_chunk(chunk, *args, threads, settings, traces_every)
         except BaseException as e:
             for i, row in zip(idx, getattr(e, "rows", None) or []):
                 rows[i] = row
             raise
+        del chunk  # the chunk's scenarios are not kept
         for i, row in zip(idx, out):
             rows[i] = row
-        done += len(idx)
+        reported = _done(rows)
         if cb is not None:
-            cb(done, total)
+            cb(reported, total)
+    if cb is not None and reported != total:  # invalid points after the last chunk
+        cb(total, total)
 
 
-def _run_dask(client, nthreads, plan, chunks, rows, args, settings, traces_every, cb, total) -> None:
+def _run_dask(client, nthreads, chunks: Iterator[Chunk], rows, args, settings, traces_every, cb, total) -> None:
     from distributed import as_completed
 
-    done = 0
     token = uuid.uuid4().hex[:12]
     # at most a few chunks per worker thread in flight: the scheduler holds little data
-    # however long the study (see docs/scaling.md)
+    # however long the study (see docs/scaling.md), and a sweep's points are built only as
+    # chunks are submitted
     window = max(4, 3 * nthreads)
     futures: Dict[Any, List[int]] = {}
+    count = itertools.count()
+    reported = 0
     try:
-        def submit(c: int):
-            idx = chunks[c]
-            fut = client.submit(_run_chunk, [plan.scenarios[i] for i in idx], *args, 1, settings, traces_every,
-                                key=f"stratotrack-chunk-{token}-{c}", pure=False)
+        def submit():
+            nxt = next(chunks, None)
+            if nxt is None:
+                return None
+            idx, chunk = nxt
+            fut = client.submit(_run_chunk, chunk, *args, 1, settings, traces_every,
+                                key=f"stratotrack-chunk-{token}-{next(count)}", pure=False)
             futures[fut] = idx
             return fut
 
-        pending = as_completed([submit(c) for c in range(min(window, len(chunks)))])
-        next_chunk = min(window, len(chunks))
+        first = [f for f in (submit() for _ in range(window)) if f is not None]
+        pending = as_completed(first)
         for fut in pending:
             idx = futures.pop(fut)
             for i, row in zip(idx, fut.result()):
@@ -261,12 +296,14 @@ def _run_dask(client, nthreads, plan, chunks, rows, args, settings, traces_every
                     raise RuntimeError(f"run {i} returned twice")
                 rows[i] = row
             fut.release()
-            if next_chunk < len(chunks):
-                pending.add(submit(next_chunk))
-                next_chunk += 1
-            done += len(idx)
+            nxt = submit()
+            if nxt is not None:
+                pending.add(nxt)
+            reported = _done(rows)
             if cb is not None:
-                cb(done, total)
+                cb(reported, total)
+        if cb is not None and reported != total:  # invalid points after the last chunk
+            cb(total, total)
     finally:
         for fut in list(futures):  # stopped early: nothing left running for this study
             fut.cancel()
@@ -284,19 +321,17 @@ def _dataset(plan: "StudyPlan", rows: List[Optional[Dict[str, Any]]], settings: 
     data: Dict[str, Any] = {}
     status = np.empty(n, dtype=object)
     message = np.empty(n, dtype=object)
-    for i, (s, row) in enumerate(zip(plan.scenarios, rows)):
-        if row is None and stopped is not None and isinstance(s, Scenario):
-            status[i] = type(stopped).__name__
-            message[i] = f"not run, or stopped mid-way: the study stopped ({type(stopped).__name__})"
-        elif row is None:
-            status[i], message[i] = "ConfigurationError", str(s)
+    for i, row in enumerate(rows):
+        if row is None:  # not reached (a sweep's point not built yet), or stopped mid-way
+            status[i] = type(stopped).__name__ if stopped is not None else "RuntimeError"
+            message[i] = f"not run, or stopped mid-way: the study stopped ({status[i]})"
         else:
             status[i], message[i] = row["status"], row["message"]
     data["status"] = (dims, status.reshape(shape),
                       {"description": '"ok" or the class of the error that stopped the run'})
     data["success"] = (dims, (status == STATUS_OK).reshape(shape), {"description": "status == 'ok'"})
     data["message"] = (dims, message.reshape(shape), {"description": "error message ('' when ok)"})
-    wall = np.array([math.nan if r is None else r["wall_time_s"] for r in rows])
+    wall = np.array([math.nan if r is None else r.get("wall_time_s", math.nan) for r in rows])
     data["wall_time_s"] = (dims, wall.reshape(shape), {"units": "s", "description":
                                                        "wall time of the run's batch divided by its runs"})
     coords: Dict[str, Any] = {}
@@ -318,14 +353,14 @@ def _dataset(plan: "StudyPlan", rows: List[Optional[Dict[str, Any]]], settings: 
         for name, vals in plan.coords.items():
             coords[name] = ("run", np.asarray(vals))
     if traces_every:
-        lengths = [len(r["trace_t"]) for r in rows if r is not None]
-        nt = max(lengths, default=0)
-        t = next((r["trace_t"] for r in rows if r is not None and len(r["trace_t"]) == nt), np.zeros(0))
+        traced = [r for r in rows if r is not None and "trace_t" in r]
+        nt = max((len(r["trace_t"]) for r in traced), default=0)
+        t = next((r["trace_t"] for r in traced if len(r["trace_t"]) == nt), np.zeros(0))
         coords["time"] = t
         for name, (ldim, labels) in TRACE_SIGNALS.items():
             arr = np.full((n, nt, len(labels)), np.nan)
             for i, r in enumerate(rows):
-                if r is not None:
+                if r is not None and "trace_t" in r:
                     a = r[f"trace_{name}"]
                     arr[i, : a.shape[0]] = a
             data[f"trace_{name}"] = (dims + ("time", ldim), arr.reshape(shape + (nt, len(labels))),
