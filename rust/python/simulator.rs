@@ -137,6 +137,24 @@ impl PySimulator {
         if let Some(e) = res.error {
             return Err(t0_pyerr(py, e));
         }
+        // A finite wind faster than the speed limit at the start (a huge shear far from
+        // h_ref_m) is the wind's fault, not the run's that would diverge from it.
+        let w = res.record.wind();
+        let speed = w
+            .get(..3)
+            .map_or(0.0, |w| (w[0] * w[0] + w[1] * w[1] + w[2] * w[2]).sqrt());
+        let max_speed = inner.scenario().limits.max_speed_m_s;
+        if speed > max_speed {
+            return Err(t0_pyerr(
+                py,
+                SimError::Diverged {
+                    t_s: 0.0,
+                    state: "wind |w| (m/s) at the airship".into(),
+                    value: speed,
+                    limit: max_speed,
+                },
+            ));
+        }
         Ok(PySimulator { inner })
     }
 

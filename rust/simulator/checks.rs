@@ -142,6 +142,20 @@ pub(crate) fn wind_cause<const N: usize, L: ClosedLoop<N>>(
             limit: lim.max_speed_m_s,
         });
     }
+    // a shear so large that one metre of altitude (zeta_D = x[5]) changes the wind by more
+    // than the speed limit: the air-relative dynamics are then absurdly stiff (the adaptive
+    // steps shrink to nothing) long before the wind itself overflows
+    let mut up = x;
+    up[5] -= 1.0;
+    let dw = (env.wind_m_s(&env.stage_at(t_s), &up) - w).norm();
+    if !dw.is_finite() || dw > lim.max_speed_m_s {
+        return Some(SimError::Diverged {
+            t_s,
+            state: "wind change over 1 m of altitude |dw| (m/s) at the airship".into(),
+            value: dw,
+            limit: lim.max_speed_m_s,
+        });
+    }
     None
 }
 
@@ -171,7 +185,8 @@ fn heading_flip(t_s: f64, d: f64) -> SimError {
     }
 }
 
-/// No NaN or infinity may be recorded: the outputs and the reference of a sample must be finite.
+/// No NaN or infinity may be recorded: the outputs and the reference of a sample must be finite
+/// (a non-finite wind is named as the cause of any non-finite output).
 pub(crate) fn check_outputs(t_s: f64, o: &Outputs, d: &Desired) -> Result<(), SimError> {
     let air = [o.airspeed_m_s, o.alpha_rad, o.beta_rad];
     let signals: [(&str, &[f64]); 10] = [
@@ -188,6 +203,14 @@ pub(crate) fn check_outputs(t_s: f64, o: &Outputs, d: &Desired) -> Result<(), Si
     ];
     for (name, v) in signals {
         if let Some(i) = v.iter().position(|x| !x.is_finite()) {
+            if let Some(j) = o.wind_m_s.iter().position(|w| !w.is_finite()) {
+                // the outputs are not finite because the wind is not
+                return Err(SimError::NonFinite {
+                    t_s,
+                    state: format!("wind w[{j}] (NED, m/s) at the airship"),
+                    value: o.wind_m_s[j],
+                });
+            }
             return Err(SimError::NonFinite {
                 t_s,
                 state: format!("recorded {name}[{i}]"),

@@ -364,8 +364,9 @@ class SimulationResult:
 
     def summary(self) -> Dict[str, Any]:
         """Status and final errors. ``t_end_s`` is the last recorded sample; the ``final_*``
-        errors are taken there. When the recording cadence left only the t = 0 sample of a
-        run that went further, there is no final state: they are NaN and ``note`` says why."""
+        errors are taken there (a run that went to the end recorded its final state at
+        ``t_final_s``, whatever ``record_every``). When a run stopped before its first sample
+        after t = 0, there is no final state: they are NaN and ``note`` says why."""
         out: Dict[str, Any] = {
             "scenario": self.name,
             "status": self.status,
@@ -378,7 +379,8 @@ class SimulationResult:
         if self.n == 1 and simulated is not None and simulated > 0.0:
             out["final_attitude_error_rad"] = out["final_position_error_m"] = float("nan")
             out["note"] = (f"only the t = 0 sample was recorded (record_every = {self.record_every} steps of "
-                           f"{self.dt_s:g} s, the run simulated {simulated:g} s): no final state; record more often")
+                           f"{self.dt_s:g} s, the run stopped at {simulated:g} s, before its next sample): no "
+                           "final state; record more often")
         elif self.n == 0:
             out["note"] = "nothing was recorded"
         return out

@@ -13,13 +13,14 @@ and scenario and study files (TOML). See ``docs/scaling.md``.
 from ..config.codec import kind_of, register_kind
 from ..config.toml_files import load_scenario, loads_scenario, scenario_to_toml
 from .metrics import Metric, MetricSettings, register_metric, registered_metrics
-from .plan import StudyPlan, run_study, runs, sweep
+from .plan import StudyPlan, SweepPoints, run_study, runs, sweep
 from .runner import DEFAULT_CHUNK_SIZE
 
 __all__ = [
     "sweep",
     "runs",
     "StudyPlan",
+    "SweepPoints",
     "run_study",
     "DEFAULT_CHUNK_SIZE",
     "Metric",

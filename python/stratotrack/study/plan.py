@@ -67,7 +67,7 @@ class SweepPoints(SequenceABC):
         except ConfigurationError as e:
             return e
 
-    def __getitem__(self, i):  # type: ignore[override]
+    def __getitem__(self, i):
         if isinstance(i, slice):
             return [self[j] for j in range(*i.indices(self._n))]
         k = operator.index(i)
