@@ -177,7 +177,7 @@ fn adaptive_steps<const N: usize, L: ClosedLoop<N>, I: Isa>(
             it.step(f, t_end).map_err(|e| match e {
                 // steps shrunk to nothing on a non-finite error norm: a wind gone non-finite?
                 StepError::StepTooSmall { .. } => {
-                    wind_cause(l, it.t(), it.y(), p.lim).unwrap_or_else(|| step_error(e))
+                    wind_near(l, it.t(), it.y(), p).unwrap_or_else(|| step_error(e))
                 }
                 e => step_error(e),
             })?;
@@ -234,6 +234,23 @@ fn adaptive_steps<const N: usize, L: ClosedLoop<N>, I: Isa>(
     })();
     sink.stats = it.stats();
     res
+}
+
+/// The wind as the cause of steps shrunk to nothing at `(t_s, s)`: non-finite or absurd there,
+/// or a little later (the steps' stages look ahead; a vanishing turbulence length makes the
+/// wind non-finite just after the start). Off the hot path.
+#[cold]
+#[inline(never)]
+fn wind_near<const N: usize, L: ClosedLoop<N>>(
+    l: &L,
+    t_s: f64,
+    s: &SVector<f64, N>,
+    p: &Plan<N, L>,
+) -> Option<SimError> {
+    [0.0, 1e-6, 1e-3, 1e-1]
+        .iter()
+        .map(|dt| (t_s + dt).min(p.t_final_s))
+        .find_map(|t| wind_cause(l, t, s, p.lim))
 }
 
 #[allow(clippy::too_many_arguments)]
