@@ -306,6 +306,10 @@ def _study(args) -> int:
     except TimeoutError as e:
         print(f"stratotrack study: error: {e}", file=sys.stderr)
         return 2
+    except Exception as e:  # a lost cluster, ...: keep every finished run too
+        ds, interrupted = getattr(e, "partial", None), e
+        if ds is None:
+            raise
     finally:
         if client is not None:
             client.close()
@@ -325,8 +329,12 @@ def _study(args) -> int:
     if interrupted is not None:
         if "study.toml" in names:
             shutil.copyfile(args.study, os.path.join(args.out, "study.toml"))
-        print(f"stratotrack study: {interrupted}; wrote the finished runs to {args.out}", file=sys.stderr)
-        return 130
+        if isinstance(interrupted, KeyboardInterrupt):
+            print(f"stratotrack study: {interrupted}; wrote the finished runs to {args.out}", file=sys.stderr)
+            return 130
+        print(f"stratotrack study: error: the study stopped ({type(interrupted).__name__}: {interrupted}); wrote "
+              f"the finished runs to {args.out}", file=sys.stderr)
+        return 1
     shutil.copyfile(args.study, os.path.join(args.out, "study.toml")) if os.path.abspath(args.study) != \
         os.path.abspath(os.path.join(args.out, "study.toml")) else None
     files += [os.path.join(args.out, n) for n in ("summary.json", "summary.md", "study.toml")]

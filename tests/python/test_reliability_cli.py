@@ -151,10 +151,10 @@ def test_ctrl_c_in_study_writes_the_finished_runs(tmp_path, capsys, monkeypatch)
 
     real = runner._run_local
 
-    def stop_after_first_chunk(plan, chunks, rows, *a):
+    def stop_after_first_chunk(chunks, rows, *a):
         def cb(done, total):
             raise KeyboardInterrupt
-        return real(plan, chunks, rows, a[0], a[1], a[2], a[3], cb, a[5])
+        return real(chunks, rows, a[0], a[1], a[2], a[3], cb, a[5])
 
     monkeypatch.setattr(runner, "_run_local", stop_after_first_chunk)
     monkeypatch.setattr(runner.os, "cpu_count", lambda: 1)  # chunks of 4 runs
@@ -166,3 +166,28 @@ def test_ctrl_c_in_study_writes_the_finished_runs(tmp_path, capsys, monkeypatch)
     assert list(ds["status"].values) == ["ok"] * 4 + ["KeyboardInterrupt"] * 2
     assert "interrupted" in capsys.readouterr().err
     assert cli_study is not None
+
+
+def test_a_study_stopped_by_another_error_writes_the_finished_runs(tmp_path, capsys, monkeypatch):
+    # (a lost cluster, say: before, a traceback and nothing written)
+    study = _file(tmp_path, "st.toml", _STUDY.replace("n = 4", "n = 6"))
+    from stratotrack.study import runner
+
+    real = runner._run_local
+
+    def fail_after_first_chunk(chunks, rows, *a):
+        def cb(done, total):
+            raise RuntimeError("lost the cluster")
+        return real(chunks, rows, a[0], a[1], a[2], a[3], cb, a[5])
+
+    monkeypatch.setattr(runner, "_run_local", fail_after_first_chunk)
+    monkeypatch.setattr(runner.os, "cpu_count", lambda: 1)  # chunks of 4 runs
+    out = tmp_path / "o"
+    assert main(["study", study, "--out", str(out), "--no-progress"]) == 1
+    from stratotrack.study.io import open_dataset
+
+    ds = open_dataset(out / "study.nc")
+    assert list(ds["status"].values) == ["ok"] * 4 + ["RuntimeError"] * 2
+    err = capsys.readouterr().err
+    assert "the study stopped (RuntimeError: lost the cluster)" in err and "wrote the finished runs" in err
+    assert "Traceback" not in err
