@@ -72,6 +72,10 @@ impl Environment for Wind {
         self.velocity(stage, &Vec3::new(x[3], x[4], x[5]))
     }
 
+    fn wind_rate_m_s2(&self, stage: &TurbSample) -> Vec3 {
+        stage.wdot_m_s2
+    }
+
     #[inline(always)]
     fn plant_ydot<V: Lane4>(
         &self,

@@ -92,6 +92,12 @@ pub trait Environment: Debug + Clone + Send + Sync {
         Vec3::zeros()
     }
 
+    /// The time derivative of the wind's time-dependent part at stage `stage` (NED, m/s^2;
+    /// for the diagnosis of a failed run, `crate::simulator::checks`).
+    fn wind_rate_m_s2(&self, _stage: &Self::Stage) -> Vec3 {
+        Vec3::zeros()
+    }
+
     /// `d y_air / dt` for the body wrench `wrench` (N3 + B u at the air data of `y_air`);
     /// `t_rows` is `T(gamma, y)` at the ground-relative `y` (the controller's), `xdot` the
     /// kinematics `R y`.

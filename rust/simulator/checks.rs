@@ -125,7 +125,8 @@ pub(crate) fn wind_cause<const N: usize, L: ClosedLoop<N>>(
         return None;
     }
     let env = l.environment();
-    let w = env.wind_m_s(&env.stage_at(t_s), &x);
+    let stage = env.stage_at(t_s);
+    let w = env.wind_m_s(&stage, &x);
     if let Some(i) = w.iter().position(|v| !v.is_finite()) {
         return Some(SimError::NonFinite {
             t_s,
@@ -140,6 +141,17 @@ pub(crate) fn wind_cause<const N: usize, L: ClosedLoop<N>>(
             state: "wind |w| (m/s) at the airship".into(),
             value: speed,
             limit: lim.max_speed_m_s,
+        });
+    }
+    // a turbulence so fast (a vanishing length) that the wind would change by more than the
+    // speed limit within a microsecond
+    let rate = env.wind_rate_m_s2(&stage).norm();
+    if !rate.is_finite() || rate > lim.max_speed_m_s * 1e6 {
+        return Some(SimError::Diverged {
+            t_s,
+            state: "wind rate |dw/dt| (m/s^2) of the turbulence at the airship".into(),
+            value: rate,
+            limit: lim.max_speed_m_s * 1e6,
         });
     }
     // a shear so large that one metre of altitude (zeta_D = x[5]) changes the wind by more

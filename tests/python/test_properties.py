@@ -81,7 +81,11 @@ def check_result(res: st.SimulationResult, n_expected=None) -> None:
     assert res.t[0] == 0.0 and np.all(np.diff(res.t) > 0)
     k = np.arange(n, dtype=np.float64) * res.record_every
     if res.record_every < 2**53:
-        assert np.array_equal(res.t, k * res.dt_s), "samples are not at exactly k * dt_s"
+        # steps 0, every, 2 every, ...; and the last step (t_final_s) when every does not divide
+        regular = np.array_equal(res.t, k * res.dt_s)
+        final = (n > 1 and res.success and np.array_equal(res.t[:-1], k[:-1] * res.dt_s)
+                 and res.t[-1] == round(res.t_final_s / res.dt_s) * res.dt_s)
+        assert regular or final, "samples are not at exactly k * dt_s (and the final step)"
     if n_expected is not None:
         assert n == n_expected
 
@@ -113,7 +117,7 @@ def run_and_check(scn: st.Scenario, t_final, dt, every) -> None:
     event("run: ok" if err is None else f"run: {type(err).__name__}")
     if err is None:
         n_steps = round(t_final / dt)
-        check_result(res, n_steps // every + 1)
+        check_result(res, -(-n_steps // every) + 1)  # with the final step
         assert res.success
     elif isinstance(err, st.ConfigurationError):
         check_config_error(err, {"t_final_s", "dt_s", "record_every"})
