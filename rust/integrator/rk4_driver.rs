@@ -124,7 +124,9 @@ pub(crate) fn run_fixed<const N: usize, L: ClosedLoop<N>>(
     hook: Hook,
 ) -> RunResult {
     let every = cfg.record_every;
-    let mut st = match RunState::start(l, refgen, scn, cfg.dt_s, every, 0, n / every + 1, false) {
+    // Every `every`-th step and the last one (t_final_s), also when `every` does not divide n.
+    let cap = n.div_ceil(every) + 1;
+    let mut st = match RunState::start(l, refgen, scn, cfg.dt_s, every, 0, cap, false) {
         Ok(st) => st,
         Err(e) => {
             return RunResult {
@@ -134,7 +136,9 @@ pub(crate) fn run_fixed<const N: usize, L: ClosedLoop<N>>(
         }
     };
     let mut clock = HookClock::new(0, chunk, n);
-    let res = st.advance(l, refgen, &scn.limits, n, &mut clock, hook);
+    let res = st
+        .advance(l, refgen, &scn.limits, n, &mut clock, hook)
+        .and_then(|()| st.finish(l, refgen));
     RunResult {
         record: st.record,
         error: res.err(),

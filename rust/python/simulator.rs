@@ -79,7 +79,9 @@ fn failure_at_t0(e: SimError) -> SimError {
             ("initial.upsilon_m_s", format!("airspeed = {speed_m_s:?}"))
         }
         SimError::Diverged { state, value, .. } => {
-            let p = if state.starts_with("airspeed") {
+            let p = if state.starts_with("wind") {
+                "wind"
+            } else if state.starts_with("airspeed") {
                 "initial.upsilon_m_s"
             } else if state.starts_with("position error") {
                 "initial.zeta_m"
@@ -135,6 +137,24 @@ impl PySimulator {
             .map_err(|p| internal(py, &panic_text(p.as_ref())))?;
         if let Some(e) = res.error {
             return Err(t0_pyerr(py, e));
+        }
+        // A finite wind faster than the speed limit at the start (a huge shear far from
+        // h_ref_m) is the wind's fault, not the run's that would diverge from it.
+        let w = res.record.wind();
+        let speed = w
+            .get(..3)
+            .map_or(0.0, |w| (w[0] * w[0] + w[1] * w[1] + w[2] * w[2]).sqrt());
+        let max_speed = inner.scenario().limits.max_speed_m_s;
+        if speed > max_speed {
+            return Err(t0_pyerr(
+                py,
+                SimError::Diverged {
+                    t_s: 0.0,
+                    state: "wind |w| (m/s) at the airship".into(),
+                    value: speed,
+                    limit: max_speed,
+                },
+            ));
         }
         Ok(PySimulator { inner })
     }

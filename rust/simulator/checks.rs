@@ -1,15 +1,17 @@
 //! The run-time checks of the step loop: after every step the state (finite, Euler
 //! singularity, airspeed, divergence bounds against the reference), and every recorded
 //! sample (finite outputs and reference). Each failure is a [`SimError`] saying when and which
-//! state.
+//! state; a non-finite state caused by a non-finite (or absurdly fast) wind names the wind.
 
 use nalgebra::SVector;
 
+use crate::environment::Environment;
 use crate::error::SimError;
 use crate::reference::{Desired, XRef};
 use crate::scenario::Limits;
 use crate::simulator::closed_loop::{ClosedLoop, Outputs};
-use crate::simulator::layout::{OMEGA, THETA, UPSILON, ZETA};
+use crate::simulator::layout::{OMEGA, THETA, UPSILON, X, ZETA};
+use crate::Vec6;
 
 /// Checks after every step: finite states, Euler singularity, airspeed, divergence bounds.
 #[inline(always)]
@@ -35,12 +37,7 @@ pub(crate) fn check_state<const N: usize, L: ClosedLoop<N>>(
         }
     }
     if !acc.iter().sum::<f64>().is_finite() {
-        let i = sl.iter().position(|v| !v.is_finite()).unwrap_or(0);
-        return Err(SimError::NonFinite {
-            t_s,
-            state: l.state_label(i),
-            value: s[i],
-        });
+        return Err(non_finite_state(l, t_s, s, lim));
     }
     if s[THETA].abs() >= lim.max_pitch_rad {
         return Err(SimError::EulerSingularity {
@@ -90,6 +87,90 @@ pub(crate) fn check_state<const N: usize, L: ClosedLoop<N>>(
     Ok(())
 }
 
+/// The error for a non-finite state: the wind's when the wind at the (finite) plant pose is
+/// itself non-finite or faster than `lim.max_speed_m_s` (a huge shear, a vanishing turbulence
+/// length: the state is non-finite because the wind is, docs/errors.md), else the first
+/// non-finite state's. Off the hot path.
+#[cold]
+#[inline(never)]
+fn non_finite_state<const N: usize, L: ClosedLoop<N>>(
+    l: &L,
+    t_s: f64,
+    s: &SVector<f64, N>,
+    lim: &Limits,
+) -> SimError {
+    if let Some(e) = wind_cause(l, t_s, s, lim) {
+        return e;
+    }
+    let i = s.iter().position(|v| !v.is_finite()).unwrap_or(0);
+    SimError::NonFinite {
+        t_s,
+        state: l.state_label(i),
+        value: s[i],
+    }
+}
+
+/// The wind at time `t_s` and the plant pose of `s` as the cause of a failure there: a
+/// `NonFinite` error naming the non-finite wind component, or `Diverged` for a finite wind
+/// faster than `lim.max_speed_m_s`; `None` when the wind is sane or the pose itself is not
+/// finite (then the wind says nothing).
+pub(crate) fn wind_cause<const N: usize, L: ClosedLoop<N>>(
+    l: &L,
+    t_s: f64,
+    s: &SVector<f64, N>,
+    lim: &Limits,
+) -> Option<SimError> {
+    let x: Vec6 = s.fixed_rows::<6>(X).into_owned();
+    if !x.iter().all(|v| v.is_finite()) {
+        return None;
+    }
+    let env = l.environment();
+    let stage = env.stage_at(t_s);
+    let w = env.wind_m_s(&stage, &x);
+    if let Some(i) = w.iter().position(|v| !v.is_finite()) {
+        return Some(SimError::NonFinite {
+            t_s,
+            state: format!("wind w[{i}] (NED, m/s) at the airship"),
+            value: w[i],
+        });
+    }
+    let speed = w.norm();
+    if speed > lim.max_speed_m_s {
+        return Some(SimError::Diverged {
+            t_s,
+            state: "wind |w| (m/s) at the airship".into(),
+            value: speed,
+            limit: lim.max_speed_m_s,
+        });
+    }
+    // a turbulence so fast (a vanishing length) that the wind would change by more than the
+    // speed limit within a microsecond
+    let rate = env.wind_rate_m_s2(&stage).norm();
+    if !rate.is_finite() || rate > lim.max_speed_m_s * 1e6 {
+        return Some(SimError::Diverged {
+            t_s,
+            state: "wind rate |dw/dt| (m/s^2) of the turbulence at the airship".into(),
+            value: rate,
+            limit: lim.max_speed_m_s * 1e6,
+        });
+    }
+    // a shear so large that one metre of altitude (zeta_D = x[5]) changes the wind by more
+    // than the speed limit: the air-relative dynamics are then absurdly stiff (the adaptive
+    // steps shrink to nothing) long before the wind itself overflows
+    let mut up = x;
+    up[5] -= 1.0;
+    let dw = (env.wind_m_s(&env.stage_at(t_s), &up) - w).norm();
+    if !dw.is_finite() || dw > lim.max_speed_m_s {
+        return Some(SimError::Diverged {
+            t_s,
+            state: "wind change over 1 m of altitude |dw| (m/s) at the airship".into(),
+            value: dw,
+            limit: lim.max_speed_m_s,
+        });
+    }
+    None
+}
+
 /// Largest change of the desired heading `psi_c` between two consecutive steps (rad): a
 /// larger one is a flip (by about pi: the path reverses, or its horizontal speed passes near
 /// zero between two steps), not a turn.
@@ -116,7 +197,8 @@ fn heading_flip(t_s: f64, d: f64) -> SimError {
     }
 }
 
-/// No NaN or infinity may be recorded: the outputs and the reference of a sample must be finite.
+/// No NaN or infinity may be recorded: the outputs and the reference of a sample must be finite
+/// (a non-finite wind is named as the cause of any non-finite output).
 pub(crate) fn check_outputs(t_s: f64, o: &Outputs, d: &Desired) -> Result<(), SimError> {
     let air = [o.airspeed_m_s, o.alpha_rad, o.beta_rad];
     let signals: [(&str, &[f64]); 10] = [
@@ -133,6 +215,14 @@ pub(crate) fn check_outputs(t_s: f64, o: &Outputs, d: &Desired) -> Result<(), Si
     ];
     for (name, v) in signals {
         if let Some(i) = v.iter().position(|x| !x.is_finite()) {
+            if let Some(j) = o.wind_m_s.iter().position(|w| !w.is_finite()) {
+                // the outputs are not finite because the wind is not
+                return Err(SimError::NonFinite {
+                    t_s,
+                    state: format!("wind w[{j}] (NED, m/s) at the airship"),
+                    value: o.wind_m_s[j],
+                });
+            }
             return Err(SimError::NonFinite {
                 t_s,
                 state: format!("recorded {name}[{i}]"),

@@ -121,6 +121,17 @@ impl<const N: usize, L: ClosedLoop<N>> RunState<N, L> {
         })
     }
 
+    /// Record the current state if it is not recorded yet (the end of a run whose
+    /// `record_every` does not divide its steps: the record always ends at the final time).
+    pub fn finish(&mut self, l: &L, refgen: &ReferenceGenerator) -> Result<(), SimError> {
+        let recorded = self.next_record == self.pos.k + self.record_every;
+        if !self.pending && !recorded {
+            let (t, p) = (self.t_s(), &self.pos);
+            record_sample(l, refgen, &mut self.record, t, &p.s, &p.c0.xref, self.patch)?;
+        }
+        Ok(())
+    }
+
     /// Record the sample that waits for the command at the current time, if one does.
     pub fn flush(&mut self, l: &L, refgen: &ReferenceGenerator) -> Result<(), SimError> {
         if self.pending {

@@ -168,7 +168,9 @@ where
             }
         };
         let mut clock = HookClock::new(0, chunk, n_steps);
-        let res = run.advance_steps(self, n_steps, &mut clock, hook);
+        let res = run
+            .advance_steps(self, n_steps, &mut clock, hook)
+            .and_then(|()| run.st.finish(&self.held, &run.refgen));
         let record = match run.st.record_now(&self.held, &run.refgen) {
             Ok(r) => r,
             Err(_) => run.st.record,

@@ -1,7 +1,7 @@
 """Reliability of a run's arguments and results (issue 23): the adaptive path has the RK4
 path's resource limits, a zero absolute tolerance is refused, every ConfigurationError names its
 parameter, flags take real and numpy bools only, ``from_npz`` names missing arrays and reads
-what ``to_npz`` wrote, a ``record_every`` longer than the run is refused, level-mode messages."""
+what ``to_npz`` wrote, a ``record_every`` longer than the run records the final state, level-mode messages."""
 
 from __future__ import annotations
 
@@ -73,7 +73,7 @@ BAD_INPUTS = [
     ("keep_steps", lambda: st.Adaptive(keep_steps="yes")),
     ("munk", lambda: dataclasses.replace(PAPER, munk=1)),
     ("wind", lambda: st.stratosphere_scenario(wind="no")),
-    ("record_every", lambda: st.Simulator(PAPER).run(t_final_s=0.01, record_every=100)),
+    ("record_every", lambda: st.Simulator(PAPER).run(t_final_s=0.01, record_every=0)),
     ("dt_s", lambda: st.Simulator(PAPER).run(t_final_s=1.0, dt_s="1e-3")),
     ("limits.max_pitch_rad", lambda: st.Limits(max_pitch_rad=-0.1)),
     ("path", lambda: st.SimulationResult.from_npz(io.BytesIO(b"not a zip"))),
@@ -147,11 +147,11 @@ def test_from_npz_names_every_missing_array(short_run, tmp_path):
 
 
 # --------------------------------------------------------------------------- earlier round
-def test_record_every_over_the_steps_of_the_run_is_refused():
-    with pytest.raises(st.ConfigurationError, match="only the t = 0 sample") as e:
-        st.Simulator(PAPER).run(t_final_s=0.5, dt_s=1e-3, record_every=1000)
-    assert e.value.param == "record_every" and "record_every <= 500" in str(e.value)
+def test_record_every_over_the_steps_of_the_run_records_the_final_state():
+    # (refused in the previous round; the core now records the last step whatever record_every)
+    over = st.Simulator(PAPER).run(t_final_s=0.5, dt_s=1e-3, record_every=1000)
     res = st.Simulator(PAPER).run(t_final_s=0.5, dt_s=1e-3, record_every=500)
+    assert list(over.t) == [0.0, 0.5] and np.array_equal(over.x, res.x) and np.array_equal(over.u, res.u)
     assert res.n == 2 and res.t[-1] == 0.5
     assert st.Simulator(PAPER).run(t_final_s=0.0, record_every=1000).n == 1
 
