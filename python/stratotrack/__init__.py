@@ -42,6 +42,7 @@ from .run.batch import DEFAULT_SPREAD, monte_carlo, run_batch
 from .run.integrators import RK4, Adaptive
 from .run.simulator import DEFAULT_DT_S, Simulator
 from .study import StudyPlan, load_scenario, run_study, sweep
+from .study.compare import Comparison, compare
 from .study.spec import Study, load_study
 
 #: The module paths of the flat layout, importable for one more release (each warns).
@@ -74,6 +75,8 @@ __all__ = [
     "sweep",
     "run_study",
     "StudyPlan",
+    "compare",
+    "Comparison",
     "Study",
     "load_study",
     "load_scenario",

@@ -15,7 +15,7 @@ if TYPE_CHECKING:
     from ..results.result import SimulationResult
 
 __all__ = ["THETA_UNITS", "THETA_TEX", "MAX_POINTS", "Results", "pyplot", "new_axes", "mark_stop", "case_items",
-           "positive", "thin"]
+           "positive", "thin", "describe_setup", "setups_caption"]
 
 #: Units of the eight entries of theta (docs/model.md section 3.2).
 THETA_UNITS: Tuple[str, ...] = ("kg m²", "kg m²", "kg m²", "kg m²", "kg", "kg", "kg m", "kg m")
@@ -77,3 +77,44 @@ def positive(a: np.ndarray) -> np.ndarray:
     """|a| with exact zeros replaced by NaN (they cannot be drawn on a log axis)."""
     a = np.abs(np.asarray(a, dtype=float))
     return np.where(a > 0, a, np.nan)
+
+
+def _describe_path(traj) -> str:
+    kind = getattr(traj, "kind", None)
+    if kind == "helix":
+        shape = "circle" if traj.climb_m_s == 0.0 else f"helix climbing {traj.climb_m_s:g} m/s"
+        return f"{shape}, R = {traj.radius_m:g} m, {traj.rate_rad_s:g} rad/s"
+    if kind == "line":
+        speed = float(np.linalg.norm(traj.velocity_m_s))
+        return f"line at {speed:g} m/s"
+    if kind == "fourier":
+        return f"Fourier path, {len(traj.terms)} terms"
+    return str(kind or type(traj).__name__)
+
+
+def describe_setup(scenario) -> str:
+    """One line saying what a scenario flies (duck-typed): the reference path, the actuators
+    and the air, e.g. ``"helix climbing 2 m/s, R = 500 m, 0.01 rad/s; ideal actuators; still
+    air"``. Figure titles use it instead of fixed text."""
+    if scenario is None:
+        return "scenario unknown"
+    parts = [_describe_path(scenario.trajectory)]
+    parts.append("ideal actuators" if getattr(scenario, "actuators", None) is None else "physical actuators")
+    wind = getattr(scenario, "wind", None)
+    if wind is None:
+        parts.append("still air")
+    else:
+        mean = float(np.linalg.norm(wind.mean_m_s))
+        parts.append(f"wind {mean:.3g} m/s" + ("" if getattr(wind, "turbulence", None) is None else " + turbulence"))
+    return "; ".join(parts)
+
+
+def setups_caption(results) -> str:
+    """The distinct :func:`describe_setup` lines of the runs' scenarios, joined by `` | ``
+    (one line when every run flies the same set-up)."""
+    seen: List[str] = []
+    for _, r in case_items(results):
+        d = describe_setup(getattr(r, "scenario", None))
+        if d not in seen:
+            seen.append(d)
+    return " | ".join(seen)

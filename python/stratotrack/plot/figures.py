@@ -8,7 +8,7 @@ returns the :class:`matplotlib.figure.Figure`. Axes carry labels with units and 
 =================================  ==========================================================
 helper                             paper figure
 =================================  ==========================================================
-:func:`plot_path_3d`               Fig. 2: 3-D path against the reference helix
+:func:`plot_path_3d`               Fig. 2: 3-D path against the reference path
 :func:`plot_attitude_errors`       Figs. 3, 8, 10: attitude errors phi/theta/psi and rate
                                    errors p/q/r
 :func:`plot_position_errors`       Figs. 4, 9, 11: position errors x/y/z and velocity errors
@@ -36,7 +36,8 @@ from typing import TYPE_CHECKING, Iterable, Mapping, Optional, Tuple
 
 import numpy as np
 
-from .common import MAX_POINTS, THETA_TEX, THETA_UNITS, Results, case_items, mark_stop, new_axes, positive, pyplot, thin
+from .common import (MAX_POINTS, THETA_TEX, THETA_UNITS, Results, case_items, describe_setup, mark_stop, new_axes, positive,
+                     pyplot, setups_caption, thin)
 
 from .angles import wrapped_degrees_for_plot
 
@@ -49,6 +50,7 @@ __all__ = [
     "plot_position_errors",
     "plot_estimates",
     "plot_comparison",
+    "comparison_title",
     "plot_actuators",
     "plot_overview",
     "THETA_UNITS",
@@ -166,7 +168,7 @@ def _sane_z_span(results, ax, reference: bool) -> None:
 # ---------------------------------------------------------------------------- paper figures
 def plot_path_3d(res: "SimulationResult", ax=None, label: Optional[str] = None, reference: bool = True,
                  others: Optional[Results] = None):
-    """Fig. 2: the 3-D position of the airship against the reference helix.
+    """Fig. 2: the 3-D position of the airship against the reference path.
 
     Axes: north ``x_N`` (m), east ``y_E`` (m) and altitude ``h = -z_D`` (m). ``ax`` must be a
     3-D Axes (``projection="3d"``) or None. ``others``: further results drawn in the same
@@ -201,7 +203,7 @@ def plot_path_3d(res: "SimulationResult", ax=None, label: Optional[str] = None, 
     ax.set_ylabel("east $y_E$ (m)", labelpad=8)
     ax.set_zlabel("altitude $h = -z_D$ (m)", labelpad=14)
     ax.legend(loc="upper left", fontsize="small")
-    ax.set_title(f"3-D path, helix tracking\n{_title(res)}", fontsize="medium")
+    ax.set_title(f"3-D path: {describe_setup(res.scenario)}\n{_title(res)}", fontsize="medium")
     return fig
 
 
@@ -274,15 +276,18 @@ def plot_estimates(res: "SimulationResult", ax=None, indices: Optional[Iterable[
 # ---------------------------------------------------------------------------- extra figures
 def plot_comparison(results: Results, ax=None, time_range=None,
                     paper_energy: Optional[Mapping[str, float]] = None, energy_t_s: float = 10.0):
-    """Adaptive A vs B vs PID (vs the certainty-equivalence case when run): position error norm ``|z1[3:6]|`` (m), largest attitude
-    error ``max |z1[0:3]|`` (rad) and ``|u|`` on logarithmic axes, plus the cumulative
-    control energy ``int_0^t |u|^2 dt`` with the paper's E at T = ``energy_t_s`` (``paper_energy``:
-    label -> value; default the paper's 4.334e9 ii and 4.385e9 PID). Runs that stopped
-    early end with an 'x'. ``results``: a mapping name -> result or a sequence of results.
-    ``ax``: 4 Axes (2 x 2) or None."""
-    if paper_energy is None:
-        paper_energy = {"paper E, ii": 4.334e9, "paper E, PID": 4.385e9}
+    """Several runs overlaid (the paper's ii-A vs ii-B vs PID, or any others): position error
+    norm ``|z1[3:6]|`` (m), largest attitude error ``max |z1[0:3]|`` (rad) and ``|u|`` on
+    logarithmic axes, plus the cumulative control energy ``int_0^t |u|^2 dt`` with reference
+    values of E at T = ``energy_t_s`` (``paper_energy``: label -> value; default: the paper's
+    4.334e9 ii and 4.385e9 PID when every run flies the paper's set-up, none otherwise). Runs
+    that stopped early end with an 'x'. The title names the runs and says what they fly
+    (:func:`~stratotrack.plot.common.setups_caption`). ``results``: a mapping name -> result or
+    a sequence of results. ``ax``: 4 Axes (2 x 2) or None."""
     items = [(n, thin(r)) for n, r in case_items(results)]
+    if paper_energy is None:
+        paper = items and all(_is_paper_setup(getattr(r, "scenario", None)) for _, r in items)
+        paper_energy = {"paper E, ii": 4.334e9, "paper E, PID": 4.385e9} if paper else {}
     fig, axs = new_axes(ax, 2, 2, (11, 7.5))
     panels = (
         (axs[0], lambda r: np.linalg.norm(r.z1[:, 3:], axis=1), r"position error $\|z_{1,xyz}\|$ (m)", 1.0, "m"),
@@ -315,20 +320,38 @@ def plot_comparison(results: Results, ax=None, time_range=None,
         a.plot([energy_t_s], [val], marker="*" if k == 0 else "o", ms=9 if k == 0 else 15, ls="none",
                color="k", mfc="gold" if k == 0 else "none", mew=1.2, zorder=5 + (k == 0),
                label=f"{lab} = {val:.4g} at t = {energy_t_s:g} s")
-    a.axvline(energy_t_s, color="0.5", lw=0.8, ls=":")
+    if paper_energy:
+        a.axvline(energy_t_s, color="0.5", lw=0.8, ls=":")
     a.set_ylabel(r"energy $\int_0^t \|u\|^2\,dt$")
     a.grid(True, which="major", alpha=0.3)
-    a.legend(loc="lower right", fontsize="small")
+    if paper_energy:
+        a.legend(loc="lower right", fontsize="small")
     for a in axs:
         a.set_xlabel("time t (s)")
         a.xaxis.set_tick_params(labelbottom=True)
         if time_range is not None:
             a.set_xlim(*time_range)
     axs[0].legend(loc="upper right", fontsize="small")
-    fig.suptitle("I&I adaptive controller ii (gain sets A, B), certainty-equivalence baseline (ce) and PID "
-                 "(every output mode), paper helix",
-                 fontsize="medium")
+    fig.suptitle(comparison_title(results), fontsize="medium")
     return fig
+
+
+def comparison_title(results: Results) -> str:
+    """The title of a figure of several runs: their names, then what they fly (one line per
+    distinct set-up, :func:`~stratotrack.plot.common.setups_caption`)."""
+    items = case_items(results)
+    names = ", ".join(n for n, _ in items) or "no runs"
+    return f"{names}\n{setups_caption(dict(items))}" if items else names
+
+
+def _is_paper_setup(s) -> bool:
+    """Whether a scenario flies the paper's set-up (helix, Table 1 airship, initial state,
+    ideal actuators, still air): where the paper's energy figures mean something."""
+    from ..config.scenario import AirshipParams, InitialState
+    from ..config.trajectories import Helix
+
+    return (s is not None and s.trajectory == Helix() and s.plant == AirshipParams() and s.initial == InitialState()
+            and getattr(s, "actuators", None) is None and getattr(s, "wind", None) is None)
 
 
 def plot_actuators(res: "SimulationResult", ax=None, time_range=None):
