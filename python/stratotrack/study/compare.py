@@ -130,7 +130,7 @@ def compare(entries: Mapping[str, Any], t_final_s: float = 100.0, dt_s: float = 
         if n not in results:
             results[n] = _run_python(scenarios[n], entries[n], t_final_s, dt_s, record_every)
     ordered = {n: results[n] for n in names}
-    rows = [_row(ordered[n], settings, 1 if traces else None) for n in names]
+    rows: List[Optional[Dict[str, Any]]] = [_row(ordered[n], settings, 1 if traces else None) for n in names]
     planned: List[Union[Scenario, ConfigurationError]] = [scenarios[n] for n in names]
     plan = StudyPlan(base, planned, {"entry": names}, {})
     ds = _dataset(plan, rows, settings, 1 if traces else None)
