@@ -41,6 +41,8 @@ from .results.result import ACTUATOR_LABELS, RATE_LABELS, STATE_LABELS, U_LABELS
 from .run.batch import DEFAULT_SPREAD, monte_carlo, run_batch
 from .run.integrators import RK4, Adaptive
 from .run.simulator import DEFAULT_DT_S, Simulator
+from .run.protocol import Controller
+from .run.external import ControllerError
 from .study import StudyPlan, load_scenario, run_study, sweep
 from .study.compare import Comparison, compare
 from .study.spec import Study, load_study
@@ -67,6 +69,8 @@ __all__ = [
     "ControllerGains",
     "CONTROLLER_TYPES",
     "Simulator",
+    "Controller",
+    "ControllerError",
     "RK4",
     "Adaptive",
     "run_batch",

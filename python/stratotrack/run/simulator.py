@@ -20,6 +20,8 @@ from ..config.scenario import Scenario
 from ..results.result import SimulationResult
 from .args import DEFAULT_DT_S, check_run_args, plan_run
 from .execute import run_one
+from .external import run_controller
+from .protocol import Controller
 from .integrators import Integrator
 
 __all__ = ["Simulator", "DEFAULT_DT_S"]
@@ -48,7 +50,8 @@ class Simulator:
         return self._core.n_states
 
     def run(self, t_final_s: float = 100.0, dt_s: float = DEFAULT_DT_S, record_every: int = 100,
-            progress: Progress = False, integrator: Optional[Integrator] = None) -> SimulationResult:
+            progress: Progress = False, integrator: Optional[Integrator] = None,
+            controller: Optional[Controller] = None) -> SimulationResult:
         """Simulate from t = 0 to ``t_final_s`` with fixed-step RK4 of ``dt_s`` seconds,
         recording every ``record_every`` steps (and t = 0).
 
@@ -60,7 +63,13 @@ class Simulator:
         ``dt_s * record_every``). The result says which ran (``integrator``) and how many
         steps it took (``step_stats``: accepted / rejected steps, right-hand-side
         evaluations). See :mod:`stratotrack.integrators`.
+
+        ``controller``: a Python controller (:class:`~stratotrack.Controller`), called at the
+        scenario's sample instants (``sample_period_s`` must be set) with the command held in
+        between; see :mod:`stratotrack.run.external`.
         """
+        if controller is not None:
+            return run_controller(self, controller, t_final_s, dt_s, record_every, progress, integrator)
         plan = plan_run(t_final_s, dt_s, record_every, integrator, [self.n_states])
         return run_one(self._core, self.scenario, plan, progress)
 

@@ -144,7 +144,7 @@ def _run_python(scn: Scenario, controller: Any, t_final_s: float, dt_s: float, r
     the batch does."""
     try:
         return Simulator(scn).run(t_final_s=t_final_s, dt_s=dt_s, record_every=record_every,
-                                  controller=controller)  # type: ignore[call-arg]
+                                  controller=controller)
     except SimulationError as e:
         part = getattr(e, "partial", None) or getattr(e, "result", None)
         if isinstance(part, SimulationResult):
