@@ -126,17 +126,16 @@ class AirshipTrackingEnv(gym.Env):
         """``command = offset + gain * a``."""
         if action == "tau":
             if tau_scale is None:
-                f_max = getattr(scn.actuators, "thrust_max_n", None)
-                if f_max is None:
+                thrust = getattr(scn.actuators, "thrust_max_n", None)
+                if thrust is None:
                     raise _err("tau_scale", None, "must be given for a scenario without a thrust limit")
                 arm = max(abs(scn.plant.x_p_m), abs(scn.plant.y_p_m), abs(scn.plant.z_p_m))
-                tau_scale = [2.0 * f_max * arm] * 3 + [2.0 * f_max] * 3
+                tau_scale = [2.0 * thrust * arm] * 3 + [2.0 * thrust] * 3
             g = np.asarray(tau_scale, dtype=float)
             if g.shape != (6,) or not np.all(np.isfinite(g)) or np.any(g <= 0):
                 raise _err("tau_scale", tau_scale, "must be 6 finite numbers > 0 (N m, N)")
             return np.zeros(6), g
         act = scn.actuators
-        f_max: float
         r_max: float
         e_max: float
         if action_scale is None:
@@ -165,7 +164,7 @@ class AirshipTrackingEnv(gym.Env):
         if self.monte_carlo:
             from ..run.batch import monte_carlo
 
-            spread = None if self.monte_carlo is True else dict(self.monte_carlo)  # type: ignore[arg-type]
+            spread = None if self.monte_carlo is True else dict(self.monte_carlo)
             scn = monte_carlo(scn, 1, seed=int(self.np_random.integers(2**63)), spread=spread)[0]
         wind = scn.wind
         turb: Any = None if wind is None else wind.turbulence
