@@ -105,3 +105,14 @@ def test_toml_study(tmp_path):
     shipped = st.load_study(EXAMPLES / "study.toml")
     assert ran.run.t_final_s == T_FINAL_S and ran.monte_carlo == shipped.monte_carlo
     assert len(_rows(tmp_path / "study.csv")) == 16
+
+
+def test_gym_policies(tmp_path):
+    pytest.importorskip("gymnasium")
+    out = _run("gym_policies.py", tmp_path)
+    rows = {r["policy"]: r for r in _rows(tmp_path / "gym_policies.csv")}
+    assert sorted(rows) == ["pd", "random"]
+    for r in rows.values():
+        assert int(r["steps"]) == round(T_FINAL_S / 0.1) and r["end"] == "truncated at t_final", r
+        assert float(r["return"]) < 0.0
+    assert "random" in out and "pd" in out

@@ -22,10 +22,11 @@ any scenario may be given, its controller is replaced.
   thrust limit can give: forces ``2 thrust_max_n``, moments ``2 thrust_max_n`` times the
   largest propeller arm ``max(|x_p|, |y_p|, |z_p|)``.
 
-**Observation** (``Box(-inf, inf, (18,), float64)``): the tracking errors ``z1 = x - x_c``
-(rad, m) and ``z2 = R y - xdot_c`` (rad/s, m/s) of docs/model.md section 5, then the body rates
-and the ground-relative body velocity ``y = [p, q, r, u, v, w]`` (rad/s, m/s), from the
-measurement (with the scenario's sensors, if any).
+**Observation** (``Box(-inf, inf, (21,), float64)``, :data:`OBS_LABELS`): the tracking errors
+``z1 = x - x_c`` (rad, m) and ``z2 = R y - xdot_c`` (rad/s, m/s) of docs/model.md section 5,
+the body rates and the ground-relative body velocity ``y = [p, q, r, u, v, w]`` (rad/s, m/s),
+and the attitude ``[phi, theta, psi]`` (rad; a law in the body frame needs it to rotate the
+errors), from the measurement (with the scenario's sensors, if any).
 
 **Reward** per step, with ``e_pos = |z1[3:6]|`` (m) and ``e_att = max |z1[0:3]|`` (rad) after
 the step, and the action ``a``::
@@ -70,7 +71,7 @@ ENV_ID = "stratotrack/AirshipTracking-v0"
 OBS_LABELS: Tuple[str, ...] = tuple(
     [f"z1_{n}" for n in ("phi", "theta", "psi", "x_n", "y_e", "z_d")]
     + [f"z2_{n}" for n in ("phi", "theta", "psi", "x_n", "y_e", "z_d")]
-    + ["p", "q", "r", "u", "v", "w"])
+    + ["p", "q", "r", "u", "v", "w", "phi", "theta", "psi"])
 
 
 def _positive(name: str, v: Any) -> float:

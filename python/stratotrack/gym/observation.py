@@ -1,7 +1,8 @@
 """The observation of :class:`~stratotrack.gym.AirshipTrackingEnv` from a measurement:
-``[z1, z2, y]`` (18 numbers; docs/model.md section 5) with ``z1 = x - x_c`` (rad, m),
-``z2 = R y - R_c y_c`` (rad/s, m/s), ``y = [p, q, r, u, v, w]`` (rad/s, m/s), and the two error
-norms of the reward: ``|z1[3:6]|`` (m) and ``max |z1[0:3]|`` (rad)."""
+``[z1, z2, y, gamma]`` (21 numbers; docs/model.md section 5) with ``z1 = x - x_c`` (rad, m),
+``z2 = R y - R_c y_c`` (rad/s, m/s), ``y = [p, q, r, u, v, w]`` (rad/s, m/s) and the attitude
+``gamma = [phi, theta, psi]`` (rad; a law in the body frame needs it to rotate the errors), and
+the two error norms of the reward: ``|z1[3:6]|`` (m) and ``max |z1[0:3]|`` (rad)."""
 
 from __future__ import annotations
 
@@ -37,5 +38,5 @@ def observe(m) -> Tuple[np.ndarray, float, float]:
     x_c = np.asarray(m.desired_x, dtype=float)
     z1 = np.concatenate((gamma, m.position_m)) - x_c
     z2 = xdot(gamma, y) - xdot(x_c[:3], m.desired_y)
-    obs = np.concatenate((z1, z2, y))
+    obs = np.concatenate((z1, z2, y, gamma))
     return obs, math.sqrt(float(z1[3] ** 2 + z1[4] ** 2 + z1[5] ** 2)), float(np.max(np.abs(z1[:3])))
