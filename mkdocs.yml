@@ -87,6 +87,7 @@ nav:
       - "Realism: actuators and wind": realism.md
       - "Studies and scale: Monte-Carlo, sweeps, Dask, TOML": scaling.md
       - Integrators and step size: step-size.md
+      - Your controller in the loop: controllers.md
       - Errors: errors.md
       - Examples: examples.md
   - Results:
@@ -108,6 +109,7 @@ nav:
       - Actuators and wind: api/realism.md
       - The model: api/model.md
       - Studies: api/studies.md
+      - Gymnasium environment: api/gym.md
       - Errors: api/errors.md
   - Lab notes:
       - notes/index.md
