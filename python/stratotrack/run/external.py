@@ -68,12 +68,12 @@ def check_command(command: Any, t_s: float, output: str) -> np.ndarray:
     try:
         c = np.asarray(command, dtype=np.float64)
     except (TypeError, ValueError) as e:
-        err = ControllerError(f"controller command at t = {t_s!r} s: {command!r} is not 6 numbers "
+        err = ControllerError(f"controller command at t = {t_s:.9g} s: {command!r} is not 6 numbers "
                               f"(output {output!r}: {', '.join(COMMAND_FIELDS[output])}): {e}")
         err.t_s, err.state, err.value = t_s, "command", repr(command)
         raise err from e
     if c.shape != (6,):
-        err = ControllerError(f"controller command at t = {t_s!r} s: shape {c.shape} must be (6,) "
+        err = ControllerError(f"controller command at t = {t_s:.9g} s: shape {c.shape} must be (6,) "
                               f"(output {output!r}: {', '.join(COMMAND_FIELDS[output])})")
         err.t_s, err.state, err.value = t_s, "command", f"shape {c.shape}"
         raise err
@@ -81,8 +81,8 @@ def check_command(command: Any, t_s: float, output: str) -> np.ndarray:
     if bad.size:
         i = int(bad[0])
         field = COMMAND_FIELDS[output][i]
-        err = ControllerError(f"controller command at t = {t_s!r} s: {output}[{i}] ({field}) = {c[i]!r} is not "
-                              "finite")
+        err = ControllerError(f"controller command at t = {t_s:.9g} s: {output}[{i}] ({field}) = {float(c[i])!r} "
+                              "is not finite")
         err.t_s, err.state, err.value = t_s, f"{output}[{i}]", float(c[i])
         raise err
     return c
@@ -145,7 +145,7 @@ def run_controller(simulator: Any, controller: Any, t_final_s: float, dt_s: floa
             try:
                 raw = controller.update(t_k, m)
             except Exception as e:
-                err = ControllerError(f"the controller's update() raised {type(e).__name__} at t = {t_k!r} s: {e}")
+                err = ControllerError(f"the controller's update() raised {type(e).__name__} at t = {t_k:.9g} s: {e}")
                 err.t_s = t_k
                 raise err from e
             command = check_command(raw, t_k, output)
