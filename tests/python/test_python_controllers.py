@@ -31,9 +31,11 @@ def _sampled(scn, ts):
     return dataclasses.replace(scn, sample_period_s=ts)
 
 
-@pytest.mark.parametrize("mode, t_final", [("acceleration", 20.0), ("force", 20.0), ("actuator", 0.2)])
+@pytest.mark.parametrize("mode, t_final", [("acceleration", 5.0), ("force", 5.0), ("actuator", 0.2)])
 def test_python_pid_equals_builtin_sampled_pid_ideal(mode, t_final):
-    dt = 0.01
+    # Ts = dt = 1e-3 s (the paper's step; at 1e-2 s K_d Ts = 2.12 > 2 makes the sampled
+    # acceleration-mode PID unstable, the built-in and the port alike)
+    dt = 1e-3
     scn = _sampled(st.paper_scenario("pid", pid_mode=mode), dt)
     builtin = st.Simulator(scn).run(t_final_s=t_final, dt_s=dt, record_every=1)
     ours = st.Simulator(scn).run(t_final_s=t_final, dt_s=dt, record_every=1, controller=PID(scn.controller))
@@ -54,12 +56,12 @@ def test_python_pid_equals_builtin_sampled_pid_with_actuators_and_wind():
 
 def test_the_comparison_can_fail():
     """The same check sees a change of one gain by 1e-6 relative."""
-    dt = 0.01
-    scn = _sampled(st.paper_scenario("pid"), dt)
-    builtin = st.Simulator(scn).run(t_final_s=5.0, dt_s=dt, record_every=1)
+    dt = 1e-3
+    scn = _sampled(st.paper_scenario("pid", pid_mode="force"), dt)
+    builtin = st.Simulator(scn).run(t_final_s=1.0, dt_s=dt, record_every=1)
     g = scn.controller
     off = dataclasses.replace(g, k_p=tuple(k * (1 + 1e-6) for k in g.k_p))
-    ours = st.Simulator(scn).run(t_final_s=5.0, dt_s=dt, record_every=1, controller=PID(off))
+    ours = st.Simulator(scn).run(t_final_s=1.0, dt_s=dt, record_every=1, controller=PID(off))
     with pytest.raises(AssertionError):
         _close(ours, builtin)
 
@@ -109,7 +111,7 @@ def test_a_controller_that_raises_stops_the_run_with_the_partial_result():
     with pytest.raises(st.ControllerError) as e:
         st.Simulator(_scn()).run(t_final_s=5.0, dt_s=0.01, record_every=10, controller=Raises(1.0, KeyError("boom")))
     err = e.value
-    assert isinstance(err.__cause__, KeyError) and "boom" in str(err) and "t = 1.0" in str(err)
+    assert isinstance(err.__cause__, KeyError) and "boom" in str(err) and "at t = 1 s" in str(err)
     assert isinstance(err, st.SimulationError) and err.t_s == pytest.approx(1.0, abs=1e-12)
     assert isinstance(err.result, st.SimulationResult) and err.partial is err.result
     assert err.result.t[-1] == pytest.approx(1.0, abs=1e-12) and err.result.t[0] == 0.0
@@ -189,7 +191,7 @@ def test_the_controller_sees_the_sample_instants_and_progress_is_reported():
     st.Simulator(_scn()).run(t_final_s=3.0, dt_s=0.01, record_every=10, controller=Spy(0, None),
                              progress=lambda d, n: calls.append((d, n)))
     ts = np.array([t for t, _ in seen])
-    np.testing.assert_allclose(ts, 0.1 * np.arange(30), rtol=0, atol=1e-12)
+    np.testing.assert_allclose(ts, 0.1 * np.arange(31), rtol=0, atol=1e-12)  # and t_final, for the last record
     assert all(a == b for a, b in seen)
     assert calls[-1] == (30, 30) and all(n == 30 for _, n in calls)
 

@@ -19,26 +19,72 @@ import math
 
 import numpy as np
 
-__all__ = ["r_gamma", "r_g", "r_matrix", "p_matrix", "rdot_times", "mass_matrix_of_theta", "computed_torque"]
+__all__ = ["Frame", "r_gamma", "r_g", "r_matrix", "p_matrix", "rdot_times", "mass_matrix_of_theta", "computed_torque"]
+
+
+class Frame:
+    """``R_gamma``, ``R_g`` and their inverses at one attitude ``gamma``, the sines and cosines
+    computed once (section 2)."""
+
+    def __init__(self, gamma):
+        phi, theta, psi = float(gamma[0]), float(gamma[1]), float(gamma[2])
+        self.sphi, self.cphi = math.sin(phi), math.cos(phi)
+        self.sth, self.cth = math.sin(theta), math.cos(theta)
+        sphi, cphi, sth, cth = self.sphi, self.cphi, self.sth, self.cth
+        spsi, cpsi = math.sin(psi), math.cos(psi)
+        t = sth / cth
+        self.r_gamma = np.array([[1.0, sphi * t, cphi * t], [0.0, cphi, -sphi], [0.0, sphi / cth, cphi / cth]])
+        self.r_gamma_inv = np.array([[1.0, 0.0, -sth], [0.0, cphi, sphi * cth], [0.0, -sphi, cphi * cth]])
+        self.r_g = np.array([
+            [cth * cpsi, sth * cpsi * sphi - spsi * cphi, sth * cpsi * cphi + spsi * sphi],
+            [cth * spsi, sth * spsi * sphi + cpsi * cphi, sth * spsi * cphi - cpsi * sphi],
+            [-sth, cth * sphi, cth * cphi],
+        ])
+
+    def r_times(self, v) -> np.ndarray:
+        """``R v``."""
+        return np.concatenate((self.r_gamma @ v[:3], self.r_g @ v[3:]))
+
+    def r_tr_times(self, v) -> np.ndarray:
+        """``R^T v``."""
+        return np.concatenate((self.r_gamma.T @ v[:3], self.r_g.T @ v[3:]))
+
+    def p_times(self, v) -> np.ndarray:
+        """``P v = R^-1 v``."""
+        return np.concatenate((self.r_gamma_inv @ v[:3], self.r_g.T @ v[3:]))
+
+    def p_tr_times(self, v) -> np.ndarray:
+        """``P^T v``."""
+        return np.concatenate((self.r_gamma_inv.T @ v[:3], self.r_g @ v[3:]))
+
+    def rdot_times(self, y, v) -> np.ndarray:
+        """``Rdot v`` along the motion with body rates ``y[0:3]``: ``[Rdot_gamma v[0:3];
+        R_g (omega x v[3:6])]``, ``Rdot_gamma`` from ``phidot, thetadot`` of
+        ``gammadot = R_gamma omega``."""
+        sphi, cphi, cth = self.sphi, self.cphi, self.cth
+        tth = self.sth / cth
+        p, q, r = float(y[0]), float(y[1]), float(y[2])
+        phid = p + sphi * tth * q + cphi * tth * r
+        thd = cphi * q - sphi * r
+        c2 = cth * cth
+        rd = np.array([
+            [0.0, cphi * tth * phid + sphi * thd / c2, -sphi * tth * phid + cphi * thd / c2],
+            [0.0, -sphi * phid, -cphi * phid],
+            [0.0, (cphi * phid + sphi * tth * thd) / cth, (-sphi * phid + cphi * tth * thd) / cth],
+        ])
+        a, b, c = float(v[3]), float(v[4]), float(v[5])
+        cross = np.array([q * c - r * b, r * a - p * c, p * b - q * a])
+        return np.concatenate((rd @ v[:3], self.r_g @ cross))
 
 
 def r_gamma(phi: float, theta: float) -> np.ndarray:
     """``R_gamma``: body rates -> Euler-angle rates (section 2)."""
-    sphi, cphi, sth, cth = math.sin(phi), math.cos(phi), math.sin(theta), math.cos(theta)
-    t = sth / cth
-    return np.array([[1.0, sphi * t, cphi * t], [0.0, cphi, -sphi], [0.0, sphi / cth, cphi / cth]])
+    return Frame((phi, theta, 0.0)).r_gamma
 
 
 def r_g(phi: float, theta: float, psi: float) -> np.ndarray:
     """``R_g``: body -> NED rotation (section 2)."""
-    sphi, cphi = math.sin(phi), math.cos(phi)
-    sth, cth = math.sin(theta), math.cos(theta)
-    spsi, cpsi = math.sin(psi), math.cos(psi)
-    return np.array([
-        [cth * cpsi, sth * cpsi * sphi - spsi * cphi, sth * cpsi * cphi + spsi * sphi],
-        [cth * spsi, sth * spsi * sphi + cpsi * cphi, sth * spsi * cphi - cpsi * sphi],
-        [-sth, cth * sphi, cth * cphi],
-    ])
+    return Frame((phi, theta, psi)).r_g
 
 
 def _blk(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -50,36 +96,19 @@ def _blk(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 def r_matrix(gamma) -> np.ndarray:
     """``R(gamma) = blockdiag(R_gamma, R_g)`` (6 x 6): ``xdot = R y``."""
-    phi, theta, psi = (float(v) for v in gamma)
-    return _blk(r_gamma(phi, theta), r_g(phi, theta, psi))
+    f = Frame(gamma)
+    return _blk(f.r_gamma, f.r_g)
 
 
 def p_matrix(gamma) -> np.ndarray:
     """``P = R^-1 = blockdiag(R_gamma^-1, R_g^T)`` (6 x 6)."""
-    phi, theta, psi = (float(v) for v in gamma)
-    sphi, cphi, sth, cth = math.sin(phi), math.cos(phi), math.sin(theta), math.cos(theta)
-    rg_inv = np.array([[1.0, 0.0, -sth], [0.0, cphi, sphi * cth], [0.0, -sphi, cphi * cth]])
-    return _blk(rg_inv, r_g(phi, theta, psi).T)
+    f = Frame(gamma)
+    return _blk(f.r_gamma_inv, f.r_g.T)
 
 
 def rdot_times(gamma, y, v) -> np.ndarray:
-    """``Rdot v`` along the motion with body rates ``y[0:3]`` (section 2):
-    ``[Rdot_gamma v[0:3]; R_g (omega x v[3:6])]``, ``Rdot_gamma`` from ``phidot, thetadot`` of
-    ``gammadot = R_gamma omega``."""
-    phi, theta, psi = (float(c) for c in gamma)
-    omega = np.asarray(y[:3], dtype=float)
-    v = np.asarray(v, dtype=float)
-    sphi, cphi, sth, cth = math.sin(phi), math.cos(phi), math.sin(theta), math.cos(theta)
-    tth = sth / cth
-    gd = r_gamma(phi, theta) @ omega
-    phid, thd = gd[0], gd[1]
-    c2 = cth * cth
-    rd = np.array([
-        [0.0, cphi * tth * phid + sphi * thd / c2, -sphi * tth * phid + cphi * thd / c2],
-        [0.0, -sphi * phid, -cphi * phid],
-        [0.0, (cphi * phid + sphi * tth * thd) / cth, (-sphi * phid + cphi * tth * thd) / cth],
-    ])
-    return np.concatenate((rd @ v[:3], r_g(phi, theta, psi) @ np.cross(omega, v[3:])))
+    """``Rdot v`` along the motion with body rates ``y[0:3]`` (:meth:`Frame.rdot_times`)."""
+    return Frame(gamma).rdot_times(y, np.asarray(v, dtype=float))
 
 
 def mass_matrix_of_theta(theta) -> np.ndarray:
@@ -96,10 +125,10 @@ def mass_matrix_of_theta(theta) -> np.ndarray:
     ])
 
 
-def computed_torque(gamma, y, xddot_c, m_nom: np.ndarray, t_theta_nom: np.ndarray, accel) -> np.ndarray:
+def computed_torque(frame: Frame, y, xddot_c, m_nom: np.ndarray, t_theta_nom: np.ndarray, accel) -> np.ndarray:
     """``tau = P^T (M_nom (P a - w) - T theta_nom)``, ``w = P (Rdot y - xddot_c)``: the
     generalised force in error coordinates that gives the error acceleration ``a`` on the
-    model ``M_nom``, ``T theta_nom`` (section 5; ``t_theta_nom`` = ``T(gamma, y) theta_nom``)."""
-    p = p_matrix(gamma)
-    w = p @ (rdot_times(gamma, y, y) - np.asarray(xddot_c, dtype=float))
-    return p.T @ (m_nom @ (p @ np.asarray(accel, dtype=float) - w) - t_theta_nom)
+    model ``M_nom``, ``T theta_nom`` (section 5; ``frame``: the :class:`Frame` of the attitude,
+    ``t_theta_nom`` = ``T(gamma, y) theta_nom``)."""
+    w = frame.p_times(frame.rdot_times(y, y) - xddot_c)
+    return frame.p_tr_times(m_nom @ (frame.p_times(np.asarray(accel, dtype=float)) - w) - t_theta_nom)

@@ -25,7 +25,7 @@ from typing import Any, Optional
 import numpy as np
 
 from ..config.controllers import PidGains
-from .kinematics import computed_torque, mass_matrix_of_theta, r_matrix
+from .kinematics import computed_torque, mass_matrix_of_theta
 from .tracking import TrackingErrors, tracking_errors
 
 __all__ = ["PID"]
@@ -69,14 +69,13 @@ class PID:
         self.integral = self.integral + self._ts * e.z1
         if self.gains.mode == "actuator":
             return u
-        r = r_matrix(e.gamma)
         if self.gains.mode == "force":
-            return r.T @ u
+            return e.frame.r_tr_times(u)
         from ..model import coriolis_gravity
 
         _, t_mat = coriolis_gravity(self._scenario.plant, e.gamma, e.y, munk=self._scenario.munk, matrix=True)
-        tau = computed_torque(e.gamma, e.y, e.xddot_c, self._m_nom, t_mat @ self._theta_nom, u)
-        return r.T @ tau
+        tau = computed_torque(e.frame, e.y, e.xddot_c, self._m_nom, t_mat @ self._theta_nom, u)
+        return e.frame.r_tr_times(tau)
 
     def __repr__(self) -> str:
         return f"stratotrack.controllers.PID({self.gains!r})"

@@ -22,7 +22,7 @@ from typing import Any
 
 import numpy as np
 
-from .kinematics import computed_torque, mass_matrix_of_theta, r_matrix
+from .kinematics import computed_torque, mass_matrix_of_theta
 from .tracking import tracking_errors
 
 __all__ = ["SlidingMode"]
@@ -61,5 +61,5 @@ class SlidingMode:
         s = e.z2 + self.lambda_per_s * e.z1
         a = -self.lambda_per_s * e.z2 - self.k_s_per_s * s - self.eta * np.clip(s / self.phi, -1.0, 1.0)
         _, t_mat = coriolis_gravity(self._scenario.plant, e.gamma, e.y, munk=self._scenario.munk, matrix=True)
-        tau = computed_torque(e.gamma, e.y, e.xddot_c, self._m_nom, t_mat @ self._theta_nom, a)
-        return r_matrix(e.gamma).T @ tau
+        tau = computed_torque(e.frame, e.y, e.xddot_c, self._m_nom, t_mat @ self._theta_nom, a)
+        return e.frame.r_tr_times(tau)

@@ -9,10 +9,15 @@ sample period ``Ts = scenario.sample_period_s``::
         m = run.measure()                     the Measurement at t_k (with the sensors, if any)
         c = obj.update(t_k, m)                the command, checked: shape (6,), finite
         run.advance(min(t_{k+1}, t_final_s), c)   integrated with c held (zero-order hold)
+    c = obj.update(t_final_s, run.measure())  the command at t_final_s, for the last record only
+    run.advance(t_final_s, c)
     return run.result()
 
 so the core integrates between samples with the GIL released and Python runs only at the
 sample instants. The sample times are computed as ``t0_s + k * Ts`` (no accumulated sum).
+The last call at ``t_final_s`` gives the final recorded sample its command (``u``,
+``actuators_cmd``), as a built-in controller sampled at ``t_final_s`` has it; it integrates
+nothing. RK4 only (``integrator=st.RK4(dt_s=...)`` sets the step).
 
 Errors: a controller whose ``reset`` or ``update`` raises stops the run with a
 :class:`ControllerError` chained to it (``raise ... from``); a command that is not 6 finite
@@ -126,12 +131,19 @@ def run_controller(simulator: Any, controller: Any, t_final_s: float, dt_s: floa
     if not (isinstance(t_final_s, (int, float)) and not isinstance(t_final_s, bool) and math.isfinite(t_final_s)
             and t_final_s > t0):
         raise _err("t_final_s", t_final_s, f"must be a finite number > t0_s = {t0!r}")
-    n = int(math.ceil((float(t_final_s) - t0) / ts - 1e-9))
+    if integrator is not None:
+        from .integrators import RK4
+
+        if not isinstance(integrator, RK4):
+            raise _err("integrator", integrator, "must be stratotrack.RK4 (or None) with a Python controller: "
+                                                 "the sampled loop is stepped with fixed-step RK4")
+        dt_s = integrator.dt_s
+    t_final_s = float(t_final_s)
+    n = int(math.ceil((t_final_s - t0) / ts - 1e-9))
     cb: Optional[Callable[[int, int], Any]] = progress_callback(progress, scn.name)
     every = max(1, n // 100)
     sim = simulator if scn is simulator.scenario else type(simulator)(scn)
-    kwargs = {} if integrator is None else {"integrator": integrator}
-    run = sim.start(t0_s=t0, dt_s=dt_s, record_every=record_every, **kwargs)
+    run = sim.start(t0_s=t0, dt_s=dt_s, record_every=record_every)
     try:
         try:
             controller.reset(scn, t0)
@@ -139,18 +151,18 @@ def run_controller(simulator: Any, controller: Any, t_final_s: float, dt_s: floa
             err = ControllerError(f"the controller's reset() raised {type(e).__name__}: {e}")
             err.t_s = t0
             raise err from e
-        for k in range(n):
+        for k in range(n + 1):
             t_k = run.t
-            m = run.measure()
             try:
-                raw = controller.update(t_k, m)
+                raw = controller.update(t_k, run.measure())
             except Exception as e:
                 err = ControllerError(f"the controller's update() raised {type(e).__name__} at t = {t_k:.9g} s: {e}")
                 err.t_s = t_k
                 raise err from e
             command = check_command(raw, t_k, output)
-            run.advance(min(t0 + (k + 1) * ts, float(t_final_s)), command)
-            if cb is not None and ((k + 1) % every == 0 or k + 1 == n):
+            # k = n: the command at t_final_s, for the last recorded sample (nothing to integrate)
+            run.advance(min(t0 + (k + 1) * ts, t_final_s), command)
+            if cb is not None and k < n and ((k + 1) % every == 0 or k + 1 == n):
                 cb(k + 1, n)
     except BaseException as e:  # KeyboardInterrupt too: the partial result on the exception
         _attach(e, run)
