@@ -186,8 +186,8 @@ class AirshipTrackingEnv(gym.Env):
     def step(self, action):
         if self._run is None:
             raise RuntimeError("call reset() before step()")
-        a = np.asarray(action, dtype=np.float64)
-        cmd = self.command(a)
+        a = np.clip(np.asarray(action, dtype=np.float64).reshape(6), -1.0, 1.0)
+        cmd = self._offset + self._gain * a
         t_next = (self._k + 1) * self.control_period_s
         try:
             self._run.advance(t_next, cmd)
@@ -198,7 +198,7 @@ class AirshipTrackingEnv(gym.Env):
             return obs, -self.failure_penalty, True, False, info
         self._k += 1
         self._last = obs, pos, att = observe(self._run.measure())
-        effort = float(np.dot(np.clip(a, -1.0, 1.0), np.clip(a, -1.0, 1.0))) / 6.0
+        effort = float(a @ a) / 6.0
         reward = -self.control_period_s * (pos / self.position_scale_m + att / self.attitude_scale_rad
                                            + self.effort_weight * effort)
         info = {"t_s": self._run.t, "position_error_m": pos, "attitude_error_rad": att}
