@@ -128,7 +128,8 @@ def run_controller(simulator: Any, controller: Any, t_final_s: float, dt_s: floa
     """:meth:`Simulator.run` with a Python ``controller`` (see the module documentation)."""
     output = check_controller(controller)
     scn = _external_scenario(simulator.scenario, output)
-    ts = float(scn.sample_period_s)
+    ts = scn.sample_period_s
+    assert ts is not None  # _external_scenario checked it
     t0 = float(getattr(scn, "t0_s", 0.0) or 0.0)
     if not (isinstance(t_final_s, (int, float)) and not isinstance(t_final_s, bool) and math.isfinite(t_final_s)
             and t_final_s > t0):
