@@ -54,6 +54,20 @@ def test_python_pid_equals_builtin_sampled_pid_with_actuators_and_wind():
     _close(ours, builtin)
 
 
+def test_python_pid_equals_builtin_sampled_pid_on_the_same_sensors():
+    """Output feedback: both read the same noisy, biased, delayed measurement."""
+    dt = 0.02
+    sensors = st.Sensors(attitude_sigma_rad=1e-3, position_sigma_m=0.5, position_bias_m=(1.0, -2.0, 0.5),
+                         rates_sigma_rad_s=1e-4, rates_delay=2, velocity_sigma_m_s=0.05, seed=11)
+    scn = dataclasses.replace(_sampled(st.stratosphere_scenario("pid"), 0.1), sensors=sensors)
+    builtin = st.Simulator(scn).run(t_final_s=60.0, dt_s=dt, record_every=5)
+    ours = st.Simulator(scn).run(t_final_s=60.0, dt_s=dt, record_every=5, controller=PID(scn.controller))
+    assert builtin.success and ours.success
+    _close(ours, builtin)
+    exact = st.Simulator(dataclasses.replace(scn, sensors=None)).run(t_final_s=60.0, dt_s=dt, record_every=5)
+    assert np.max(np.abs(exact.x - builtin.x)) > 1e-3  # the sensors change the run
+
+
 def test_the_comparison_can_fail():
     """The same check sees a change of one gain by 1e-6 relative."""
     dt = 1e-3
