@@ -8,6 +8,9 @@ Prints:
   zero command every time): the paper scenario (ideal actuators, still air) at Ts = dt = 0.01 s
   for ``--samples`` samples, against the same scenario integrated by the core alone with the
   built-in open loop (the same zero input), in microseconds per sample;
+* where a sample's time goes: ``Run.measure()`` (and the core's part of it, the dict it
+  returns), ``Run.advance`` over one step (and the core's part), the loop's own share (the
+  rest: the callback, the command check);
 * the 1800 s stratosphere run (physical actuators, wind, turbulence; dt = 0.02 s) with a
   trivial Python controller (a constant actuator command) at 10 Hz against the same run with
   the built-in PID sampled at 10 Hz, and their ratio.
@@ -85,6 +88,33 @@ def main() -> None:
     per_sample_us = (best["python"] - best["core"]) / args.samples * 1e6
     print(f"per-sample overhead of an empty Python controller (Ts = dt = {dt} s, {args.samples} samples): "
           f"{per_sample_us:.1f} us (run {best['python']:.3f} s vs the core alone {best['core']:.3f} s)")
+
+    run = st.Simulator(dataclasses.replace(ext, controller=st.External(output="u"))).start(0.0, dt, 100)
+    zero, zero_list = np.zeros(6), [0.0] * 6
+    n = min(args.samples, 5000)
+
+    def per_call(fn) -> float:
+        start = time.perf_counter()
+        for _ in range(n):
+            fn()
+        return (time.perf_counter() - start) / n * 1e6
+
+    k = [0]
+
+    def adv(core: bool):
+        k[0] += 1
+        if core:
+            run._core.advance(k[0] * dt, zero_list)
+        else:
+            run.advance(k[0] * dt, zero)
+
+    parts = {"Run.measure()": per_call(run.measure), "  of which the core's dict": per_call(run._core.measure),
+             "Run.advance(one step, command)": per_call(lambda: adv(False)),
+             "  of which the core's advance": per_call(lambda: adv(True))}
+    for name, us in parts.items():
+        print(f"  {name:34s} {us:7.1f} us")
+    own = per_sample_us - parts["Run.measure()"] - parts["Run.advance(one step, command)"]
+    print(f"  {'the loop itself (callback, check)':34s} {own:7.1f} us (the rest of the overhead)")
 
     strato_pid = dataclasses.replace(st.stratosphere_scenario("pid"), sample_period_s=0.1)
     strato = st.stratosphere_scenario("pid")

@@ -77,7 +77,7 @@ def check_command(command: Any, t_s: float, output: str) -> np.ndarray:
                               f"(output {output!r}: {', '.join(COMMAND_FIELDS[output])}): {e}")
         err.t_s, err.state, err.value = t_s, "command", repr(command)
         raise err from e
-    if c.shape == (6,) and np.isfinite(c).all():  # the common case, first
+    if c.shape == (6,) and all(map(math.isfinite, c.tolist())):  # the common case, first
         return c
     if c.shape != (6,):
         err = ControllerError(f"controller command at t = {t_s:.9g} s: shape {c.shape} must be (6,) "
