@@ -6,7 +6,8 @@ at dt = 0.02 s, 5 steps of the core per environment step).
 
 Pins the process to one CPU (``os.sched_setaffinity``, where available), draws the random
 actions beforehand (not timed), runs episodes of ``--t-final`` s back to back (a ``reset``
-between them is timed too) and prints the best of ``--repeats`` rounds.
+between them is timed too) and prints the best of ``--repeats`` rounds, in CPU time
+(``time.process_time``: the machine is shared, wall time counts the other processes' load).
 """
 
 from __future__ import annotations
@@ -24,12 +25,12 @@ import stratotrack.gym  # noqa: F401
 
 def steps_per_second(env, actions: np.ndarray) -> float:
     env.reset(seed=0)
-    start = time.perf_counter()
+    start = time.process_time()
     for a in actions:
         _, _, terminated, truncated, _ = env.step(a)
         if terminated or truncated:
             env.reset()
-    return len(actions) / (time.perf_counter() - start)
+    return len(actions) / (time.process_time() - start)
 
 
 def main() -> None:

@@ -15,8 +15,9 @@ Prints:
   trivial Python controller (a constant actuator command) at 10 Hz against the same run with
   the built-in PID sampled at 10 Hz, and their ratio.
 
-Each pair is alternated ``--rounds`` times in this process and the best wall time of each is
-kept (the machine is shared: alternation keeps the comparison fair).
+Each pair is alternated ``--rounds`` times in this process and the best CPU time of each
+(``time.process_time``: the machine is shared, wall time counts the other processes' load) is
+kept; alternation keeps the comparison fair.
 """
 
 from __future__ import annotations
@@ -54,17 +55,17 @@ class Constant(Empty):
         self._zero = np.array([5.0e3, 5.0e3, 0.0, 0.0, 0.0, 0.0])
 
 
-def wall(fn) -> float:
-    start = time.perf_counter()
+def cpu(fn) -> float:
+    start = time.process_time()
     fn()
-    return time.perf_counter() - start
+    return time.process_time() - start
 
 
 def alternate(pairs, rounds):
     best = {name: float("inf") for name, _ in pairs}
     for _ in range(rounds):
         for name, fn in pairs:
-            best[name] = min(best[name], wall(fn))
+            best[name] = min(best[name], cpu(fn))
     return best
 
 
@@ -94,10 +95,10 @@ def main() -> None:
     n = min(args.samples, 5000)
 
     def per_call(fn) -> float:
-        start = time.perf_counter()
+        start = time.process_time()
         for _ in range(n):
             fn()
-        return (time.perf_counter() - start) / n * 1e6
+        return (time.process_time() - start) / n * 1e6
 
     k = [0]
 
