@@ -88,6 +88,7 @@ nav:
       - "Studies and scale: Monte-Carlo, sweeps, Dask, TOML": scaling.md
       - Integrators and step size: step-size.md
       - "Stepping a run: external commands, snapshots": stepping.md
+      - Your controller in the loop: controllers.md
       - Errors: errors.md
       - Examples: examples.md
   - Results:
@@ -109,6 +110,7 @@ nav:
       - Actuators and wind: api/realism.md
       - The model: api/model.md
       - Studies: api/studies.md
+      - Gymnasium environment: api/gym.md
       - Errors: api/errors.md
   - Lab notes:
       - notes/index.md

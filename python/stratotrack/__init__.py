@@ -44,7 +44,10 @@ from .run.batch import DEFAULT_SPREAD, monte_carlo, run_batch
 from .run.integrators import RK4, Adaptive
 from .run.simulator import DEFAULT_DT_S, Simulator
 from .run.stepping import Measurement, Run, Snapshot
+from .run.protocol import Controller
+from .run.external import ControllerError
 from .study import StudyPlan, load_scenario, run_study, sweep
+from .study.compare import Comparison, compare
 from .study.spec import Study, load_study
 
 #: The module paths of the flat layout, importable for one more release (each warns).
@@ -69,6 +72,8 @@ __all__ = [
     "ControllerGains",
     "CONTROLLER_TYPES",
     "Simulator",
+    "Controller",
+    "ControllerError",
     "RK4",
     "Adaptive",
     "run_batch",
@@ -77,6 +82,8 @@ __all__ = [
     "sweep",
     "run_study",
     "StudyPlan",
+    "compare",
+    "Comparison",
     "Study",
     "load_study",
     "load_scenario",
