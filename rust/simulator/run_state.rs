@@ -23,6 +23,7 @@ use crate::integrator::rk4_run::{OnStep, Rk4Pos};
 use crate::reference::{ReferenceGenerator, XRef};
 use crate::scenario::{Limits, Scenario};
 use crate::simulator::checks::check_outputs;
+use crate::simulator::signals::SignalId;
 use crate::simulator::{ClosedLoop, Hook, Record};
 use crate::{Vec6, Vec8};
 
@@ -121,11 +122,15 @@ impl<const N: usize, L: ClosedLoop<N>> RunState<N, L> {
         })
     }
 
+    /// Whether the record's last sample is the current state.
+    fn recorded_now(&self) -> bool {
+        self.record.get(SignalId::T).last() == Some(&self.t_s())
+    }
+
     /// Record the current state if it is not recorded yet (the end of a run whose
     /// `record_every` does not divide its steps: the record always ends at the final time).
     pub fn finish(&mut self, l: &L, refgen: &ReferenceGenerator) -> Result<(), SimError> {
-        let recorded = self.next_record == self.pos.k + self.record_every;
-        if !self.pending && !recorded {
+        if !self.pending && !self.recorded_now() {
             let (t, p) = (self.t_s(), &self.pos);
             record_sample(l, refgen, &mut self.record, t, &p.s, &p.c0.xref, self.patch)?;
         }
@@ -142,10 +147,12 @@ impl<const N: usize, L: ClosedLoop<N>> RunState<N, L> {
         Ok(())
     }
 
-    /// The record with the waiting sample (taken with the command held now), if one waits.
+    /// The record with the current state as its last sample: the waiting sample (taken with
+    /// the command held now), or the state between two recording steps (as a whole run ends
+    /// with its final state, [`RunState::finish`]).
     pub fn record_now(&self, l: &L, refgen: &ReferenceGenerator) -> Result<Record, SimError> {
         let mut rec = self.record.clone();
-        if self.pending {
+        if self.pending || !self.recorded_now() {
             let p = &self.pos;
             record_sample(
                 l,

@@ -113,9 +113,10 @@ def test_a_wind_that_overflows_mid_run_is_named(integrator):
 
 def test_a_vanishing_turbulence_length_on_the_adaptive_path_names_the_wind():
     # the steps shrank to nothing at t = 0 ("the adaptive step h = 0e0 s fell below the
-    # minimum"): the wind just after the start is non-finite
+    # minimum"): the wind just after the start is non-finite (a point hull: with the hull's cut
+    # such a length is refused when the scenario is built)
     s = st.stratosphere_scenario("ii")
-    scn = dc.replace(s, wind=dc.replace(s.wind, turbulence=dc.replace(s.wind.turbulence, length_m=1e-300)))
+    scn = dc.replace(s, wind=dc.replace(s.wind, turbulence=dc.replace(s.wind.turbulence, length_m=1e-300, hull_length_m=0.0)))
     with pytest.raises(st.DivergenceError, match="wind") as e:
         st.Simulator(scn).run(1.0, 0.02, record_every=1, integrator=st.Adaptive())
     assert "fell below the minimum" not in str(e.value)
