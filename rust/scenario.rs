@@ -4,7 +4,7 @@
 use std::sync::Arc;
 
 use crate::actuation::Actuators;
-use crate::control::{AdaptiveGains, CeGains, PidGains};
+use crate::control::{AdaptiveGains, CeGains, LqrGains, PidGains};
 use crate::environment::Wind;
 use crate::error::{check_finite, check_positive, SimError};
 use crate::params::AirshipParams;
@@ -22,6 +22,8 @@ pub enum ControllerConfig {
     },
     /// Certainty-equivalence (Slotine-Li) adaptive baseline, `docs/model.md` section 13.
     Ce(CeGains),
+    /// LQR baseline `u = u_ff - K e - K_i int e_x dt`, `docs/model.md` section 14.
+    Lqr(LqrGains),
 }
 
 /// Initial plant state (the order of docs/model.md section 1: attitude, position, body rates, body velocity).
@@ -236,6 +238,7 @@ impl Scenario {
                 }
             }
             ControllerConfig::Ce(g) => g.validate()?,
+            ControllerConfig::Lqr(g) => g.validate()?,
         }
         let names = ["phi", "theta", "psi", "x_n", "y_e", "z_d"];
         let rates = ["p", "q", "r", "u", "v", "w"];

@@ -32,7 +32,7 @@ from .errors import (
 )
 
 # the layers, bottom up: config, plot, results, run, study (experiments and the CLI are imported on use)
-from .config.controllers import CONTROLLER_TYPES, PID_MODES, AdaptiveGains, CEGains, ControllerGains, OpenLoop, PidGains
+from .config.controllers import LQR, CONTROLLER_TYPES, PID_MODES, AdaptiveGains, CEGains, ControllerGains, OpenLoop, PidGains
 from .config.presets import STRATOSPHERE_GAINS, paper_scenario, stratosphere_scenario
 from .config.realism import ADAPT_MODES, Actuators, Dryden, Wind, WindSinusoids
 from .config.scenario import PAPER_THETA_HAT0, THETA_LABELS, AirshipParams, InitialState, Limits, Scenario
@@ -90,6 +90,7 @@ __all__ = [
     "AdaptiveGains",
     "CEGains",
     "OpenLoop",
+    "LQR",
     "PidGains",
     "InitialState",
     "Limits",

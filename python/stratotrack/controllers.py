@@ -1,7 +1,7 @@
 """The controllers and their gain sets (public; defined in :mod:`stratotrack.config.controllers`)."""
 
 from .config.controllers import (CE_DAMPINGS, CONTROLLER_TYPES, CONTROLLERS, PID_MODES, AdaptiveGains, CEGains, ControllerGains,
-                                 OpenLoop, PidGains, controller_type)
+                                 LQR, OpenLoop, PidGains, controller_type)
 
-__all__ = ["ControllerGains", "AdaptiveGains", "PidGains", "CEGains", "OpenLoop", "CONTROLLER_TYPES", "CONTROLLERS",
+__all__ = ["ControllerGains", "AdaptiveGains", "PidGains", "CEGains", "OpenLoop", "LQR", "CONTROLLER_TYPES", "CONTROLLERS",
            "PID_MODES", "CE_DAMPINGS", "controller_type"]

@@ -15,13 +15,14 @@ use super::convert::{
 };
 use super::realism::{ActuatorsCfg, WindCfg, WIND_TUPLES};
 use crate::actuation::Actuators;
-use crate::control::{AdaptiveGains, CeDamping, CeGains, PidGains, PidMode};
+use crate::control::lqr::Mat6x12;
+use crate::control::{AdaptiveGains, CeDamping, CeGains, LqrGains, PidGains, PidMode};
 use crate::error::SimError;
 use crate::params::AirshipParams;
 use crate::reference::fourier::MAX_TERMS;
 use crate::reference::{AttitudeMode, Fourier, Helix, Line, Term, Trajectory};
 use crate::scenario::{ControllerConfig, InitialState, Limits, Scenario};
-use crate::{Vec3, Vec6, Vec8};
+use crate::{Mat6, Vec3, Vec6, Vec8};
 
 /// Declare a configuration struct whose fields convert one by one (`Into`) into the core
 /// struct of the same field names.
@@ -63,6 +64,16 @@ impl Conv<Vec6> for [Real; 6] {
         Vec6::from(reals(self))
     }
 }
+impl Conv<Mat6x12> for [[Real; 12]; 6] {
+    fn conv(self) -> Mat6x12 {
+        Mat6x12::from_fn(|i, j| self[i][j].0)
+    }
+}
+impl Conv<Mat6> for [[Real; 6]; 6] {
+    fn conv(self) -> Mat6 {
+        Mat6::from_fn(|i, j| self[i][j].0)
+    }
+}
 impl<T> Conv<T> for Word<T> {
     fn conv(self) -> T {
         self.0
@@ -96,6 +107,7 @@ mirror! { PidCfg => PidGains { k_p: [Real; 6], k_i: [Real; 6], k_d: [Real; 6], m
 mirror! {
     CeCfg => CeGains { lambda_per_s: Real, k_s_per_s: Real, gamma_per_j: Real, damping: Word<CeDamping> }
 }
+mirror! { LqrCfg => LqrGains { k: [[Real; 12]; 6], k_i: [[Real; 6]; 6], u_ff: [Real; 6] } }
 mirror! {
     InitialCfg => InitialState {
         gamma_rad: [Real; 3], zeta_m: [Real; 3], omega_rad_s: [Real; 3], upsilon_m_s: [Real; 3],
@@ -114,12 +126,13 @@ pub struct OpenLoopCfg {
 }
 
 tagged! {
-    /// `controller`: `{"kind": "adaptive" | "pid" | "ce" | "open_loop", gains...}`.
+    /// `controller`: `{"kind": "adaptive" | "pid" | "ce" | "open_loop" | "lqr", gains...}`.
     pub enum ControllerCfg {
         "adaptive" => Adaptive(AdaptiveCfg),
         "pid" => Pid(PidCfg),
         "ce" => Ce(CeCfg),
         "open_loop" => OpenLoop(OpenLoopCfg),
+        "lqr" => Lqr(LqrCfg),
     }
 }
 
@@ -132,6 +145,7 @@ impl From<ControllerCfg> for ControllerConfig {
             ControllerCfg::OpenLoop(g) => ControllerConfig::OpenLoop {
                 u_trim: g.u_trim.conv(),
             },
+            ControllerCfg::Lqr(g) => ControllerConfig::Lqr(g.into()),
         }
     }
 }

@@ -20,7 +20,9 @@ use std::sync::Arc;
 
 use super::{layout, AdaptiveRunResult, Hook, Loop, Plant, RunConfig, RunResult};
 use crate::actuation::{Actuation, Ideal, Physical};
-use crate::control::{AdaptiveController, CeController, Controller, OpenLoop, PidController};
+use crate::control::{
+    AdaptiveController, CeController, Controller, LqrController, OpenLoop, PidController,
+};
 use crate::environment::{Environment, StillAir, Wind};
 use crate::error::SimError;
 use crate::integrator::adaptive_config::AdaptiveConfig;
@@ -244,6 +246,10 @@ registry! {
             u_trim: *u_trim,
             theta_nom: scn.theta_hat0,
         }; example: ControllerConfig::OpenLoop { u_trim: crate::Vec6::zeros() },
+        LqrController: ControllerConfig::Lqr(gains) => LqrController {
+            gains: *gains,
+            theta_nom: scn.theta_hat0,
+        }; example: ControllerConfig::Lqr(crate::control::LqrGains::zero()),
     }
     actuations {
         Ideal: None => Ideal; example: None,

@@ -69,6 +69,7 @@ fn the_paper_loops_have_their_documented_sizes() {
         ("AdaptiveController", 80),
         ("PidController", 18),
         ("CeController", 20),
+        ("LqrController", 18),
     ];
     let registered = registered_controllers();
     for (name, n) in documented {

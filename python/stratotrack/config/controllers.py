@@ -16,7 +16,7 @@ Adding a controller kind is a local change:
 ``Scenario``, the plots, the paper summary and the CLI need no change.
 
 The kinds: ``"ii"`` (immersion and invariance, the paper's adaptive controller), ``"ce"``
-(certainty equivalence), ``"pid"`` and ``"open_loop"``. The I&I controller's former kind
+(certainty equivalence), ``"pid"``, ``"open_loop"`` and ``"lqr"``. The I&I controller's former kind
 ``"adaptive"`` is read for one more release (with a DeprecationWarning).
 """
 
@@ -25,7 +25,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any, ClassVar, Dict, Tuple, Type
 
-from .checks import coerce_fields, invalid, non_negative, positive, warn_renamed
+from .checks import coerce_fields, finite_vector, invalid, non_negative, positive, warn_renamed
 
 __all__ = [
     "ControllerGains",
@@ -33,6 +33,7 @@ __all__ = [
     "PidGains",
     "CEGains",
     "OpenLoop",
+    "LQR",
     "PID_MODES",
     "CE_DAMPINGS",
     "CONTROLLER_TYPES",
@@ -214,8 +215,59 @@ class OpenLoop(ControllerGains):
         return f"open loop, u = {list(self.u_trim)}"
 
 
+def _matrix(param: str, v: Any, rows: int, cols: int) -> Tuple[Tuple[float, ...], ...]:
+    """``v`` as ``rows`` tuples of ``cols`` finite floats (a nested sequence or a 2-d array);
+    a bad entry is named ``param[i][j]``."""
+    if isinstance(v, (str, bytes)):
+        raise invalid(param, v, f"must be a {rows} x {cols} matrix of numbers")
+    try:
+        items = list(v)
+    except TypeError:
+        raise invalid(param, v, f"must be a {rows} x {cols} matrix of numbers") from None
+    if len(items) != rows:
+        raise invalid(param, v, f"must have exactly {rows} rows ({rows} x {cols}), got {len(items)}")
+    return tuple(finite_vector(f"{param}[{i}]", row, cols) for i, row in enumerate(items))
+
+
+@dataclass(frozen=True)
+class LQR(ControllerGains):
+    """The LQR baseline (docs/model.md section 14): the linear state-feedback tracking law
+    ``u = u_ff - K e - K_i int e_x dt`` on the input vector ``u`` (docs/model.md section 3.6:
+    ``[F_1 cos mu_1, F_2 cos mu_2, F_1 sin mu_1, F_2 sin mu_2, delta_R, delta_E]``, N and rad).
+
+    ``e = [e_gamma; e_zeta; e_y]`` (12): the attitude error (rad), the position error in the
+    reference's heading frame (along track, cross track, down; m) and the body-rate and
+    body-velocity error ``y - y_c`` (rad/s, m/s); ``e_x = [e_gamma; e_zeta]`` is integrated.
+    ``k`` is ``K`` (6 x 12), ``k_i`` is ``K_i`` (6 x 6, zero: no integral action), ``u_ff`` the
+    feed-forward input (the trim input of the design point). The gains come from
+    :func:`stratotrack.lqr_design`; the defaults (all zero) are the passive airship."""
+
+    kind: ClassVar[str] = "lqr"
+    estimates_theta: ClassVar[bool] = False
+
+    k: Tuple[Tuple[float, ...], ...] = ((0.0,) * 12,) * 6
+    k_i: Tuple[Tuple[float, ...], ...] = ((0.0,) * 6,) * 6
+    u_ff: Tuple[float, ...] = (0.0,) * 6
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "k", _matrix("controller.k", self.k, 6, 12))
+        object.__setattr__(self, "k_i", _matrix("controller.k_i", self.k_i, 6, 6))
+        coerce_fields(self, "controller", (), (("u_ff", 6),))
+
+    def to_config(self) -> Dict[str, Any]:
+        return {"kind": self.kind, "k": self.k, "k_i": self.k_i, "u_ff": self.u_ff}
+
+    def describe(self) -> Dict[str, Any]:
+        return {"kind": self.kind, "adaptive": self.estimates_theta, "label": self.label(),
+                "K": [list(r) for r in self.k], "K_i": [list(r) for r in self.k_i], "u_ff": list(self.u_ff)}
+
+    def label(self, math: bool = False) -> str:
+        integral = any(v != 0.0 for r in self.k_i for v in r)
+        return "LQR" + (" with integral action" if integral else "")
+
+
 #: The registry: every controller kind a Scenario accepts.
-CONTROLLER_TYPES: Tuple[Type[ControllerGains], ...] = (AdaptiveGains, PidGains, CEGains, OpenLoop)
+CONTROLLER_TYPES: Tuple[Type[ControllerGains], ...] = (AdaptiveGains, PidGains, CEGains, OpenLoop, LQR)
 #: Controller class by its ``kind`` key.
 CONTROLLERS: Dict[str, Type[ControllerGains]] = {c.kind: c for c in CONTROLLER_TYPES}
 

@@ -282,7 +282,7 @@ class Scenario:
 
 
 #: The core's names of a part (its Rust type) -> the part's field in a Scenario.
-_CORE_PREFIXES = {"gains": "controller", "pid": "controller", "open_loop": "controller", "helix": "trajectory",
+_CORE_PREFIXES = {"gains": "controller", "pid": "controller", "open_loop": "controller", "lqr": "controller", "helix": "trajectory",
                   "line": "trajectory", "fourier": "trajectory"}
 
 
