@@ -22,7 +22,7 @@ pub enum ControllerConfig {
     },
     /// Certainty-equivalence (Slotine-Li) adaptive baseline, `docs/model.md` section 13.
     Ce(CeGains),
-    /// LQR baseline `u = u_ff - K e - K_i int e_x dt`, `docs/model.md` section 14.
+    /// LQR baseline `u = u_ff - K e - K_i int e_x dt`, `docs/model.md` section 15.
     Lqr(LqrGains),
 }
 

@@ -19,7 +19,7 @@ figure) > :mod:`~stratotrack.model` (the airship model's pieces as functions) > 
 name is importable from ``stratotrack`` itself.
 """
 
-from . import controllers, errors, model
+from . import controllers, design, errors, model
 from ._core import __version__, cancel_runs
 from .errors import (
     ConfigurationError,
@@ -42,6 +42,7 @@ from .run.batch import DEFAULT_SPREAD, monte_carlo, run_batch
 from .run.integrators import RK4, Adaptive
 from .run.simulator import DEFAULT_DT_S, Simulator
 from .study import StudyPlan, load_scenario, run_study, sweep
+from .design import lqr_design, lqr_synthesis
 from .study.spec import Study, load_study
 
 #: The module paths of the flat layout, importable for one more release (each warns).
@@ -69,6 +70,8 @@ __all__ = [
     "RK4",
     "Adaptive",
     "run_batch",
+    "lqr_design",
+    "lqr_synthesis",
     "monte_carlo",
     "DEFAULT_SPREAD",
     "sweep",

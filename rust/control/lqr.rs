@@ -1,17 +1,18 @@
-//! The LQR baseline, docs/model.md section 14: a linear state-feedback tracking law
+//! The LQR baseline, docs/model.md section 15: a linear state-feedback tracking law
 //! `u = u_ff - K e - K_i s`, `ds/dt = e_x`, designed on the plant linearised at a trim
 //! (`stratotrack.lqr_design`).
 //!
 //! The error `e` (12) is taken in the frame in which the linear design holds, the reference's
 //! heading frame (the plant is invariant under a rotation about the vertical and a horizontal
-//! translation, docs/model.md section 14.1):
+//! translation, docs/model.md section 15.1):
 //!
-//! * `e_gamma = gamma - gamma_c` (rad; `z1`'s attitude rows, the heading error on the branch
-//!   of the reference nearest the airship's heading);
+//! * `e_gamma = gamma - gamma_c - gamma_0` (rad; `z1`'s attitude rows, the heading error on
+//!   the branch of the reference nearest the airship's heading, less the trim attitude
+//!   `gamma_0` of the design point: an airship flies level at its trim pitch);
 //! * `e_zeta = R_z(psi_c)^T (zeta - zeta_c)` (m; the position error in the reference's
 //!   heading frame: along track, cross track, down);
-//! * `e_y = y - y_c` (rad/s, m/s; body rates and body velocity minus the reference's,
-//!   `y_c = R(gamma_c)^-1 xdot_c`).
+//! * `e_y = y - y_c` (rad/s, m/s; body rates and body velocity minus the reference's in the
+//!   trimmed attitude, `y_c = R(gamma_c + gamma_0)^-1 xdot_c`).
 //!
 //! `e_x = [e_gamma; e_zeta]` (6) is integrated (the controller's states `s`, rad s and m s).
 //! The command is the input vector itself (`Command::Actuator`, docs/model.md section 3.6:
@@ -30,7 +31,7 @@ pub type Mat6x12 = nalgebra::SMatrix<f64, 6, 12>;
 /// The tracking error `e = [e_gamma; e_zeta; e_y]`.
 pub type Vec12 = nalgebra::SVector<f64, 12>;
 
-/// The law's constants (docs/model.md section 14.2).
+/// The law's constants (docs/model.md section 15.2).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LqrGains {
     /// `K` (6 x 12) on `e = [e_gamma; e_zeta; e_y]` (N and rad per rad, m, rad/s, m/s).
@@ -39,6 +40,9 @@ pub struct LqrGains {
     pub k_i: Mat6,
     /// The feed-forward input `u_ff` (the trim input of the design point).
     pub u_ff: Vec6,
+    /// The trim attitude `gamma_0 = [phi_0, theta_0, psi_0]` of the design point relative to
+    /// the reference's attitude (rad).
+    pub gamma_0: Vec3,
 }
 
 impl LqrGains {
@@ -48,6 +52,7 @@ impl LqrGains {
             k: Mat6x12::zeros(),
             k_i: Mat6::zeros(),
             u_ff: Vec6::zeros(),
+            gamma_0: Vec3::zeros(),
         }
     }
 
@@ -61,6 +66,16 @@ impl LqrGains {
                 check_finite(&format!("lqr.k_i[{i}][{j}]"), self.k_i[(i, j)])?;
             }
             check_finite(&format!("lqr.u_ff[{i}]"), self.u_ff[i])?;
+        }
+        for i in 0..3 {
+            check_finite(&format!("lqr.gamma_0[{i}]"), self.gamma_0[i])?;
+        }
+        if self.gamma_0[1].abs() >= std::f64::consts::FRAC_PI_2 {
+            return Err(SimError::config(
+                "lqr.gamma_0[1]",
+                self.gamma_0[1],
+                "the trim pitch must be within (-pi/2, pi/2)",
+            ));
         }
         Ok(())
     }
@@ -90,11 +105,17 @@ fn trig_sub(a: &Trig, b: &Trig) -> Trig {
 }
 
 /// The tracking error `e` of the module documentation at the context `ctx`
-/// (`gamma_c = gamma - z1[0..3]`, `zeta_c = zeta - z1[3..6]`, `xdot_c = xdot - z2`).
+/// (`gamma_c = gamma - z1[0..3]`, `zeta_c = zeta - z1[3..6]`, `xdot_c = xdot - z2`) for the
+/// trim attitude `gamma_0` (`sc_psi0 = (sin, cos)(gamma_0[2])`).
 #[inline(always)]
-pub fn tracking_error<V: Lane4>(ctx: &TrackingContext<V>) -> Vec12 {
+pub fn tracking_error<V: Lane4>(
+    ctx: &TrackingContext<V>,
+    gamma_0: &Vec3,
+    sc_psi0: (f64, f64),
+) -> Vec12 {
     let z1 = &ctx.z1;
-    let [(s0, c0), (s1, c1), (s2, c2)] = crate::fastmath::sin_cos3_on::<V>([z1[0], z1[1], z1[2]]);
+    let eg = Vec3::new(z1[0] - gamma_0[0], z1[1] - gamma_0[1], z1[2] - gamma_0[2]);
+    let [(s0, c0), (s1, c1), (s2, c2)] = crate::fastmath::sin_cos3_on::<V>([eg.x, eg.y, eg.z]);
     let dz = Trig {
         sphi: s0,
         cphi: c0,
@@ -103,17 +124,21 @@ pub fn tracking_error<V: Lane4>(ctx: &TrackingContext<V>) -> Vec12 {
         spsi: s2,
         cpsi: c2,
     };
+    // The trigonometry of gamma_c + gamma_0 = gamma - e_gamma.
     let tc = trig_sub(&ctx.kin.trig, &dz);
+    // psi_c = (psi_c + psi_0) - psi_0.
+    let (sp0, cp0) = sc_psi0;
+    let (spc, cpc) = (tc.spsi * cp0 - tc.cpsi * sp0, tc.cpsi * cp0 + tc.spsi * sp0);
     let xdot_c = ctx.xdot - ctx.z2;
     let omega_c = tc.r_gamma_inv() * Vec3::new(xdot_c[0], xdot_c[1], xdot_c[2]);
     let v_c = tc.r_g().tr_mul(&Vec3::new(xdot_c[3], xdot_c[4], xdot_c[5]));
     let (dn, de) = (z1[3], z1[4]);
     let mut e = Vec12::zeros();
-    e[0] = z1[0];
-    e[1] = z1[1];
-    e[2] = z1[2];
-    e[3] = tc.cpsi * dn + tc.spsi * de;
-    e[4] = -tc.spsi * dn + tc.cpsi * de;
+    e[0] = eg.x;
+    e[1] = eg.y;
+    e[2] = eg.z;
+    e[3] = cpc * dn + spc * de;
+    e[4] = -spc * dn + cpc * de;
     e[5] = z1[5];
     for i in 0..3 {
         e[6 + i] = ctx.y[i] - omega_c[i];
@@ -128,12 +153,28 @@ pub struct LqrController {
     pub gains: LqrGains,
     /// Reported as the estimate (there is none): the scenario's `thetahat(0)`.
     pub theta_nom: Vec8,
+    /// `(sin, cos)` of the trim heading `gamma_0[2]`.
+    sc_psi0: (f64, f64),
 }
 
 impl LqrController {
+    pub fn new(gains: LqrGains, theta_nom: Vec8) -> Self {
+        LqrController {
+            gains,
+            theta_nom,
+            sc_psi0: gains.gamma_0[2].sin_cos(),
+        }
+    }
+
+    /// The tracking error `e` at `ctx` (module documentation).
+    #[inline(always)]
+    pub fn error<V: Lane4>(&self, ctx: &TrackingContext<V>) -> Vec12 {
+        tracking_error(ctx, &self.gains.gamma_0, self.sc_psi0)
+    }
+
     #[inline(always)]
     fn command<V: Lane4>(&self, ctx: &TrackingContext<V>, s: &[f64]) -> (Vec12, Vec6) {
-        let e = tracking_error(ctx);
+        let e = self.error(ctx);
         let u = self.gains.law(&e, &Vec6::from_column_slice(&s[..6]));
         (e, u)
     }
@@ -180,7 +221,11 @@ mod tests {
 
     /// A direct evaluation of the law (libm trigonometry, dense rotation matrices).
     fn dense_u(g: &LqrGains, x: &Vec6, y: &Vec6, r: &XRef, s: &Vec6) -> Vec6 {
-        let gc = [r.x_c[0], r.x_c[1], r.x_c[2]];
+        let gc = [
+            r.x_c[0] + g.gamma_0[0],
+            r.x_c[1] + g.gamma_0[1],
+            r.x_c[2] + g.gamma_0[2],
+        ];
         let (sf, cf, st, ct) = (gc[0].sin(), gc[0].cos(), gc[1].sin(), gc[1].cos());
         let rz = |a: f64| nalgebra::Rotation3::from_axis_angle(&Vec3::z_axis(), a);
         let ry = |a: f64| nalgebra::Rotation3::from_axis_angle(&Vec3::y_axis(), a);
@@ -190,10 +235,11 @@ mod tests {
         let xd = r.xdot_c;
         let omega_c = w * Vec3::new(xd[0], xd[1], xd[2]);
         let v_c = r_g.transpose() * Vec3::new(xd[3], xd[4], xd[5]);
-        let dp = rz(gc[2]).inverse() * Vec3::new(x[3] - r.x_c[3], x[4] - r.x_c[4], x[5] - r.x_c[5]);
+        let dp =
+            rz(r.x_c[2]).inverse() * Vec3::new(x[3] - r.x_c[3], x[4] - r.x_c[4], x[5] - r.x_c[5]);
         let mut e = Vec12::zeros();
         for i in 0..3 {
-            e[i] = x[i] - r.x_c[i];
+            e[i] = x[i] - gc[i];
             e[3 + i] = dp[i];
             e[6 + i] = y[i] - omega_c[i];
             e[9 + i] = y[3 + i] - v_c[i];
@@ -218,6 +264,7 @@ mod tests {
             g.k = Mat6x12::from_fn(|_, _| 1e3 * r());
             g.k_i = Mat6::from_fn(|_, _| 1e2 * r());
             g.u_ff = Vec6::from_fn(|_, _| 1e4 * r());
+            g.gamma_0 = Vec3::new(0.1 * r(), 0.3 * r(), 0.2 * r());
             let x = Vec6::new(
                 0.3 * r(),
                 0.3 * r(),
@@ -249,10 +296,7 @@ mod tests {
             let s = Vec6::from_fn(|_, _| 10.0 * r());
             let ctx = TrackingContext::new(&x, &y, &xref, 9.81, false);
             let mut ds = [0.0; 6];
-            let c = LqrController {
-                gains: g,
-                theta_nom: Vec8::zeros(),
-            };
+            let c = LqrController::new(g, Vec8::zeros());
             let got = match c.evaluate(&ctx, s.as_slice(), &mut ds) {
                 Command::Actuator(u) => u,
                 other => panic!("{other:?}"),
@@ -262,7 +306,6 @@ mod tests {
                 + (g.k.abs() * tracking_error(&ctx).abs()).norm()
                 + (g.k_i.abs() * s.abs()).norm();
             assert!((got - want).norm() <= 1e-13 * scale, "{got} vs {want}");
-            let e = tracking_error(&ctx);
             assert_eq!(&ds[..], &e.as_slice()[..6]);
         }
     }
@@ -280,7 +323,8 @@ mod tests {
             xdot_c: kin.r.mul_vec(&y),
             xddot_c: Vec6::zeros(),
         };
-        let e = tracking_error(&TrackingContext::new(&x, &y, &xref, 9.81, false));
+        let ctx = TrackingContext::new(&x, &y, &xref, 9.81, false);
+        let e = tracking_error(&ctx, &Vec3::zeros(), (0.0, 1.0));
         assert!(e.norm() <= 1e-14 * 12.0, "{e}");
     }
 

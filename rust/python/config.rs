@@ -107,7 +107,9 @@ mirror! { PidCfg => PidGains { k_p: [Real; 6], k_i: [Real; 6], k_d: [Real; 6], m
 mirror! {
     CeCfg => CeGains { lambda_per_s: Real, k_s_per_s: Real, gamma_per_j: Real, damping: Word<CeDamping> }
 }
-mirror! { LqrCfg => LqrGains { k: [[Real; 12]; 6], k_i: [[Real; 6]; 6], u_ff: [Real; 6] } }
+mirror! {
+    LqrCfg => LqrGains { k: [[Real; 12]; 6], k_i: [[Real; 6]; 6], u_ff: [Real; 6], gamma_0: [Real; 3] }
+}
 mirror! {
     InitialCfg => InitialState {
         gamma_rad: [Real; 3], zeta_m: [Real; 3], omega_rad_s: [Real; 3], upsilon_m_s: [Real; 3],

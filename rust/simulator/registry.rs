@@ -246,10 +246,8 @@ registry! {
             u_trim: *u_trim,
             theta_nom: scn.theta_hat0,
         }; example: ControllerConfig::OpenLoop { u_trim: crate::Vec6::zeros() },
-        LqrController: ControllerConfig::Lqr(gains) => LqrController {
-            gains: *gains,
-            theta_nom: scn.theta_hat0,
-        }; example: ControllerConfig::Lqr(crate::control::LqrGains::zero()),
+        LqrController: ControllerConfig::Lqr(gains) => LqrController::new(*gains, scn.theta_hat0);
+            example: ControllerConfig::Lqr(crate::control::LqrGains::zero()),
     }
     actuations {
         Ideal: None => Ideal; example: None,

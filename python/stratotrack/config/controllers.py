@@ -22,6 +22,7 @@ The kinds: ``"ii"`` (immersion and invariance, the paper's adaptive controller),
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Any, ClassVar, Dict, Tuple, Type
 
@@ -231,15 +232,18 @@ def _matrix(param: str, v: Any, rows: int, cols: int) -> Tuple[Tuple[float, ...]
 
 @dataclass(frozen=True)
 class LQR(ControllerGains):
-    """The LQR baseline (docs/model.md section 14): the linear state-feedback tracking law
+    """The LQR baseline (docs/model.md section 15): the linear state-feedback tracking law
     ``u = u_ff - K e - K_i int e_x dt`` on the input vector ``u`` (docs/model.md section 3.6:
     ``[F_1 cos mu_1, F_2 cos mu_2, F_1 sin mu_1, F_2 sin mu_2, delta_R, delta_E]``, N and rad).
 
-    ``e = [e_gamma; e_zeta; e_y]`` (12): the attitude error (rad), the position error in the
-    reference's heading frame (along track, cross track, down; m) and the body-rate and
-    body-velocity error ``y - y_c`` (rad/s, m/s); ``e_x = [e_gamma; e_zeta]`` is integrated.
-    ``k`` is ``K`` (6 x 12), ``k_i`` is ``K_i`` (6 x 6, zero: no integral action), ``u_ff`` the
-    feed-forward input (the trim input of the design point). The gains come from
+    ``e = [e_gamma; e_zeta; e_y]`` (12): the attitude error ``gamma - gamma_c - gamma_0``
+    (rad), the position error in the reference's heading frame (along track, cross track,
+    down; m) and the body-rate and body-velocity error ``y - y_c`` (rad/s, m/s, ``y_c`` the
+    reference's velocity in the attitude ``gamma_c + gamma_0``); ``e_x = [e_gamma; e_zeta]`` is
+    integrated. ``k`` is ``K`` (6 x 12), ``k_i`` is ``K_i`` (6 x 6, zero: no integral action),
+    ``u_ff`` the feed-forward input (the trim input of the design point) and ``gamma_0`` the
+    trim attitude ``[phi_0, theta_0, psi_0]`` relative to the reference's (rad, ``|theta_0| <
+    pi/2``). The gains come from
     :func:`stratotrack.lqr_design`; the defaults (all zero) are the passive airship."""
 
     kind: ClassVar[str] = "lqr"
@@ -248,18 +252,22 @@ class LQR(ControllerGains):
     k: Tuple[Tuple[float, ...], ...] = ((0.0,) * 12,) * 6
     k_i: Tuple[Tuple[float, ...], ...] = ((0.0,) * 6,) * 6
     u_ff: Tuple[float, ...] = (0.0,) * 6
+    gamma_0: Tuple[float, ...] = (0.0, 0.0, 0.0)
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "k", _matrix("controller.k", self.k, 6, 12))
         object.__setattr__(self, "k_i", _matrix("controller.k_i", self.k_i, 6, 6))
-        coerce_fields(self, "controller", (), (("u_ff", 6),))
+        coerce_fields(self, "controller", (), (("u_ff", 6), ("gamma_0", 3)))
+        if not abs(self.gamma_0[1]) < math.pi / 2:
+            raise invalid("controller.gamma_0[1]", self.gamma_0[1], "the trim pitch must be within (-pi/2, pi/2)")
 
     def to_config(self) -> Dict[str, Any]:
-        return {"kind": self.kind, "k": self.k, "k_i": self.k_i, "u_ff": self.u_ff}
+        return {"kind": self.kind, "k": self.k, "k_i": self.k_i, "u_ff": self.u_ff, "gamma_0": self.gamma_0}
 
     def describe(self) -> Dict[str, Any]:
         return {"kind": self.kind, "adaptive": self.estimates_theta, "label": self.label(),
-                "K": [list(r) for r in self.k], "K_i": [list(r) for r in self.k_i], "u_ff": list(self.u_ff)}
+                "K": [list(r) for r in self.k], "K_i": [list(r) for r in self.k_i], "u_ff": list(self.u_ff),
+                "gamma_0": list(self.gamma_0)}
 
     def label(self, math: bool = False) -> str:
         integral = any(v != 0.0 for r in self.k_i for v in r)

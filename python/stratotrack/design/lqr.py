@@ -1,0 +1,167 @@
+"""LQR design on the linearised plant (docs/model.md section 15): trim, linearise, solve the
+continuous algebraic Riccati equation, return the :class:`~stratotrack.LQR` configuration.
+
+The design's state is the controller's tracking error ``e = [e_gamma; e_zeta; e_y]`` (12; rad,
+m in the reference's heading frame, rad/s, m/s), which at a trim flying north (``psi = 0``,
+position 0) is the deviation of the plant state ``[x; y]`` itself, so the plant's Jacobians
+``A = df/d[x; y]``, ``B = df/du`` are the design model. With integral action the state is
+augmented with ``s = int e_x dt`` (``e_x = e[0:6]``): ``A_aug = [[A, 0], [C, 0]]``,
+``B_aug = [B; 0]``, ``C = [I_6, 0]``. The law is ``u = u_ff - K e - K_i s`` with
+``[K, K_i] = R^-1 B_aug^T P`` (``P`` the stabilising solution of the Riccati equation) and
+``u_ff`` the trim input, ``gamma_0`` the trim attitude (the reference's attitude is level).
+
+Default weights (Bryson's rule, ``Q = diag(1 / e_max^2)``, ``R = diag(1 / u_max^2)``):
+``e_max`` = 0.1 rad (attitude), 20 m (position), 0.02 rad/s (rates), 1 m/s (velocity),
+1 rad s and 200 m s (integrals); ``u_max`` from the scenario's actuator limits (thrust per
+propeller, rudder and elevator deflection), else 10 kN and 20 degrees.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any, NamedTuple, Optional, Union
+
+import numpy as np
+
+from .._optional import require
+from ..config.checks import invalid
+from ..config.controllers import LQR
+from ..config.scenario import AirshipParams, Scenario
+from ..run.simulator import Simulator
+from ._private_linear import Trim, level_trim, linearize
+
+__all__ = ["lqr_design", "lqr_synthesis", "LqrDesign", "E_MAX", "S_MAX"]
+
+Array = np.ndarray
+
+#: Bryson's maximum errors of ``e`` (rad, m, rad/s, m/s), the default ``q = 1 / E_MAX^2``.
+E_MAX = np.array([0.1] * 3 + [20.0] * 3 + [0.02] * 3 + [1.0] * 3)
+#: Bryson's maximum integrals of ``e_x`` (rad s, m s), the default ``q_i = 1 / S_MAX^2``.
+S_MAX = np.array([1.0] * 3 + [200.0] * 3)
+
+
+class LqrDesign(NamedTuple):
+    """What :func:`lqr_synthesis` computed: the controller and its design model."""
+
+    #: The configuration to put in ``Scenario.controller``.
+    controller: LQR
+    #: The trim (design point): ``x``, ``y``, ``u`` and its residual.
+    trim: Trim
+    #: Plant Jacobians at the trim, ``A`` (12 x 12) and ``B`` (12 x 6).
+    a: Array
+    b: Array
+    #: The design model: augmented with the integrals when ``integral`` (18 states), else A, B.
+    a_design: Array
+    b_design: Array
+    #: The weights used (square matrices of the design model's size and 6 x 6).
+    q: Array
+    r: Array
+    #: The gain ``[K, K_i]`` (6 x 18) or ``K`` (6 x 12).
+    gain: Array
+    #: Eigenvalues of ``a_design - b_design @ gain`` (1/s).
+    eigenvalues: Array
+
+
+def _weights(w: Any, n: int, default: Array, name: str) -> Array:
+    if w is None:
+        return np.diag(default)
+    m = np.asarray(w, dtype=float)
+    if m.shape == (n,):
+        m = np.diag(m)
+    if m.shape != (n, n) or not np.all(np.isfinite(m)):
+        raise invalid(name, w, f"must be {n} finite numbers (a diagonal) or an {n} x {n} matrix")
+    if not np.allclose(m, m.T, rtol=0.0, atol=1e-12 * max(1.0, float(np.abs(m).max()))):
+        raise invalid(name, w, "must be symmetric")
+    return m
+
+
+def _u_max(scn: Optional[Scenario]) -> Array:
+    act = scn.actuators if scn is not None else None
+    f = act.thrust_max_n if act is not None and act.thrust_max_n is not None else 1.0e4
+    dr = act.rudder_max_rad if act is not None and act.rudder_max_rad is not None else math.radians(20.0)
+    de = act.elevator_max_rad if act is not None and act.elevator_max_rad is not None else math.radians(20.0)
+    return np.array([f, f, f, f, dr, de])
+
+
+def _reference_speed(scn: Scenario) -> float:
+    """The reference's speed at t = 0 (m/s): the body velocity ``y_c`` of a one-step run."""
+    res = Simulator(scn).run(t_final_s=1e-3, dt_s=1e-3, record_every=1)
+    return float(np.linalg.norm(res.y_ref[0, 3:6]))
+
+
+def lqr_synthesis(scenario_or_params: Union[Scenario, AirshipParams], q: Any = None, r: Any = None, *,
+                  at: Optional[float] = None, integral: bool = True, q_i: Any = None) -> LqrDesign:
+    """The LQR design with its model (see :func:`lqr_design` for the arguments)."""
+    scn = scenario_or_params if isinstance(scenario_or_params, Scenario) else None
+    if scn is not None:
+        p = scn.model if scn.model is not None else scn.plant
+    elif isinstance(scenario_or_params, AirshipParams):
+        p = scenario_or_params
+    else:
+        raise invalid("scenario_or_params", scenario_or_params, "must be a stratotrack.Scenario or AirshipParams")
+    if at is None:
+        if scn is None:
+            raise invalid("at", at, "the airspeed (m/s) is needed when designing for AirshipParams")
+        speed = _reference_speed(scn)
+    else:
+        speed = float(at)
+    trim = level_trim(p, speed)
+    a, b = linearize(p, trim)
+    qx = _weights(q, 12, 1.0 / E_MAX**2, "q")
+    rr = _weights(r, 6, 1.0 / _u_max(scn) ** 2, "r")
+    linalg = require("scipy.linalg", extra="design", feature="st.lqr_design")
+    if integral:
+        qs = _weights(q_i, 6, 1.0 / S_MAX**2, "q_i")
+        ad = np.zeros((18, 18))
+        ad[:12, :12] = a
+        ad[12:, :6] = np.eye(6)
+        bd = np.vstack([b, np.zeros((6, 6))])
+        qd = linalg.block_diag(qx, qs)
+    else:
+        ad, bd, qd = a, b, qx
+    try:
+        pr = linalg.solve_continuous_are(ad, bd, qd, rr)
+    except (np.linalg.LinAlgError, ValueError) as e:
+        raise invalid("q", q, f"the Riccati equation has no stabilising solution at {speed:g} m/s ({e})") from None
+    gain = np.linalg.solve(rr, bd.T @ pr)
+    eig = np.linalg.eigvals(ad - bd @ gain)
+    if not np.all(eig.real < 0.0):
+        raise invalid("q", q, f"the design is not stable at {speed:g} m/s (max Re = {eig.real.max():.3e})")
+    k = gain[:, :12]
+    k_i = gain[:, 12:] if integral else np.zeros((6, 6))
+    ctrl = LQR(k=k.tolist(), k_i=k_i.tolist(), u_ff=trim.u.tolist(), gamma_0=trim.x[:3].tolist())
+    return LqrDesign(ctrl, trim, a, b, ad, bd, qd, rr, gain, eig)
+
+
+def lqr_design(scenario_or_params: Union[Scenario, AirshipParams], q: Any = None, r: Any = None, *,
+               at: Optional[float] = None, integral: bool = True, q_i: Any = None) -> LQR:
+    """An LQR tracking controller designed on the plant linearised at a level straight trim.
+
+    Parameters
+    ----------
+    scenario_or_params : Scenario or AirshipParams
+        The design model: a scenario's ``model`` (its ``plant`` when ``model`` is None), or
+        the parameters themselves. Its actuator limits set the default ``r``.
+    q : array_like, optional
+        State weight on ``e`` (12 numbers, a diagonal, or 12 x 12). Default: Bryson's rule
+        with :data:`E_MAX`.
+    r : array_like, optional
+        Input weight (6 or 6 x 6). Default: ``1 / u_max^2``.
+    at : float, optional
+        The trim airspeed (m/s). Default: the reference's speed at t = 0 (a scenario).
+    integral : bool
+        Integral action on ``e_x`` (attitude and position errors).
+    q_i : array_like, optional
+        Weight on the integrals (6 or 6 x 6); default Bryson's rule with :data:`S_MAX`.
+
+    Returns
+    -------
+    LQR
+        ``k``, ``k_i``, ``u_ff`` (the trim input) and ``gamma_0`` (the trim attitude).
+
+    Raises
+    ------
+    ConfigurationError
+        A weight of the wrong shape, no trim, or no stabilising solution.
+    """
+    return lqr_synthesis(scenario_or_params, q, r, at=at, integral=integral, q_i=q_i).controller
