@@ -87,6 +87,7 @@ nav:
       - "Realism: actuators and wind": realism.md
       - "Studies and scale: Monte-Carlo, sweeps, Dask, TOML": scaling.md
       - Integrators and step size: step-size.md
+      - Design your own controller: design-your-own-controller.md
       - Errors: errors.md
       - Examples: examples.md
   - Results:

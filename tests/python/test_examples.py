@@ -105,3 +105,14 @@ def test_toml_study(tmp_path):
     shipped = st.load_study(EXAMPLES / "study.toml")
     assert ran.run.t_final_s == T_FINAL_S and ran.monte_carlo == shipped.monte_carlo
     assert len(_rows(tmp_path / "study.csv")) == 16
+
+
+def test_design_lqr(tmp_path):
+    pytest.importorskip("scipy")
+    out = _run("design_lqr.py", tmp_path)
+    assert "slowest closed-loop eigenvalues" in out
+    rows = {r["quantity"]: r["value"] for r in _rows(tmp_path / "design_lqr.csv")}
+    assert rows["status"] == "ok" and float(rows["t_end_s"]) == T_FINAL_S
+    assert all(float(rows[f"eigenvalue_{i}_real_per_s"]) < 0.0 for i in range(4))
+    assert 25.0 < float(rows["initial_position_error_m"]) < 40.0
+    _image(tmp_path / "design_lqr.png")

@@ -106,9 +106,10 @@ def _numpy_error(c: st.LQR, x, y, x_c, xdot_c):
 def test_rust_law_equals_numpy_at_random_states():
     rng = np.random.default_rng(3)
     base = st.paper_scenario("ii")  # a helix with a Frenet attitude: gamma_c and omega_c non-zero
+    rows = np.array([1.0] * 4 + [1e-5] * 2)[:, None]  # N, and rad for the surfaces
     for _ in range(20):
-        c = st.LQR(k=1e3 * rng.standard_normal((6, 12)), k_i=1e2 * rng.standard_normal((6, 6)),
-                   u_ff=1e4 * rng.standard_normal(6), gamma_0=(0.1 * rng.standard_normal(), 0.2 * rng.standard_normal(),
+        c = st.LQR(k=1e2 * rows * rng.standard_normal((6, 12)), k_i=1e1 * rows * rng.standard_normal((6, 6)),
+                   u_ff=1e3 * rows[:, 0] * rng.standard_normal(6), gamma_0=(0.1 * rng.standard_normal(), 0.2 * rng.standard_normal(),
                                                                0.1 * rng.standard_normal()))
         init = st.InitialState(gamma_rad=tuple(0.3 * rng.standard_normal(3)),
                                zeta_m=tuple(np.array([-300.0, 0.0, -19800.0]) + 50 * rng.standard_normal(3)),
