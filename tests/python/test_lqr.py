@@ -161,21 +161,26 @@ def test_closed_loop_eigenvalues_match_the_design(design, heading_rad, t_s):
     want = design.eigenvalues
     scale = np.abs(want).max()
     for lam in want:
-        assert np.abs(got - lam).min() <= 1e-6 * scale, (lam, got)
+        assert np.abs(got - lam).min() <= 1e-7 * scale, (lam, got)
     for lam in got:
-        assert np.abs(want - lam).min() <= 1e-6 * scale, (lam, want)
+        assert np.abs(want - lam).min() <= 1e-7 * scale, (lam, want)
 
 
 def test_design_is_the_riccati_solution(design):
-    from scipy.linalg import solve_continuous_are
+    """K = R^-1 B^T P with P the cost of the closed loop (A - B K)^T P + P (A - B K) = -(Q + K^T R K):
+    the optimality condition of the LQR, checked independently of the Riccati solver."""
+    from scipy.linalg import solve_continuous_are, solve_continuous_lyapunov
 
-    a, b, q, r = design.a_design, design.b_design, design.q, design.r
-    p = solve_continuous_are(a, b, q, r)
-    assert np.allclose(design.gain, np.linalg.solve(r, b.T @ p), rtol=1e-12, atol=0)
+    a, b, q, r, k = design.a_design, design.b_design, design.q, design.r, design.gain
+    p = solve_continuous_lyapunov((a - b @ k).T, -(q + k.T @ r @ k))
+    assert np.abs(k - np.linalg.solve(r, b.T @ p)).max() <= 1e-9 * np.abs(k).max()
+    p_are = solve_continuous_are(a, b, q, r)  # the unscaled solve: the same gain
+    assert np.abs(k - np.linalg.solve(r, b.T @ p_are)).max() <= 1e-9 * np.abs(k).max()
     assert np.all(design.eigenvalues.real < 0)
     # the controller carries [K, K_i] and the trim
-    assert np.array_equal(np.hstack([design.controller.k, design.controller.k_i]), design.gain)
+    assert np.array_equal(np.hstack([design.controller.k, design.controller.k_i]), k)
     assert design.controller.u_ff == tuple(design.trim.u)
+    assert design.controller.gamma_0 == tuple(design.trim.x[:3])
 
 
 def test_design_refuses_bad_weights():
@@ -197,11 +202,12 @@ def _final_errors(res: st.SimulationResult, t_from_s: float):
 
 def test_converges_from_small_errors(design):
     scn = _at_trim(_scenario(0.7), design, 0.7, gamma=(0.02, 0.03, math.radians(5.0)), zeta=(15.0, -10.0, 5.0))
-    res = st.Simulator(scn).run(t_final_s=1500.0, dt_s=0.05, record_every=20)
+    res = st.Simulator(scn).run(t_final_s=3000.0, dt_s=0.05, record_every=20)
     assert res.status == "ok"
     e0 = np.linalg.norm(res.z1[0, 3:])
-    pos, psi = _final_errors(res, 1200.0)
-    assert e0 > 15.0 and pos < 0.05 and psi < 1e-3, (e0, pos, psi)
+    # the slowest design mode (Re about -1.7e-3 /s) sets the tail
+    pos, psi = _final_errors(res, 2500.0)
+    assert e0 > 15.0 and pos < 1e-5 and psi < 1e-7, (e0, pos, psi)
 
 
 def test_runs_with_every_integrator_actuation_and_wind(design):

@@ -12,7 +12,8 @@ augmented with ``s = int e_x dt`` (``e_x = e[0:6]``): ``A_aug = [[A, 0], [C, 0]]
 
 Default weights (Bryson's rule, ``Q = diag(1 / e_max^2)``, ``R = diag(1 / u_max^2)``):
 ``e_max`` = 0.1 rad (attitude), 20 m (position), 0.02 rad/s (rates), 1 m/s (velocity),
-1 rad s and 200 m s (integrals); ``u_max`` from the scenario's actuator limits (thrust per
+10 rad s and 2000 m s (integrals: a heavier weight winds the
+integrals up at the actuator limits, docs/comparison.md); ``u_max`` from the scenario's actuator limits (thrust per
 propeller, rudder and elevator deflection), else 10 kN and 20 degrees.
 """
 
@@ -37,7 +38,7 @@ Array = np.ndarray
 #: Bryson's maximum errors of ``e`` (rad, m, rad/s, m/s), the default ``q = 1 / E_MAX^2``.
 E_MAX = np.array([0.1] * 3 + [20.0] * 3 + [0.02] * 3 + [1.0] * 3)
 #: Bryson's maximum integrals of ``e_x`` (rad s, m s), the default ``q_i = 1 / S_MAX^2``.
-S_MAX = np.array([1.0] * 3 + [200.0] * 3)
+S_MAX = np.array([10.0] * 3 + [2000.0] * 3)
 
 
 class LqrDesign(NamedTuple):
@@ -119,11 +120,16 @@ def lqr_synthesis(scenario_or_params: Union[Scenario, AirshipParams], q: Any = N
         qd = linalg.block_diag(qx, qs)
     else:
         ad, bd, qd = a, b, qx
+    # inputs scaled to unit weight (u = D u_s, D = diag(R)^-1/2): N and rad weights differ by 1e10
+    dsc = np.diag(1.0 / np.sqrt(np.diag(rr)))
+    if not np.all(np.isfinite(dsc)) or not np.all(np.diag(rr) > 0.0):
+        raise invalid("r", r, "must be positive definite")
+    rs, bs = dsc @ rr @ dsc, bd @ dsc
     try:
-        pr = linalg.solve_continuous_are(ad, bd, qd, rr)
+        pr = linalg.solve_continuous_are(ad, bs, qd, rs)
     except (np.linalg.LinAlgError, ValueError) as e:
         raise invalid("q", q, f"the Riccati equation has no stabilising solution at {speed:g} m/s ({e})") from None
-    gain = np.linalg.solve(rr, bd.T @ pr)
+    gain = dsc @ np.linalg.solve(rs, bs.T @ pr)
     eig = np.linalg.eigvals(ad - bd @ gain)
     if not np.all(eig.real < 0.0):
         raise invalid("q", q, f"the design is not stable at {speed:g} m/s (max Re = {eig.real.max():.3e})")
