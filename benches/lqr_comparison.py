@@ -5,7 +5,9 @@ scenario's nominal airship (trim at the reference's speed, Bryson weights):
 * paper scenario (ideal actuators, 100 s at dt = 1e-3 s): the paper's gain set A, the tuned CE,
   the PID in acceleration mode (the paper's cases of ``stratotrack.experiments.paper``) and the
   LQR with ``u_max`` = 1e6 N per thrust channel (the default 10 kN leaves it 200 m off at
-  100 s; 1e7 N and more saturate nothing but excite the roll until the run stops);
+  100 s; 1e8 N stops the run on the roll-rate limit within 0.01 s) and ten times the default
+  integral weight (``e_max`` 1 rad s, 200 m s: nothing saturates here, and the straight-flight
+  trim misses the helix's feed-forward, which only the integrals remove);
   time inside 1 m and 0.01 rad (the attitude error taken against the trimmed attitude for the
   LQR, which holds its trim pitch ``gamma_0`` by design), final errors, E of u over 0-10 s,
   peak |u|;
@@ -44,7 +46,8 @@ NAMES = {"ii": "I&I", "ce": "CE", "pid": "PID (acceleration)", "lqr": "LQR"}
 def paper_lqr() -> st.Scenario:
     scn = st.paper_scenario("ii")
     r = 1.0 / np.array([PAPER_U_MAX_N] * 4 + [np.radians(20.0)] * 2) ** 2
-    return dataclasses.replace(scn, controller=st.lqr_design(scn, r=r), name="lqr")
+    q_i = 1.0 / np.array([1.0] * 3 + [200.0] * 3) ** 2
+    return dataclasses.replace(scn, controller=st.lqr_design(scn, r=r, q_i=q_i), name="lqr")
 
 
 def paper_table() -> None:

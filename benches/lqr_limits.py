@@ -63,8 +63,8 @@ def row(label: str, r: st.SimulationResult) -> str:
 
 def slowest_eigenvalue(scn: st.Scenario, r: st.SimulationResult) -> float:
     """The slowest eigenvalue's real part (1/s) of the loop linearised at the run's final state
-    (without integral action: of the plant states only, the integrals then being pure
-    integrators that feed nothing back)."""
+    (without integral action: without the controller's integrals, pure integrators that then
+    feed nothing back)."""
     states = st.Simulator(scn).states(T_FINAL_S, DT_S)
     s0, t0 = states[-1], T_FINAL_S
     n = s0.size
@@ -75,7 +75,8 @@ def slowest_eigenvalue(scn: st.Scenario, r: st.SimulationResult) -> float:
         dv[j] = h[j]
         jac[:, j] = (st.model.closed_loop_rhs(scn, t0, s0 + dv) - st.model.closed_loop_rhs(scn, t0, s0 - dv)) / (2 * h[j])
     if not np.any(np.array(scn.controller.k_i)):  # the integrals feed nothing back: leave them out
-        jac = jac[:12, :12]
+        keep = [i for i in range(n) if not 12 <= i < 18]
+        jac = jac[np.ix_(keep, keep)]
     return float(np.linalg.eigvals(jac).real.max())
 
 
