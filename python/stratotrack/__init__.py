@@ -12,10 +12,10 @@ Quick start::
 
 The package is in layers, each importing only those below it (checked by ``lint-imports``,
 ``[tool.importlinter]`` of pyproject.toml): :mod:`stratotrack.cli` > :mod:`~stratotrack.experiments`
-(the paper, its report, the stratosphere study) > :mod:`~stratotrack.study` > :mod:`~stratotrack.run`
-(simulator, batches, integrators) > :mod:`~stratotrack.results` > :mod:`~stratotrack.plot` (every
-figure) > :mod:`~stratotrack.model` (the airship model's pieces as functions) > :mod:`~stratotrack.config`
-(the scenario and its parts, presets, TOML files). Every public
+(the paper, its report, the stratosphere study) > :mod:`~stratotrack.study` > :mod:`~stratotrack.design`
+(controller design on the linearised plant) > :mod:`~stratotrack.run` (simulator, batches, integrators)
+> :mod:`~stratotrack.results` > :mod:`~stratotrack.plot` (every figure) > :mod:`~stratotrack.model` (the airship
+model's pieces as functions) > :mod:`~stratotrack.config` (the scenario and its parts, presets, TOML files). Every public
 name is importable from ``stratotrack`` itself.
 """
 
@@ -63,6 +63,7 @@ __all__ = [
     "errors",
     "controllers",
     "model",
+    "design",
     "cancel_runs",
     "ControllerGains",
     "CONTROLLER_TYPES",

@@ -302,9 +302,9 @@ mod tests {
                 other => panic!("{other:?}"),
             };
             let want = dense_u(&g, &x, &y, &xref, &s);
-            let scale = g.u_ff.norm()
-                + (g.k.abs() * tracking_error(&ctx).abs()).norm()
-                + (g.k_i.abs() * s.abs()).norm();
+            let e = c.error(&ctx);
+            let scale =
+                g.u_ff.norm() + (g.k.abs() * e.abs()).norm() + (g.k_i.abs() * s.abs()).norm();
             assert!((got - want).norm() <= 1e-13 * scale, "{got} vs {want}");
             assert_eq!(&ds[..], &e.as_slice()[..6]);
         }

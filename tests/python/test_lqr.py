@@ -221,3 +221,14 @@ def test_runs_with_every_integrator_actuation_and_wind(design):
         assert np.allclose(fixed.x[-1, 3:], adaptive.x[-1, 3:], rtol=0, atol=1e-2)
     runs = st.run_batch(st.monte_carlo(base, n=4, seed=2), t_final_s=100.0, dt_s=0.05, record_every=200)
     assert all(r.success for r in runs)
+
+
+def test_runs_in_a_study(design):
+    pytest.importorskip("xarray")
+    base = _at_trim(_scenario(), design, zeta=(0.0, 20.0, 0.0))
+    u0 = design.controller.u_ff[0]
+    ds = st.sweep(base, {"plant.mass_kg": [5.4e4, 5.6e4], "controller.u_ff[0]": [u0, 1.1 * u0]}).run(
+        t_final_s=200.0, dt_s=0.05, record_every=100)
+    assert dict(ds.sizes)["plant.mass_kg"] == 2 and dict(ds.sizes)["controller.u_ff[0]"] == 2
+    final = np.asarray(ds["final_position_error_m"]).ravel()
+    assert np.all(final < 20.0), final

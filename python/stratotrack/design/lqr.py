@@ -20,7 +20,7 @@ propeller, rudder and elevator deflection), else 10 kN and 20 degrees.
 from __future__ import annotations
 
 import math
-from typing import Any, NamedTuple, Optional, Union
+from typing import Any, NamedTuple, Optional, Tuple, Union
 
 import numpy as np
 
@@ -74,6 +74,10 @@ def _weights(w: Any, n: int, default: Array, name: str) -> Array:
     if not np.allclose(m, m.T, rtol=0.0, atol=1e-12 * max(1.0, float(np.abs(m).max()))):
         raise invalid(name, w, "must be symmetric")
     return m
+
+
+def _rows(m: Array) -> Tuple[Tuple[float, ...], ...]:
+    return tuple(tuple(float(v) for v in row) for row in m)
 
 
 def _u_max(scn: Optional[Scenario]) -> Array:
@@ -135,7 +139,7 @@ def lqr_synthesis(scenario_or_params: Union[Scenario, AirshipParams], q: Any = N
         raise invalid("q", q, f"the design is not stable at {speed:g} m/s (max Re = {eig.real.max():.3e})")
     k = gain[:, :12]
     k_i = gain[:, 12:] if integral else np.zeros((6, 6))
-    ctrl = LQR(k=k.tolist(), k_i=k_i.tolist(), u_ff=trim.u.tolist(), gamma_0=trim.x[:3].tolist())
+    ctrl = LQR(k=_rows(k), k_i=_rows(k_i), u_ff=tuple(float(v) for v in trim.u), gamma_0=tuple(float(v) for v in trim.x[:3]))
     return LqrDesign(ctrl, trim, a, b, ad, bd, qd, rr, gain, eig)
 
 
