@@ -17,6 +17,7 @@ pub mod error;
 pub mod fastmath;
 pub mod integrator;
 pub mod kinematics;
+pub mod linearize;
 pub mod params;
 pub mod reference;
 pub mod scenario;

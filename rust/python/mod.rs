@@ -19,6 +19,7 @@ mod cancel;
 mod config;
 mod convert;
 mod errors;
+mod linearize;
 mod model;
 mod realism;
 mod run;
@@ -50,6 +51,7 @@ mod _core {
         m.add("SIGNALS", pyo3::types::PyTuple::new(m.py(), signals)?)?;
         super::cancel::install_sigint_handler();
         super::model::register(m)?;
+        super::linearize::register(m)?;
         Ok(())
     }
 

@@ -25,7 +25,7 @@ use crate::kinematics::Trig;
 use crate::params::AirshipParams;
 use crate::{Vec3, Vec6};
 
-type Array<'py> = Bound<'py, PyArrayDyn<f64>>;
+pub(super) type Array<'py> = Bound<'py, PyArrayDyn<f64>>;
 
 /// A shape as Python writes it: `()`, `(5,)`, `(2, 3)`.
 fn py_shape(shape: &[usize]) -> String {
@@ -39,7 +39,7 @@ fn py_shape(shape: &[usize]) -> String {
 }
 
 /// One array argument: its rows (each `width` numbers) and whether it had a batch axis.
-struct Arg {
+pub(super) struct Arg {
     data: Vec<f64>,
     width: usize,
     n: Option<usize>,
@@ -48,7 +48,11 @@ struct Arg {
 impl Arg {
     /// Rows of `width` numbers: shape `(width,)` or `(n, width)` (`width = 0`: a scalar, shape
     /// `()` or `(n,)`).
-    fn new(a: &PyReadonlyArrayDyn<'_, f64>, name: &str, width: usize) -> Result<Arg, SimError> {
+    pub(super) fn new(
+        a: &PyReadonlyArrayDyn<'_, f64>,
+        name: &str,
+        width: usize,
+    ) -> Result<Arg, SimError> {
         let shape = a.shape();
         let one: &[usize] = if width == 0 { &[] } else { &[width] };
         let n = if shape == one {
@@ -79,13 +83,13 @@ impl Arg {
         &self.data[i * self.width..(i + 1) * self.width]
     }
 
-    fn vec6(&self, i: usize) -> Vec6 {
+    pub(super) fn vec6(&self, i: usize) -> Vec6 {
         Vec6::from_column_slice(self.row(i))
     }
 }
 
 /// The common batch size of `args` (`None`: no batch axis); batched arguments must agree.
-fn batch_size(args: &[(&str, &Arg)]) -> Result<Option<usize>, SimError> {
+pub(super) fn batch_size(args: &[(&str, &Arg)]) -> Result<Option<usize>, SimError> {
     let mut out: Option<(&str, usize)> = None;
     for (name, a) in args {
         if let Some(n) = a.n {
@@ -105,7 +109,7 @@ fn batch_size(args: &[(&str, &Arg)]) -> Result<Option<usize>, SimError> {
 }
 
 /// A numpy array of `n` rows of shape `shape` (no leading axis when `n` is `None`).
-fn array<'py>(
+pub(super) fn array<'py>(
     py: Python<'py>,
     v: Vec<f64>,
     n: Option<usize>,
@@ -117,7 +121,7 @@ fn array<'py>(
 }
 
 /// Run `f` without the GIL, core errors and panics as Python exceptions.
-fn detached<T: Send>(
+pub(super) fn detached<T: Send>(
     py: Python<'_>,
     f: impl FnOnce() -> Result<T, SimError> + Send,
 ) -> PyResult<T> {
@@ -130,7 +134,7 @@ fn detached<T: Send>(
 
 /// Parse the parameter dict and the array arguments (with the GIL), core errors and panics as
 /// Python exceptions.
-fn parsed<T>(py: Python<'_>, f: impl FnOnce() -> Result<T, SimError>) -> PyResult<T> {
+pub(super) fn parsed<T>(py: Python<'_>, f: impl FnOnce() -> Result<T, SimError>) -> PyResult<T> {
     match catch_unwind(AssertUnwindSafe(f)) {
         Ok(Ok(v)) => Ok(v),
         Ok(Err(e)) => Err(to_pyerr(py, &e)),
@@ -138,7 +142,7 @@ fn parsed<T>(py: Python<'_>, f: impl FnOnce() -> Result<T, SimError>) -> PyResul
     }
 }
 
-fn params(d: &Bound<'_, PyDict>) -> Result<AirshipParams, SimError> {
+pub(super) fn params(d: &Bound<'_, PyDict>) -> Result<AirshipParams, SimError> {
     super::config::airship(d, "p")
 }
 
