@@ -107,6 +107,7 @@ nav:
       - Controllers: api/controllers.md
       - Actuators and wind: api/realism.md
       - The model: api/model.md
+      - Trim and linearisation: api/plant.md
       - Studies: api/studies.md
       - Errors: api/errors.md
   - Lab notes:

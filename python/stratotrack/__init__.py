@@ -14,7 +14,8 @@ The package is in layers, each importing only those below it (checked by ``lint-
 ``[tool.importlinter]`` of pyproject.toml): :mod:`stratotrack.cli` > :mod:`~stratotrack.experiments`
 (the paper, its report, the stratosphere study) > :mod:`~stratotrack.study` > :mod:`~stratotrack.run`
 (simulator, batches, integrators) > :mod:`~stratotrack.results` > :mod:`~stratotrack.plot` (every
-figure) > :mod:`~stratotrack.model` (the airship model's pieces as functions) > :mod:`~stratotrack.config`
+figure) > :mod:`~stratotrack.plant` (trim and linearisation) > :mod:`~stratotrack.model` (the
+airship model's pieces as functions) > :mod:`~stratotrack.config`
 (the scenario and its parts, presets, TOML files). Every public
 name is importable from ``stratotrack`` itself.
 """
@@ -37,6 +38,18 @@ from .config.presets import STRATOSPHERE_GAINS, paper_scenario, stratosphere_sce
 from .config.realism import ADAPT_MODES, Actuators, Dryden, Wind, WindSinusoids
 from .config.scenario import PAPER_THETA_HAT0, THETA_LABELS, AirshipParams, InitialState, Limits, Scenario
 from .config.trajectories import Fourier, Helix, Line, circle
+from .plant import (
+    Climb,
+    ClosedLoopLinearization,
+    LevelFlight,
+    LevelTurn,
+    LinearModel,
+    TrimError,
+    TrimResult,
+    linearize,
+    linearize_closed_loop,
+    trim,
+)
 from .results.result import ACTUATOR_LABELS, RATE_LABELS, STATE_LABELS, U_LABELS, SimulationResult
 from .run.batch import DEFAULT_SPREAD, monte_carlo, run_batch
 from .run.integrators import RK4, Adaptive
@@ -113,4 +126,14 @@ __all__ = [
     "SingularityError",
     "TrajectoryError",
     "InternalError",
+    "trim",
+    "TrimResult",
+    "TrimError",
+    "LevelFlight",
+    "LevelTurn",
+    "Climb",
+    "linearize",
+    "LinearModel",
+    "linearize_closed_loop",
+    "ClosedLoopLinearization",
 ]

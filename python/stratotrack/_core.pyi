@@ -28,6 +28,7 @@ __all__ = [
     "model_u_to_actuators",
     "model_actuators_to_u",
     "model_plant_rhs",
+    "model_jacobian",
     "model_closed_loop_rhs",
 ]
 
@@ -102,4 +103,13 @@ def model_plant_rhs(
     t_s: float = 0.0,
     munk: bool = False,
 ) -> Tuple[_F64, _F64]: ...
+def model_jacobian(
+    params_dict: Dict[str, Any],
+    x: _F64,
+    y: _F64,
+    u: _F64,
+    wind: Optional[Dict[str, Any]] = None,
+    t_s: float = 0.0,
+    munk: bool = False,
+) -> Tuple[_F64, _F64, _F64]: ...
 def model_closed_loop_rhs(sim: Simulator, t_s: float, state: _F64, psi_c_near: Optional[float] = None) -> _F64: ...

@@ -45,6 +45,7 @@ from ._core import (
     model_closed_loop_rhs,
     model_coriolis_gravity,
     model_input_matrix,
+    model_jacobian,
     model_mass_matrix,
     model_plant_rhs,
     model_u_to_actuators,
@@ -63,6 +64,8 @@ __all__ = [
     "actuators_to_u",
     "plant_rhs",
     "PlantRhs",
+    "jacobian",
+    "PlantJacobian",
     "closed_loop_rhs",
 ]
 
@@ -359,6 +362,64 @@ def plant_rhs(
         None if wind is None else wind.to_config(), t_s, _flag("munk", munk),
     )
     return PlantRhs(xdot, ydot)
+
+
+class PlantJacobian(NamedTuple):
+    """The plant's derivative and its exact Jacobians, as :func:`jacobian` returns them.
+
+    The state is ``s = [x; y] = [phi, theta, psi, x_n, y_e, z_d, p, q, r, u, v, w]`` (``y``
+    air-relative with a wind), ``f(s, u) = [xdot; ydot]``.
+
+    Attributes
+    ----------
+    f : numpy.ndarray, shape (12,) or (n, 12)
+        ``[xdot; ydot]`` (rad/s, m/s, rad/s^2, m/s^2).
+    A : numpy.ndarray, shape (12, 12) or (n, 12, 12)
+        ``df/ds``: entry ``(i, j)`` in the unit of ``f_i`` per unit of ``s_j``.
+    B : numpy.ndarray, shape (12, 6) or (n, 12, 6)
+        ``df/du``: per N (thrust components) or per rad (rudder, elevator).
+    """
+
+    f: Array
+    A: Array
+    B: Array
+
+
+def jacobian(
+    p: AirshipParams, x: Any, y: Any, u: Any, wind: Optional[Wind] = None, t: float = 0.0, *, munk: bool = False
+) -> PlantJacobian:
+    """The plant's exact Jacobians ``A = df/d[x; y]`` (12 x 12) and ``B = df/du`` (12 x 6)
+    (docs/model.md section 15).
+
+    Computed by the Rust core with forward-mode dual numbers (one evaluation of the plant with
+    18 partial derivatives), not by finite differences: exact to rounding. The plant is the one
+    of :func:`plant_rhs` (the same arguments, still air or the air-relative plant of section
+    11 in ``wind`` at time ``t``); ``f`` equals :func:`plant_rhs` to 1e-14 relative.
+
+    Parameters
+    ----------
+    p, x, y, u, wind, t, munk
+        As for :func:`plant_rhs` (single values or batches with a leading axis).
+
+    Returns
+    -------
+    PlantJacobian
+        ``(f, A, B)``: shapes ``(12,)``, ``(12, 12)``, ``(12, 6)``, with a leading axis ``n``
+        for a batch.
+
+    Raises
+    ------
+    ConfigurationError
+        As for :func:`plant_rhs`.
+    """
+    if wind is not None and not isinstance(wind, Wind):
+        raise invalid("wind", wind, "must be a stratotrack.Wind or None")
+    t_s = _real("t", t)
+    f, a, b = model_jacobian(
+        _params(p), _array("x", x), _array("y", y), _array("u", u),
+        None if wind is None else wind.to_config(), t_s, _flag("munk", munk),
+    )
+    return PlantJacobian(f, a, b)
 
 
 def closed_loop_rhs(scenario: Scenario, t: float, state: Any, *, psi_c_near: Optional[float] = None) -> Array:
