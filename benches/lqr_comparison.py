@@ -43,11 +43,24 @@ PAPER_U_MAX_N = 1.0e6
 NAMES = {"ii": "I&I", "ce": "CE", "pid": "PID (acceleration)", "lqr": "LQR"}
 
 
+def paper_trim(scn: st.Scenario) -> st.TrimResult:
+    """Level flight at the helix's speed at the angle of attack that needs no elevator (at zero
+    angle of attack the paper's airship, centre of gravity 5 m ahead, needs -13 rad)."""
+    from scipy.optimize import brentq
+
+    speed = float(np.hypot(scn.trajectory.radius_m * scn.trajectory.rate_rad_s, scn.trajectory.climb_m_s))
+
+    def at(alpha: float) -> st.TrimResult:
+        return st.trim(scn.plant, st.LevelFlight(speed), alpha_rad=alpha)
+
+    return at(brentq(lambda a: at(a).u[5], -0.8, 0.0, xtol=1e-12))
+
+
 def paper_lqr() -> st.Scenario:
     scn = st.paper_scenario("ii")
     r = 1.0 / np.array([PAPER_U_MAX_N] * 4 + [np.radians(20.0)] * 2) ** 2
     q_i = 1.0 / np.array([1.0] * 3 + [200.0] * 3) ** 2
-    return dataclasses.replace(scn, controller=st.lqr_design(scn, r=r, q_i=q_i), name="lqr")
+    return dataclasses.replace(scn, controller=st.lqr_design(scn, r=r, q_i=q_i, at=paper_trim(scn)), name="lqr")
 
 
 def paper_table() -> None:

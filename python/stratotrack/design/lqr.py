@@ -12,24 +12,29 @@ augmented with ``s = int e_x dt`` (``e_x = e[0:6]``): ``A_aug = [[A, 0], [C, 0]]
 
 Default weights (Bryson's rule, ``Q = diag(1 / e_max^2)``, ``R = diag(1 / u_max^2)``):
 ``e_max`` = 0.1 rad (attitude), 20 m (position), 0.02 rad/s (rates), 1 m/s (velocity),
-10 rad s and 2000 m s (integrals: a heavier weight winds the
-integrals up at the actuator limits, docs/comparison.md); ``u_max`` from the scenario's actuator limits (thrust per
+10 rad s and 2000 m s (integrals: a heavier weight winds the integrals up at the actuator
+limits, docs/comparison.md); ``u_max`` from the scenario's actuator limits (thrust per
 propeller, rudder and elevator deflection), else 10 kN and 20 degrees.
+
+The design model is the scenario's ``model`` (its ``plant`` when ``model`` is None) with the
+scenario's Munk option, in still air, trimmed by :func:`stratotrack.trim` at zero angle of
+attack and linearised exactly by :func:`stratotrack.linearize`.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from typing import Any, NamedTuple, Optional, Tuple, Union
 
 import numpy as np
 
 from .._optional import require
-from ..config.checks import invalid
+from ..config.checks import finite_real, invalid
 from ..config.controllers import LQR
 from ..config.scenario import AirshipParams, Scenario
 from ..run.simulator import Simulator
-from ._private_linear import Trim, level_trim, linearize
+from ..plant import LevelFlight, TrimResult, linearize, trim
 
 __all__ = ["lqr_design", "lqr_synthesis", "LqrDesign", "E_MAX", "S_MAX"]
 
@@ -46,8 +51,8 @@ class LqrDesign(NamedTuple):
 
     #: The configuration to put in ``Scenario.controller``.
     controller: LQR
-    #: The trim (design point): ``x``, ``y``, ``u`` and its residual.
-    trim: Trim
+    #: The trim (design point, :func:`stratotrack.trim`): ``x``, ``y``, ``u``, residual, margins.
+    trim: TrimResult
     #: Plant Jacobians at the trim, ``A`` (12 x 12) and ``B`` (12 x 6).
     a: Array
     b: Array
@@ -94,24 +99,44 @@ def _reference_speed(scn: Scenario) -> float:
     return float(np.linalg.norm(res.y_ref[0, 3:6]))
 
 
-def lqr_synthesis(scenario_or_params: Union[Scenario, AirshipParams], q: Any = None, r: Any = None, *,
-                  at: Optional[float] = None, integral: bool = True, q_i: Any = None) -> LqrDesign:
-    """The LQR design with its model (see :func:`lqr_design` for the arguments)."""
-    scn = scenario_or_params if isinstance(scenario_or_params, Scenario) else None
-    if scn is not None:
-        p = scn.model if scn.model is not None else scn.plant
-    elif isinstance(scenario_or_params, AirshipParams):
-        p = scenario_or_params
-    else:
-        raise invalid("scenario_or_params", scenario_or_params, "must be a stratotrack.Scenario or AirshipParams")
+def _design_point(model: Union[Scenario, AirshipParams], p: AirshipParams, scn: Optional[Scenario],
+                  at: Any) -> TrimResult:
+    """The trim to design at: level straight flight heading north at the origin, still air
+    (where the controller's error is the deviation of the plant state, docs/model.md 16.1)."""
+    if isinstance(at, TrimResult):
+        if not isinstance(at.flight, LevelFlight) or at.wind is not None or at.x[2] != 0.0:
+            raise invalid("at", "TrimResult", "must be a level straight trim (LevelFlight) heading north (psi = 0) "
+                                              "in still air: the design's error coordinates are those of that trim")
+        if at.params != p:
+            raise invalid("at", "TrimResult", "was trimmed for other airship parameters than the design's")
+        return at
     if at is None:
         if scn is None:
             raise invalid("at", at, "the airspeed (m/s) is needed when designing for AirshipParams")
         speed = _reference_speed(scn)
+    elif isinstance(at, LevelFlight):
+        speed = at.airspeed_m_s
     else:
-        speed = float(at)
-    trim = level_trim(p, speed)
-    a, b = linearize(p, trim)
+        speed = finite_real("at", at)
+    return trim(model, LevelFlight(speed), wind=False, heading_rad=0.0, position_m=(0.0, 0.0, -2.0e4))
+
+
+def lqr_synthesis(scenario_or_params: Union[Scenario, AirshipParams], q: Any = None, r: Any = None, *,
+                  at: Any = None, integral: bool = True, q_i: Any = None) -> LqrDesign:
+    """The LQR design with its model (see :func:`lqr_design` for the arguments)."""
+    scn = scenario_or_params if isinstance(scenario_or_params, Scenario) else None
+    model: Union[Scenario, AirshipParams]
+    if scn is not None:
+        # the controller's model of the airship, in still air
+        p = scn.model if scn.model is not None else scn.plant
+        model = dataclasses.replace(scn, plant=p, model=None, wind=None)
+    elif isinstance(scenario_or_params, AirshipParams):
+        p = model = scenario_or_params
+    else:
+        raise invalid("scenario_or_params", scenario_or_params, "must be a stratotrack.Scenario or AirshipParams")
+    tr = _design_point(model, p, scn, at)
+    lin = linearize(model, at=tr)
+    a, b = lin.A, lin.B
     qx = _weights(q, 12, 1.0 / E_MAX**2, "q")
     rr = _weights(r, 6, 1.0 / _u_max(scn) ** 2, "r")
     linalg = require("scipy.linalg", extra="design", feature="st.lqr_design")
@@ -125,26 +150,26 @@ def lqr_synthesis(scenario_or_params: Union[Scenario, AirshipParams], q: Any = N
     else:
         ad, bd, qd = a, b, qx
     # inputs scaled to unit weight (u = D u_s, D = diag(R)^-1/2): N and rad weights differ by 1e10
-    dsc = np.diag(1.0 / np.sqrt(np.diag(rr)))
-    if not np.all(np.isfinite(dsc)) or not np.all(np.diag(rr) > 0.0):
+    if not np.all(np.diag(rr) > 0.0) or not np.all(np.linalg.eigvalsh(rr) > 0.0):
         raise invalid("r", r, "must be positive definite")
+    dsc = np.diag(1.0 / np.sqrt(np.diag(rr)))
     rs, bs = dsc @ rr @ dsc, bd @ dsc
     try:
         pr = linalg.solve_continuous_are(ad, bs, qd, rs)
     except (np.linalg.LinAlgError, ValueError) as e:
-        raise invalid("q", q, f"the Riccati equation has no stabilising solution at {speed:g} m/s ({e})") from None
+        raise invalid("q", q, f"the Riccati equation has no stabilising solution at {tr.flight} ({e})") from None
     gain = dsc @ np.linalg.solve(rs, bs.T @ pr)
     eig = np.linalg.eigvals(ad - bd @ gain)
     if not np.all(eig.real < 0.0):
-        raise invalid("q", q, f"the design is not stable at {speed:g} m/s (max Re = {eig.real.max():.3e})")
+        raise invalid("q", q, f"the design is not stable at {tr.flight} (max Re = {eig.real.max():.3e})")
     k = gain[:, :12]
     k_i = gain[:, 12:] if integral else np.zeros((6, 6))
-    ctrl = LQR(k=_rows(k), k_i=_rows(k_i), u_ff=tuple(float(v) for v in trim.u), gamma_0=tuple(float(v) for v in trim.x[:3]))
-    return LqrDesign(ctrl, trim, a, b, ad, bd, qd, rr, gain, eig)
+    ctrl = LQR(k=_rows(k), k_i=_rows(k_i), u_ff=tuple(float(v) for v in tr.u), gamma_0=tuple(float(v) for v in tr.x[:3]))
+    return LqrDesign(ctrl, tr, a, b, ad, bd, qd, rr, gain, eig)
 
 
 def lqr_design(scenario_or_params: Union[Scenario, AirshipParams], q: Any = None, r: Any = None, *,
-               at: Optional[float] = None, integral: bool = True, q_i: Any = None) -> LQR:
+               at: Any = None, integral: bool = True, q_i: Any = None) -> LQR:
     """An LQR tracking controller designed on the plant linearised at a level straight trim.
 
     Parameters
@@ -157,8 +182,11 @@ def lqr_design(scenario_or_params: Union[Scenario, AirshipParams], q: Any = None
         with :data:`E_MAX`.
     r : array_like, optional
         Input weight (6 or 6 x 6). Default: ``1 / u_max^2``.
-    at : float, optional
-        The trim airspeed (m/s). Default: the reference's speed at t = 0 (a scenario).
+    at : float, LevelFlight or TrimResult, optional
+        The design point: an airspeed (m/s) or a :class:`~stratotrack.LevelFlight` (trimmed by
+        :func:`stratotrack.trim` heading north at 20 km in still air, within the scenario's
+        actuator limits), or such a trim itself. Default: level flight at the reference's
+        speed at t = 0 (a scenario).
     integral : bool
         Integral action on ``e_x`` (attitude and position errors).
     q_i : array_like, optional
@@ -172,6 +200,7 @@ def lqr_design(scenario_or_params: Union[Scenario, AirshipParams], q: Any = None
     Raises
     ------
     ConfigurationError
-        A weight of the wrong shape, no trim, or no stabilising solution.
+        A weight of the wrong shape, no trim (:class:`~stratotrack.TrimError`), or no
+        stabilising solution.
     """
     return lqr_synthesis(scenario_or_params, q, r, at=at, integral=integral, q_i=q_i).controller
