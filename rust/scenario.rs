@@ -12,6 +12,9 @@ use crate::reference::{AttitudeMode, Helix, Trajectory};
 use crate::{Vec3, Vec6, Vec8};
 
 /// Which controller closes the loop.
+// The LQR's gains (114 numbers) make its variant large; the configuration is built once per
+// run, never in the step loop, and stays `Copy`.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum ControllerConfig {
     Adaptive(AdaptiveGains),

@@ -128,7 +128,9 @@ pub struct OpenLoopCfg {
 }
 
 tagged! {
-    /// `controller`: `{"kind": "adaptive" | "pid" | "ce" | "open_loop" | "lqr", gains...}`.
+    /// `controller`: `{"kind": "adaptive" | "pid" | "ce" | "open_loop" | "lqr", gains...}`
+    /// (the LQR's 114 gains make its variant large: read once per run).
+    #[allow(clippy::large_enum_variant)]
     pub enum ControllerCfg {
         "adaptive" => Adaptive(AdaptiveCfg),
         "pid" => Pid(PidCfg),

@@ -164,6 +164,10 @@ def test_closed_loop_eigenvalues_match_the_design(design, heading_rad, t_s):
         assert np.abs(got - lam).min() <= 1e-7 * scale, (lam, got)
     for lam in got:
         assert np.abs(want - lam).min() <= 1e-7 * scale, (lam, want)
+    # and st.linearize_closed_loop's (its own step rule) agrees
+    other = st.linearize_closed_loop(scn, t_s, state).eigenvalues()
+    for lam in want:
+        assert np.abs(other - lam).min() <= 1e-7 * scale, (lam, other)
 
 
 def test_design_is_the_riccati_solution(design):
@@ -190,6 +194,19 @@ def test_design_refuses_bad_weights():
     with pytest.raises(st.ConfigurationError) as e:
         st.lqr_design(PLANT)
     assert e.value.param == "at"
+    with pytest.raises(st.ConfigurationError) as e:  # a trim heading east: not the design's frame
+        st.lqr_design(PLANT, at=st.trim(PLANT, st.LevelFlight(SPEED_M_S), heading_rad=1.0))
+    assert e.value.param == "at" and "heading north" in e.value.reason
+    with pytest.raises(st.TrimError):  # 10 kN propellers cannot fly 40 m/s
+        st.lqr_design(_scenario(actuators=st.stratosphere_scenario("ii").actuators), at=40.0)
+
+
+def test_design_point_options_agree():
+    a = st.lqr_synthesis(PLANT, at=SPEED_M_S)
+    b = st.lqr_synthesis(PLANT, at=st.LevelFlight(SPEED_M_S))
+    c = st.lqr_synthesis(PLANT, at=st.trim(PLANT, st.LevelFlight(SPEED_M_S)))
+    d = st.lqr_synthesis(_scenario())  # the reference's speed: 8 m/s
+    assert a.controller == b.controller == c.controller == d.controller
 
 
 # --- the nonlinear run -----------------------------------------------------------------------
