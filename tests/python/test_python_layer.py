@@ -107,7 +107,7 @@ def test_no_import_cycles_between_modules():
 
 def test_controller_kind_is_the_type():
     assert controllers.CONTROLLERS == {"ii": st.AdaptiveGains, "pid": st.PidGains, "ce": st.CEGains,
-                                       "open_loop": st.OpenLoop}
+                                       "open_loop": st.OpenLoop, "lqr": st.LQR}
     for cls in controllers.CONTROLLER_TYPES:
         assert issubclass(cls, controllers.ControllerGains)
         c = cls()

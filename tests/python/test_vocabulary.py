@@ -19,7 +19,7 @@ from stratotrack.study import metrics
 
 
 def test_each_controller_has_one_kind():
-    assert [c.kind for c in controllers.CONTROLLER_TYPES] == ["ii", "pid", "ce", "open_loop"]
+    assert [c.kind for c in controllers.CONTROLLER_TYPES] == ["ii", "pid", "ce", "open_loop", "lqr"]
     assert st.paper_scenario().controller_kind == "ii" and st.paper_scenario().name == "ii-A"
     assert st.paper_scenario("ii", gains="B").name == "ii-B"
     assert st.stratosphere_scenario("ii").controller_kind == "ii"
