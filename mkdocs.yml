@@ -89,6 +89,7 @@ nav:
       - Integrators and step size: step-size.md
       - "Stepping a run: external commands, snapshots": stepping.md
       - Your controller in the loop: controllers.md
+      - Design your own controller: design-your-own-controller.md
       - Errors: errors.md
       - Examples: examples.md
   - Results:
@@ -109,6 +110,7 @@ nav:
       - Controllers: api/controllers.md
       - Actuators and wind: api/realism.md
       - The model: api/model.md
+      - Trim and linearisation: api/plant.md
       - Studies: api/studies.md
       - Gymnasium environment: api/gym.md
       - Errors: api/errors.md

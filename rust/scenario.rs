@@ -4,7 +4,7 @@
 use std::sync::Arc;
 
 use crate::actuation::Actuators;
-use crate::control::{AdaptiveGains, CeGains, PidGains};
+use crate::control::{AdaptiveGains, CeGains, LqrGains, PidGains};
 use crate::environment::Wind;
 use crate::error::{check_finite, check_positive, SimError};
 use crate::params::AirshipParams;
@@ -12,6 +12,9 @@ use crate::reference::{AttitudeMode, Helix, Trajectory};
 use crate::{Vec3, Vec6, Vec8};
 
 /// Which controller closes the loop.
+// The LQR's gains (114 numbers) make its variant large; the configuration is built once per
+// run, never in the step loop, and stays `Copy`.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum ControllerConfig {
     Adaptive(AdaptiveGains),
@@ -28,6 +31,8 @@ pub enum ControllerConfig {
         output: crate::control::ExternalOutput,
         initial: Vec6,
     },
+    /// LQR baseline `u = u_ff - K e - K_i int e_x dt`, `docs/model.md` section 16.
+    Lqr(LqrGains),
 }
 
 /// Initial plant state (the order of docs/model.md section 1: attitude, position, body rates, body velocity).
@@ -263,6 +268,7 @@ impl Scenario {
                     check_finite(&format!("controller.initial[{i}]"), initial[i])?;
                 }
             }
+            ControllerConfig::Lqr(g) => g.validate()?,
         }
         let names = ["phi", "theta", "psi", "x_n", "y_e", "z_d"];
         let rates = ["p", "q", "r", "u", "v", "w"];

@@ -12,14 +12,15 @@ Quick start::
 
 The package is in layers, each importing only those below it (checked by ``lint-imports``,
 ``[tool.importlinter]`` of pyproject.toml): :mod:`stratotrack.cli` > :mod:`~stratotrack.experiments`
-(the paper, its report, the stratosphere study) > :mod:`~stratotrack.study` > :mod:`~stratotrack.run`
-(simulator, batches, integrators) > :mod:`~stratotrack.results` > :mod:`~stratotrack.plot` (every
-figure) > :mod:`~stratotrack.model` (the airship model's pieces as functions) > :mod:`~stratotrack.config`
+(the paper, its report, the stratosphere study) > :mod:`~stratotrack.study` > :mod:`~stratotrack.design`
+(controller design on the linearised plant) > :mod:`~stratotrack.run` (simulator, batches, integrators)
+> :mod:`~stratotrack.results` > :mod:`~stratotrack.plot` (every figure) > :mod:`~stratotrack.plant` (trim and
+linearisation) > :mod:`~stratotrack.model` (the airship model's pieces as functions) > :mod:`~stratotrack.config`
 (the scenario and its parts, presets, TOML files). Every public
 name is importable from ``stratotrack`` itself.
 """
 
-from . import controllers, errors, model
+from . import controllers, design, errors, model
 from ._core import __version__, cancel_runs
 from .errors import (
     ConfigurationError,
@@ -32,13 +33,25 @@ from .errors import (
 )
 
 # the layers, bottom up: config, plot, results, run, study (experiments and the CLI are imported on use)
-from .config.controllers import (CONTROLLER_TYPES, EXTERNAL_OUTPUTS, PID_MODES, AdaptiveGains, CEGains, ControllerGains,
+from .config.controllers import (LQR, CONTROLLER_TYPES, EXTERNAL_OUTPUTS, PID_MODES, AdaptiveGains, CEGains, ControllerGains,
                                  External, OpenLoop, PidGains)
 from .config.presets import STRATOSPHERE_GAINS, STRATOSPHERE_THETA_HAT0, paper_scenario, stratosphere_scenario
 from .config.realism import ADAPT_MODES, Actuators, Dryden, Wind, WindSinusoids
 from .config.sensors import SENSOR_QUANTITIES, Sensors
 from .config.scenario import PAPER_THETA_HAT0, THETA_LABELS, AirshipParams, InitialState, Limits, Scenario
 from .config.trajectories import Fourier, Helix, Line, circle
+from .plant import (
+    Climb,
+    ClosedLoopLinearization,
+    LevelFlight,
+    LevelTurn,
+    LinearModel,
+    TrimError,
+    TrimResult,
+    linearize,
+    linearize_closed_loop,
+    trim,
+)
 from .results.result import ACTUATOR_LABELS, RATE_LABELS, STATE_LABELS, U_LABELS, SimulationResult
 from .run.batch import DEFAULT_SPREAD, monte_carlo, run_batch
 from .run.integrators import RK4, Adaptive
@@ -48,6 +61,7 @@ from .run.protocol import Controller
 from .run.external import ControllerError
 from .study import StudyPlan, load_scenario, run_study, sweep
 from .study.compare import Comparison, compare
+from .design import lqr_design, lqr_synthesis
 from .study.spec import Study, load_study
 
 #: The module paths of the flat layout, importable for one more release (each warns).
@@ -68,6 +82,7 @@ __all__ = [
     "errors",
     "controllers",
     "model",
+    "design",
     "cancel_runs",
     "ControllerGains",
     "CONTROLLER_TYPES",
@@ -77,6 +92,8 @@ __all__ = [
     "RK4",
     "Adaptive",
     "run_batch",
+    "lqr_design",
+    "lqr_synthesis",
     "monte_carlo",
     "DEFAULT_SPREAD",
     "sweep",
@@ -108,6 +125,7 @@ __all__ = [
     "Snapshot",
     "Sensors",
     "SENSOR_QUANTITIES",
+    "LQR",
     "PidGains",
     "InitialState",
     "Limits",
@@ -131,4 +149,14 @@ __all__ = [
     "SingularityError",
     "TrajectoryError",
     "InternalError",
+    "trim",
+    "TrimResult",
+    "TrimError",
+    "LevelFlight",
+    "LevelTurn",
+    "Climb",
+    "linearize",
+    "LinearModel",
+    "linearize_closed_loop",
+    "ClosedLoopLinearization",
 ]

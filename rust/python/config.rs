@@ -15,14 +15,15 @@ use super::convert::{
 };
 use super::realism::{ActuatorsCfg, WindCfg, WIND_TUPLES};
 use crate::actuation::Actuators;
-use crate::control::{AdaptiveGains, CeDamping, CeGains, ExternalOutput, PidGains, PidMode};
+use crate::control::lqr::Mat6x12;
+use crate::control::{AdaptiveGains, CeDamping, CeGains, ExternalOutput, LqrGains, PidGains, PidMode};
 use crate::error::SimError;
 use crate::params::AirshipParams;
 use crate::reference::fourier::MAX_TERMS;
 use crate::reference::{AttitudeMode, Fourier, Helix, Line, Term, Trajectory};
 use crate::scenario::{ControllerConfig, InitialState, Limits, Scenario};
 use crate::simulator::sensors::{Sensors, CHANNELS, MAX_DELAY};
-use crate::{Vec3, Vec6, Vec8};
+use crate::{Mat6, Vec3, Vec6, Vec8};
 
 /// Declare a configuration struct whose fields convert one by one (`Into`) into the core
 /// struct of the same field names.
@@ -64,6 +65,16 @@ impl Conv<Vec6> for [Real; 6] {
         Vec6::from(reals(self))
     }
 }
+impl Conv<Mat6x12> for [[Real; 12]; 6] {
+    fn conv(self) -> Mat6x12 {
+        Mat6x12::from_fn(|i, j| self[i][j].0)
+    }
+}
+impl Conv<Mat6> for [[Real; 6]; 6] {
+    fn conv(self) -> Mat6 {
+        Mat6::from_fn(|i, j| self[i][j].0)
+    }
+}
 impl<T> Conv<T> for Word<T> {
     fn conv(self) -> T {
         self.0
@@ -98,6 +109,9 @@ mirror! {
     CeCfg => CeGains { lambda_per_s: Real, k_s_per_s: Real, gamma_per_j: Real, damping: Word<CeDamping> }
 }
 mirror! {
+    LqrCfg => LqrGains { k: [[Real; 12]; 6], k_i: [[Real; 6]; 6], u_ff: [Real; 6], gamma_0: [Real; 3] }
+}
+mirror! {
     InitialCfg => InitialState {
         gamma_rad: [Real; 3], zeta_m: [Real; 3], omega_rad_s: [Real; 3], upsilon_m_s: [Real; 3],
     }
@@ -128,13 +142,16 @@ impl Keyword for ExternalOutput {
 }
 
 tagged! {
-    /// `controller`: `{"kind": "adaptive" | "pid" | "ce" | "open_loop" | "external", gains...}`.
+    /// `controller`: `{"kind": "adaptive" | "pid" | "ce" | "open_loop" | "external" | "lqr", gains...}`
+    /// (the LQR's 114 gains make its variant large: read once per run).
+    #[allow(clippy::large_enum_variant)]
     pub enum ControllerCfg {
         "adaptive" => Adaptive(AdaptiveCfg),
         "pid" => Pid(PidCfg),
         "ce" => Ce(CeCfg),
         "open_loop" => OpenLoop(OpenLoopCfg),
         "external" => External(ExternalCfg),
+        "lqr" => Lqr(LqrCfg),
     }
 }
 
@@ -151,6 +168,7 @@ impl From<ControllerCfg> for ControllerConfig {
                 output: g.output.conv(),
                 initial: g.initial.conv(),
             },
+            ControllerCfg::Lqr(g) => ControllerConfig::Lqr(g.into()),
         }
     }
 }

@@ -19,6 +19,7 @@ mod cancel;
 mod config;
 mod convert;
 mod errors;
+mod linearize;
 mod model;
 mod realism;
 mod run;
@@ -59,6 +60,7 @@ mod _core {
         )?;
         super::cancel::install_sigint_handler();
         super::model::register(m)?;
+        super::linearize::register(m)?;
         Ok(())
     }
 

@@ -23,7 +23,7 @@ use super::stepped::{AnyRun, Stepped};
 use super::{layout, AdaptiveRunResult, Hook, Loop, Plant, RunConfig, RunResult};
 use crate::actuation::{Actuation, Ideal, Physical};
 use crate::control::{
-    AdaptiveController, CeController, Controller, External, OpenLoop, PidController,
+    AdaptiveController, CeController, Controller, External, LqrController, OpenLoop, PidController,
 };
 use crate::environment::{Environment, StillAir, Wind};
 use crate::error::SimError;
@@ -298,6 +298,8 @@ registry! {
             output: crate::control::ExternalOutput::Tau,
             initial: crate::Vec6::zeros(),
         },
+        LqrController: ControllerConfig::Lqr(gains) => LqrController::new(*gains, scn.theta_hat0);
+            example: ControllerConfig::Lqr(crate::control::LqrGains::zero()),
     }
     actuations {
         Ideal: None => Ideal; example: None,

@@ -50,10 +50,12 @@ use crate::{Vec3, Vec6, Vec8};
 /// the input vector for those that command `u`.
 pub fn held_output(cfg: &ControllerConfig) -> ExternalOutput {
     match cfg {
+        // Exhaustive (no `_` arm): a new controller must say what it commands.
         ControllerConfig::Pid(g) if g.mode == PidMode::Actuator => ExternalOutput::U,
-        ControllerConfig::OpenLoop { .. } => ExternalOutput::U,
+        ControllerConfig::Pid(_) => ExternalOutput::Tau,
+        ControllerConfig::Adaptive(_) | ControllerConfig::Ce(_) => ExternalOutput::Tau,
+        ControllerConfig::OpenLoop { .. } | ControllerConfig::Lqr(_) => ExternalOutput::U,
         ControllerConfig::External { output, .. } => *output,
-        _ => ExternalOutput::Tau,
     }
 }
 

@@ -116,3 +116,14 @@ def test_gym_policies(tmp_path):
         assert int(r["steps"]) == round(T_FINAL_S / 0.1) and r["end"] == "truncated at t_final", r
         assert float(r["return"]) < 0.0
     assert "random" in out and "pd" in out
+
+
+def test_design_lqr(tmp_path):
+    pytest.importorskip("scipy")
+    out = _run("design_lqr.py", tmp_path)
+    assert "slowest closed-loop eigenvalues" in out
+    rows = {r["quantity"]: r["value"] for r in _rows(tmp_path / "design_lqr.csv")}
+    assert rows["status"] == "ok" and float(rows["t_end_s"]) == T_FINAL_S
+    assert all(float(rows[f"eigenvalue_{i}_real_per_s"]) < 0.0 for i in range(4))
+    assert 25.0 < float(rows["initial_position_error_m"]) < 40.0
+    _image(tmp_path / "design_lqr.png")

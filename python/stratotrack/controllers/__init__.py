@@ -11,11 +11,11 @@
   has ``R``, ``P``, ``Rdot``, ``M(theta)`` and the computed torque).
 """
 
-from ..config.controllers import (CE_DAMPINGS, CONTROLLER_TYPES, CONTROLLERS, PID_MODES, AdaptiveGains, CEGains, ControllerGains,
-                                  OpenLoop, PidGains, controller_type)
+from ..config.controllers import (CE_DAMPINGS, CONTROLLER_TYPES, CONTROLLERS, LQR, PID_MODES, AdaptiveGains, CEGains,
+                                  ControllerGains, External, OpenLoop, PidGains, controller_type)
 from .pid import PID
 from .sliding_mode import SlidingMode
 from .tracking import TrackingErrors, tracking_errors
 
-__all__ = ["ControllerGains", "AdaptiveGains", "PidGains", "CEGains", "OpenLoop", "CONTROLLER_TYPES", "CONTROLLERS",
+__all__ = ["ControllerGains", "AdaptiveGains", "PidGains", "CEGains", "OpenLoop", "External", "LQR", "CONTROLLER_TYPES", "CONTROLLERS",
            "PID_MODES", "CE_DAMPINGS", "controller_type", "PID", "SlidingMode", "TrackingErrors", "tracking_errors"]
