@@ -3,8 +3,10 @@
 //! composition), the generic plant's f64 instantiation (`linearize::rhs_f64`) and one
 //! dual-number Jacobian (`linearize::plant_jacobian`: `f`, `A` 12 x 12 and `B` 12 x 6 in one
 //! evaluation with 18 partials), in still air and in the stratosphere's wind (mean, shear,
-//! Dryden turbulence), at a state of steady flight at 8 m/s. The ratio Jacobian / right-hand
-//! side is printed at the end (target <= 10x, docs/performance.md).
+//! Dryden turbulence), at a state of steady flight at 8 m/s; the Jacobian in the machine's
+//! build (AVX2 where the CPU has it, as `plant_jacobian` picks) and in the baseline (SSE2)
+//! build. The ratios Jacobian / right-hand side are printed at the end (target <= 10x,
+//! docs/performance.md).
 
 use std::cell::Cell;
 use std::hint::black_box;
@@ -14,8 +16,9 @@ use criterion::{criterion_group, criterion_main, Criterion};
 use stratotrack::dynamics::Plant;
 use stratotrack::environment::plant_rhs::plant_rhs;
 use stratotrack::environment::{DrydenConfig, Environment, StillAir, Turbulence, Wind, WindConfig};
-use stratotrack::linearize::{plant_jacobian, rhs_f64, GenericPlant};
+use stratotrack::linearize::{plant_jacobian, plant_jacobian_in, rhs_f64, GenericPlant};
 use stratotrack::params::AirshipParams;
+use stratotrack::simd::isa::Baseline;
 use stratotrack::{Vec3, Vec6};
 
 thread_local! {
@@ -95,6 +98,15 @@ fn bench(c: &mut Criterion) {
             black_box(&u),
         ));
     });
+    let baseline = mean_ns(c, "plant_jacobian_still_air_baseline_build", || {
+        black_box(plant_jacobian_in(
+            Baseline,
+            &still,
+            black_box(&x),
+            black_box(&y),
+            black_box(&u),
+        ));
+    });
     let generic = mean_ns(c, "generic_rhs_f64_still_air", || {
         black_box(rhs_f64(&still, black_box(&x), black_box(&y), black_box(&u)));
     });
@@ -104,6 +116,11 @@ fn bench(c: &mut Criterion) {
         generic,
         out[1],
         out[1] / out[0]
+    );
+    println!(
+        "still air, the Jacobian's baseline (SSE2) build: {:.1} ns, ratio {:.2}x",
+        baseline,
+        baseline / out[0]
     );
     println!(
         "wind:      rhs {:.1} ns, jacobian {:.1} ns, ratio {:.2}x",

@@ -392,7 +392,7 @@ def jacobian(
     (docs/model.md section 15).
 
     Computed by the Rust core with forward-mode dual numbers (one evaluation of the plant with
-    18 partial derivatives), not by finite differences: exact to rounding. The plant is the one
+    16 partial derivatives), not by finite differences: exact to rounding. The plant is the one
     of :func:`plant_rhs` (the same arguments, still air or the air-relative plant of section
     11 in ``wind`` at time ``t``); ``f`` equals :func:`plant_rhs` to 1e-14 relative.
 

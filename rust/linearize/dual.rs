@@ -48,8 +48,8 @@ impl<const N: usize> Dual<N> {
     #[inline(always)]
     fn lin(re: f64, a: f64, x: &Self, b: f64, y: &Self) -> Self {
         let mut eps = [0.0; N];
-        for k in 0..N {
-            eps[k] = a * x.eps[k] + b * y.eps[k];
+        for ((e, xe), ye) in eps.iter_mut().zip(&x.eps).zip(&y.eps) {
+            *e = a * xe + b * ye;
         }
         Dual { re, eps }
     }
@@ -60,8 +60,8 @@ impl<const N: usize> Add for Dual<N> {
     #[inline(always)]
     fn add(self, o: Self) -> Self {
         let mut eps = self.eps;
-        for k in 0..N {
-            eps[k] += o.eps[k];
+        for (e, oe) in eps.iter_mut().zip(&o.eps) {
+            *e += oe;
         }
         Dual {
             re: self.re + o.re,
@@ -75,8 +75,8 @@ impl<const N: usize> Sub for Dual<N> {
     #[inline(always)]
     fn sub(self, o: Self) -> Self {
         let mut eps = self.eps;
-        for k in 0..N {
-            eps[k] -= o.eps[k];
+        for (e, oe) in eps.iter_mut().zip(&o.eps) {
+            *e -= oe;
         }
         Dual {
             re: self.re - o.re,
@@ -190,7 +190,7 @@ mod tests {
         let y = Dual::<2>::variable(-1.3, 1);
         let f = x * y + x / y - y.sqrt_abs_helper();
         let want_dx = y.re + 1.0 / y.re;
-        let want_dy = x.re - x.re / (y.re * y.re) - 0.5 / (-y.re).sqrt() * -1.0;
+        let want_dy = x.re - x.re / (y.re * y.re) + 0.5 / (-y.re).sqrt();
         assert!((f.eps[0] - want_dx).abs() < 1e-15);
         assert!(
             (f.eps[1] - want_dy).abs() < 1e-15,

@@ -121,6 +121,7 @@ impl GenericPlant {
     }
 
     /// `(xdot, ydot)` at `x`, `y` (air-relative with wind) and `u` (see the module docs).
+    #[inline(always)]
     pub fn rhs<S: Scalar>(&self, x: &[S; 6], y: &[S; 6], u: &[S; 6]) -> ([S; 6], [S; 6]) {
         let (sphi, cphi) = x[0].sin_cos();
         let (sth, cth) = x[1].sin_cos();
@@ -128,11 +129,6 @@ impl GenericPlant {
         // R_gamma and R_g (docs/model.md section 2).
         let sec = cth.recip();
         let tth = sth * sec;
-        let r_gamma = [
-            [S::cst(1.0), sphi * tth, cphi * tth],
-            [S::cst(0.0), cphi, -sphi],
-            [S::cst(0.0), sphi * sec, cphi * sec],
-        ];
         let r_g = [
             [
                 cth * cpsi,
@@ -159,9 +155,17 @@ impl GenericPlant {
                 v[i] = v[i] + dot3(r_g_tr[i], wv);
             }
         }
-        let mut xdot = [S::cst(0.0); 6];
+        // R_gamma omega, its constant entries (1 and the zeros of the first column) written out
+        let [p, q, r] = omega;
+        let mut xdot = [
+            p + sphi * tth * q + cphi * tth * r,
+            cphi * q - sphi * r,
+            sphi * sec * q + cphi * sec * r,
+            S::cst(0.0),
+            S::cst(0.0),
+            S::cst(0.0),
+        ];
         for i in 0..3 {
-            xdot[i] = dot3(r_gamma[i], omega);
             xdot[3 + i] = dot3(r_g[i], v);
         }
         // M ydot = T(gamma, y) theta + N3 + B u (+ G_w).
@@ -193,10 +197,8 @@ impl GenericPlant {
         for (blk, idx) in self.m_inv.iter().zip(M_BLOCKS) {
             let fb = [f[idx[0]], f[idx[1]], f[idx[2]]];
             for k in 0..3 {
-                ydot[idx[k]] = dot3(
-                    [S::cst(blk[k][0]), S::cst(blk[k][1]), S::cst(blk[k][2])],
-                    fb,
-                );
+                // constants on the right: a scalar times a constant is the cheap product
+                ydot[idx[k]] = fb[0] * blk[k][0] + fb[1] * blk[k][1] + fb[2] * blk[k][2];
             }
         }
         (xdot, ydot)

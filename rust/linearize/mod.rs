@@ -32,5 +32,5 @@ mod tests;
 pub use complex::Complex;
 pub use dual::Dual;
 pub use generic_plant::{rhs_f64, GenericPlant, WindAt};
-pub use jacobian::{plant_jacobian, Mat12, Mat12x6, PlantJacobian, Vec12};
+pub use jacobian::{plant_jacobian, plant_jacobian_in, Mat12, Mat12x6, PlantJacobian, Vec12};
 pub use scalar::Scalar;

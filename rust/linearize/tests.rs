@@ -237,3 +237,27 @@ fn dual_value_is_the_f64_evaluation() {
         }
     }
 }
+
+/// The AVX2 and the baseline builds of the Jacobian give the same bits (the same IEEE
+/// operations, no FMA), where the CPU has AVX2.
+#[test]
+fn avx2_and_baseline_builds_are_bit_identical() {
+    use crate::simd::isa::{Avx2, Baseline, Isa};
+    let Some(avx2) = Avx2::detect() else {
+        eprintln!("no AVX2 on this CPU: nothing to compare");
+        return;
+    };
+    let w = wind();
+    let mut s = 41u64;
+    for plant in plants() {
+        for wind in [None, Some(&w)] {
+            for _ in 0..20 {
+                let (x, y, u, t) = random_point(&mut s);
+                let g = GenericPlant::new(&plant, wind, t);
+                let a = plant_jacobian_in(avx2, &g, &x, &y, &u);
+                let b = plant_jacobian_in(Baseline, &g, &x, &y, &u);
+                assert_eq!(a, b);
+            }
+        }
+    }
+}
