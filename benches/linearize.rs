@@ -111,23 +111,115 @@ fn bench(c: &mut Criterion) {
         black_box(rhs_f64(&still, black_box(&x), black_box(&y), black_box(&u)));
     });
     println!(
-        "still air: rhs {:.1} ns, generic f64 rhs {:.1} ns, jacobian {:.1} ns, ratio {:.2}x",
-        out[0],
-        generic,
-        out[1],
-        out[1] / out[0]
+        "criterion (one after the other): still air rhs {:.1} ns, generic f64 rhs {:.1} ns, jacobian {:.1} ns, baseline-build jacobian {:.1} ns; wind rhs {:.1} ns, jacobian {:.1} ns",
+        out[0], generic, out[1], baseline, out[2], out[3]
     );
+    // The ratios, alternated: on a shared machine the load changes between criterion's
+    // benchmarks (and within them), so each short round times every function back to back;
+    // reported: the ratio of the best times over the rounds (the least disturbed) and the
+    // median of the per-round ratios.
+    let rounds = 301;
+    let mut best = [f64::INFINITY; 5];
+    let mut ratios = vec![Vec::with_capacity(rounds); 3];
+    let time = |f: &mut dyn FnMut(), n: usize| {
+        let t0 = std::time::Instant::now();
+        for _ in 0..n {
+            f();
+        }
+        t0.elapsed().as_secs_f64() * 1e9 / n as f64
+    };
+    for _ in 0..rounds {
+        let t = [
+            time(
+                &mut || {
+                    black_box(plant_rhs(
+                        &plant,
+                        &StillAir,
+                        &(),
+                        black_box(&x),
+                        black_box(&y),
+                        black_box(&u),
+                    ));
+                },
+                2_000,
+            ),
+            time(
+                &mut || {
+                    black_box(plant_jacobian(
+                        &still,
+                        black_box(&x),
+                        black_box(&y),
+                        black_box(&u),
+                    ));
+                },
+                200,
+            ),
+            time(
+                &mut || {
+                    black_box(plant_jacobian_in(
+                        Baseline,
+                        &still,
+                        black_box(&x),
+                        black_box(&y),
+                        black_box(&u),
+                    ));
+                },
+                200,
+            ),
+            time(
+                &mut || {
+                    black_box(plant_rhs(
+                        &plant,
+                        &wind,
+                        &stage,
+                        black_box(&x),
+                        black_box(&y),
+                        black_box(&u),
+                    ));
+                },
+                2_000,
+            ),
+            time(
+                &mut || {
+                    black_box(plant_jacobian(
+                        &windy,
+                        black_box(&x),
+                        black_box(&y),
+                        black_box(&u),
+                    ));
+                },
+                200,
+            ),
+        ];
+        for (b, v) in best.iter_mut().zip(t) {
+            *b = b.min(v);
+        }
+        ratios[0].push(t[1] / t[0]);
+        ratios[1].push(t[2] / t[0]);
+        ratios[2].push(t[4] / t[3]);
+    }
+    for r in ratios.iter_mut() {
+        r.sort_by(|a, b| a.partial_cmp(b).unwrap());
+    }
     println!(
-        "still air, the Jacobian's baseline (SSE2) build: {:.1} ns, ratio {:.2}x",
-        baseline,
-        baseline / out[0]
+        "alternated, {rounds} rounds, best times: still-air rhs {:.1} ns, jacobian {:.1} ns (baseline build {:.1} ns); wind rhs {:.1} ns, jacobian {:.1} ns",
+        best[0], best[1], best[2], best[3], best[4]
     );
-    println!(
-        "wind:      rhs {:.1} ns, jacobian {:.1} ns, ratio {:.2}x",
-        out[2],
-        out[3],
-        out[3] / out[2]
-    );
+    let names = [
+        "still air (machine build)",
+        "still air (baseline build)",
+        "wind (machine build)",
+    ];
+    let pairs = [(1, 0), (2, 0), (4, 3)];
+    for ((name, (j, r)), rs) in names.iter().zip(pairs).zip(&ratios) {
+        println!(
+            "  jacobian / rhs, {name}: {:.2}x of the best times; per-round median {:.2}x (quartiles {:.2}-{:.2}x)",
+            best[j] / best[r],
+            rs[rounds / 2],
+            rs[rounds / 4],
+            rs[3 * rounds / 4]
+        );
+    }
     NS.with(|n| n.set(out));
 }
 
