@@ -197,3 +197,13 @@ def test_closed_loop_adaptive_keeps_the_fixed_zeros():
         st.linearize_closed_loop(scn, t_s=5.0)
     assert e.value.param == "state"
     assert math.isfinite(float(np.max(np.abs(ev))))
+
+
+def test_results_are_frozen():
+    tr = st.trim(STRATO, st.LevelFlight(8.0))
+    lm = st.linearize(STRATO, at=tr)
+    for arr in (tr.x, tr.u, lm.A, lm.B):
+        with pytest.raises(ValueError):
+            arr[0] = 1.0
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        lm.A = np.zeros((12, 12))  # type: ignore[misc]

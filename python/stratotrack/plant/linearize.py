@@ -99,6 +99,9 @@ class LinearModel:
     t_s: float = 0.0
     params: Optional[AirshipParams] = field(default=None, repr=False)
 
+    def __post_init__(self) -> None:
+        _freeze(self, ("A", "B", "C", "D", "x0", "u0", "f0"))
+
     def eigenvalues(self) -> npt.NDArray[np.complex128]:
         """The eigenvalues of ``A`` (1/s), sorted by real part then imaginary part."""
         ev = np.linalg.eigvals(self.A).astype(np.complex128)
@@ -118,6 +121,14 @@ class LinearModel:
             raise ImportError('to_python_control() needs python-control: pip install "stratotrack[control]"') from e
         return control.ss(self.A, self.B, self.C, self.D, states=list(self.state_names),
                           inputs=list(self.input_names), outputs=list(self.output_names), name=name)
+
+
+def _freeze(obj: Any, names: Tuple[str, ...]) -> None:
+    """Read-only float copies of the array fields ``names`` of a frozen dataclass."""
+    for name in names:
+        arr = np.array(getattr(obj, name), dtype=np.float64)
+        arr.setflags(write=False)
+        object.__setattr__(obj, name, arr)
 
 
 def _point(at: Any, u: Any) -> Tuple[Array, Array, Any]:
@@ -243,6 +254,9 @@ class ClosedLoopLinearization:
     t_s: float
     f0: Array
     steps: Array
+
+    def __post_init__(self) -> None:
+        _freeze(self, ("A", "state", "f0", "steps"))
 
     def eigenvalues(self) -> npt.NDArray[np.complex128]:
         """The eigenvalues of ``A`` (1/s), sorted by real part then imaginary part."""

@@ -158,6 +158,12 @@ class TrimResult:
     alpha_rad: float
     nfev: int
 
+    def __post_init__(self) -> None:
+        for name in ("x", "y", "u", "actuators", "residuals"):
+            arr = np.array(getattr(self, name), dtype=np.float64)
+            arr.setflags(write=False)
+            object.__setattr__(self, name, arr)
+
     @property
     def state(self) -> Array:
         """``[x; y]`` (12,), the plant's state (as :func:`~stratotrack.linearize` takes it)."""
