@@ -151,3 +151,18 @@ def test_bad_arguments(bad, param):
     with pytest.raises(st.ConfigurationError) as e:
         bad()
     assert e.value.param == param
+
+
+def test_stratosphere_turn_held_with_its_actuators_and_mean_wind():
+    """The stratosphere scenario's turn (its 3 m/s mean wind with the shear at its altitude,
+    its lagged, rate-limited actuators) held open loop for 100 s: within 1e-6 of the trim."""
+    scn = st.stratosphere_scenario("pid")
+    tr = st.trim(scn, st.LevelTurn(8.0, 3000.0))
+    assert tr.wind is not None and all(m > 0 for m in tr.margins.values())
+    res = st.Simulator(tr.open_loop(scn)).run(t_final_s=100.0, dt_s=0.02, record_every=50)
+    psidot = 8.0 / 3000.0
+    assert np.max(np.abs(res.x[:, :2] - tr.x[:2])) <= 1e-6
+    assert np.max(np.abs(res.x[:, 2] - (tr.x[2] + psidot * res.t))) <= 1e-6
+    assert np.max(np.abs(res.x[:, 5] - tr.x[5])) <= 1e-6
+    assert np.max(np.abs(res.airspeed_m_s - 8.0)) <= 1e-6
+    assert np.max(np.abs(res.actuators - tr.actuators)) <= 1e-6 * np.max(np.abs(tr.actuators))
