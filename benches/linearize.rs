@@ -8,7 +8,6 @@
 //! build. The ratios Jacobian / right-hand side are printed at the end (target <= 10x,
 //! docs/performance.md).
 
-use std::cell::Cell;
 use std::hint::black_box;
 
 use criterion::{criterion_group, criterion_main, Criterion};
@@ -20,10 +19,6 @@ use stratotrack::linearize::{plant_jacobian, plant_jacobian_in, rhs_f64, Generic
 use stratotrack::params::AirshipParams;
 use stratotrack::simd::isa::Baseline;
 use stratotrack::{Vec3, Vec6};
-
-thread_local! {
-    static NS: Cell<[f64; 4]> = const { Cell::new([0.0; 4]) };
-}
 
 fn mean_ns(c: &mut Criterion, name: &str, mut f: impl FnMut()) -> f64 {
     let mut ns = 0.0;
@@ -120,7 +115,7 @@ fn bench(c: &mut Criterion) {
     // median of the per-round ratios.
     let rounds = 301;
     let mut best = [f64::INFINITY; 5];
-    let mut ratios = vec![Vec::with_capacity(rounds); 3];
+    let mut ratios: Vec<Vec<f64>> = (0..3).map(|_| Vec::with_capacity(rounds)).collect();
     let time = |f: &mut dyn FnMut(), n: usize| {
         let t0 = std::time::Instant::now();
         for _ in 0..n {
@@ -220,7 +215,6 @@ fn bench(c: &mut Criterion) {
             rs[3 * rounds / 4]
         );
     }
-    NS.with(|n| n.set(out));
 }
 
 criterion_group!(benches, bench);
