@@ -31,7 +31,7 @@ pub enum ControllerConfig {
         output: crate::control::ExternalOutput,
         initial: Vec6,
     },
-    /// LQR baseline `u = u_ff - K e - K_i int e_x dt`, `docs/model.md` section 16.
+    /// LQR baseline `u = u_ff - K e - K_i int e_x dt`, `docs/model.md` section 18.
     Lqr(LqrGains),
 }
 

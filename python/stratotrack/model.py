@@ -389,7 +389,7 @@ def jacobian(
     p: AirshipParams, x: Any, y: Any, u: Any, wind: Optional[Wind] = None, t: float = 0.0, *, munk: bool = False
 ) -> PlantJacobian:
     """The plant's exact Jacobians ``A = df/d[x; y]`` (12 x 12) and ``B = df/du`` (12 x 6)
-    (docs/model.md section 15).
+    (docs/model.md section 17).
 
     Computed by the Rust core with forward-mode dual numbers (one evaluation of the plant with
     16 partial derivatives), not by finite differences: exact to rounding. The plant is the one

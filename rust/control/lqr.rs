@@ -1,10 +1,10 @@
-//! The LQR baseline, docs/model.md section 16: a linear state-feedback tracking law
+//! The LQR baseline, docs/model.md section 18: a linear state-feedback tracking law
 //! `u = u_ff - K e - K_i s`, `ds/dt = e_x`, designed on the plant linearised at a trim
 //! (`stratotrack.lqr_design`).
 //!
 //! The error `e` (12) is taken in the frame in which the linear design holds, the reference's
 //! heading frame (the plant is invariant under a rotation about the vertical and a horizontal
-//! translation, docs/model.md section 16.1):
+//! translation, docs/model.md section 18.1):
 //!
 //! * `e_gamma = gamma - gamma_c - gamma_0` (rad; `z1`'s attitude rows, the heading error on
 //!   the branch of the reference nearest the airship's heading, less the trim attitude
@@ -31,7 +31,7 @@ pub type Mat6x12 = nalgebra::SMatrix<f64, 6, 12>;
 /// The tracking error `e = [e_gamma; e_zeta; e_y]`.
 pub type Vec12 = nalgebra::SVector<f64, 12>;
 
-/// The law's constants (docs/model.md section 16.2).
+/// The law's constants (docs/model.md section 18.2).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LqrGains {
     /// `K` (6 x 12) on `e = [e_gamma; e_zeta; e_y]` (N and rad per rad, m, rad/s, m/s).

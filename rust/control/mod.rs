@@ -1,6 +1,6 @@
 //! Controllers (each a [`Controller`], see [`controller`]): the non-certainty-equivalence
 //! adaptive controller of docs/model.md section 6, the PID baseline of section 7, the
-//! certainty-equivalence (Slotine-Li) adaptive baseline of section 13, the LQR baseline of section 16, the open loop and the external (held) command, all built on the tracking-error context of section 5.
+//! certainty-equivalence (Slotine-Li) adaptive baseline of section 13, the LQR baseline of section 18, the open loop and the external (held) command, all built on the tracking-error context of section 5.
 
 pub mod adaptive;
 pub mod ce;

@@ -1,5 +1,5 @@
 //! Linearisation of the plant: exact Jacobians by forward-mode dual numbers (docs/model.md
-//! section 15).
+//! section 17).
 //!
 //! * [`scalar`]: the [`Scalar`] trait the generic plant is written against (`f64`, [`Dual`],
 //!   [`Complex`]);

@@ -1,4 +1,4 @@
-"""st.model.jacobian, st.linearize and st.linearize_closed_loop (docs/model.md section 15).
+"""st.model.jacobian, st.linearize and st.linearize_closed_loop (docs/model.md section 17).
 
 Oracles: central finite differences of st.model.plant_rhs (the hot loop's plant; the
 complex-step oracle is the Rust test rust/linearize/tests.rs), the nonlinear simulator's

@@ -1,4 +1,4 @@
-"""The LQR baseline (docs/model.md section 16): configuration, the Rust law against a numpy
+"""The LQR baseline (docs/model.md section 18): configuration, the Rust law against a numpy
 evaluation of its formula, the closed loop's eigenvalues against the design's, convergence."""
 
 from __future__ import annotations
@@ -93,7 +93,7 @@ def _r_gamma(g):
 
 
 def _numpy_error(c: st.LQR, x, y, x_c, xdot_c):
-    """e = [e_gamma; e_zeta; e_y] of docs/model.md section 16.1, written out."""
+    """e = [e_gamma; e_zeta; e_y] of docs/model.md section 18.1, written out."""
     g0 = np.array(c.gamma_0)
     gc = x_c[:3] + g0
     omega_c = np.linalg.solve(_r_gamma(gc), xdot_c[:3])

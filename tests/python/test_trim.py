@@ -1,4 +1,4 @@
-"""st.trim: steady flight within the actuator limits (docs/model.md section 15.2).
+"""st.trim: steady flight within the actuator limits (docs/model.md section 17.2).
 
 Checks: the residual of the 13 trim equations (<= 1e-10), the trim equations recomputed
 here from st.model.plant_rhs, the trimmed state held open loop for 100 s (straight and

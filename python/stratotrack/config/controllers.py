@@ -272,7 +272,7 @@ def _matrix(param: str, v: Any, rows: int, cols: int) -> Tuple[Tuple[float, ...]
 
 @dataclass(frozen=True)
 class LQR(ControllerGains):
-    """The LQR baseline (docs/model.md section 16): the linear state-feedback tracking law
+    """The LQR baseline (docs/model.md section 18): the linear state-feedback tracking law
     ``u = u_ff - K e - K_i int e_x dt`` on the input vector ``u`` (docs/model.md section 3.6:
     ``[F_1 cos mu_1, F_2 cos mu_2, F_1 sin mu_1, F_2 sin mu_2, delta_R, delta_E]``, N and rad).
 

@@ -1,4 +1,4 @@
-"""LQR design on the linearised plant (docs/model.md section 16): trim, linearise, solve the
+"""LQR design on the linearised plant (docs/model.md section 18): trim, linearise, solve the
 continuous algebraic Riccati equation, return the :class:`~stratotrack.LQR` configuration.
 
 The design's state is the controller's tracking error ``e = [e_gamma; e_zeta; e_y]`` (12; rad,

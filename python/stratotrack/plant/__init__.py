@@ -1,5 +1,5 @@
 """The plant as an API for model-based design: trim points and linearisations
-(docs/model.md section 15).
+(docs/model.md section 17).
 
 * :func:`~stratotrack.plant.trim.trim`: steady flight (:class:`LevelFlight`, :class:`LevelTurn`,
   :class:`Climb`) within the actuator limits, a frozen :class:`TrimResult`;

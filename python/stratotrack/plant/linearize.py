@@ -1,4 +1,4 @@
-"""Linearisation of the plant and of the closed loop (docs/model.md section 15).
+"""Linearisation of the plant and of the closed loop (docs/model.md section 17).
 
 The plant's state is ``s = [x; y] = [phi, theta, psi, x_n, y_e, z_d, p, q, r, u, v, w]`` (rad,
 m NED, rad/s, m/s; ``y`` is the air-relative velocity when there is wind, as the simulator
@@ -58,7 +58,7 @@ INPUT_MEANINGS: Tuple[str, ...] = ("F_1 cos mu_1", "F_2 cos mu_2", "F_1 sin mu_1
 @dataclass(frozen=True, eq=False)
 class LinearModel:
     """The plant linearised about ``(x0, u0)``: ``d(ds)/dt = f0 + A ds + B du``,
-    ``dy_out = C ds + D du`` (docs/model.md section 15), as :func:`linearize` returns it.
+    ``dy_out = C ds + D du`` (docs/model.md section 17), as :func:`linearize` returns it.
 
     Attributes
     ----------
@@ -166,7 +166,7 @@ def linearize(
     outputs: Optional[Sequence[str]] = None,
 ) -> LinearModel:
     """The plant linearised about a trim or a state: exact ``A = df/dx``, ``B = df/du``
-    (docs/model.md section 15).
+    (docs/model.md section 17).
 
     Parameters
     ----------

@@ -1,4 +1,4 @@
-"""Trim: steady flight of the plant within the actuator limits (docs/model.md section 15.2).
+"""Trim: steady flight of the plant within the actuator limits (docs/model.md section 17.2).
 
 A trim is a plant state and an input at which the attitude and the (air-relative) velocity
 are constant: ``ydot = 0`` and ``gammadot = [0, 0, psidot]``. The flights:
@@ -278,7 +278,7 @@ def trim(
     alpha_rad: float = 0.0,
 ) -> TrimResult:
     """A steady flight of the plant within the actuator limits (module docs; docs/model.md
-    section 15.2).
+    section 17.2).
 
     Parameters
     ----------
