@@ -16,7 +16,9 @@ use super::convert::{
 use super::realism::{ActuatorsCfg, WindCfg, WIND_TUPLES};
 use crate::actuation::Actuators;
 use crate::control::lqr::Mat6x12;
-use crate::control::{AdaptiveGains, CeDamping, CeGains, ExternalOutput, LqrGains, PidGains, PidMode};
+use crate::control::{
+    AdaptiveGains, CeDamping, CeGains, ExternalOutput, LqrGains, PidGains, PidMode,
+};
 use crate::error::SimError;
 use crate::params::AirshipParams;
 use crate::reference::fourier::MAX_TERMS;

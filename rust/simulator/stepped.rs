@@ -20,15 +20,15 @@ use super::snapshot::{self, Snapshot};
 use super::{Hook, Record};
 use crate::actuation::Actuation;
 use crate::control::{Command, Controller, ExternalOutput};
+use crate::dynamics::AirData;
 use crate::environment::Environment;
 use crate::error::SimError;
 use crate::integrator::rk4_run::Rk4Pos;
 use crate::reference::ReferenceGenerator;
 use crate::scenario::{ControllerConfig, Limits, Scenario};
+use crate::simd::F4;
 use crate::simulator::layout::{self, CONTROLLER, X, Y};
 use crate::simulator::{ClosedLoop, Loop, MAX_STEPS};
-use crate::dynamics::AirData;
-use crate::simd::F4;
 use crate::Vec6;
 
 /// The measurement of a stepped run (name, numbers, unit), in the order of
