@@ -12,7 +12,7 @@ import os
 import shutil
 import sys
 import time
-from typing import Any, Dict
+from typing import Any, Dict, Optional
 
 __all__ = ["add_subcommands", "dispatch", "study_summary"]
 
@@ -296,7 +296,7 @@ def _study(args) -> int:
         print(f"stratotrack study: error: cannot reach the Dask scheduler {args.scheduler}: {e}", file=sys.stderr)
         return 2
     start = time.perf_counter()
-    interrupted = None
+    interrupted: Optional[BaseException] = None
     try:
         ds = study.execute(client=client, progress=not (args.no_progress or args.quiet))
     except KeyboardInterrupt as e:  # keep every finished run: write the partial dataset
