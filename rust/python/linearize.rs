@@ -6,9 +6,8 @@ use numpy::PyReadonlyArrayDyn;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use super::model::{array, batch_size, detached, params, parsed, Arg, Array};
+use super::model::{array, detached, plant_args, Array, PlantArgs};
 use crate::dynamics::Plant;
-use crate::error::SimError;
 use crate::linearize::{plant_jacobian, GenericPlant};
 
 /// `(f, A, B)` of the plant at `x`, `y` (air-relative with a wind) and `u`: `f = [xdot; ydot]`
@@ -27,20 +26,7 @@ pub fn model_jacobian<'py>(
     t_s: f64,
     munk: bool,
 ) -> PyResult<(Array<'py>, Array<'py>, Array<'py>)> {
-    let (p, x, y, u, w) = parsed(py, || {
-        let p = params(params_dict)?;
-        let args = (
-            Arg::new(&x, "x", 6)?,
-            Arg::new(&y, "y", 6)?,
-            Arg::new(&u, "u", 6)?,
-        );
-        if !t_s.is_finite() {
-            return Err(SimError::config("t", t_s, "must be finite"));
-        }
-        let w = wind.map(|w| super::realism::wind(w)).transpose()?;
-        Ok((p, args.0, args.1, args.2, w))
-    })?;
-    let n = parsed(py, || batch_size(&[("x", &x), ("y", &y), ("u", &u)]))?;
+    let PlantArgs { p, x, y, u, w, n } = plant_args(py, params_dict, &x, &y, &u, wind, t_s)?;
     let (f, a, b) = detached(py, || {
         let plant = Plant::new(p, p, munk)?;
         let g = GenericPlant::new(&plant, w.as_ref(), t_s);

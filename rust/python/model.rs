@@ -19,7 +19,7 @@ use pyo3::types::PyDict;
 use super::errors::{internal, panic_text, to_pyerr};
 use super::simulator::PySimulator;
 use crate::dynamics::{self, AirData, Plant};
-use crate::environment::{plant_rhs, Environment, StillAir};
+use crate::environment::{plant_rhs, Environment, StillAir, Wind};
 use crate::error::SimError;
 use crate::kinematics::Trig;
 use crate::params::AirshipParams;
@@ -289,6 +289,44 @@ fn plant_rows<E: Environment>(
     (xdot, ydot)
 }
 
+/// The parsed arguments of a plant function (`model_plant_rhs`, `model_jacobian`).
+pub(super) struct PlantArgs {
+    pub p: AirshipParams,
+    pub x: Arg,
+    pub y: Arg,
+    pub u: Arg,
+    pub w: Option<Wind>,
+    /// The batch size (`None`: one value).
+    pub n: Option<usize>,
+}
+
+/// Parse a plant function's parameters, `x`, `y`, `u` (6 each, batched alike), wind and time.
+pub(super) fn plant_args(
+    py: Python<'_>,
+    params_dict: &Bound<'_, PyDict>,
+    x: &PyReadonlyArrayDyn<'_, f64>,
+    y: &PyReadonlyArrayDyn<'_, f64>,
+    u: &PyReadonlyArrayDyn<'_, f64>,
+    wind: Option<&Bound<'_, PyDict>>,
+    t_s: f64,
+) -> PyResult<PlantArgs> {
+    let (p, x, y, u, w) = parsed(py, || {
+        let p = params(params_dict)?;
+        let args = (
+            Arg::new(x, "x", 6)?,
+            Arg::new(y, "y", 6)?,
+            Arg::new(u, "u", 6)?,
+        );
+        if !t_s.is_finite() {
+            return Err(SimError::config("t", t_s, "must be finite"));
+        }
+        let w = wind.map(|w| super::realism::wind(w)).transpose()?;
+        Ok((p, args.0, args.1, args.2, w))
+    })?;
+    let n = parsed(py, || batch_size(&[("x", &x), ("y", &y), ("u", &u)]))?;
+    Ok(PlantArgs { p, x, y, u, w, n })
+}
+
 /// The plant's `(xdot, ydot)` (docs/model.md sections 2, 3 and 11) at state `x`, body velocity
 /// `y` (air-relative with a wind) and input `u`, in still air (`wind = None`) or in the wind of
 /// a wind dict (`Wind.to_config()`) at time `t_s`.
@@ -305,20 +343,7 @@ pub fn model_plant_rhs<'py>(
     t_s: f64,
     munk: bool,
 ) -> PyResult<(Array<'py>, Array<'py>)> {
-    let (p, x, y, u, w) = parsed(py, || {
-        let p = params(params_dict)?;
-        let args = (
-            Arg::new(&x, "x", 6)?,
-            Arg::new(&y, "y", 6)?,
-            Arg::new(&u, "u", 6)?,
-        );
-        if !t_s.is_finite() {
-            return Err(SimError::config("t", t_s, "must be finite"));
-        }
-        let w = wind.map(|w| super::realism::wind(w)).transpose()?;
-        Ok((p, args.0, args.1, args.2, w))
-    })?;
-    let n = parsed(py, || batch_size(&[("x", &x), ("y", &y), ("u", &u)]))?;
+    let PlantArgs { p, x, y, u, w, n } = plant_args(py, params_dict, &x, &y, &u, wind, t_s)?;
     let (xdot, ydot) = detached(py, || {
         let plant = Plant::new(p, p, munk)?;
         let a = (&x, &y, &u);

@@ -69,6 +69,18 @@ def finite_real(param: str, v: Any) -> float:
     return f
 
 
+def override(param: str, v: Any, default: Any, cls: type, what: str) -> Any:
+    """An optional override of a scenario's part: ``None`` keeps ``default``, ``False`` means
+    none, an instance of ``cls`` replaces it; anything else is refused naming ``param``."""
+    if v is None:
+        return default
+    if v is False:
+        return None
+    if isinstance(v, cls):
+        return v
+    raise invalid(param, v, f"must be a {what}, None or False")
+
+
 def flag(param: str, v: Any) -> bool:
     """``v`` as a Python bool: ``True``/``False`` and numpy's ``np.True_``/``np.False_`` are
     accepted; anything else (strings such as ``"no"``, integers, None) is refused, not taken for

@@ -27,7 +27,7 @@ import numpy as np
 import numpy.typing as npt
 
 from .. import model as _model
-from ..config.checks import invalid
+from ..config.checks import invalid, override
 from ..config.controllers import AdaptiveGains
 from ..config.realism import Wind
 from ..config.scenario import AirshipParams, Scenario
@@ -206,14 +206,7 @@ def linearize(
         if tr.params != params:
             raise invalid("at", "TrimResult", "was trimmed for other airship parameters")
         munk = tr.munk
-    if wind is None:
-        w = tr.wind if tr is not None else scn_wind
-    elif wind is False:
-        w = None
-    elif isinstance(wind, Wind):
-        w = wind
-    else:
-        raise invalid("wind", wind, "must be a stratotrack.Wind, None or False")
+    w = override("wind", wind, tr.wind if tr is not None else scn_wind, Wind, "stratotrack.Wind")
     if w is not None and w.is_still_air:
         w = None
     jac = _model.jacobian(params, s0[:6], s0[6:], u0, wind=w, t=t, munk=munk)

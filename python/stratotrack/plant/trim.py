@@ -32,7 +32,7 @@ import numpy as np
 import numpy.typing as npt
 
 from .. import model as _model
-from ..config.checks import finite_real, invalid
+from ..config.checks import finite_real, invalid, override
 from ..config.controllers import OpenLoop
 from ..config.realism import Actuators, Wind
 from ..config.scenario import AirshipParams, InitialState, Scenario
@@ -335,23 +335,10 @@ def trim(
     alpha = finite_real("alpha_rad", alpha_rad)
     if not abs(alpha) < 0.5 * math.pi:
         raise invalid("alpha_rad", alpha_rad, "must be smaller than pi/2 in size")
-    if wind is None:
-        w_in = scn.wind if scn is not None else None
-    elif wind is False:
-        w_in = None
-    elif isinstance(wind, Wind):
-        w_in = wind
-    else:
-        raise invalid("wind", wind, "must be a stratotrack.Wind, None or False")
+    w_in = override("wind", wind, scn.wind if scn is not None else None, Wind, "stratotrack.Wind")
     w = _uniform_wind(w_in, -float(zeta0[2]))
-    if actuators is None:
-        limits = scn.actuators if scn is not None else None
-    elif actuators is False:
-        limits = None
-    elif isinstance(actuators, Actuators):
-        limits = actuators
-    else:
-        raise invalid("actuators", actuators, "must be a stratotrack.Actuators, None or False")
+    limits = override("actuators", actuators, scn.actuators if scn is not None else None, Actuators,
+                      "stratotrack.Actuators")
 
     v_air = flight.airspeed_m_s
     psidot, climb = flight.rates()
