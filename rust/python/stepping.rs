@@ -111,20 +111,11 @@ impl PyRun {
         }
     }
 
-    /// The measurement at the current time: a dict of the names of `MEASUREMENT_FIELDS`.
-    fn measure<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+    /// The measurement at the current time: one array of the `MEASUREMENT_FIELDS` in their
+    /// order and widths (the Python `Measurement` takes views of it).
+    fn measure<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, numpy::PyArray1<f64>>> {
         let m = guarded(py, || self.inner.measure())?;
-        let d = PyDict::new(py);
-        let mut i = 0;
-        for (name, w, _) in MEASUREMENT {
-            if *w == 1 {
-                d.set_item(name, m[i])?;
-            } else {
-                d.set_item(name, m[i..i + w].to_vec())?;
-            }
-            i += w;
-        }
-        Ok(d)
+        Ok(numpy::PyArray1::from_vec(py, m))
     }
 
     /// The samples recorded so far, as `_core.run` returns them: `(arrays, error, stats)`.

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass
-from typing import Any, Dict, Optional
+from typing import Any, Optional
 
 import numpy as np
 
@@ -30,6 +30,8 @@ __all__ = ["Run", "Measurement", "Snapshot", "MEASUREMENT_FIELDS"]
 
 #: The measurement's fields: (name, numbers, unit), in the core's order.
 MEASUREMENT_FIELDS = tuple(_CORE_FIELDS)
+#: ``(name, offset, width)`` of each field in the core's measurement array.
+_SLICES = tuple((name, sum(w for _, w, _ in MEASUREMENT_FIELDS[:j]), w) for j, (name, w, _) in enumerate(MEASUREMENT_FIELDS))
 
 
 @dataclass(frozen=True)
@@ -66,9 +68,14 @@ class Measurement:
     desired_ydot: np.ndarray
 
     @classmethod
-    def _from_core(cls, d: dict) -> "Measurement":
-        values: Dict[str, Any] = {k: (np.asarray(v, dtype=float) if isinstance(v, list) else float(v)) for k, v in d.items()}
-        return cls(**values)
+    def _from_core(cls, flat: np.ndarray) -> "Measurement":
+        """From the core's one array (``MEASUREMENT_FIELDS`` in order): read-only views of it,
+        floats for the one-wide fields (no copy, no per-field conversion: this runs at every
+        sample of a Python controller)."""
+        flat.flags.writeable = False
+        m = object.__new__(cls)
+        m.__dict__.update({name: (float(flat[i]) if w == 1 else flat[i:i + w]) for name, i, w in _SLICES})
+        return m
 
 
 @dataclass(frozen=True)
