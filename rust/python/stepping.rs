@@ -14,7 +14,7 @@ use super::errors::{internal, panic_text, to_pyerr};
 use super::simulator::record_dict;
 use super::supervise::RunHook;
 use crate::error::SimError;
-use crate::simulator::{AnyRun, Simulator, MEASUREMENT};
+use crate::simulator::{AnyRun, Simulator};
 
 /// Steps between two checks for Ctrl-C while advancing (about 1-2 ms of work).
 const CHUNK: usize = 2048;
