@@ -193,8 +193,8 @@ def test_study_file_errors_name_the_key_and_line():
         loads_study(_study_text(s='[sweep]\n"plant.mass_kg" = ["heavy"]\n'))
     assert e.value.param == "sweep['plant.mass_kg'][0]" and "real number" in str(e.value) and e.value.line == 6
     with pytest.raises(st.ConfigurationError) as e:
-        loads_study(_study_text(s='[sweep]\n"plant.mass_kg" = [1.0]\n[monte_carlo]\nn = 3\n'))
-    assert "exactly one" in str(e.value)
+        loads_study(_study_text())
+    assert "at least one of" in str(e.value)
     with pytest.raises(st.ConfigurationError) as e:
         loads_study(_study_text(s='[monte_carlo]\nn = 3\nsed = 1\n'))
     assert (e.value.param, e.value.line) == ("monte_carlo.sed", 7)

@@ -10,7 +10,10 @@ Errors (rad, m) are those of the paper's figures: position error ``|z1[3:6]|`` (
 error ``max_i |z1[i]|`` over phi, theta, psi (rad). RMS values are time averages by the
 trapezoidal rule over the recorded samples, ``sqrt(int e^2 dt / T)``; the band-entry time is
 the first recorded time after which the error stays inside the band until the end (NaN if the
-last sample is outside, or the run failed). Energy ``E = int_0^T |u|^2 dt`` over
+last sample is outside, or the run failed). With ``rms_window_start_s`` set, also the RMS
+position error over the window from that time to the end of the horizon
+(``rms_position_error_window_m``: NaN when the run did not complete the horizon, so a failed
+run never passes a threshold on it). Energy ``E = int_0^T |u|^2 dt`` over
 ``T = min(energy_t_s, t_end)``, as :meth:`SimulationResult.energy`. With physical actuators,
 the fraction of steps each channel spent at its position limit and rate-limited. Units are
 suffixed to the names in lower case (``_m``, ``_rad``, ``_s``, ``_n`` for newtons).
@@ -21,7 +24,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass
-from typing import Any, Callable, Dict, List, Tuple
+from typing import Any, Callable, Dict, List, Optional, Tuple
 
 import numpy as np
 
@@ -41,9 +44,17 @@ class MetricSettings:
     position_band_m: float = 1.0
     attitude_band_rad: float = 0.01
     energy_t_s: float = 10.0
+    #: Start (s) of the window of ``rms_position_error_window_m`` (``None``: no such metric).
+    rms_window_start_s: Optional[float] = None
 
     def __post_init__(self) -> None:
         from ..config.checks import finite_real, invalid
+
+        if self.rms_window_start_s is not None:
+            w = finite_real("rms_window_start_s", self.rms_window_start_s)
+            if not w >= 0.0:
+                raise invalid("rms_window_start_s", self.rms_window_start_s, "must be >= 0 s (the window's start)")
+            object.__setattr__(self, "rms_window_start_s", w)
 
         for name in ("position_band_m", "attitude_band_rad"):
             v = finite_real(name, getattr(self, name))
@@ -119,6 +130,23 @@ def _rms(f):
     return g
 
 
+def _rms_window(res, s):
+    """RMS of the position error over ``[rms_window_start_s, t_final]`` (trapezoidal, the recorded
+    samples in the window); ``None`` (no metric) without a window, NaN for a run that did not
+    complete or a window with fewer than two samples."""
+    t0 = s.rms_window_start_s
+    if t0 is None:
+        return None
+    t = res.t
+    if res.status != STATUS_OK or t.shape[0] < 2:
+        return math.nan
+    m = t >= t0
+    if m.sum() < 2:
+        return math.nan
+    tw, e2 = t[m], position_error(res)[m] ** 2
+    return float(math.sqrt(np.sum(0.5 * (e2[1:] + e2[:-1]) * np.diff(tw)) / (tw[-1] - tw[0])))
+
+
 def _band(f, band_attr):
     def g(res, s):
         if res.status != STATUS_OK or not _n(res):
@@ -183,6 +211,8 @@ for _m in (
     Metric("final_attitude_error_rad", _final(attitude_error), "rad", "max |z1[0:3]| at the last sample"),
     Metric("rms_position_error_m", _rms(position_error), "m", "time-RMS of |z1[3:6]| over the run"),
     Metric("rms_attitude_error_rad", _rms(attitude_error), "rad", "time-RMS of max |z1[0:3]| over the run"),
+    Metric("rms_position_error_window_m", _rms_window, "m",
+           "time-RMS of |z1[3:6]| from rms_window_start_s to the end (NaN: the run did not complete)"),
     Metric("energy_u", _energy, "N^2 s", "int_0^T |u|^2 dt, T = min(energy_t_s, t_end)", ("t", "u")),
     Metric("peak_u", _peak_u, "N", "max over samples of |u|_2", ("t", "u")),
     Metric("peak_thrust_1_n", _peak_thrust(0), "N", "max |F_1| (Remark 3 actuators)", ("t", "u")),
@@ -221,7 +251,9 @@ def extract(res: Any, settings: MetricSettings) -> Dict[str, Any]:
     }
     for m in registered_metrics():
         if m.applies(res):
-            out[m.name] = np.asarray(m.func(res, settings), dtype=float)
+            v = m.func(res, settings)
+            if v is not None:  # None: the metric is not asked for (e.g. no RMS window)
+                out[m.name] = np.asarray(v, dtype=float)
     return out
 
 

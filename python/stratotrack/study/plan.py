@@ -101,12 +101,16 @@ class StudyPlan:
     """Scenarios of a study in C order over ``dims`` (``{name: values}``; empty: one ``run``
     dimension), ``coords`` (``{path: value per run}``: sampled or varying parameters). Entries of
     ``scenarios`` that are a :class:`ConfigurationError` are invalid configurations; a sweep's
-    ``scenarios`` are :class:`SweepPoints`, built when asked for."""
+    ``scenarios`` are :class:`SweepPoints` (a grid's :class:`~stratotrack.study.grid.GridPoints`),
+    built when asked for."""
 
     base: Scenario
     scenarios: Sequence[Union[Scenario, ConfigurationError]]
     dims: Dict[str, List[Any]] = field(default_factory=dict)
     coords: Dict[str, List[Any]] = field(default_factory=dict)
+    #: The dimension the ``coords`` lie along: ``"run"`` without ``dims``, ``"variant"`` (the
+    #: Monte-Carlo draws) for a :class:`~stratotrack.study.grid.GridPoints` grid.
+    coord_dim: str = "run"
 
     @property
     def shape(self):

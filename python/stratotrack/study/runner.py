@@ -194,7 +194,7 @@ def run_plan(plan: "StudyPlan", t_final_s: float, dt_s: float, record_every: int
         raise RuntimeError(f"runs {missing[:10]} returned no result")
     ds = _dataset(plan, rows, settings, traces_every)
     ds.attrs.update({"t_final_s": t_final_s, "dt_s": dt_s, "record_every": record_every,
-                     **{k: v for k, v in asdict(settings).items()}})
+                     **{k: v for k, v in asdict(settings).items() if v is not None}})
     return ds
 
 
@@ -208,7 +208,7 @@ def _attach_partial(e: BaseException, plan: "StudyPlan", rows: List[Optional[Dic
         ds = _dataset(plan, rows, settings, traces_every, stopped=e)
         t_final_s, dt_s, record_every = args
         ds.attrs.update({"t_final_s": t_final_s, "dt_s": dt_s, "record_every": record_every,
-                         **{k: v for k, v in asdict(settings).items()}, "interrupted": 1})
+                         **{k: v for k, v in asdict(settings).items() if v is not None}, "interrupted": 1})
         e.partial = ds  # type: ignore[attr-defined]
         if isinstance(e, KeyboardInterrupt):
             e.args = (f"study interrupted: {finished} of {n_runs} runs had finished (their metrics are on "
@@ -348,6 +348,8 @@ def _dataset(plan: "StudyPlan", rows: List[Optional[Dict[str, Any]]], settings: 
     if plan.dims:
         for name, vals in plan.dims.items():
             coords[name] = np.asarray(vals)
+        for name, vals in plan.coords.items():  # a grid's variants (stratotrack.study.grid)
+            coords[name] = (plan.coord_dim, np.asarray(vals))
     else:
         coords["run"] = np.arange(n)
         for name, vals in plan.coords.items():

@@ -11,9 +11,14 @@
     record_every = 100
     chunk_size = 8                   # runs per Dask task
 
-    [sweep]                          # or [monte_carlo]: n = 100, seed = 1, [monte_carlo.spread]
+    [sweep]                          # and/or [monte_carlo]: n = 100, seed = 1, [monte_carlo.spread]
     "controller.k_p" = [1.0, 2.0, 3.0]
     "plant.mass_kg" = [5.0e4, 5.6e4, 6.2e4]
+
+    [controllers.ii]                 # optional: named controllers, a `controller` dimension
+    kind = "ii"
+    [controllers.pid]
+    kind = "pid"
 
     [metrics]                        # optional: bands and energy horizon
     position_band_m = 1.0
@@ -23,6 +28,13 @@
     traces_every = 0                 # > 0: also write thinned traces to `traces`
     traces = "traces.nc"
     plots = true
+
+A study has at least one of ``[controllers]``, ``[sweep]`` and ``[monte_carlo]``. With
+``[monte_carlo]`` alone it is one ``run`` dimension of plant draws; combined with the others,
+the grid ``controller x swept paths x variant`` in which every point flies the same variants
+(:mod:`stratotrack.study.grid`). ``monte_carlo.turbulence_seed_start = 1`` gives variant ``i``
+the turbulence seed ``1 + i`` as well. Swept paths are checked against the base scenario (a
+swept ``controller.*`` path against the base's controller).
 
 Every key is checked (unknown keys and wrong types are errors naming the key and its line);
 ``scenario_file`` is relative to the study file. ``Study.to_toml()`` writes the file back
@@ -35,19 +47,20 @@ import dataclasses
 import os
 import re
 from dataclasses import dataclass, field
-from typing import Any, Dict, Optional, Tuple
+from typing import Any, Dict, List, Optional, Tuple
 
 import numpy as np
 
 from ..run.args import check_run_args
 from ..run.batch import DEFAULT_SPREAD, MAX_MONTE_CARLO_N, monte_carlo
 from ..errors import ConfigurationError
-from ..config.scenario import Scenario
+from ..config.scenario import Controller, Scenario
 from ..config import toml_writer as tomlw
 from ..config.codec import config_error, from_data, to_data
 from ..config.toml_files import (read_text, with_source, key_locator, load_scenario, parse_toml, scenario_data,
                                  scenario_from_data)
 from .metrics import MetricSettings
+from .grid import GridPoints, turbulence_seed, with_turbulence_seed
 from .plan import StudyPlan, check_axes, run_study, runs, sweep
 from .runner import DEFAULT_CHUNK_SIZE
 
@@ -77,16 +90,28 @@ class RunSettings:
 @dataclass(frozen=True)
 class MonteCarloSpec:
     """``n`` plant draws (:func:`stratotrack.monte_carlo`): relative standard deviations
-    ``spread`` by plant field name."""
+    ``spread`` by plant field name. ``turbulence_seed_start``: draw ``i`` also gets the
+    turbulence seed ``turbulence_seed_start + i`` (``None``: the base scenario's seed)."""
 
     n: int = 100
     seed: Optional[int] = None
     spread: Dict[str, float] = field(default_factory=lambda: dict(DEFAULT_SPREAD))
+    turbulence_seed_start: Optional[int] = None
 
     def __post_init__(self):
         if isinstance(self.n, bool) or not isinstance(self.n, int) or not 0 <= self.n <= MAX_MONTE_CARLO_N:
             raise config_error("n", self.n, f"must be an integer in [0, {MAX_MONTE_CARLO_N}] (runs of the study; "
                                             "split larger studies into several files with different seeds)")
+        s = self.turbulence_seed_start
+        if s is not None and (isinstance(s, bool) or not isinstance(s, int) or not 0 <= s < 2 ** 63 - self.n):
+            raise config_error("monte_carlo.turbulence_seed_start", s,
+                               "must be an integer >= 0 (variant i gets the turbulence seed start + i)")
+
+    def variants(self, base: Scenario) -> List[Scenario]:
+        """The ``n`` variants of ``base``: plant drawn, turbulence seed set."""
+        scns = monte_carlo(base, self.n, seed=self.seed, spread=dict(self.spread))
+        s0 = self.turbulence_seed_start
+        return [with_turbulence_seed(s, None if s0 is None else s0 + i) for i, s in enumerate(scns)]
 
 
 _FORMATS = (".nc", ".zarr")
@@ -115,7 +140,8 @@ class Outputs:
 
 @dataclass(frozen=True)
 class Study:
-    """A complete study: exactly one of ``sweep`` (``{path: values}``) and ``monte_carlo``."""
+    """A complete study: at least one of ``controllers`` (``{label: controller}``), ``sweep``
+    (``{path: values}``) and ``monte_carlo`` (see the module documentation)."""
 
     name: str = "study"
     scenario: Scenario = field(default_factory=Scenario)
@@ -123,12 +149,21 @@ class Study:
     run: RunSettings = field(default_factory=RunSettings)
     sweep: Optional[Dict[str, Tuple[Any, ...]]] = None
     monte_carlo: Optional[MonteCarloSpec] = None
+    controllers: Optional[Dict[str, Controller]] = None
     metrics: MetricSettings = field(default_factory=MetricSettings)
     outputs: Outputs = field(default_factory=Outputs)
 
     def __post_init__(self):
-        if (self.sweep is None) == (self.monte_carlo is None):
-            raise config_error("sweep", self.sweep, "a study has exactly one of [sweep] and [monte_carlo]")
+        if self.sweep is None and self.monte_carlo is None and self.controllers is None:
+            raise config_error("sweep", self.sweep, "a study has at least one of [controllers], [sweep] and "
+                                                    "[monte_carlo]")
+        if self.controllers is not None:
+            self._check_controllers()
+        if self.monte_carlo is not None and self.monte_carlo.turbulence_seed_start is not None:
+            if turbulence_seed(self.scenario) is None:
+                raise config_error("monte_carlo.turbulence_seed_start", self.monte_carlo.turbulence_seed_start,
+                                   "needs a seeded turbulence in the scenario ([scenario.wind.turbulence], e.g. "
+                                   'kind = "dryden")')
         if self.monte_carlo is not None:  # checks the spread's keys and values (no draw)
             try:
                 monte_carlo(self.scenario, 0, seed=self.monte_carlo.seed, spread=dict(self.monte_carlo.spread))
@@ -141,14 +176,40 @@ class Study:
             object.__setattr__(self, "sweep", {k: tuple(v) for k, v in dict(self.sweep).items()})
             check_axes(self.scenario, self.sweep)  # the paths and the values' types
 
+    def _check_controllers(self) -> None:
+        ctrls = self.controllers
+        if not isinstance(ctrls, dict) or not ctrls:
+            raise config_error("controllers", ctrls, "must be a non-empty table {label: controller table}")
+        for label, c in ctrls.items():
+            if not isinstance(label, str) or not label:
+                raise config_error("controllers", label, "labels must be non-empty strings")
+            try:
+                dataclasses.replace(self.scenario, controller=c)
+            except ConfigurationError as e:
+                raise config_error(f"controllers.{label}", c, str(getattr(e, "reason", None) or e)) from None
+        object.__setattr__(self, "controllers", dict(ctrls))
+
     def plan(self) -> StudyPlan:
         """The runs of the study."""
-        if self.sweep is not None:
-            return sweep(self.scenario, dict(self.sweep))
         mc = self.monte_carlo
-        assert mc is not None
-        scns = monte_carlo(self.scenario, mc.n, seed=mc.seed, spread=dict(mc.spread))
-        return runs(scns, coords=[f"plant.{k}" for k in mc.spread], base=self.scenario)
+        if self.controllers is None and mc is None:
+            return sweep(self.scenario, dict(self.sweep or {}))
+        seeded = mc is not None and mc.turbulence_seed_start is not None
+        if self.controllers is None and self.sweep is None:
+            assert mc is not None
+            paths = [f"plant.{k}" for k in mc.spread] + (["wind.turbulence.seed"] if seeded else [])
+            return runs(mc.variants(self.scenario), coords=paths, base=self.scenario)
+        leaves, dims = check_axes(self.scenario, dict(self.sweep)) if self.sweep is not None else ([], {})
+        variants = None if mc is None else mc.variants(self.scenario)
+        points = GridPoints(self.scenario, self.controllers, leaves, dims,
+                            None if variants is None else [(s.plant, turbulence_seed(s) if seeded else None)
+                                                           for s in variants])
+        coords: Dict[str, List[Any]] = {}
+        if mc is not None and variants is not None:
+            coords = {f"plant.{k}": [getattr(s.plant, k) for s in variants] for k in mc.spread}
+            if seeded:
+                coords["wind.turbulence.seed"] = [turbulence_seed(s) for s in variants]
+        return StudyPlan(self.scenario, points, points.dims, coords, coord_dim="variant")
 
     def execute(self, client=None, progress=False):
         """Run the study (:func:`stratotrack.run_study`) and return its dataset."""
