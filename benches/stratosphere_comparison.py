@@ -13,6 +13,9 @@ gains of :data:`stratotrack.STRATOSPHERE_GAINS`, limits + wind, 1800 s at dt = 0
 Usage::
 
     python benches/stratosphere_comparison.py [--mc 200] [--threads N]
+        [--integrator rk4 --dt 0.02 | --integrator adaptive --rtol 1e-6]
+
+(the integrator options of ``benches/stratosphere_tuning.py``; default RK4 at 0.02 s).
 """
 
 from __future__ import annotations
@@ -27,7 +30,8 @@ import stratotrack as st
 from stratotrack.experiments.paper import band_entry_time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from stratosphere_tuning import DT_S, RECORD_EVERY, T_FINAL_S, WINDOW_S, mc_scenarios, metrics  # noqa: E402
+from stratosphere_tuning import (T_FINAL_S, WINDOW_S, add_integrator_args, mc_scenarios, metrics, run,  # noqa: E402
+                                 set_integrator)
 
 NAMES = {"ii": "I&I", "ce": "CE", "pid": "PID (acceleration)"}
 BAND_M = 100.0
@@ -37,10 +41,11 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--mc", type=int, default=200)
     ap.add_argument("--threads", type=int, default=None)
+    add_integrator_args(ap)
     args = ap.parse_args()
+    set_integrator(args)
     ctrls = list(st.STRATOSPHERE_GAINS)
-    nominal = st.run_batch([st.stratosphere_scenario(c) for c in ctrls], T_FINAL_S, DT_S, RECORD_EVERY,
-                           threads=args.threads)
+    nominal = run([st.stratosphere_scenario(c) for c in ctrls], T_FINAL_S, args.threads)
     print("| controller | within 100 m from (s) | final pos. err (m) | final att. err (rad) | RMS 600-1800 s (m) | "
           "E (whole run) | peak abs u | peak F_cmd (N) | steps at thrust limit | final estimate error (max rel.) |")
     print("| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |")
@@ -59,8 +64,7 @@ def main() -> None:
           "worst peak (m) |")
     print("| --- | ---: | ---: | ---: | ---: | ---: |")
     for c in ctrls:
-        res = st.run_batch(mc_scenarios(c, st.STRATOSPHERE_GAINS[c], args.mc), T_FINAL_S, DT_S, RECORD_EVERY,
-                           threads=args.threads)
+        res = run(mc_scenarios(c, st.STRATOSPHERE_GAINS[c], args.mc), T_FINAL_S, args.threads)
         ms = [metrics(r, WINDOW_S, T_FINAL_S) for r in res]
         rms = np.array([m["rms_m"] for m in ms])
         ok = sum(m["admissible"] for m in ms)

@@ -32,11 +32,16 @@ obeys ``e''' + K_d e'' + K_p e' + K_i e = 0``; parametrised as ``K_p = wn^2``,
 Usage::
 
     python benches/stratosphere_tuning.py [--csv-dir docs] [--threads N] [--mc-n 20] [--quick]
+        [--integrator rk4 --dt 0.02 | --integrator adaptive --rtol 1e-6]
 
 Writes ``stratosphere_tuning_{ii,ce,pid}.csv`` (the screening grid, one row per point) and
 ``stratosphere_tuning_mc.csv`` (the Monte-Carlo stage) to ``--csv-dir`` and prints the choice
 per controller, the reference points (the untuned oracle / paper gains) and the improvement.
 ``--quick``: 600 s horizon, window 300-600 s, small grids (a smoke run, a few seconds).
+``--integrator``: RK4 at ``--dt`` (default: 0.02 s, the runs of the committed tables) or the
+adaptive Tsitouras 5(4) at ``--rtol`` (``st.Adaptive``); either records every 1 s. The re-tune
+with the converged integrator of issue 22 is this script with the setting its convergence study
+chooses, e.g. ``--integrator adaptive --rtol 1e-6 --csv-dir docs``.
 """
 
 from __future__ import annotations
@@ -161,8 +166,37 @@ def mc_scenarios(controller: str, gains: ControllerGains, n: int) -> List[st.Sce
     return out
 
 
+#: The integrator of every run (``None``: RK4 at ``DT_S``, recorded every ``RECORD_EVERY`` steps);
+#: set by :func:`set_integrator` from the command line.
+INTEGRATOR: Optional[Any] = None
+RECORD_DT_S = DT_S * RECORD_EVERY
+
+
+def add_integrator_args(ap: argparse.ArgumentParser) -> None:
+    """The ``--integrator``, ``--dt`` and ``--rtol`` options (shared with the comparison)."""
+    ap.add_argument("--integrator", choices=["rk4", "adaptive"], default="rk4")
+    ap.add_argument("--dt", type=float, default=DT_S, help=f"RK4 step in s (default {DT_S})")
+    ap.add_argument("--rtol", type=float, default=1e-6, help="adaptive: relative tolerance (default 1e-6)")
+
+
+def set_integrator(args: argparse.Namespace) -> None:
+    """Use the integrator the options name in every :func:`run` (RK4 at 0.02 s: the former runs, bit for bit)."""
+    global INTEGRATOR
+    if args.integrator == "adaptive":
+        INTEGRATOR = st.Adaptive(rtol=args.rtol, record_dt_s=RECORD_DT_S)
+    elif args.dt != DT_S:
+        if abs(RECORD_DT_S / args.dt - round(RECORD_DT_S / args.dt)) > 1e-9:
+            raise SystemExit(f"--dt {args.dt}: must divide the record interval {RECORD_DT_S} s")
+        INTEGRATOR = st.RK4(dt_s=args.dt)
+    else:
+        INTEGRATOR = None
+
+
 def run(scns: List[st.Scenario], t_final_s: float, threads: Optional[int]) -> List[st.SimulationResult]:
-    return st.run_batch(scns, t_final_s, DT_S, RECORD_EVERY, threads=threads)
+    if isinstance(INTEGRATOR, st.RK4):
+        every = int(round(RECORD_DT_S / INTEGRATOR.dt_s))
+        return st.run_batch(scns, t_final_s, INTEGRATOR.dt_s, every, threads=threads, integrator=INTEGRATOR)
+    return st.run_batch(scns, t_final_s, DT_S, RECORD_EVERY, threads=threads, integrator=INTEGRATOR)
 
 
 def tune(controller: str, t_final_s: float, window: Sequence[float], mc_n: int, threads: Optional[int],
@@ -244,7 +278,9 @@ def main() -> None:
     ap.add_argument("--mc-n", type=int, default=MC_N)
     ap.add_argument("--controllers", nargs="+", default=["ii", "ce", "pid"], choices=["ii", "ce", "pid"])
     ap.add_argument("--quick", action="store_true", help="600 s, window 300-600 s, coarse grids")
+    add_integrator_args(ap)
     args = ap.parse_args()
+    set_integrator(args)
     t_final_s, window = (600.0, (300.0, 600.0)) if args.quick else (T_FINAL_S, WINDOW_S)
     all_mc: List[Dict[str, Any]] = []
     for c in args.controllers:
