@@ -92,9 +92,12 @@ def holds(ds, threshold_m: float):
 
 
 def quantile_rms(ds):
-    """The ``QUANTILE`` quantile of the window RMS over the variants (a failed run: infinite)."""
+    """The ``QUANTILE`` quantile of the window RMS over the variants (a failed run: infinite):
+    the smallest value that at least ``QUANTILE`` of the variants stay within (the
+    ``ceil(QUANTILE n)``-th smallest, numpy's ``inverted_cdf``), so it is <= X exactly where
+    :func:`holds` gives >= ``QUANTILE`` for X."""
     rms = ds["rms_position_error_window_m"].where(ds["success"], np.inf).fillna(np.inf)
-    return rms.quantile(QUANTILE, dim="variant", method="higher")
+    return rms.quantile(QUANTILE, dim="variant", method="inverted_cdf")
 
 
 def smallest(ds, threshold_m: float) -> Dict[Tuple[str, float], Optional[float]]:

@@ -153,3 +153,35 @@ def test_window_metric_only_when_asked_and_nan_for_a_failed_run():
     assert list(ds["success"].values) == [False, True]
     v = ds["rms_position_error_window_m"].values
     assert math.isnan(v[0]) and math.isfinite(v[1]) and ds.attrs["rms_window_start_s"] == 1.0
+
+
+def test_shipped_authority_study_is_the_generators_and_reports_its_criterion(tmp_path):
+    """examples/authority.toml is what benches/authority.py writes (the LQR design included), and
+    the report's criterion (>= 90 % of the variants within the threshold, a failed run never) on a
+    hand-made dataset."""
+    import os
+
+    import authority  # benches/, on sys.path from conftest.py
+
+    path = os.path.join(os.path.dirname(__file__), "..", "..", "examples", "authority.toml")
+    shipped = st.load_study(path)
+    assert shipped == authority.study()
+    assert shipped.plan().shape == (4, len(authority.THRUSTS_N), len(authority.SIGMAS_M_S), 20)
+    # the criterion on a dataset made by hand: 10 variants, thresholds 5 m
+    rms = np.full((1, 3, 1, 10), 1.0)
+    rms[0, 0, 0, :2] = 9.0        # 5 kN: 8 of 10 hold 5 m -> fails
+    rms[0, 1, 0, 0] = 9.0         # 10 kN: 9 of 10 -> holds
+    success = np.ones_like(rms, dtype=bool)
+    success[0, 2, 0, 0] = False   # 20 kN: one failed run (its RMS NaN) -> 9 of 10 hold
+    rms[0, 2, 0, 0] = np.nan
+    dims = ("controller", authority.THRUST, authority.SIGMA, "variant")
+    ds = xr.Dataset({"rms_position_error_window_m": (dims, rms), "success": (dims, success)},
+                    coords={"controller": ["ii"], authority.THRUST: [5e3, 1e4, 2e4], authority.SIGMA: [0.9],
+                            "variant": np.arange(10)})
+    assert list(authority.holds(ds, 5.0).values.ravel()) == [0.8, 0.9, 0.9]
+    assert authority.smallest(ds, 5.0) == {("ii", 0.9): 1e4}
+    assert authority.smallest(ds, 0.5) == {("ii", 0.9): None}
+    q = authority.quantile_rms(ds).values.ravel()
+    assert list(q) == [9.0, 1.0, 1.0]  # the 9th smallest of 10: 9 of 10 within it
+    rms[0, 1, 0, 1] = 7.0  # 10 kN: now 8 of 10 within 5 m; the 9th smallest is 7 m
+    assert float(authority.quantile_rms(ds)[0, 1, 0]) == 7.0 and authority.holds(ds, 5.0).values.ravel()[1] == 0.8
