@@ -13,6 +13,7 @@ and scenario and study files (TOML). See ``docs/scaling.md``.
 from ..config.codec import kind_of, register_kind
 from ..config.toml_files import load_scenario, loads_scenario, scenario_to_toml
 from .metrics import Metric, MetricSettings, register_metric, registered_metrics
+from .grid import GridPoints
 from .plan import StudyPlan, SweepPoints, run_study, runs, sweep
 from .runner import DEFAULT_CHUNK_SIZE
 
@@ -21,6 +22,7 @@ __all__ = [
     "runs",
     "StudyPlan",
     "SweepPoints",
+    "GridPoints",
     "run_study",
     "DEFAULT_CHUNK_SIZE",
     "Metric",
