@@ -129,7 +129,7 @@ def report(folder: str, img: Optional[str]) -> str:
     for thr in THRESHOLDS_M:
         sm = smallest(ds, thr)
         lines.append(f"Smallest thrust per propeller holding {thr:g} m RMS (kN; in brackets: steps at the thrust "
-                     "limit there, median):\n")
+                     "limit there, median; -: no thrust of the grid):\n")
         lines.append("| controller | " + " | ".join(f"sigma {s:g} m/s" for s in sig) + " |")
         lines.append("| --- |" + " ---: |" * len(sig))
         for c in ds["controller"].values:
@@ -137,14 +137,15 @@ def report(folder: str, img: Optional[str]) -> str:
             for s in sig:
                 F = sm[(str(c), s)]
                 if F is None:
-                    cells.append("none <= 80")
+                    cells.append("-")
                 else:
                     fr = float(lim.sel({"controller": c, SIGMA: s, THRUST: F}))
                     cells.append(f"{F / 1e3:.3g} ({100 * fr:.0f} %)")
             lines.append(f"| {NAMES.get(str(c), str(c))} | " + " | ".join(cells) + " |")
         lines.append("")
-    lines.append(f"{QUANTILE:.0%} quantile of the window RMS over the variants (m; inf: a run failed), and the "
-                 "steps at the thrust limit (median):\n")
+    lines.append(f"{QUANTILE:.0%} quantile of the window RMS over the variants (m; inf: more than "
+                 f"{n - math.ceil(QUANTILE * n - 1e-9)} of the {n} runs stopped), and the steps at the thrust limit "
+                 "(median):\n")
     thr_v = [float(F) for F in ds[THRUST].values]
     lines.append("| controller | sigma (m/s) | " + " | ".join(f"{F / 1e3:.3g} kN" for F in thr_v) + " |")
     lines.append("| --- | ---: |" + " ---: |" * len(thr_v))
@@ -164,6 +165,7 @@ def report(folder: str, img: Optional[str]) -> str:
 
 def figure(ds, q, path: str) -> None:
     import matplotlib
+    import matplotlib.ticker
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -184,12 +186,17 @@ def figure(ds, q, path: str) -> None:
             ax.axhline(thr, color="0.5", lw=0.8, ls="--")
         ax.set(xscale="log", yscale="log", title=f"sigma = {s:g} m/s", ylim=(0.5, 2e4))
         bx.set(xscale="log", xlabel="thrust limit per propeller (kN)", ylim=(-3, 103))
-    axes[0, 0].set_ylabel(f"RMS position error, {QUANTILE:.0%} of variants (m)")
-    axes[1, 0].set_ylabel("steps at the thrust limit (%, median)")
+        for a in (ax, bx):
+            a.xaxis.set_major_locator(matplotlib.ticker.FixedLocator([5, 10, 20, 40, 80]))
+            a.xaxis.set_major_formatter(matplotlib.ticker.FixedFormatter(["5", "10", "20", "40", "80"]))
+            a.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
+    axes[0, 0].set_ylabel(f"RMS error, {QUANTILE:.0%} of variants (m)")
+    axes[1, 0].set_ylabel("steps at thrust limit (%)")
     axes[0, 0].legend(fontsize=8)
     n = ds.sizes["variant"]
     fig.suptitle(f"Authority on the stratosphere scenario: {n} variants per point, RMS over "
-                 f"{ds.attrs['rms_window_start_s']:g}-{ds.attrs['t_final_s']:g} s (a failed run plotted at 1e5 m)",
+                 f"{ds.attrs['rms_window_start_s']:g}-{ds.attrs['t_final_s']:g} s (a failed run: off the top); below: median "
+                 "fraction of steps at the thrust limit",
                  fontsize=10)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
