@@ -18,6 +18,7 @@
 mod cancel;
 mod config;
 mod convert;
+mod drive;
 mod errors;
 mod linearize;
 mod model;

@@ -31,7 +31,7 @@ type RecordOut<'py> = (Bound<'py, PyDict>, Option<Py<PyAny>>, Bound<'py, PyDict>
 
 #[pyclass(name = "Run", module = "stratotrack._core")]
 pub struct PyRun {
-    inner: Box<dyn AnyRun>,
+    pub(super) inner: Box<dyn AnyRun>,
 }
 
 /// `sim.start(t0_s, dt_s, record_every)` (called by `_core.Simulator.start`).
@@ -152,6 +152,31 @@ impl PyRun {
         let res = py.detach(|| catch_unwind(AssertUnwindSafe(|| inner.restore(snapshot))));
         res.map_err(|p| internal(py, &panic_text(p.as_ref())))?
             .map_err(|e| to_pyerr(py, &e))
+    }
+
+    /// The sample loop of a Python controller (`external._Loop` `lp`: `update`, `check`,
+    /// `wrap`, `progress`, `buffer`, `measurement`): `n_samples` samples of period
+    /// `sample_period_s` from `t0_s` (the run's time), then the command at `t_final_s`, in
+    /// one call ([`super::drive`]).
+    fn drive(
+        &mut self,
+        py: Python<'_>,
+        lp: &Bound<'_, PyAny>,
+        t0_s: f64,
+        sample_period_s: f64,
+        t_final_s: f64,
+        n_samples: usize,
+    ) -> PyResult<()> {
+        let cb = super::drive::Callbacks::read(lp)?;
+        super::drive::drive(
+            py,
+            &mut self.inner,
+            &cb,
+            t0_s,
+            sample_period_s,
+            t_final_s,
+            n_samples,
+        )
     }
 
     fn __repr__(&self) -> String {

@@ -32,7 +32,9 @@ callable ``f(samples_done, samples_total)`` called about 100 times).
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
+import time
 from typing import Any, Callable, Optional
 
 import numpy as np
@@ -42,6 +44,7 @@ from ..config.scenario import Scenario
 from ..errors import SimulationError
 from .execute import progress_callback
 from .protocol import COMMAND_FIELDS, OUTPUTS
+from .stepping import MEASUREMENT_FLOATS, Measurement
 
 __all__ = ["ControllerError", "run_controller", "check_controller", "check_command"]
 
@@ -123,6 +126,30 @@ def _attach(e: BaseException, run: Any) -> None:
         pass
 
 
+def _update_failed(e: BaseException, t_s: float) -> ControllerError:
+    """The :class:`ControllerError` of an ``update`` that raised ``e`` at ``t_s``, chained."""
+    err = ControllerError(f"the controller's update() raised {type(e).__name__} at t = {t_s:.9g} s: {e}")
+    err.t_s = t_s  # type: ignore[attr-defined]
+    err.__cause__ = e
+    return err
+
+
+class _Loop:
+    """What the core's sample loop (``_core.Run.drive``, rust/python/drive.rs) calls and
+    writes: ``update``, the slow path ``check(command, t_s)`` of a command that is not a
+    float64 (6,) array, ``wrap(exc, t_s)`` of an exception of ``update``, ``progress``, and
+    the measurement: ``buffer`` (the core writes each sample into it) and ``measurement``
+    (the :class:`~stratotrack.Measurement` of read-only views of it, reused at every sample)."""
+
+    def __init__(self, controller: Any, output: str, progress: Optional[Callable[[int, int], Any]]):
+        self.update = controller.update
+        self.check = functools.partial(check_command, output=output)
+        self.wrap = _update_failed
+        self.progress = progress
+        self.buffer = np.zeros(MEASUREMENT_FLOATS)
+        self.measurement = Measurement._from_core(self.buffer[:])
+
+
 def run_controller(simulator: Any, controller: Any, t_final_s: float, dt_s: float, record_every: int,
                    progress: Any = False, integrator: Any = None):
     """:meth:`Simulator.run` with a Python ``controller`` (see the module documentation)."""
@@ -143,10 +170,10 @@ def run_controller(simulator: Any, controller: Any, t_final_s: float, dt_s: floa
         dt_s = integrator.dt_s
     t_final_s = float(t_final_s)
     n = int(math.ceil((t_final_s - t0) / ts - 1e-9))
-    cb: Optional[Callable[[int, int], Any]] = progress_callback(progress, scn.name)
-    every = max(1, n // 100)
+    loop = _Loop(controller, output, progress_callback(progress, scn.name))
     sim = simulator if scn is simulator.scenario else type(simulator)(scn)
     run = sim.start(t0_s=t0, dt_s=dt_s, record_every=record_every)
+    start = time.perf_counter()
     try:
         try:
             controller.reset(scn, t0)
@@ -154,20 +181,10 @@ def run_controller(simulator: Any, controller: Any, t_final_s: float, dt_s: floa
             err = ControllerError(f"the controller's reset() raised {type(e).__name__}: {e}")
             err.t_s = t0
             raise err from e
-        for k in range(n + 1):
-            t_k = run.t
-            try:
-                raw = controller.update(t_k, run.measure())
-            except Exception as e:
-                err = ControllerError(f"the controller's update() raised {type(e).__name__} at t = {t_k:.9g} s: {e}")
-                err.t_s = t_k
-                raise err from e
-            command = check_command(raw, t_k, output)
-            # k = n: the command at t_final_s, for the last recorded sample (nothing to integrate)
-            run.advance(min(t0 + (k + 1) * ts, t_final_s), command)
-            if cb is not None and k < n and ((k + 1) % every == 0 or k + 1 == n):
-                cb(k + 1, n)
+        run._core.drive(loop, t0, float(ts), t_final_s, n)
     except BaseException as e:  # KeyboardInterrupt too: the partial result on the exception
+        run._wall_s = time.perf_counter() - start
         _attach(e, run)
         raise
+    run._wall_s = time.perf_counter() - start
     return run.result()

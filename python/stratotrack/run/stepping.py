@@ -26,10 +26,12 @@ from ..config.scenario import Scenario
 from ..errors import SimulationError
 from ..results.result import SimulationResult
 
-__all__ = ["Run", "Measurement", "Snapshot", "MEASUREMENT_FIELDS"]
+__all__ = ["Run", "Measurement", "Snapshot", "MEASUREMENT_FIELDS", "MEASUREMENT_FLOATS"]
 
 #: The measurement's fields: (name, numbers, unit), in the core's order.
 MEASUREMENT_FIELDS = tuple(_CORE_FIELDS)
+#: Numbers in the core's measurement array.
+MEASUREMENT_FLOATS = sum(w for _, w, _ in MEASUREMENT_FIELDS)
 #: ``(name, offset, width)`` of each field in the core's measurement array.
 _SLICES = tuple((name, sum(w for _, w, _ in MEASUREMENT_FIELDS[:j]), w) for j, (name, w, _) in enumerate(MEASUREMENT_FIELDS))
 
@@ -50,6 +52,12 @@ class Measurement:
       ``desired_y`` (6): ``y_c = [omega_c; v_c]`` (rad/s, m/s, body frame of the reference);
       ``desired_xdot`` (6), ``desired_xddot`` (6): the first and second time derivatives of
       ``x_c``; ``desired_ydot`` (6): that of ``y_c``.
+
+    The arrays are read-only views of one float array. :meth:`Run.measure` returns a new
+    measurement each time; the one a Python controller's ``update`` receives in
+    ``Simulator.run(..., controller=obj)`` is reused: it is valid until ``update`` returns
+    (the next sample overwrites its arrays and its floats), so keep :meth:`copy` of it, or
+    copies of its arrays, to remember it.
     """
 
     t_s: float
@@ -75,7 +83,13 @@ class Measurement:
         flat.flags.writeable = False
         m = object.__new__(cls)
         m.__dict__.update({name: (float(flat[i]) if w == 1 else flat[i:i + w]) for name, i, w in _SLICES})
+        m.__dict__["_flat"] = flat
         return m
+
+    def copy(self) -> "Measurement":
+        """A measurement of its own (a copy of the array): it stays as it is when the loop
+        reuses this one at the next sample."""
+        return Measurement._from_core(np.array(self.__dict__["_flat"]))
 
 
 @dataclass(frozen=True)
