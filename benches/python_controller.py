@@ -8,12 +8,14 @@ Prints:
   zero command every time): the paper scenario (ideal actuators, still air) at Ts = dt = 0.01 s
   for ``--samples`` samples, against the same scenario integrated by the core alone with the
   built-in open loop (the same zero input), in microseconds per sample;
-* where a sample's time goes: ``Run.measure()`` (and the core's part of it, the dict it
-  returns), ``Run.advance`` over one step (and the core's part), the loop's own share (the
-  rest: the callback, the command check);
+* where a sample's time goes at the Python boundary (the loop itself runs in Rust,
+  ``_core.Run.drive``): calling the empty ``update``; a fresh ``Measurement`` per sample (what
+  the loop would pay instead of reusing one: the array copied, the views made); the stepping
+  API's ``Run.measure()`` + ``Run.advance`` over one step, for comparison (the former
+  Python loop's two calls);
 * the 1800 s stratosphere run (physical actuators, wind, turbulence; dt = 0.02 s) with a
   trivial Python controller (a constant actuator command) at 10 Hz against the same run with
-  the built-in PID sampled at 10 Hz, and their ratio.
+  the built-in PID sampled at 10 Hz, and their ratio (the target: at most 1.5x).
 
 Each pair is alternated ``--rounds`` times in this process and the best CPU time of each
 (``time.process_time``: the machine is shared, wall time counts the other processes' load) is
@@ -91,7 +93,7 @@ def main() -> None:
           f"{per_sample_us:.1f} us (run {best['python']:.3f} s vs the core alone {best['core']:.3f} s)")
 
     run = st.Simulator(dataclasses.replace(ext, controller=st.External(output="u"))).start(0.0, dt, 100)
-    zero, zero_list = np.zeros(6), [0.0] * 6
+    zero = np.zeros(6)
     n = min(args.samples, 5000)
 
     def per_call(fn) -> float:
@@ -102,20 +104,18 @@ def main() -> None:
 
     k = [0]
 
-    def adv(core: bool):
+    def adv():
         k[0] += 1
-        if core:
-            run._core.advance(k[0] * dt, zero_list)
-        else:
-            run.advance(k[0] * dt, zero)
+        run.advance(k[0] * dt, zero)
 
-    parts = {"Run.measure()": per_call(run.measure), "  of which the core's dict": per_call(run._core.measure),
-             "Run.advance(one step, command)": per_call(lambda: adv(False)),
-             "  of which the core's advance": per_call(lambda: adv(True))}
+    ctrl, m = Empty(), run.measure()
+    flat = run._core.measure()
+    parts = {"the empty update(t, m) call": per_call(lambda: ctrl.update(0.0, m)),
+             "a fresh Measurement (not paid)": per_call(lambda: st.Measurement._from_core(flat.copy())),
+             "Run.measure() (stepping API)": per_call(run.measure),
+             "Run.advance(one step, command)": per_call(adv)}
     for name, us in parts.items():
-        print(f"  {name:34s} {us:7.1f} us")
-    own = per_sample_us - parts["Run.measure()"] - parts["Run.advance(one step, command)"]
-    print(f"  {'the loop itself (callback, check)':34s} {own:7.1f} us (the rest of the overhead)")
+        print(f"  {name:34s} {us:7.2f} us")
 
     strato_pid = dataclasses.replace(st.stratosphere_scenario("pid"), sample_period_s=0.1)
     strato = st.stratosphere_scenario("pid")

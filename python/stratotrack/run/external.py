@@ -1,7 +1,8 @@
 """A Python controller in the loop: ``Simulator(scn).run(..., controller=obj)``.
 
 The loop steps the run (:meth:`Simulator.start`) from sample to sample of the scenario's
-sample period ``Ts = scenario.sample_period_s``::
+sample period ``Ts = scenario.sample_period_s``, in one call of the core
+(``_core.Run.drive``, rust/python/drive.rs)::
 
     run = start(t0_s)                         the scenario's controller: External(output=obj.output)
     obj.reset(scenario, t0_s)
@@ -13,11 +14,17 @@ sample period ``Ts = scenario.sample_period_s``::
     run.advance(t_final_s, c)
     return run.result()
 
-so the core integrates between samples with the GIL released and Python runs only at the
-sample instants. The sample times are computed as ``t0_s + k * Ts`` (no accumulated sum).
+so the core integrates between samples with the GIL released and takes it once per sample,
+to call ``update``. The sample times are computed as ``t0_s + k * Ts`` (no accumulated sum).
 The last call at ``t_final_s`` gives the final recorded sample its command (``u``,
 ``actuators_cmd``), as a built-in controller sampled at ``t_final_s`` has it; it integrates
 nothing. RK4 only (``integrator=st.RK4(dt_s=...)`` sets the step).
+
+The :class:`~stratotrack.Measurement` given to ``update`` is one object reused at every
+sample (the core writes each sample into its array): it is valid until ``update`` returns;
+keep ``m.copy()`` (or copies of its arrays) to remember a sample. A command that is a
+contiguous float64 array of shape ``(6,)`` is read in place; anything else (a list, another
+dtype) goes through :func:`check_command` (``numpy.asarray``), a little slower.
 
 Errors: a controller whose ``reset`` or ``update`` raises stops the run with a
 :class:`ControllerError` chained to it (``raise ... from``); a command that is not 6 finite
@@ -81,7 +88,7 @@ def check_command(command: Any, t_s: float, output: str) -> np.ndarray:
         err.t_s, err.state, err.value = t_s, "command", repr(command)
         raise err from e
     if c.shape == (6,) and all(map(math.isfinite, c.tolist())):  # the common case, first
-        return c
+        return np.ascontiguousarray(c)
     if c.shape != (6,):
         err = ControllerError(f"controller command at t = {t_s:.9g} s: shape {c.shape} must be (6,) "
                               f"(output {output!r}: {', '.join(COMMAND_FIELDS[output])})")
@@ -129,7 +136,7 @@ def _attach(e: BaseException, run: Any) -> None:
 def _update_failed(e: BaseException, t_s: float) -> ControllerError:
     """The :class:`ControllerError` of an ``update`` that raised ``e`` at ``t_s``, chained."""
     err = ControllerError(f"the controller's update() raised {type(e).__name__} at t = {t_s:.9g} s: {e}")
-    err.t_s = t_s  # type: ignore[attr-defined]
+    err.t_s = t_s
     err.__cause__ = e
     return err
 
