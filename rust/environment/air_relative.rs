@@ -46,6 +46,21 @@ impl Environment for Wind {
         }
     }
 
+    /// [`TurbulenceStepper::seek2`]: the same bits as `k` steps, in a time that does not grow
+    /// with `k`.
+    fn seek(
+        &self,
+        dt_s: f64,
+        k: usize,
+    ) -> Result<(Option<TurbulenceStepper>, Option<TurbSample>), SimError> {
+        let mut st = Environment::stepper(self, dt_s)?;
+        let stage = match &mut st {
+            Some(s) => s.seek2(k as u64),
+            None => TurbSample::default(),
+        };
+        Ok((st, (k > 0).then_some(stage)))
+    }
+
     #[inline(always)]
     fn ground_velocity(
         &self,

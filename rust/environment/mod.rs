@@ -79,6 +79,19 @@ pub trait Environment: Debug + Clone + Send + Sync {
     /// The stages at `t_k + dt/2` and `t_k + dt` of step `k` (called for k = 0, 1, 2, ...).
     fn advance(&self, st: &mut Self::Stepper, k: usize) -> (Self::Stage, Self::Stage);
 
+    /// The stepper after `k` steps of `dt_s` from t = 0 ([`Environment::stepper`], then
+    /// [`Environment::advance`] for steps `0..k`) and the stage at `t_k` the last step gave
+    /// (none for k = 0): the same bits. This default takes the `k` steps; an environment
+    /// may seek in a time that does not grow with `k` (a snapshot's restore).
+    fn seek(&self, dt_s: f64, k: usize) -> Result<(Self::Stepper, Option<Self::Stage>), SimError> {
+        let mut st = self.stepper(dt_s)?;
+        let mut last = None;
+        for j in 0..k {
+            last = Some(self.advance(&mut st, j).1);
+        }
+        Ok((st, last))
+    }
+
     /// The ground-relative body velocity at plant state `x`, air-relative body velocity
     /// `y_air` and kinematics `kin` (of `x` and `y_air`'s `omega`).
     fn ground_velocity(

@@ -29,6 +29,10 @@ impl Environment for StillAir {
         ((), ())
     }
 
+    fn seek(&self, _dt_s: f64, k: usize) -> Result<((), Option<()>), SimError> {
+        Ok(((), (k > 0).then_some(())))
+    }
+
     #[inline(always)]
     fn ground_velocity(&self, _: &(), _x: &Vec6, y_air: &Vec6, _kin: &Kinematics) -> (Vec6, ()) {
         (*y_air, ())

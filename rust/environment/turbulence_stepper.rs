@@ -254,6 +254,26 @@ impl TurbulenceStepper {
         (self.set.to_ned(w1, wd1), self.current)
     }
 
+    /// The stepper after `steps` calls of [`Self::advance2`] from its start, the same bits,
+    /// at a cost that does not grow with `steps` (a snapshot's restore): a
+    /// re-synchronisation depends on the time alone, so the state is that of the last one
+    /// (half step `r`, a multiple of `resync_every`) advanced by the calls that follow it
+    /// (fewer than `resync_every / 2 + 1`). Returns the turbulence there.
+    pub fn seek2(&mut self, steps: u64) -> TurbSample {
+        let target = 2 * steps;
+        let r = target - target % self.resync_every;
+        self.index = r;
+        self.current = self.resync_and_sum();
+        if r % 2 == 1 {
+            // `r` was reached by the first of the two `advance` calls of an `advance2`
+            self.advance();
+        }
+        while self.index < target {
+            self.advance2();
+        }
+        self.current
+    }
+
     /// Restart at `t0_s` (for example after a step of another size), exactly evaluated.
     pub fn reset(&mut self, t0_s: f64) {
         self.t0_s = t0_s;
@@ -366,6 +386,60 @@ mod tests {
             0.2 * 1f64.sin(),
             "omega = 0 does not rotate"
         );
+    }
+
+    /// The phasors, bit for bit.
+    fn same_state(a: &TurbulenceStepper, b: &TurbulenceStepper) {
+        assert_eq!(a.index, b.index);
+        assert_eq!(a.current, b.current);
+        for (x, y) in a.blocks.iter().zip(&b.blocks) {
+            assert_eq!(x.x.map(f64::to_bits), y.x.map(f64::to_bits));
+            assert_eq!(x.y.map(f64::to_bits), y.y.map(f64::to_bits));
+        }
+    }
+
+    /// `seek2(k)` is `k` calls of `advance2` from the start, bit for bit (and then steps on
+    /// identically), for an even and an odd re-synchronisation period, with and without the
+    /// midpoint identity, from a fresh stepper and from one elsewhere.
+    #[test]
+    fn seek_is_stepping_bit_for_bit() {
+        let fine = DrydenConfig::stratosphere(12.0).realise(&Vec3::new(3.0, -4.0, 0.0));
+        let coarse = SinusoidSet::ned(
+            vec![crate::environment::Sinusoid {
+                axis: 0,
+                amplitude_m_s: 0.5,
+                omega_rad_s: 3.0,
+                phase_rad: 0.1,
+            }],
+            "terms",
+        )
+        .unwrap();
+        for (set, half, resync) in [
+            (&fine, 5e-4, 64),
+            (&fine, 1e-2, 1024),
+            (&fine, 5e-4, 37),
+            (&coarse, 0.6, 9),
+        ] {
+            let mut stepped = TurbulenceStepper::new(set, 0.0, half, resync).unwrap();
+            let mut elsewhere = stepped.clone();
+            elsewhere.seek2(12_345);
+            for k in 0..=700u64 {
+                let mut fresh = TurbulenceStepper::new(set, 0.0, half, resync).unwrap();
+                let got = fresh.seek2(k);
+                assert_eq!(got, stepped.current());
+                same_state(&fresh, &stepped);
+                if k % 97 == 0 {
+                    elsewhere.seek2(k);
+                    same_state(&elsewhere, &stepped);
+                    let mut a = fresh.clone();
+                    let mut b = stepped.clone();
+                    for _ in 0..50 {
+                        assert_eq!(a.advance2(), b.advance2());
+                    }
+                }
+                stepped.advance2();
+            }
+        }
     }
 
     /// The baseline and AVX2 copies give the same bits.

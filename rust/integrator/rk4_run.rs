@@ -87,17 +87,11 @@ impl<const N: usize, L: ClosedLoop<N>> Rk4Pos<N, L> {
         })
     }
 
-    /// The environment's stepper after `k` steps of `dt_s` from t = 0, taken again (the
-    /// stepper is deterministic: the same calls give the same bits), and the stage at `t_k`
-    /// it gave (none for k = 0).
+    /// The environment's stepper after `k` steps of `dt_s` from t = 0 and the stage at `t_k`
+    /// it gave (none for k = 0), the same bits as stepping ([`Environment::seek`]: the
+    /// turbulence seeks in a time that does not grow with `k`).
     pub fn replay(l: &L, dt_s: f64, k: usize) -> Result<Replayed<N, L>, SimError> {
-        let env = l.environment();
-        let mut stepper = env.stepper(dt_s)?;
-        let mut last = None;
-        for j in 0..k {
-            last = Some(env.advance(&mut stepper, j).1);
-        }
-        Ok((stepper, last))
+        l.environment().seek(dt_s, k)
     }
 
     /// A position at step `k` with state `s` and reference `xref` at `t_k` (a snapshot's),

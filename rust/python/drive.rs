@@ -91,7 +91,7 @@ fn scalar_fields(py: Python<'_>) -> Vec<(usize, Bound<'_, PyString>)> {
     out
 }
 
-/// The command `raw` as 6 finite numbers: a contiguous float64 (6,) ndarray is read in place;
+/// The command `raw` as 6 finite numbers: a float64 (6,) ndarray is read in place;
 /// anything else (a list, another dtype or shape, a non-finite entry) goes through
 /// `check(raw, t_s)`, which converts it or raises the `ControllerError` naming the field.
 fn command(raw: &Bound<'_, PyAny>, check: &Bound<'_, PyAny>, t_s: f64) -> PyResult<[f64; 6]> {
@@ -107,11 +107,18 @@ fn command(raw: &Bound<'_, PyAny>, check: &Bound<'_, PyAny>, t_s: f64) -> PyResu
     })
 }
 
+/// A float64 ndarray of shape (6,) (any strides) with finite entries, read in place.
 fn read_fast(raw: &Bound<'_, PyAny>) -> Option<[f64; 6]> {
     let a = raw.cast::<PyArray1<f64>>().ok()?;
     let ro = a.try_readonly().ok()?;
-    let s = ro.as_slice().ok()?;
-    let c: [f64; 6] = s.try_into().ok()?;
+    let v = ro.as_array();
+    if v.len() != 6 {
+        return None;
+    }
+    let mut c = [0.0; 6];
+    for (o, x) in c.iter_mut().zip(v.iter()) {
+        *o = *x;
+    }
     c.iter().all(|v| v.is_finite()).then_some(c)
 }
 
