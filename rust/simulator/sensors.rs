@@ -1,9 +1,12 @@
 //! Sensors of a sampled controller (docs/model.md section 16): each measured quantity gets its
 //! own noise, bias and delay in whole samples.
 //!
-//! Channels (13, in this order; units SI): attitude `[phi, theta, psi]` (rad), position
+//! Channels (18, in this order; units SI): attitude `[phi, theta, psi]` (rad), position
 //! `[x_n, y_e, z_d]` (m, NED), body rates `[p, q, r]` (rad/s), ground-relative body velocity
-//! `[u, v, w]` (m/s), airspeed (m/s). At sample `j` channel `c` reads
+//! `[u, v, w]` (m/s), airspeed (m/s), then the air data: air-relative body velocity
+//! `[u_r, v_r, w_r]` (m/s), angle of attack `alpha` and sideslip `beta` (rad). Each channel is
+//! measured on its own (the measured airspeed is not the norm of the measured `v_r`). At
+//! sample `j` channel `c` reads
 //!
 //! ```text
 //! m_c(j) = truth_c(j - d_c) + b_c + sigma_c n(seed, j, c)
@@ -20,10 +23,11 @@ use crate::environment::rng::SplitMix64;
 use crate::error::{check_finite, SimError};
 
 /// Measured channels.
-pub const CHANNELS: usize = 13;
+pub const CHANNELS: usize = 18;
 /// The channels' names (for errors and the documentation).
 pub const CHANNEL_NAMES: [&str; CHANNELS] = [
-    "phi", "theta", "psi", "x_n", "y_e", "z_d", "p", "q", "r", "u", "v", "w", "airspeed",
+    "phi", "theta", "psi", "x_n", "y_e", "z_d", "p", "q", "r", "u", "v", "w", "airspeed", "u_r",
+    "v_r", "w_r", "alpha", "beta",
 ];
 /// Most samples a channel may be delayed.
 pub const MAX_DELAY: usize = 100_000;
@@ -129,7 +133,7 @@ impl SensorState {
         }
         let history = v[2..]
             .chunks_exact(CHANNELS)
-            .map(|c| c.try_into().expect("13 numbers"))
+            .map(|c| c.try_into().expect("CHANNELS numbers"))
             .collect();
         Some(SensorState {
             history,
@@ -174,6 +178,40 @@ mod tests {
         );
     }
 
+    /// Every channel's place in the measurement is the field of its name.
+    #[test]
+    fn channels_sit_on_their_fields_of_the_measurement() {
+        let mut at = Vec::new();
+        for (name, w, _) in crate::simulator::MEASUREMENT {
+            at.extend(std::iter::repeat_n(*name, *w));
+        }
+        let field = [
+            "attitude_rad",
+            "attitude_rad",
+            "attitude_rad",
+            "position_m",
+            "position_m",
+            "position_m",
+            "rates_rad_s",
+            "rates_rad_s",
+            "rates_rad_s",
+            "velocity_m_s",
+            "velocity_m_s",
+            "velocity_m_s",
+            "airspeed_m_s",
+            "air_velocity_m_s",
+            "air_velocity_m_s",
+            "air_velocity_m_s",
+            "alpha_rad",
+            "beta_rad",
+        ];
+        for c in 0..CHANNELS {
+            assert_eq!(at[super::AT[c]], field[c], "{}", CHANNEL_NAMES[c]);
+        }
+        // the axes in order
+        assert_eq!(super::AT[13..16], [13, 14, 15]);
+    }
+
     #[test]
     fn a_delay_reads_the_truth_that_many_samples_earlier() {
         let mut s = sensors();
@@ -201,8 +239,9 @@ pub struct Sampler {
     pub held: Vec<f64>,
 }
 
-/// Where the channels are in the [`super::MEASUREMENT`] layout.
-const AT: [usize; CHANNELS] = [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 16];
+/// Where the channels are in the [`super::MEASUREMENT`] layout (`t_s`, attitude,
+/// position, rates, velocity, air velocity 13..16, airspeed 16, alpha 17, beta 18).
+const AT: [usize; CHANNELS] = [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 16, 13, 14, 15, 17, 18];
 
 impl Sampler {
     pub fn new(sensors: Sensors) -> Self {

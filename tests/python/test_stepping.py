@@ -71,6 +71,23 @@ def test_snapshot_restore_continues_bit_for_bit_also_after_pickling():
     assert_same(ref, sim.run(t_final_s=20.0, dt_s=DT, record_every=3))
 
 
+@pytest.mark.parametrize("t_snap", [1990.0, 2048 * DT * 10, 1990.02])  # on, off a re-synchronisation
+def test_restore_after_a_long_run_is_bit_identical(t_snap):
+    """Restoring seeks the turbulence stepper (no replay from t = 0): after 10^5 steps, the
+    continued run has the bits of one run (the seek's own bit-identity to stepping is
+    rust/environment/turbulence_stepper.rs's test; its cost: benches/restore.py)."""
+    scn = strato("pid")
+    one = st.Simulator(scn).run(t_final_s=2100.0, dt_s=DT, record_every=500)
+    run = st.Simulator(scn).start(dt_s=DT, record_every=500)
+    run.advance(t_snap)
+    snap = pickle.loads(pickle.dumps(run.snapshot()))
+    again = st.Simulator(scn).start(dt_s=DT, record_every=500)
+    again.restore(snap)
+    assert again.t == t_snap
+    again.advance(2100.0)
+    assert_same(again.result(), one)
+
+
 def test_the_openloop_workaround_case_now_matches():
     """The case the issue reports (OpenLoop re-seeded sample by sample ends 1005 m off with
     actuators and wind): an external command held over each segment equals the open loop."""

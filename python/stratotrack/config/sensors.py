@@ -1,13 +1,14 @@
 """The sensors of a sampled controller (docs/model.md section 16): :class:`Sensors`.
 
 Each measured quantity (attitude, position, body rates, ground-relative body velocity,
-airspeed) has its own noise standard deviation, bias and delay in whole samples. At sample
-``j`` channel ``c`` reads the truth ``delay`` samples earlier (the first sample's before the
-start) plus the bias plus ``sigma`` times a standard normal drawn from the counter
-``(seed, j, c)`` alone, so a run is reproducible for every thread count and split. The
-built-in sampled controllers run on these measurements, and ``Run.measure()`` returns them
-(the last sample's); the desired state, the air-relative velocity, the angle of attack and
-the sideslip are not sensor channels (exact). Sensors need ``Scenario.sample_period_s``.
+airspeed, and the air data: air-relative body velocity, angle of attack, sideslip) has its
+own noise standard deviation, bias and delay in whole samples. At sample ``j`` channel ``c``
+reads the truth ``delay`` samples earlier (the first sample's before the start) plus the bias
+plus ``sigma`` times a standard normal drawn from the counter ``(seed, j, c)`` alone, so a run
+is reproducible for every thread count and split. Every channel is measured on its own (the
+measured airspeed is not the norm of the measured air-relative velocity). The built-in sampled
+controllers run on these measurements, and ``Run.measure()`` returns them (the last sample's);
+the desired state is never noisy. Sensors need ``Scenario.sample_period_s``.
 """
 
 from __future__ import annotations
@@ -20,8 +21,11 @@ from .checks import finite_vector, invalid
 __all__ = ["Sensors", "SENSOR_QUANTITIES"]
 
 #: The measured quantities: (name, axes, unit).
+#: In the core's channel order (the first 13 channels as before the air data were added, so
+#: that their noise draws ``n(seed, j, c)`` are unchanged).
 SENSOR_QUANTITIES: Tuple[Tuple[str, int, str], ...] = (
-    ("attitude", 3, "rad"), ("position", 3, "m"), ("rates", 3, "rad/s"), ("velocity", 3, "m/s"), ("airspeed", 1, "m/s"))
+    ("attitude", 3, "rad"), ("position", 3, "m"), ("rates", 3, "rad/s"), ("velocity", 3, "m/s"), ("airspeed", 1, "m/s"),
+    ("air_velocity", 3, "m/s"), ("alpha", 1, "rad"), ("beta", 1, "rad"))
 
 _MAX_DELAY = 100_000
 
@@ -42,7 +46,9 @@ def _delay(name: str, v: Any) -> int:
 class Sensors:
     """Noise standard deviation (``*_sigma``, >= 0), bias (``*_bias``) and delay in whole
     samples (``*_delay``) of each measured quantity, and the noise seed. A three-axis
-    quantity takes one number (every axis) or three; units are SI (rad, m, rad/s, m/s)."""
+    quantity takes one number (every axis) or three; units are SI (rad, m, rad/s, m/s).
+    ``air_velocity_*``: the air-relative body velocity ``[u_r, v_r, w_r]``; ``alpha_*``,
+    ``beta_*``: the angle of attack and the sideslip."""
 
     attitude_sigma_rad: Any = 0.0
     attitude_bias_rad: Any = 0.0
@@ -59,6 +65,15 @@ class Sensors:
     airspeed_sigma_m_s: float = 0.0
     airspeed_bias_m_s: float = 0.0
     airspeed_delay: int = 0
+    air_velocity_sigma_m_s: Any = 0.0
+    air_velocity_bias_m_s: Any = 0.0
+    air_velocity_delay: int = 0
+    alpha_sigma_rad: float = 0.0
+    alpha_bias_rad: float = 0.0
+    alpha_delay: int = 0
+    beta_sigma_rad: float = 0.0
+    beta_bias_rad: float = 0.0
+    beta_delay: int = 0
     seed: int = 0
 
     def __post_init__(self) -> None:
@@ -82,7 +97,7 @@ class Sensors:
         return out
 
     def to_config(self) -> Dict[str, Any]:
-        """The plain dict the Rust core reads: 13 channels
-        ``[phi, theta, psi, x_n, y_e, z_d, p, q, r, u, v, w, airspeed]``."""
+        """The plain dict the Rust core reads: 18 channels
+        ``[phi, theta, psi, x_n, y_e, z_d, p, q, r, u, v, w, airspeed, u_r, v_r, w_r, alpha, beta]``."""
         delays = [float(getattr(self, f"{name}_delay")) for name, n, _ in SENSOR_QUANTITIES for _ in range(n)]
         return {"sigma": self._per_channel("sigma"), "bias": self._per_channel("bias"), "delay": delays, "seed": self.seed}
