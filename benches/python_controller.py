@@ -7,7 +7,8 @@ Prints:
 * the per-sample overhead of the Python callback with an empty controller (it returns the same
   zero command every time): the paper scenario (ideal actuators, still air) at Ts = dt = 0.01 s
   for ``--samples`` samples, against the same scenario integrated by the core alone with the
-  built-in open loop (the same zero input), in microseconds per sample;
+  built-in open loop (the same zero input), in microseconds per sample, and the same for the
+  loop written in Python on the stepping API (the former implementation);
 * where a sample's time goes at the Python boundary (the loop itself runs in Rust,
   ``_core.Run.drive``): calling the empty ``update``; a fresh ``Measurement`` per sample (what
   the loop would pay instead of reusing one: the array copied, the views made); the stepping
@@ -57,6 +58,17 @@ class Constant(Empty):
         self._zero = np.array([5.0e3, 5.0e3, 0.0, 0.0, 0.0, 0.0])
 
 
+def stepping_loop(scn, ctrl, t_final, dt):
+    """The sample loop in Python on the stepping API (``Run.measure``, ``Run.advance``), as
+    ``Simulator.run(controller=...)`` ran it before the loop moved into the core."""
+    run = st.Simulator(dataclasses.replace(scn, controller=st.External(output=ctrl.output))).start(0.0, dt, 100)
+    ctrl.reset(scn, 0.0)
+    n = round(t_final / dt)
+    for k in range(n + 1):
+        run.advance(min((k + 1) * dt, t_final), ctrl.update(run.t, run.measure()))
+    return run.result()
+
+
 def cpu(fn) -> float:
     start = time.process_time()
     fn()
@@ -87,10 +99,13 @@ def main() -> None:
     best = alternate([
         ("python", lambda: st.Simulator(ext).run(t_final_s=t_final, dt_s=dt, record_every=100, controller=Empty())),
         ("core", lambda: st.Simulator(core_only).run(t_final_s=t_final, dt_s=dt, record_every=100)),
+        ("stepping", lambda: stepping_loop(ext, Empty(), t_final, dt)),
     ], args.rounds)
     per_sample_us = (best["python"] - best["core"]) / args.samples * 1e6
     print(f"per-sample overhead of an empty Python controller (Ts = dt = {dt} s, {args.samples} samples): "
           f"{per_sample_us:.1f} us (run {best['python']:.3f} s vs the core alone {best['core']:.3f} s)")
+    print(f"  the same loop written in Python with the stepping API (the former loop): "
+          f"{(best['stepping'] - best['core']) / args.samples * 1e6:.1f} us")
 
     run = st.Simulator(dataclasses.replace(ext, controller=st.External(output="u"))).start(0.0, dt, 100)
     zero = np.zeros(6)

@@ -241,7 +241,9 @@ pub struct Sampler {
 
 /// Where the channels are in the [`super::MEASUREMENT`] layout (`t_s`, attitude,
 /// position, rates, velocity, air velocity 13..16, airspeed 16, alpha 17, beta 18).
-const AT: [usize; CHANNELS] = [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 16, 13, 14, 15, 17, 18];
+const AT: [usize; CHANNELS] = [
+    1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 16, 13, 14, 15, 17, 18,
+];
 
 impl Sampler {
     pub fn new(sensors: Sensors) -> Self {

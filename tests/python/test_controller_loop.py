@@ -170,3 +170,13 @@ def test_a_run_that_fails_raises_its_error_with_the_partial_result():
         st.Simulator(scn).run(t_final_s=100.0, dt_s=0.01, record_every=10, controller=Push())
     assert not isinstance(e.value, st.ControllerError)
     assert e.value.partial.t[-1] < 100.0 and e.value.result is e.value.partial
+
+
+def test_copy_of_a_constructed_measurement():
+    run = st.Simulator(st.paper_scenario("pid")).start(dt_s=0.01)
+    m = run.measure()
+    r = dataclasses.replace(m, airspeed_m_s=1.5)
+    c = r.copy()
+    assert c.airspeed_m_s == 1.5 and c.t_s == m.t_s
+    np.testing.assert_array_equal(c.desired_ydot, m.desired_ydot)
+    assert not c.position_m.flags.writeable

@@ -89,7 +89,11 @@ class Measurement:
     def copy(self) -> "Measurement":
         """A measurement of its own (a copy of the array): it stays as it is when the loop
         reuses this one at the next sample."""
-        return Measurement._from_core(np.array(self.__dict__["_flat"]))
+        flat = self.__dict__.get("_flat")
+        if flat is None:  # made by the constructor (dataclasses.replace): from the fields
+            flat = np.concatenate([np.atleast_1d(np.asarray(getattr(self, name), dtype=float))
+                                   for name, _, _ in MEASUREMENT_FIELDS])
+        return Measurement._from_core(np.array(flat, dtype=float))
 
 
 @dataclass(frozen=True)
