@@ -12,9 +12,10 @@
 //! | what the run adds (a sampled controller's states and clock): its count, then its numbers | `u64`, `f64` |
 //! | the record: samples `n`, steps, 6 + 6 limit counters, then every signal of the table (`width * n` numbers each) | `u64`, `f64` |
 //!
-//! The environment's stepper is not stored: it is deterministic, and restoring takes its
-//! `k` steps again ([`crate::integrator::rk4_run::Rk4Pos::resume`]; about 0.1 us a step with
-//! turbulence). Restoring onto another scenario (another fingerprint) or another loop (another
+//! The environment's stepper is not stored: it is deterministic, and restoring seeks it to
+//! step `k` with the same bits as stepping ([`crate::integrator::rk4_run::Rk4Pos::resume`],
+//! `Environment::seek`; the turbulence from its last exact re-synchronisation, in a time that
+//! does not grow with `k`). Restoring onto another scenario (another fingerprint) or another loop (another
 //! `N`) is an error naming `snapshot`.
 
 use crate::error::SimError;
