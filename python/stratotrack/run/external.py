@@ -1,7 +1,8 @@
 """A Python controller in the loop: ``Simulator(scn).run(..., controller=obj)``.
 
 The loop steps the run (:meth:`Simulator.start`) from sample to sample of the scenario's
-sample period ``Ts = scenario.sample_period_s``::
+sample period ``Ts = scenario.sample_period_s``, in one call of the core
+(``_core.Run.drive``, rust/python/drive.rs)::
 
     run = start(t0_s)                         the scenario's controller: External(output=obj.output)
     obj.reset(scenario, t0_s)
@@ -13,11 +14,17 @@ sample period ``Ts = scenario.sample_period_s``::
     run.advance(t_final_s, c)
     return run.result()
 
-so the core integrates between samples with the GIL released and Python runs only at the
-sample instants. The sample times are computed as ``t0_s + k * Ts`` (no accumulated sum).
+so the core integrates between samples with the GIL released and takes it once per sample,
+to call ``update``. The sample times are computed as ``t0_s + k * Ts`` (no accumulated sum).
 The last call at ``t_final_s`` gives the final recorded sample its command (``u``,
 ``actuators_cmd``), as a built-in controller sampled at ``t_final_s`` has it; it integrates
 nothing. RK4 only (``integrator=st.RK4(dt_s=...)`` sets the step).
+
+The :class:`~stratotrack.Measurement` given to ``update`` is one object reused at every
+sample (the core writes each sample into its array): it is valid until ``update`` returns;
+keep ``m.copy()`` (or copies of its arrays) to remember a sample. A command that is a
+contiguous float64 array of shape ``(6,)`` is read in place; anything else (a list, another
+dtype) goes through :func:`check_command` (``numpy.asarray``), a little slower.
 
 Errors: a controller whose ``reset`` or ``update`` raises stops the run with a
 :class:`ControllerError` chained to it (``raise ... from``); a command that is not 6 finite
@@ -32,7 +39,9 @@ callable ``f(samples_done, samples_total)`` called about 100 times).
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
+import time
 from typing import Any, Callable, Optional
 
 import numpy as np
@@ -42,6 +51,7 @@ from ..config.scenario import Scenario
 from ..errors import SimulationError
 from .execute import progress_callback
 from .protocol import COMMAND_FIELDS, OUTPUTS
+from .stepping import MEASUREMENT_FLOATS, Measurement
 
 __all__ = ["ControllerError", "run_controller", "check_controller", "check_command"]
 
@@ -78,7 +88,7 @@ def check_command(command: Any, t_s: float, output: str) -> np.ndarray:
         err.t_s, err.state, err.value = t_s, "command", repr(command)
         raise err from e
     if c.shape == (6,) and all(map(math.isfinite, c.tolist())):  # the common case, first
-        return c
+        return np.ascontiguousarray(c)
     if c.shape != (6,):
         err = ControllerError(f"controller command at t = {t_s:.9g} s: shape {c.shape} must be (6,) "
                               f"(output {output!r}: {', '.join(COMMAND_FIELDS[output])})")
@@ -123,6 +133,30 @@ def _attach(e: BaseException, run: Any) -> None:
         pass
 
 
+def _update_failed(e: BaseException, t_s: float) -> ControllerError:
+    """The :class:`ControllerError` of an ``update`` that raised ``e`` at ``t_s``, chained."""
+    err = ControllerError(f"the controller's update() raised {type(e).__name__} at t = {t_s:.9g} s: {e}")
+    err.t_s = t_s
+    err.__cause__ = e
+    return err
+
+
+class _Loop:
+    """What the core's sample loop (``_core.Run.drive``, rust/python/drive.rs) calls and
+    writes: ``update``, the slow path ``check(command, t_s)`` of a command that is not a
+    float64 (6,) array, ``wrap(exc, t_s)`` of an exception of ``update``, ``progress``, and
+    the measurement: ``buffer`` (the core writes each sample into it) and ``measurement``
+    (the :class:`~stratotrack.Measurement` of read-only views of it, reused at every sample)."""
+
+    def __init__(self, controller: Any, output: str, progress: Optional[Callable[[int, int], Any]]):
+        self.update = controller.update
+        self.check = functools.partial(check_command, output=output)
+        self.wrap = _update_failed
+        self.progress = progress
+        self.buffer = np.zeros(MEASUREMENT_FLOATS)
+        self.measurement = Measurement._from_core(self.buffer[:])
+
+
 def run_controller(simulator: Any, controller: Any, t_final_s: float, dt_s: float, record_every: int,
                    progress: Any = False, integrator: Any = None):
     """:meth:`Simulator.run` with a Python ``controller`` (see the module documentation)."""
@@ -143,10 +177,10 @@ def run_controller(simulator: Any, controller: Any, t_final_s: float, dt_s: floa
         dt_s = integrator.dt_s
     t_final_s = float(t_final_s)
     n = int(math.ceil((t_final_s - t0) / ts - 1e-9))
-    cb: Optional[Callable[[int, int], Any]] = progress_callback(progress, scn.name)
-    every = max(1, n // 100)
+    loop = _Loop(controller, output, progress_callback(progress, scn.name))
     sim = simulator if scn is simulator.scenario else type(simulator)(scn)
     run = sim.start(t0_s=t0, dt_s=dt_s, record_every=record_every)
+    start = time.perf_counter()
     try:
         try:
             controller.reset(scn, t0)
@@ -154,20 +188,10 @@ def run_controller(simulator: Any, controller: Any, t_final_s: float, dt_s: floa
             err = ControllerError(f"the controller's reset() raised {type(e).__name__}: {e}")
             err.t_s = t0
             raise err from e
-        for k in range(n + 1):
-            t_k = run.t
-            try:
-                raw = controller.update(t_k, run.measure())
-            except Exception as e:
-                err = ControllerError(f"the controller's update() raised {type(e).__name__} at t = {t_k:.9g} s: {e}")
-                err.t_s = t_k
-                raise err from e
-            command = check_command(raw, t_k, output)
-            # k = n: the command at t_final_s, for the last recorded sample (nothing to integrate)
-            run.advance(min(t0 + (k + 1) * ts, t_final_s), command)
-            if cb is not None and k < n and ((k + 1) % every == 0 or k + 1 == n):
-                cb(k + 1, n)
+        run._core.drive(loop, t0, float(ts), t_final_s, n)
     except BaseException as e:  # KeyboardInterrupt too: the partial result on the exception
+        run._wall_s = time.perf_counter() - start
         _attach(e, run)
         raise
+    run._wall_s = time.perf_counter() - start
     return run.result()
