@@ -13,7 +13,8 @@
 //! channels whose configuration needs them.
 
 use super::actuator_config::{ActuatorConfig, AdaptWhenSaturated, VectoringRange};
-use super::actuator_limits::{wrap_pi, Arc, Clamped};
+use super::actuator_limits::{Arc, Clamped};
+use super::held::{Auto, Decide};
 use crate::error::SimError;
 use crate::fastmath::{atan2, hypot, sin_cos};
 use crate::Vec6;
@@ -68,12 +69,12 @@ impl Flags {
 /// One propeller's command: commanded and saturated thrust and angle. Fields that the
 /// configuration does not need are not computed (left 0).
 #[derive(Debug, Clone, Copy)]
-struct Prop {
-    f_cmd: f64,
-    f_sat: f64,
-    f_clip: bool,
-    mu_sat: f64,
-    mu_clip: Clamped,
+pub(super) struct Prop {
+    pub f_cmd: f64,
+    pub f_sat: f64,
+    pub f_clip: bool,
+    pub mu_sat: f64,
+    pub mu_clip: Clamped,
 }
 
 /// The validated actuator model, cheap to copy; build it with [`Actuators::new`].
@@ -81,14 +82,14 @@ struct Prop {
 pub struct Actuators {
     config: ActuatorConfig,
     pub(super) f_max_n: f64,
-    thrust_limited: bool,
-    arc: Option<Arc>,
+    pub(super) thrust_limited: bool,
+    pub(super) arc: Option<Arc>,
     pub(super) surface_max_rad: [f64; 2],
-    lagged: [bool; 6],
+    pub(super) lagged: [bool; 6],
     /// Every channel lagged: the applied input is a function of the lag states alone.
     all_lagged: bool,
     /// Every channel lagged and no vectoring range: the derivatives' two-lane fast path.
-    lagged_circle: bool,
+    pub(super) lagged_circle: bool,
     pub(super) inv_tau: [f64; 6],
     pub(super) rate: [f64; 6],
     pub(super) f_eps_n: f64,
@@ -177,7 +178,7 @@ impl Actuators {
     /// Both propellers' commands; with `full`, every field, else only what the configuration
     /// needs (the propellers share their configuration, so both need the same).
     #[inline(always)]
-    fn props(&self, u: &Vec6, full: bool) -> [Prop; 2] {
+    pub(super) fn props<D: Decide>(&self, d: &D, u: &Vec6, full: bool) -> [Prop; 2] {
         let need_mu = full || self.lagged[MU1] || self.arc.is_some();
         let need_f = need_mu || self.thrust_limited || self.lagged[F1];
         let mut p = [Prop {
@@ -190,15 +191,15 @@ impl Actuators {
         if need_f {
             for (i, pi) in p.iter_mut().enumerate() {
                 pi.f_cmd = hypot(u[i], u[i + 2]);
-                pi.f_clip = pi.f_cmd > self.f_max_n;
+                pi.f_clip = d.f_clip(i, pi.f_cmd, self.f_max_n);
                 pi.f_sat = if pi.f_clip { self.f_max_n } else { pi.f_cmd };
             }
         }
         if need_mu {
             let mu = atan2_pair([u[2], u[3]], [u[0], u[1]]);
-            for (pi, m) in p.iter_mut().zip(mu) {
+            for (i, (pi, m)) in p.iter_mut().zip(mu).enumerate() {
                 (pi.mu_sat, pi.mu_clip) = match &self.arc {
-                    Some(arc) => arc.clamp(m),
+                    Some(arc) => d.arc(arc, i, m),
                     None => (m, Clamped::Inside),
                 };
             }
@@ -223,18 +224,17 @@ impl Actuators {
     /// `(value, clipped)` of surface `k` (0 rudder, 1 elevator) for the command `v`.
     #[inline(always)]
     fn surface_sat(&self, k: usize, v: f64) -> (f64, bool) {
-        let m = self.surface_max_rad[k];
-        if v > m {
-            (m, true)
-        } else if v < -m {
-            (-m, true)
-        } else {
-            (v, false)
-        }
+        Auto.surface(k, v, self.surface_max_rad[k])
     }
 
     #[inline(always)]
-    fn applied_from(&self, p: &[Prop; 2], u: &Vec6, lag: &[f64; 6]) -> (Vec6, Flags) {
+    fn applied_from<D: Decide>(
+        &self,
+        d: &D,
+        p: &[Prop; 2],
+        u: &Vec6,
+        lag: &[f64; 6],
+    ) -> (Vec6, Flags) {
         let mut out = *u;
         let mut position = Self::position_bits(p);
         let sc_lag = if self.lagged[MU1] {
@@ -269,7 +269,7 @@ impl Actuators {
         }
         for k in 0..2 {
             let j = RUDDER + k;
-            let (v, clipped) = self.surface_sat(k, u[j]);
+            let (v, clipped) = d.surface(k, u[j], self.surface_max_rad[k]);
             if clipped {
                 position |= 1 << j;
             }
@@ -279,7 +279,35 @@ impl Actuators {
     }
 
     #[inline(always)]
-    fn derivs_from(&self, p: &[Prop; 2], u: &Vec6, lag: &[f64; 6], out: &mut [f64; 6]) -> u8 {
+    fn derivs_from<D: Decide>(
+        &self,
+        d: &D,
+        p: &[Prop; 2],
+        u: &Vec6,
+        lag: &[f64; 6],
+        out: &mut [f64; 6],
+    ) -> u8 {
+        let raw = self.raw_rates(d, p, u, lag);
+        let mut bits = 0u8;
+        for j in 0..6 {
+            let (v, hit) = d.rate(j, raw[j], self.rate[j]);
+            if hit {
+                bits |= 1 << j;
+            }
+            out[j] = v;
+        }
+        bits
+    }
+
+    /// The unclamped lag rates `w_j (sat(a_cmd)_j - a_j) / tau_j` (0 without a lag).
+    #[inline(always)]
+    pub(super) fn raw_rates<D: Decide>(
+        &self,
+        d: &D,
+        p: &[Prop; 2],
+        u: &Vec6,
+        lag: &[f64; 6],
+    ) -> [f64; 6] {
         let mut raw = [0.0; 6];
         for (i, pi) in p.iter().enumerate() {
             if self.lagged[i] {
@@ -289,32 +317,19 @@ impl Actuators {
             if self.lagged[j] {
                 let diff = match self.arc {
                     Some(_) => pi.mu_sat - lag[j],
-                    None => wrap_pi(pi.mu_sat - lag[j]),
+                    None => d.circle_diff(i, pi.mu_sat - lag[j]),
                 };
-                let w = (pi.f_cmd / self.f_eps_n).min(1.0);
+                let w = d.weight(i, pi.f_cmd, self.f_eps_n);
                 raw[j] = (w * diff) * self.inv_tau[j];
             }
         }
         for k in 0..2 {
             let j = RUDDER + k;
             if self.lagged[j] {
-                raw[j] = (self.surface_sat(k, u[j]).0 - lag[j]) * self.inv_tau[j];
+                raw[j] = (d.surface(k, u[j], self.surface_max_rad[k]).0 - lag[j]) * self.inv_tau[j];
             }
         }
-        let mut bits = 0u8;
-        for j in 0..6 {
-            let r = self.rate[j];
-            out[j] = if raw[j] > r {
-                bits |= 1 << j;
-                r
-            } else if raw[j] < -r {
-                bits |= 1 << j;
-                -r
-            } else {
-                raw[j]
-            };
-        }
-        bits
+        raw
     }
 
     /// The applied input `u(a)` for the command `u_cmd` and the lag states `lag`, with the
@@ -324,17 +339,29 @@ impl Actuators {
     /// kept); with a zero commanded thrust a lagged thrust acts along `mu = 0`.
     #[inline]
     pub fn applied_u(&self, u_cmd: &Vec6, lag: &[f64; 6]) -> (Vec6, Flags) {
-        let p = self.props(u_cmd, false);
-        self.applied_from(&p, u_cmd, lag)
+        let p = self.props(&Auto, u_cmd, false);
+        self.applied_from(&Auto, &p, u_cmd, lag)
     }
 
     /// [`Self::applied_u`] and [`Self::lag_derivs`] in one call (the command is decomposed
     /// once).
     #[inline]
     pub fn eval(&self, u_cmd: &Vec6, lag: &[f64; 6], out: &mut [f64; 6]) -> (Vec6, Flags) {
-        let p = self.props(u_cmd, false);
-        let (u, mut flags) = self.applied_from(&p, u_cmd, lag);
-        flags.rate = self.derivs_from(&p, u_cmd, lag, out);
+        self.eval_in(&Auto, u_cmd, lag, out)
+    }
+
+    /// [`Self::eval`] with the switches decided by `d` (a held mode, or [`Auto`]).
+    #[inline(always)]
+    pub(super) fn eval_in<D: Decide>(
+        &self,
+        d: &D,
+        u_cmd: &Vec6,
+        lag: &[f64; 6],
+        out: &mut [f64; 6],
+    ) -> (Vec6, Flags) {
+        let p = self.props(d, u_cmd, false);
+        let (u, mut flags) = self.applied_from(d, &p, u_cmd, lag);
+        flags.rate = self.derivs_from(d, &p, u_cmd, lag, out);
         (u, flags)
     }
 
@@ -363,32 +390,33 @@ impl Actuators {
     pub fn lag_derivs(&self, u_cmd: &Vec6, lag: &[f64; 6], out: &mut [f64; 6]) -> Flags {
         #[cfg(target_arch = "x86_64")]
         if self.lagged_circle {
-            if let Some(flags) = self.derivs_lagged_circle(u_cmd, lag, out) {
+            if let Some((flags, _, _)) = self.derivs_lagged_circle(u_cmd, lag, out) {
                 return flags;
             }
         }
-        self.lag_derivs_general(u_cmd, lag, out)
+        self.lag_derivs_general(&Auto, u_cmd, lag, out)
     }
 
     /// [`Self::lag_derivs`] for every configuration (out of line: the hot loop inlines
     /// only the fast path).
     #[inline(never)]
-    pub(super) fn lag_derivs_general(
+    pub(super) fn lag_derivs_general<D: Decide>(
         &self,
+        d: &D,
         u_cmd: &Vec6,
         lag: &[f64; 6],
         out: &mut [f64; 6],
     ) -> Flags {
-        let p = self.props(u_cmd, false);
+        let p = self.props(d, u_cmd, false);
         let mut position = Self::position_bits(&p);
         for k in 0..2 {
-            if self.surface_sat(k, u_cmd[RUDDER + k]).1 {
+            if d.surface(k, u_cmd[RUDDER + k], self.surface_max_rad[k]).1 {
                 position |= 1 << (RUDDER + k);
             }
         }
         Flags {
             position,
-            rate: self.derivs_from(&p, u_cmd, lag, out),
+            rate: self.derivs_from(d, &p, u_cmd, lag, out),
         }
     }
 
@@ -409,7 +437,7 @@ impl Actuators {
     /// `atan2` value for the whole circle).
     #[inline]
     pub fn saturated(&self, u_cmd: &Vec6) -> (Vec6, Flags) {
-        let p = self.props(u_cmd, true);
+        let p = self.props(&Auto, u_cmd, true);
         let mut position = Self::position_bits(&p);
         let (dr, cr) = self.surface_sat(0, u_cmd[4]);
         let (de, ce) = self.surface_sat(1, u_cmd[5]);

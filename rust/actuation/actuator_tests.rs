@@ -513,7 +513,7 @@ fn fast_lag_derivatives_equal_the_general_code() {
     for (k, (u, lag)) in cases.iter().enumerate() {
         let (mut d_fast, mut d_gen) = ([7.0; 6], [-7.0; 6]);
         let fl = act.lag_derivs(u, lag, &mut d_fast);
-        let fl_gen = act.lag_derivs_general(u, lag, &mut d_gen);
+        let fl_gen = act.lag_derivs_general(&super::held::Auto, u, lag, &mut d_gen);
         assert_eq!(fl, fl_gen, "case {k}: {u:?} {lag:?}");
         assert_eq!(
             d_fast.map(f64::to_bits),

@@ -28,6 +28,8 @@ impl Ideal {
 impl Actuation for Ideal {
     const N: usize = 0;
     type Pre = ();
+    type Mode = ();
+    type Guards = [f64; 0];
 
     #[inline(always)]
     fn prepare(&self, _: &Plant, _: &Vec6) {}

@@ -63,15 +63,17 @@ fn clamp_sym(v: Pd2, r: Pd2) -> (Pd2, Pd2) {
 
 impl Actuators {
     /// The lag derivatives and flags of [`Actuators::lag_derivs`] for a model with every
-    /// channel lagged and no vectoring range (not checked here), or `None` outside the fast
-    /// ranges (see the module documentation; `out` is then untouched).
+    /// channel lagged and no vectoring range (not checked here), with the propellers' weights
+    /// below 1 (bits) and their wrapped vectoring errors (what a held mode is checked
+    /// against), or `None` outside the fast ranges (see the module documentation; `out` is
+    /// then untouched).
     #[inline(always)]
     pub(super) fn derivs_lagged_circle(
         &self,
         u: &Vec6,
         lag: &[f64; 6],
         out: &mut [f64; 6],
-    ) -> Option<Flags> {
+    ) -> Option<(Flags, u8, [f64; 2])> {
         let (u, l) = (u.as_slice(), &lag[..]);
         let two = |s: &[f64], j: usize| Pd2::load(&s[j..j + 2]);
         let (ux, uz) = (two(u, 0), two(u, 2));
@@ -91,7 +93,8 @@ impl Actuators {
         // `min(1, F_cmd / F_eps)` as `f64::min` (1 for a NaN ratio).
         let one = Pd2::splat(1.0);
         let w = f_cmd / self.f_eps_n;
-        let raw_mu = (Pd2::select(w.lt_mask(one), w, one) * diff) * inv_tau(2);
+        let w_lin = w.lt_mask(one);
+        let raw_mu = (Pd2::select(w_lin, w, one) * diff) * inv_tau(2);
         let (sat, s_clip) = clamp_sym(two(u, 4), two(&self.surface_max_rad, 0));
         let raw_s = (sat - two(l, 4)) * inv_tau(4);
         let mut rate = 0u8;
@@ -100,9 +103,10 @@ impl Actuators {
             v.store(&mut out[j..j + 2]);
             rate |= bits(hit) << j;
         }
-        Some(Flags {
+        let flags = Flags {
             position: bits(f_clip) | (bits(s_clip) << 4),
             rate,
-        })
+        };
+        Some((flags, bits(w_lin), [diff.lo(), diff.hi()]))
     }
 }

@@ -13,7 +13,10 @@
 //!   wrapping and the vectoring arc's nearer-bound clamp), [`actuator_model`] (the validated
 //!   model [`Actuators`]: `sat`, the lag derivatives, the applied input, flags) and
 //!   `lag_fast_path` (the lag derivatives of every channel lagged over the whole circle on
-//!   two-lane values; x86-64, the same bits as the general code).
+//!   two-lane values; x86-64, the same bits as the general code);
+//! * the discrete mode and the events (docs/model.md section 19): [`mode`] ([`PhysMode`]: which
+//!   channels are limited, the vectoring branch; the event functions' layout; [`EventKind`]),
+//!   [`held`] (the model evaluated with a mode held, the event functions, the switch).
 //!
 //! The physical actuators are `a = [F_1, F_2, mu_1, mu_2, delta_R, delta_E]` (thrusts in N,
 //! vectoring angles, rudder and elevator in rad), related to the input vector by
@@ -29,9 +32,11 @@
 pub mod actuator_config;
 pub mod actuator_limits;
 pub mod actuator_model;
+pub mod held;
 pub mod ideal;
 #[cfg(target_arch = "x86_64")]
 mod lag_fast_path;
+pub mod mode;
 pub mod physical;
 
 pub use actuator_config::{ActuatorConfig, AdaptWhenSaturated, ChannelDynamics, VectoringRange};
@@ -40,12 +45,15 @@ pub use actuator_model::{
     MU1, MU2, RUDDER,
 };
 pub use ideal::Ideal;
+pub use mode::{Event, EventKind, ModeLike, PhysMode, N_EVENT_KINDS};
 pub use physical::Physical;
 
 #[cfg(test)]
 mod actuator_config_tests;
 #[cfg(test)]
 mod actuator_tests;
+#[cfg(test)]
+mod held_tests;
 #[cfg(test)]
 mod vectoring_branch_tests;
 
@@ -121,6 +129,74 @@ pub trait Actuation: Debug + Clone + Send + Sync {
         s: &[f64],
         t_s: f64,
     ) -> Result<Inputs, SimError>;
+
+    /// The discrete mode of its switches (docs/model.md section 19); `Default` is the mode
+    /// that decides each switch from its sign at every evaluation (no mode carried).
+    type Mode: ModeLike;
+    /// Its event functions' values (a fixed-size array; empty without switches).
+    type Guards: Copy + Debug + Default + Send + Sync + AsRef<[f64]>;
+    /// Whether it has switches at all (false: the step loop takes no event path).
+    const HAS_EVENTS: bool = false;
+
+    /// [`Self::actuate`] with the mode `mode` held (the right-hand side is smooth while it
+    /// is); with `g`, also the event functions at this evaluation. A model without switches
+    /// ignores both.
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    fn actuate_mode(
+        &self,
+        plant: &Plant,
+        cmd: &Command,
+        pre: &Self::Pre,
+        y_air: &Vec6,
+        s: &[f64],
+        ds: &mut [f64],
+        t_s: f64,
+        _mode: &Self::Mode,
+        _g: Option<&mut Self::Guards>,
+    ) -> Result<Actuated, SimError> {
+        self.actuate(plant, cmd, pre, y_air, s, ds, t_s)
+    }
+
+    /// The held mode of a state whose event functions (evaluated with the default mode)
+    /// are `g`: the sign pattern of `g`.
+    fn mode_from(&self, _g: &Self::Guards) -> Self::Mode {
+        Self::Mode::default()
+    }
+
+    /// The sign event function `i` has in `mode`: `+1` (expects `g_i >= 0`), `-1` (expects
+    /// `g_i <= 0`), `0` (not an event).
+    fn expected(&self, _mode: &Self::Mode, _i: usize) -> f64 {
+        0.0
+    }
+
+    /// Whether a sign change of component `i` at `g` is bookkeeping only (no event, no
+    /// location: the right-hand side does not change there).
+    fn bookkeeping(&self, _i: usize, _g: &Self::Guards) -> bool {
+        false
+    }
+
+    /// `mode` with its bookkeeping-only disagreements with `g` settled.
+    fn settle(&self, mode: &Self::Mode, _g: &Self::Guards) -> Self::Mode {
+        *mode
+    }
+
+    /// Switch component `i` of `mode` (its event function crossed zero; `g` at the crossing):
+    /// the new mode and the event `(kind, channel, direction)`; `None` without switches.
+    fn switch(
+        &self,
+        _mode: &Self::Mode,
+        _i: usize,
+        _g: &Self::Guards,
+    ) -> Option<(Self::Mode, EventKind, u8, i8)> {
+        None
+    }
+
+    /// Whether `mode` holds the adaptation (`adapt_when_saturated = "freeze"` and a channel
+    /// limited): a function of the mode, so it toggles only at events.
+    fn frozen_in(&self, _mode: &Self::Mode) -> bool {
+        false
+    }
 
     /// Whether the controller's adaptation is held while a channel is at a limit.
     fn freezes_adaptation(&self) -> bool {

@@ -17,8 +17,9 @@
 //! States: six lag states in channel order `[F_1, F_2, mu_1, mu_2, delta_R, delta_E]` (N, rad),
 //! integrated after the controller's; channels without a lag keep derivative 0.
 
+use crate::actuation::mode::Guards;
 use crate::actuation::{Actuated, Actuation, Ideal, Inputs};
-use crate::actuation::{Actuators, AdaptWhenSaturated, Flags, CHANNEL_NAMES};
+use crate::actuation::{Actuators, AdaptWhenSaturated, EventKind, Flags, PhysMode, CHANNEL_NAMES};
 use crate::control::Command;
 use crate::dynamics::{aero_forces, AirData, Plant};
 use crate::error::SimError;
@@ -60,6 +61,9 @@ pub struct Pre {
 impl Actuation for Physical {
     const N: usize = 6;
     type Pre = Pre;
+    type Mode = PhysMode;
+    type Guards = Guards;
+    const HAS_EVENTS: bool = true;
 
     fn initial_state(
         &self,
@@ -97,6 +101,22 @@ impl Actuation for Physical {
         ds: &mut [f64],
         t_s: f64,
     ) -> Result<Actuated, SimError> {
+        self.actuate_mode(plant, cmd, pre, y_air, s, ds, t_s, &PhysMode::AUTO, None)
+    }
+
+    #[inline(always)]
+    fn actuate_mode(
+        &self,
+        plant: &Plant,
+        cmd: &Command,
+        pre: &Pre,
+        y_air: &Vec6,
+        s: &[f64],
+        ds: &mut [f64],
+        t_s: f64,
+        mode: &PhysMode,
+        g: Option<&mut Guards>,
+    ) -> Result<Actuated, SimError> {
         let ad = &pre.ad;
         let out: &mut [f64; 6] = ds.try_into().expect("six lag states");
         if self.model.all_lagged() {
@@ -109,11 +129,17 @@ impl Actuation for Physical {
                 Command::Wrench(f) => plant.u_for_wrench_with(ad, &pre.n3_model, f, t_s)?,
                 Command::Actuator(u_cmd) => *u_cmd,
             };
-            let flags = self.model.lag_derivs(&u_cmd, lag(s), out);
+            let flags = self.model.lag_derivs_mode(mode, &u_cmd, lag(s), out);
+            if let Some(g) = g {
+                *g = self.model.guards(mode, &u_cmd, lag(s));
+            }
             return Ok(Actuated { wrench, flags });
         }
         let u_cmd = Self::u_cmd(plant, cmd, ad, t_s)?;
-        let (u, flags) = self.model.eval(&u_cmd, lag(s), out);
+        let (u, flags) = self.model.eval_mode(mode, &u_cmd, lag(s), out);
+        if let Some(g) = g {
+            *g = self.model.guards(mode, &u_cmd, lag(s));
+        }
         let wrench = if u == u_cmd {
             Ideal::wrench(plant, cmd, y_air, t_s)?
         } else {
@@ -144,6 +170,35 @@ impl Actuation for Physical {
             actuators_cmd: self.model.commanded(&u_cmd),
             actuators: self.model.applied_actuators(&u_cmd, lag(s)),
         })
+    }
+
+    fn mode_from(&self, g: &Guards) -> PhysMode {
+        PhysMode::from_guards(g)
+    }
+
+    fn expected(&self, mode: &PhysMode, i: usize) -> f64 {
+        self.model.expected(mode, i)
+    }
+
+    fn bookkeeping(&self, i: usize, g: &Guards) -> bool {
+        self.model.bookkeeping(i, g)
+    }
+
+    fn settle(&self, mode: &PhysMode, g: &Guards) -> PhysMode {
+        self.model.settle(mode, g)
+    }
+
+    fn switch(
+        &self,
+        mode: &PhysMode,
+        i: usize,
+        g: &Guards,
+    ) -> Option<(PhysMode, EventKind, u8, i8)> {
+        Some(self.model.switch(mode, i, g))
+    }
+
+    fn frozen_in(&self, mode: &PhysMode) -> bool {
+        self.freezes_adaptation() && mode.any_limited()
     }
 
     fn freezes_adaptation(&self) -> bool {

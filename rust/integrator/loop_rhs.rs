@@ -11,7 +11,7 @@
 
 use nalgebra::SVector;
 
-use crate::actuation::Flags;
+use crate::actuation::{Actuation, Flags};
 use crate::environment::Environment;
 use crate::error::SimError;
 use crate::integrator::{Rhs, RhsInfo};
@@ -34,6 +34,83 @@ impl<const N: usize, L: ClosedLoop<N>> Kernel for RhsKernel<'_, N, L> {
     #[inline(always)]
     fn run<I: Isa>(self, _: I) -> Self::Output {
         self.lp.rhs_with::<I::L4>(self.c, self.s, self.ds)
+    }
+}
+
+/// `lp`'s right-hand side with the actuation's mode held ([`ClosedLoop::rhs_mode`]) at stage
+/// `c`, as a kernel; with `GUARDS`, also the event functions into `g`.
+pub(crate) struct ModeKernel<'a, const N: usize, L: ClosedLoop<N>, const GUARDS: bool> {
+    pub lp: &'a L,
+    pub c: &'a Ctx<L, N>,
+    pub mode: &'a Mode<L, N>,
+    pub s: &'a SVector<f64, N>,
+    pub ds: &'a mut SVector<f64, N>,
+    pub g: &'a mut Guards<L, N>,
+}
+
+/// The mode of loop `L`'s actuation.
+pub type Mode<L, const N: usize> = <<L as ClosedLoop<N>>::Act as Actuation>::Mode;
+/// The event functions of loop `L`'s actuation.
+pub type Guards<L, const N: usize> = <<L as ClosedLoop<N>>::Act as Actuation>::Guards;
+
+impl<const N: usize, L: ClosedLoop<N>, const GUARDS: bool> Kernel for ModeKernel<'_, N, L, GUARDS> {
+    type Output = Result<Flags, SimError>;
+    #[inline(always)]
+    fn run<I: Isa>(self, _: I) -> Self::Output {
+        let g = if GUARDS { Some(self.g) } else { None };
+        self.lp
+            .rhs_mode::<I::L4>(self.c, self.mode, self.s, self.ds, g)
+    }
+}
+
+/// A closed loop as the integrator's right-hand side in build `I` with the actuation's mode
+/// held (`.2`); [`RhsInfo::eval_info`] also gives the event functions.
+pub struct HeldRhs<'a, L, I, M>(pub &'a L, pub I, pub M);
+
+impl<const N: usize, L: ClosedLoop<N>, I: Isa> Rhs<N> for HeldRhs<'_, L, I, Mode<L, N>> {
+    type Ctx = Ctx<L, N>;
+    type Error = SimError;
+    #[inline(always)]
+    fn eval(
+        &self,
+        c: &Ctx<L, N>,
+        x: &SVector<f64, N>,
+        ds: &mut SVector<f64, N>,
+    ) -> Result<(), SimError> {
+        let mut g = Guards::<L, N>::default();
+        self.1
+            .run(ModeKernel::<N, L, false> {
+                lp: self.0,
+                c,
+                mode: &self.2,
+                s: x,
+                ds,
+                g: &mut g,
+            })
+            .map(|_| ())
+    }
+}
+
+impl<const N: usize, L: ClosedLoop<N>, I: Isa> RhsInfo<N> for HeldRhs<'_, L, I, Mode<L, N>> {
+    /// The actuators at a limit and the event functions.
+    type Info = (Flags, Guards<L, N>);
+    #[inline(always)]
+    fn eval_info(
+        &self,
+        c: &Ctx<L, N>,
+        x: &SVector<f64, N>,
+        ds: &mut SVector<f64, N>,
+    ) -> Result<(Flags, Guards<L, N>), SimError> {
+        let mut g = Guards::<L, N>::default();
+        let flags = self.1.run(ModeKernel::<N, L, true> {
+            lp: self.0,
+            c,
+            mode: &self.2,
+            s: x,
+            ds,
+            g: &mut g,
+        })?;
+        Ok((flags, g))
     }
 }
 

@@ -18,6 +18,7 @@
 //! `AnyLoop` (`rust/simulator/registry.rs`) that calls the driver.
 
 pub mod adaptive_config;
+pub mod events;
 pub mod loop_rhs;
 pub mod rk4;
 pub mod rk4_driver;

@@ -66,6 +66,10 @@ pub struct StageCtx<W> {
 /// A closed loop of `N` states.
 pub trait ClosedLoop<const N: usize>: Sync {
     type Env: Environment;
+    /// Its actuation (whose mode and event functions the step loop carries).
+    type Act: Actuation;
+
+    fn actuation(&self) -> &Self::Act;
 
     fn plant(&self) -> &Plant;
     fn environment(&self) -> &Self::Env;
@@ -77,12 +81,26 @@ pub trait ClosedLoop<const N: usize>: Sync {
     ) -> Result<SVector<f64, N>, SimError>;
     /// Write the time derivative of state `s` at stage `c` into `ds`, with the four-lane
     /// arithmetic on lanes `V` (inlined into each build's copy, [`Build::rhs`]); returns the
-    /// actuators at a limit.
+    /// actuators at a limit. Each switch decided from its sign (the actuation's default
+    /// mode).
+    #[inline(always)]
     fn rhs_with<V: Lane4>(
         &self,
         c: &StageCtx<<Self::Env as Environment>::Stage>,
         s: &SVector<f64, N>,
         ds: &mut SVector<f64, N>,
+    ) -> Result<Flags, SimError> {
+        self.rhs_mode::<V>(c, &Default::default(), s, ds, None)
+    }
+    /// [`ClosedLoop::rhs_with`] with the actuation's mode `mode` held (docs/model.md section
+    /// 19); with `g`, also its event functions at this evaluation.
+    fn rhs_mode<V: Lane4>(
+        &self,
+        c: &StageCtx<<Self::Env as Environment>::Stage>,
+        mode: &<Self::Act as Actuation>::Mode,
+        s: &SVector<f64, N>,
+        ds: &mut SVector<f64, N>,
+        g: Option<&mut <Self::Act as Actuation>::Guards>,
     ) -> Result<Flags, SimError>;
     /// [`ClosedLoop::rhs_with`] in the instruction-set build `B` (its out-of-line copy).
     #[inline(always)]
@@ -181,6 +199,11 @@ impl<const N: usize, C: Controller, A: Actuation, E: Environment> ClosedLoop<N>
     for Loop<N, C, A, E>
 {
     type Env = E;
+    type Act = A;
+
+    fn actuation(&self) -> &A {
+        &self.actuation
+    }
 
     fn plant(&self) -> &Plant {
         &self.plant
@@ -212,11 +235,13 @@ impl<const N: usize, C: Controller, A: Actuation, E: Environment> ClosedLoop<N>
 
     /// Context, controller, actuation and plant in one function.
     #[inline(always)]
-    fn rhs_with<V: Lane4>(
+    fn rhs_mode<V: Lane4>(
         &self,
         c: &StageCtx<E::Stage>,
+        mode: &A::Mode,
         s: &SVector<f64, N>,
         ds: &mut SVector<f64, N>,
+        g: Option<&mut A::Guards>,
     ) -> Result<Flags, SimError> {
         let (ctx, y_air, local) = self.context::<V>(s, &c.xref, &c.env);
         let (sl, dsl) = (s.as_slice(), ds.as_mut_slice());
@@ -224,7 +249,7 @@ impl<const N: usize, C: Controller, A: Actuation, E: Environment> ClosedLoop<N>
         let (d_ctrl, d_act) = d_rest.split_at_mut(C::N);
         let pre = self.actuation.prepare(&self.plant, &y_air);
         let cmd = self.controller.evaluate::<V>(&ctx, Self::ctrl(sl), d_ctrl);
-        let a = self.actuation.actuate(
+        let a = self.actuation.actuate_mode(
             &self.plant,
             &cmd,
             &pre,
@@ -232,7 +257,10 @@ impl<const N: usize, C: Controller, A: Actuation, E: Environment> ClosedLoop<N>
             Self::act(sl),
             &mut d_act[..A::N],
             c.t_s,
+            mode,
+            g,
         )?;
+        // With a held mode the flags are the mode's: the freeze is a function of the mode.
         if self.actuation.freezes_adaptation() && a.flags.any() {
             self.controller.freeze_adaptation(d_ctrl);
         }
