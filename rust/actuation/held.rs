@@ -304,6 +304,68 @@ impl Actuators {
         m
     }
 
+    /// `mode` made to agree with `g` outside the components in `keep` (see
+    /// [`super::Actuation::reconcile`]).
+    pub fn reconcile(
+        &self,
+        mode: &PhysMode,
+        g: &Guards,
+        keep: u64,
+        log: &mut dyn FnMut(EventKind, u8, i8),
+    ) -> PhysMode {
+        let want = PhysMode::from_guards(g);
+        let mut m = *mode;
+        let free = |i: usize| keep & (1 << i) == 0;
+        let pos_dir = |p: Pos| if p == Pos::High { 1 } else { -1 };
+        let rate_dir = |r: Rate| if r == Rate::Up { 1 } else { -1 };
+        for j in 0..6 {
+            if free(G_POS + j) && m.pos[j] != want.pos[j] {
+                if m.pos[j] != Pos::Free {
+                    log(EventKind::PositionLeft, j as u8, pos_dir(m.pos[j]));
+                }
+                if want.pos[j] != Pos::Free {
+                    log(EventKind::PositionEntered, j as u8, pos_dir(want.pos[j]));
+                }
+                m.pos[j] = want.pos[j];
+            }
+            if free(G_RATE + j) && m.rate[j] != want.rate[j] {
+                if m.rate[j] != Rate::Free {
+                    log(EventKind::RateLeft, j as u8, rate_dir(m.rate[j]));
+                }
+                if want.rate[j] != Rate::Free {
+                    log(EventKind::RateEntered, j as u8, rate_dir(want.rate[j]));
+                }
+                m.rate[j] = want.rate[j];
+            }
+        }
+        if self.lagged[MU1] {
+            for i in 0..2 {
+                let ch = (MU1 + i) as u8;
+                if free(G_WEIGHT + i) && m.weight_sat[i] != want.weight_sat[i] {
+                    m.weight_sat[i] = want.weight_sat[i];
+                    let kind = if m.weight_sat[i] {
+                        EventKind::WeightSaturated
+                    } else {
+                        EventKind::WeightLinear
+                    };
+                    log(kind, ch, 0);
+                }
+                let gs = g[G_SIDE + i];
+                if self.arc.is_none()
+                    && free(G_SIDE + i)
+                    && gs != 0.0
+                    && (gs > 0.0) != (m.side[i] > 0)
+                {
+                    m.side[i] = -m.side[i];
+                    if g[G_COS + i] <= 0.0 {
+                        log(EventKind::BranchFlip, ch, m.side[i]);
+                    }
+                }
+            }
+        }
+        m
+    }
+
     /// Switch component `i` of `mode` (its event function crossed zero at `g`).
     pub fn switch(&self, mode: &PhysMode, i: usize, g: &Guards) -> Switched {
         let mut m = *mode;

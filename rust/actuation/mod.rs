@@ -192,6 +192,21 @@ pub trait Actuation: Debug + Clone + Send + Sync {
         None
     }
 
+    /// `mode` made to agree with `g` (evaluated in `mode`) in every component outside
+    /// `keep` (bit `i`: component `i`): the instant switches where the state jumps or a
+    /// switch made others due at once; `log` is called with each `(kind, channel,
+    /// direction)`. The caller repeats it until nothing changes (the rate functions depend
+    /// on the position mode).
+    fn reconcile(
+        &self,
+        mode: &Self::Mode,
+        _g: &Self::Guards,
+        _keep: u64,
+        _log: &mut dyn FnMut(EventKind, u8, i8),
+    ) -> Self::Mode {
+        *mode
+    }
+
     /// Whether `mode` holds the adaptation (`adapt_when_saturated = "freeze"` and a channel
     /// limited): a function of the mode, so it toggles only at events.
     fn frozen_in(&self, _mode: &Self::Mode) -> bool {

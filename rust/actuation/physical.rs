@@ -197,6 +197,16 @@ impl Actuation for Physical {
         Some(self.model.switch(mode, i, g))
     }
 
+    fn reconcile(
+        &self,
+        mode: &PhysMode,
+        g: &Guards,
+        keep: u64,
+        log: &mut dyn FnMut(EventKind, u8, i8),
+    ) -> PhysMode {
+        self.model.reconcile(mode, g, keep, log)
+    }
+
     fn frozen_in(&self, mode: &PhysMode) -> bool {
         self.freezes_adaptation() && mode.any_limited()
     }

@@ -26,9 +26,15 @@ pub const EVENT_TIME_RTOL: f64 = 1e-12;
 pub struct EventLog {
     /// Count per kind, indexed by `EventKind as usize`.
     pub counts: [u64; N_EVENT_KINDS],
-    /// Every event in order, when recording them (`None`: counts only).
+    /// Every event in order, when recording them (`None`: counts only), at most
+    /// [`MAX_LISTED_EVENTS`].
     pub list: Option<Vec<Event>>,
+    /// Whether events were left out of the list (more than [`MAX_LISTED_EVENTS`]).
+    pub truncated: bool,
 }
+
+/// Most events kept in an [`EventLog`]'s list (the counts go on).
+pub const MAX_LISTED_EVENTS: usize = 1_000_000;
 
 impl EventLog {
     /// An empty log; with `keep_list`, the events themselves are kept too.
@@ -36,6 +42,7 @@ impl EventLog {
         EventLog {
             counts: [0; N_EVENT_KINDS],
             list: keep_list.then(Vec::new),
+            truncated: false,
         }
     }
 
@@ -43,7 +50,11 @@ impl EventLog {
     pub fn push(&mut self, e: Event) {
         self.counts[e.kind as usize] += 1;
         if let Some(l) = &mut self.list {
-            l.push(e);
+            if l.len() < MAX_LISTED_EVENTS {
+                l.push(e);
+            } else {
+                self.truncated = true;
+            }
         }
     }
 

@@ -22,13 +22,14 @@ pub mod events;
 pub mod loop_rhs;
 pub mod rk4;
 pub mod rk4_driver;
+pub mod rk4_events;
 pub mod rk4_run;
 pub mod tsit5;
 pub mod tsit5_driver;
 
 use nalgebra::SVector;
 
-pub use rk4::{rk4_step, rk4_step_info, Rk4Work};
+pub use rk4::{rk4_step, rk4_step_from, rk4_step_info, Rk4Work};
 
 /// A right-hand side `x' = f(ctx, x)` that writes the derivative into `out`.
 ///

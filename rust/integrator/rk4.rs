@@ -86,10 +86,41 @@ pub fn rk4_step_info<const N: usize, F: RhsInfo<N>>(
     c1: &F::Ctx,
     w: &mut Rk4Work<N>,
 ) -> Result<F::Info, F::Error> {
+    let info = f.eval_info(c0, x, &mut w.k[0])?;
+    rk4_rest(f, x, h, c_half, c1, w)?;
+    Ok(info)
+}
+
+/// [`rk4_step`] from a first stage `k1 = f(c0, x)` already evaluated (the last stage of the
+/// step before, evaluated at its end: the event-locating step loop does so). The same
+/// arithmetic as [`rk4_step`].
+#[inline(always)]
+pub fn rk4_step_from<const N: usize, F: Rhs<N>>(
+    f: &F,
+    x: &mut SVector<f64, N>,
+    h: f64,
+    k1: &SVector<f64, N>,
+    c_half: &F::Ctx,
+    c1: &F::Ctx,
+    w: &mut Rk4Work<N>,
+) -> Result<(), F::Error> {
+    w.k[0] = *k1;
+    rk4_rest(f, x, h, c_half, c1, w)
+}
+
+/// Stages 2 to 4 and the update of an RK4 step whose first stage is in `w.k[0]`.
+#[inline(always)]
+fn rk4_rest<const N: usize, F: Rhs<N>>(
+    f: &F,
+    x: &mut SVector<f64, N>,
+    h: f64,
+    c_half: &F::Ctx,
+    c1: &F::Ctx,
+    w: &mut Rk4Work<N>,
+) -> Result<(), F::Error> {
     let hh = 0.5 * h;
     let [k1, k2, k3, k4] = &mut w.k;
     let stage = &mut w.stage;
-    let info = f.eval_info(c0, x, k1)?;
     axpy_into(stage, x, hh, k1);
     f.eval(c_half, stage, k2)?;
     axpy_into(stage, x, hh, k2);
@@ -100,7 +131,7 @@ pub fn rk4_step_info<const N: usize, F: RhsInfo<N>>(
     for i in 0..N {
         x[i] += (k1[i] + (k2[i] + k3[i]) * 2.0 + k4[i]) * h6;
     }
-    Ok(info)
+    Ok(())
 }
 
 /// `out = x + k a` (the stage state).

@@ -139,6 +139,7 @@ pub(crate) fn run_fixed<const N: usize, L: ClosedLoop<N>>(
     let res = st
         .advance(l, refgen, &scn.limits, n, &mut clock, hook)
         .and_then(|()| st.finish(l, refgen));
+    st.sync_events();
     RunResult {
         record: st.record,
         error: res.err(),

@@ -14,7 +14,8 @@ use nalgebra::SVector;
 
 use super::loop_rhs::{Ctx, LoopRhs};
 use super::rk4_driver::step;
-use crate::actuation::Flags;
+use super::rk4_events::{loop_steps_events, ModeState};
+use crate::actuation::{Actuation, Flags};
 use crate::environment::Environment;
 use crate::error::SimError;
 use crate::integrator::Rk4Work;
@@ -47,6 +48,8 @@ pub(crate) struct Rk4Pos<const N: usize, L: ClosedLoop<N>> {
     /// The stage context at `t_k`.
     pub c0: Ctx<L, N>,
     pub stepper: <L::Env as Environment>::Stepper,
+    /// The actuation's mode and the events so far (docs/model.md section 19).
+    pub ms: ModeState<N, L>,
 }
 
 impl<const N: usize, L: ClosedLoop<N>> Rk4Pos<N, L> {
@@ -84,6 +87,7 @@ impl<const N: usize, L: ClosedLoop<N>> Rk4Pos<N, L> {
             s,
             c0,
             stepper,
+            ms: ModeState::new(),
         })
     }
 
@@ -124,6 +128,7 @@ impl<const N: usize, L: ClosedLoop<N>> Rk4Pos<N, L> {
             s,
             c0: StageCtx { t_s: t, xref, env },
             stepper,
+            ms: ModeState::new(),
         })
     }
 
@@ -180,6 +185,16 @@ impl<const N: usize, L: ClosedLoop<N>> Kernel for Steps<'_, '_, N, L> {
         // The state and the context as locals (kept in registers), written back at the end.
         let (mut s, mut c0, mut k) = (pos.s, pos.c0, pos.k);
         let stepper = &mut pos.stepper;
+        if <L::Act as Actuation>::HAS_EVENTS {
+            let res = loop_steps_events(
+                l, refgen, lim, isa, stepper, dt, n_to, &mut s, &mut c0, &mut k, &mut pos.ms,
+                &mut work, on_step,
+            );
+            pos.s = s;
+            pos.c0 = c0;
+            pos.k = k;
+            return res;
+        }
         let res = loop_steps(
             l, refgen, lim, &f, stepper, dt, n_to, &mut s, &mut c0, &mut k, &mut work, on_step,
         );

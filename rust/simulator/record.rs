@@ -6,6 +6,7 @@
 use super::signals::{SignalId, N_SIGNALS, SAMPLE_BYTES, SIGNALS};
 use crate::actuation::Flags;
 use crate::error::SimError;
+use crate::integrator::events::EventLog;
 use crate::reference::Desired;
 use crate::simulator::closed_loop::Outputs;
 
@@ -20,6 +21,9 @@ pub struct Record {
     pub steps: u64,
     pub position_limited_steps: [u64; 6],
     pub rate_limited_steps: [u64; 6],
+    /// The actuators' located switches (docs/model.md section 19): counts per kind and the
+    /// list (empty for actuations without switches).
+    pub events: EventLog,
 }
 
 fn try_vec(n: usize, samples: usize) -> Result<Vec<f64>, SimError> {
@@ -86,6 +90,7 @@ impl Record {
             steps,
             position_limited_steps,
             rate_limited_steps,
+            events: EventLog::default(),
         }
     }
 

@@ -130,11 +130,19 @@ impl<const N: usize, L: ClosedLoop<N>> RunState<N, L> {
     /// Record the current state if it is not recorded yet (the end of a run whose
     /// `record_every` does not divide its steps: the record always ends at the final time).
     pub fn finish(&mut self, l: &L, refgen: &ReferenceGenerator) -> Result<(), SimError> {
+        self.sync_events();
         if !self.pending && !self.recorded_now() {
             let (t, p) = (self.t_s(), &self.pos);
             record_sample(l, refgen, &mut self.record, t, &p.s, &p.c0.xref, self.patch)?;
         }
         Ok(())
+    }
+
+    /// The events so far into the record.
+    pub fn sync_events(&mut self) {
+        if self.record.events != self.pos.ms.log {
+            self.record.events = self.pos.ms.log.clone();
+        }
     }
 
     /// Record the sample that waits for the command at the current time, if one does.
@@ -152,6 +160,7 @@ impl<const N: usize, L: ClosedLoop<N>> RunState<N, L> {
     /// with its final state, [`RunState::finish`]).
     pub fn record_now(&self, l: &L, refgen: &ReferenceGenerator) -> Result<Record, SimError> {
         let mut rec = self.record.clone();
+        rec.events = self.pos.ms.log.clone();
         if self.pending || !self.recorded_now() {
             let p = &self.pos;
             record_sample(
