@@ -275,7 +275,11 @@ fn events_in_step<const N: usize, L: ClosedLoop<N>, I: Isa>(
             let c_mid = ctx_at(l, refgen, ta + 0.5 * (t_star - ta), hint)?;
             let mut x = a.s;
             rk4_step_from(&rhs, &mut x, t_star - ta, &a.f, &c_mid, &c_star, work)?;
-            End { c: c_star, s: x, ..b }
+            End {
+                c: c_star,
+                s: x,
+                ..b
+            }
         } else {
             b
         };
@@ -320,7 +324,9 @@ fn events_in_step<const N: usize, L: ClosedLoop<N>, I: Isa>(
         log_freeze(act, &m, &new, t_star, &mut ms.log);
         ms.mode = new;
         if n_events > events::MAX_EVENTS_PER_STEP {
-            let channel = CHANNEL_NAMES.get(usize::from(last_channel)).unwrap_or(&"freeze");
+            let channel = CHANNEL_NAMES
+                .get(usize::from(last_channel))
+                .unwrap_or(&"freeze");
             return Err(SimError::Diverged {
                 t_s: t_star,
                 state: format!(

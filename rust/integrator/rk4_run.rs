@@ -187,8 +187,19 @@ impl<const N: usize, L: ClosedLoop<N>> Kernel for Steps<'_, '_, N, L> {
         let stepper = &mut pos.stepper;
         if <L::Act as Actuation>::HAS_EVENTS {
             let res = loop_steps_events(
-                l, refgen, lim, isa, stepper, dt, n_to, &mut s, &mut c0, &mut k, &mut pos.ms,
-                &mut work, on_step,
+                l,
+                refgen,
+                lim,
+                isa,
+                stepper,
+                dt,
+                n_to,
+                &mut s,
+                &mut c0,
+                &mut k,
+                &mut pos.ms,
+                &mut work,
+                on_step,
             );
             pos.s = s;
             pos.c0 = c0;
