@@ -149,9 +149,10 @@ fn rk4_converges_at_fourth_order_through_every_kind_of_switch() {
     }
 }
 
-/// The paper's helix with limits that are never reached (thrust and surfaces lagged, rate
-/// limits far away): no event, and the records are those of the same actuators without
-/// limits (the held mode of the state is the clamps' decision, bit for bit).
+/// The stratosphere scenario (wind, turbulence) with limits that are never reached (thrust
+/// and surfaces lagged, rate limits far away, the vectoring algebraic): no event, and the
+/// records are those of the same actuators without limits (the held mode of the state is the
+/// clamps' decision, bit for bit).
 #[test]
 fn no_switch_no_event_and_the_same_bits() {
     use stratotrack::actuation::ChannelDynamics;
@@ -172,9 +173,9 @@ fn no_switch_no_event_and_the_same_bits() {
             })
             .unwrap(),
         ),
-        ..adaptive(B)
+        ..stratosphere()
     };
-    let c = cfg(2.0, 1e-3, 10);
+    let c = cfg(60.0, 0.02, 10);
     let far = run(make(Some(1e14)), &c);
     let none = run(make(None), &c);
     assert_eq!(far.error, none.error);
