@@ -183,3 +183,28 @@ fn no_switch_no_event_and_the_same_bits() {
     assert_eq!(far.record.events.total(), 0);
     assert!(far.record.x() == none.record.x() && far.record.u() == none.record.u());
 }
+
+/// A stepped run advanced in uneven pieces, with events happening, has the bits and the
+/// events of one run.
+#[test]
+fn advance_in_pieces_is_bit_identical_with_events() {
+    let scn = paper_switching(1e8, 10.0, 2.0, 1e12);
+    let (t, dt) = (0.9, 0.001);
+    let whole = run(scn.clone(), &cfg(t, dt, 10));
+    assert!(whole.error.is_none());
+    assert!(
+        whole.record.events.total() >= 5,
+        "{:?}",
+        whole.record.events.counts
+    );
+    let sim = Simulator::new(scn).unwrap();
+    let mut r = sim.start(0.0, dt, 10).unwrap();
+    for k in [37usize, 38, 200, 501, 777, 900] {
+        r.advance_to(k as f64 * dt, None, usize::MAX, &mut |_, _| Ok(()))
+            .unwrap();
+    }
+    let rec = r.record().unwrap();
+    assert_eq!(rec.x(), whole.record.x());
+    assert_eq!(rec.u(), whole.record.u());
+    assert_eq!(rec.events, whole.record.events);
+}
