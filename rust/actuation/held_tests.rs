@@ -178,3 +178,58 @@ fn switches_change_one_component_and_name_the_event() {
     assert_eq!((k3, c3, d3), (EventKind::RateEntered, F1 as u8, 1));
     assert!(m3.any_limited() && !free.any_limited());
 }
+
+/// The located time of a rate-limited ramp meeting its position limit's approach equals the
+/// closed form. A thrust lag (T = 1 s, r = 2000 N/s, F_max = 3000 N) from a0 = 0 under a
+/// constant command beyond the limit (5000 N, so sat = 3000 N) ramps at r until the unclamped
+/// rate `(F_max - a) / T` falls to r, i.e. at `a = F_max - r T`:
+/// `t1 = (F_max - a0 - r T) / r = 0.5 s`. RK4 steps of 0.07 s (t1 off the grid), the crossing
+/// located by the event machinery on the step's Hermite interpolant.
+#[test]
+fn located_rate_limit_exit_matches_the_closed_form() {
+    use crate::integrator::events::{hermite, illinois, pending, phi_max};
+    use crate::simulator::Physical;
+    use nalgebra::SVector;
+    let m = model(true, VectoringRange::WholeCircle);
+    let phys = Physical { model: m };
+    let u = input_of(&Vec6::new(5000.0, 1000.0, 0.3, 0.3, 0.1, 0.1));
+    let mut lag = [0.0, 1000.0, 0.3, 0.3, 0.1, 0.1];
+    let mode = m.mode_at(&u, &lag);
+    assert_eq!((mode.pos[F1], mode.rate[F1]), (Pos::High, Rate::Up));
+    let f = |mode: &PhysMode, x: &[f64; 6]| {
+        let mut d = [0.0; 6];
+        m.lag_derivs_mode(mode, &u, x, &mut d);
+        SVector::<f64, 6>::from(d)
+    };
+    let (h, t1) = (0.07, (3000.0 - 0.0 - 2000.0 * 1.0) / 2000.0);
+    let mut t = 0.0;
+    let located = loop {
+        let x0 = SVector::<f64, 6>::from(lag);
+        let k1 = f(&mode, &lag);
+        let arr = |v: SVector<f64, 6>| -> [f64; 6] { v.into() };
+        let k2 = f(&mode, &arr(x0 + k1 * (h / 2.0)));
+        let k3 = f(&mode, &arr(x0 + k2 * (h / 2.0)));
+        let k4 = f(&mode, &arr(x0 + k3 * h));
+        let x1 = x0 + (k1 + (k2 + k3) * 2.0 + k4) * (h / 6.0);
+        let g1 = m.guards(&mode, &u, &arr(x1));
+        let bits = pending(&phys, &mode, &g1);
+        if bits != 0 {
+            let f1 = f(&mode, &arr(x1));
+            let g0 = m.guards(&mode, &u, &lag);
+            let phi = |tt: f64| {
+                let s = hermite(&x0, &k1, &x1, &f1, h, (tt - t) / h);
+                Ok(phi_max(&phys, &mode, &m.guards(&mode, &u, &arr(s)), bits))
+            };
+            let pa = phi_max(&phys, &mode, &g0, bits).min(0.0);
+            let pb = phi_max(&phys, &mode, &g1, bits);
+            break illinois(phi, t, pa, t + h, pb, 1e-13).unwrap();
+        }
+        lag = arr(x1);
+        t += h;
+        assert!(t < 2.0, "no event");
+    };
+    assert!(
+        (located - t1).abs() <= 1e-12,
+        "located {located}, closed form {t1}"
+    );
+}
