@@ -95,6 +95,40 @@ fn main() {
         }
         return;
     }
+    // `--cost [rounds]`: the cost per right-hand-side evaluation of both integrators on the
+    // 0-100 s paper run recording every 0.1 s (RK4 at dt = 2e-3 s, Tsit5 at rtol = 2e-6),
+    // alternated, best CPU time of each (docs/performance.md, "cost per evaluation").
+    if let Some(i) = args.iter().position(|a| a == "--cost") {
+        let rounds: usize = args.get(i + 1).and_then(|s| s.parse().ok()).unwrap_or(5);
+        let ad = AdaptiveConfig::new(100.0, RECORD_DT_S, 2e-6);
+        let evals = sim.run_adaptive(&ad).stats.rhs_evals as f64;
+        let (mut rk, mut ts) = (f64::INFINITY, f64::INFINITY);
+        for _ in 0..rounds {
+            rk = rk.min(best_of(3, || {
+                std::hint::black_box(sim.run(&rk4_cfg(100.0, 2e-3)));
+            }));
+            ts = ts.min(best_of(15, || {
+                std::hint::black_box(sim.run_adaptive(&ad));
+            }));
+        }
+        let (rk_e, ts_e) = (rk / 200_000.0 * 1e9, ts / evals * 1e9);
+        println!(
+            "per rhs evaluation: RK4 {rk_e:.1} ns ({:.2} ms), Tsit5 {ts_e:.1} ns ({:.3} ms, {evals} evals): {:.2}x",
+            rk * 1e3,
+            ts * 1e3,
+            ts_e / rk_e
+        );
+        return;
+    }
+    // `--loop tsit5 N`: N adaptive runs (for `perf record`).
+    if let Some(i) = args.iter().position(|a| a == "--loop") {
+        let n: usize = args.get(i + 1).and_then(|s| s.parse().ok()).unwrap_or(200);
+        let ad = AdaptiveConfig::new(100.0, RECORD_DT_S, 2e-6);
+        for _ in 0..n {
+            std::hint::black_box(sim.run_adaptive(&ad));
+        }
+        return;
+    }
     println!(
         "simd build: {}",
         if stratotrack::simd::avx2_enabled() {

@@ -24,6 +24,7 @@ pub mod rk4_driver;
 pub mod rk4_run;
 pub mod tsit5;
 pub mod tsit5_driver;
+pub mod tsit5_sampled;
 
 use nalgebra::SVector;
 

@@ -229,7 +229,9 @@ pub struct Tsit5<const N: usize, Ctx> {
     stats: StepStats,
 }
 
-/// `sqrt(mean((e_i / (atol_i + rtol max(|a_i|, |b_i|)))^2))`.
+/// `sqrt(mean((e_i / (atol_i + rtol max(|a_i|, |b_i|)))^2))`. The quotients first (one
+/// element-wise loop, vectorised), then their squares summed in index order (the same
+/// operations in the same order as one loop: bit-identical).
 #[inline(always)]
 fn scaled_rms<const N: usize>(
     e: &SVector<f64, N>,
@@ -237,13 +239,37 @@ fn scaled_rms<const N: usize>(
     b: &SVector<f64, N>,
     tol: &Tolerances<N>,
 ) -> f64 {
-    let mut acc = 0.0;
+    let mut q = [0.0; N];
     for i in 0..N {
         let sc = tol.atol[i] + tol.rtol * a[i].abs().max(b[i].abs());
-        let q = e[i] / sc;
-        acc += q * q;
+        q[i] = e[i] / sc;
+    }
+    let mut acc = 0.0;
+    for qi in q {
+        acc += qi * qi;
     }
     (acc / N as f64).sqrt()
+}
+
+/// `out = y + h sum_{j < J} a_j k_j`, the sum from `0.0` in the order of `j`, element by
+/// element. `J` is a constant, so the sum unrolls and the loop over the elements vectorises
+/// (the same operations per element as a loop over `j` inside one over the elements).
+#[inline(always)]
+fn combine<const N: usize, const J: usize>(
+    out: &mut SVector<f64, N>,
+    y: &SVector<f64, N>,
+    h: f64,
+    a: &[f64; 6],
+    k: &[SVector<f64, N>; 7],
+) {
+    let (o, y) = (out.as_mut_slice(), y.as_slice());
+    for n in 0..N {
+        let mut acc = 0.0;
+        for j in 0..J {
+            acc += a[j] * k[j].as_slice()[n];
+        }
+        o[n] = y[n] + h * acc;
+    }
 }
 
 impl<const N: usize, Ctx: Clone> Tsit5<N, Ctx> {
@@ -353,7 +379,8 @@ impl<const N: usize, Ctx: Clone> Tsit5<N, Ctx> {
         let mut after_reject = false;
         let h_min = self.ctl.h_min_s.max(16.0 * f64::EPSILON * self.t.abs());
         loop {
-            let mut h = self.h.min(self.ctl.h_max_s);
+            let h_proposed = self.h.min(self.ctl.h_max_s);
+            let mut h = h_proposed;
             let mut t_new = self.t + h;
             if t_new >= t_end_s - 0.01 * h {
                 t_new = t_end_s;
@@ -383,7 +410,9 @@ impl<const N: usize, Ctx: Clone> Tsit5<N, Ctx> {
                     self.h_old = h;
                     self.t = t_new;
                     self.ctx = ctx_new;
-                    self.h = h * fac;
+                    // A step cut short to end on `t_end_s` (a time event, the run's end)
+                    // says nothing against the step proposed before the cut: keep that.
+                    self.h = (h * fac).max(if h < h_proposed { h_proposed } else { 0.0 });
                     self.stats.accepted += 1;
                     return Ok(());
                 }
@@ -405,6 +434,22 @@ impl<const N: usize, Ctx: Clone> Tsit5<N, Ctx> {
         }
     }
 
+    /// Restart at the current time from the state `y` (a jump of the state at a time event
+    /// or a switch of the right-hand side at a state event): the first stage is evaluated
+    /// anew (FSAL invalidated), the proposed step and the controller's memory are kept, and
+    /// the dense output of the step before is gone (it returns `y` until the next step).
+    pub fn restart<F: StageRhs<N, Ctx = Ctx>>(
+        &mut self,
+        f: &F,
+        y: SVector<f64, N>,
+    ) -> Result<(), StepError<F::Error>> {
+        f.eval(&self.ctx, &y, &mut self.k[6])?;
+        self.stats.rhs_evals += 1;
+        self.y = y;
+        self.h_old = 0.0;
+        Ok(())
+    }
+
     /// Stages 2..7 of a trial step of size `h` (stage 1 is in `k[0]`): the candidate in
     /// `y_new`, its error norm and its context at `t_new`.
     #[inline(always)]
@@ -418,36 +463,28 @@ impl<const N: usize, Ctx: Clone> Tsit5<N, Ctx> {
         let (c2, c3) = f.context_pair(t + C[1] * h, t + C[2] * h, &self.ctx)?;
         let (c4, c5) = f.context_pair(t + C[3] * h, t + C[4] * h, &self.ctx)?;
         let c6 = f.context_at(t_new, &self.ctx)?;
-        let ctxs = [&c2, &c3, &c4, &c5, &c6];
-        for (s, c) in ctxs.iter().enumerate() {
-            let i = s + 1;
-            let a = &A[i];
-            let (done, rest) = self.k.split_at_mut(i);
-            for n in 0..N {
-                let mut acc = 0.0;
-                for (j, kj) in done.iter().enumerate() {
-                    acc += a[j] * kj[n];
-                }
-                self.stage[n] = self.y[n] + h * acc;
-            }
-            f.eval(c, &self.stage, &mut rest[0])?;
-        }
-        let b = &A[6];
-        for n in 0..N {
-            let mut acc = 0.0;
-            for (bj, kj) in b.iter().zip(&self.k[..6]) {
-                acc += bj * kj[n];
-            }
-            self.y_new[n] = self.y[n] + h * acc;
-        }
+        // Stages 2..6 and the 5th-order solution (`combine`, see there for the order).
+        combine::<N, 1>(&mut self.stage, &self.y, h, &A[1], &self.k);
+        f.eval(&c2, &self.stage, &mut self.k[1])?;
+        combine::<N, 2>(&mut self.stage, &self.y, h, &A[2], &self.k);
+        f.eval(&c3, &self.stage, &mut self.k[2])?;
+        combine::<N, 3>(&mut self.stage, &self.y, h, &A[3], &self.k);
+        f.eval(&c4, &self.stage, &mut self.k[3])?;
+        combine::<N, 4>(&mut self.stage, &self.y, h, &A[4], &self.k);
+        f.eval(&c5, &self.stage, &mut self.k[4])?;
+        combine::<N, 5>(&mut self.stage, &self.y, h, &A[5], &self.k);
+        f.eval(&c6, &self.stage, &mut self.k[5])?;
+        combine::<N, 6>(&mut self.y_new, &self.y, h, &A[6], &self.k);
         f.eval(&c6, &self.y_new, &mut self.k[6])?;
         self.stats.rhs_evals += 6;
-        for n in 0..N {
+        // The error estimate h sum_j btilde_j k_j (over all seven stages, from 0.0 in order).
+        let st = self.stage.as_mut_slice();
+        for (n, sn) in st.iter_mut().enumerate() {
             let mut acc = 0.0;
             for (ej, kj) in BTILDE.iter().zip(&self.k) {
-                acc += ej * kj[n];
+                acc += ej * kj.as_slice()[n];
             }
-            self.stage[n] = h * acc;
+            *sn = h * acc;
         }
         let err = scaled_rms(&self.stage, &self.y, &self.y_new, &self.tol);
         Ok((if err.is_nan() { f64::INFINITY } else { err }, c6))

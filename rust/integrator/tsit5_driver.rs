@@ -27,7 +27,7 @@ use crate::reference::{Desired, ReferenceGenerator};
 use crate::scenario::{Limits, Scenario};
 use crate::simd::isa::{self, Isa, Kernel};
 use crate::simulator::checks::{check_heading, check_outputs, check_state, wind_cause};
-use crate::simulator::{AdaptiveRunResult, ClosedLoop, Hook, Record, StageCtx};
+use crate::simulator::{AdaptiveRunResult, ClosedLoop, Hook, Outputs, Record, StageCtx};
 
 /// The default limit of the step history ([`AdaptiveConfig::max_kept_steps`]); the run stops
 /// with a configuration error naming `keep_steps` beyond it.
@@ -124,16 +124,53 @@ struct Sink<'h> {
     hook: Hook<'h>,
 }
 
-/// Record sample `t_s` of state `s` (reference `d` at `t_s`, outputs checked).
+/// The time events of an adaptive run (docs/model.md section 15: the sample instants of a
+/// sampled controller): the run ends a step exactly on each, applies its jump to the state
+/// and restarts the integrator there (FSAL invalidated, the proposed step kept).
+pub(crate) trait TimeEvents<const N: usize, L: ClosedLoop<N>> {
+    /// The event at the start `t0` (before the first sample is recorded).
+    fn start(&mut self, l: &L, c: &Ctx<L, N>, s: &mut SVector<f64, N>) -> Result<(), SimError>;
+    /// The time of the next event (`f64::INFINITY`: none).
+    fn next_s(&self) -> f64;
+    /// The event at `c.t_s` (= [`TimeEvents::next_s`]): its jump of the state `s`.
+    fn apply(&mut self, l: &L, c: &Ctx<L, N>, s: &mut SVector<f64, N>) -> Result<(), SimError>;
+    /// The recorded outputs that the events hold (a sampled controller's `tau`, estimate).
+    fn patch(&self, out: &mut Outputs);
+}
+
+/// No time events (a continuous run: the step loop of before, the same code).
+pub(crate) struct NoEvents;
+
+impl<const N: usize, L: ClosedLoop<N>> TimeEvents<N, L> for NoEvents {
+    #[inline(always)]
+    fn start(&mut self, _: &L, _: &Ctx<L, N>, _: &mut SVector<f64, N>) -> Result<(), SimError> {
+        Ok(())
+    }
+    #[inline(always)]
+    fn next_s(&self) -> f64 {
+        f64::INFINITY
+    }
+    #[inline(always)]
+    fn apply(&mut self, _: &L, _: &Ctx<L, N>, _: &mut SVector<f64, N>) -> Result<(), SimError> {
+        Ok(())
+    }
+    #[inline(always)]
+    fn patch(&self, _: &mut Outputs) {}
+}
+
+/// Record sample `t_s` of state `s` (reference `d` at `t_s`, outputs checked, with the
+/// events' held outputs).
 #[inline(always)]
-fn record_sample<const N: usize, L: ClosedLoop<N>>(
+fn record_sample<const N: usize, L: ClosedLoop<N>, T: TimeEvents<N, L>>(
     l: &L,
+    ev: &T,
     t_s: f64,
     s: &SVector<f64, N>,
     d: &Desired,
     rec: &mut Record,
 ) -> Result<(), SimError> {
-    let out = l.outputs(t_s, s, d)?;
+    let mut out = l.outputs(t_s, s, d)?;
+    ev.patch(&mut out);
     check_outputs(t_s, &out, d)?;
     rec.push(t_s, s.as_slice(), d, &out);
     Ok(())
@@ -141,40 +178,47 @@ fn record_sample<const N: usize, L: ClosedLoop<N>>(
 
 /// The adaptive step loop as a kernel (compiled for the baseline and for AVX2 like the RK4
 /// loop, the build chosen once per run; same operations in the same order in both).
-struct AdaptiveSteps<'a, 'b, 'h, const N: usize, L: ClosedLoop<N>> {
+struct AdaptiveSteps<'a, 'b, 'h, const N: usize, L: ClosedLoop<N>, T> {
     l: &'a L,
     p: &'a Plan<'a, N, L>,
     sink: &'b mut Sink<'h>,
+    ev: &'b mut T,
 }
 
-impl<const N: usize, L: ClosedLoop<N>> Kernel for AdaptiveSteps<'_, '_, '_, N, L> {
+impl<const N: usize, L: ClosedLoop<N>, T: TimeEvents<N, L>> Kernel
+    for AdaptiveSteps<'_, '_, '_, N, L, T>
+{
     type Output = Result<(), SimError>;
     #[inline(always)]
     fn run<I: Isa>(self, isa: I) -> Self::Output {
-        let AdaptiveSteps { l, p, sink } = self;
+        let AdaptiveSteps { l, p, sink, ev } = self;
         let f = StageLoop {
             f: LoopRhs::new(l, isa),
             refgen: p.refgen,
         };
-        adaptive_steps(l, &f, p, sink)
+        adaptive_steps(l, &f, p, sink, ev)
     }
 }
 
 #[inline(always)]
-fn adaptive_steps<const N: usize, L: ClosedLoop<N>, I: Isa>(
+fn adaptive_steps<const N: usize, L: ClosedLoop<N>, I: Isa, T: TimeEvents<N, L>>(
     l: &L,
     f: &StageLoop<'_, L, I>,
     p: &Plan<N, L>,
     sink: &mut Sink,
+    ev: &mut T,
 ) -> Result<(), SimError> {
     let t_end = p.t_final_s;
     let mut it = Tsit5::new(f, 0.0, p.s0, p.c0, p.tol, p.ctl, t_end).map_err(step_error)?;
     let mut buf = SVector::<f64, N>::zeros();
     let (mut j, mut next_hook) = (1usize, sink.chunk as u64);
     let mut psi_prev = p.c0.xref.x_c[2];
+    let mut t_ev = ev.next_s();
     let res = (|| {
         while it.t() < t_end {
-            it.step(f, t_end).map_err(|e| match e {
+            // A time event ends the step on it (the step is cut to reach it).
+            let t_to = if t_ev < t_end { t_ev } else { t_end };
+            it.step(f, t_to).map_err(|e| match e {
                 // steps shrunk to nothing on a non-finite error norm: a wind gone non-finite?
                 StepError::StepTooSmall { .. } => {
                     wind_near(l, it.t(), it.y(), p).unwrap_or_else(|| step_error(e))
@@ -205,25 +249,40 @@ fn adaptive_steps<const N: usize, L: ClosedLoop<N>, I: Isa>(
                 v.push((t, it.last_step_s()));
             }
             let psi = c.xref.x_c[2];
-            while j <= p.n_rec {
-                let tj = if j == p.n_rec {
-                    t_end
-                } else {
-                    j as f64 * p.record_dt_s
-                };
-                if tj > t {
-                    break;
+            // The samples inside the step; at a time event those before it, then its jump
+            // and the restart, then the sample on it (with the state after the jump).
+            let at_event = t == t_ev;
+            for last in [false, true] {
+                if !last && !at_event {
+                    continue;
                 }
-                // The full desired state (body rates, R_c) only where it is recorded.
-                let d = p.refgen.eval(tj, psi)?;
-                if tj == t {
-                    record_sample(l, tj, s, &d, &mut sink.rec)?;
-                } else {
-                    it.dense_into(tj, &mut buf);
-                    check_state(l, tj, &buf, &d.xref(), p.lim)?;
-                    record_sample(l, tj, &buf, &d, &mut sink.rec)?;
+                let s = it.y();
+                while j <= p.n_rec {
+                    let tj = if j == p.n_rec {
+                        t_end
+                    } else {
+                        j as f64 * p.record_dt_s
+                    };
+                    if tj > t || (!last && tj == t) {
+                        break;
+                    }
+                    // The full desired state (body rates, R_c) only where it is recorded.
+                    let d = p.refgen.eval(tj, psi)?;
+                    if tj == t {
+                        record_sample(l, ev, tj, s, &d, &mut sink.rec)?;
+                    } else {
+                        it.dense_into(tj, &mut buf);
+                        check_state(l, tj, &buf, &d.xref(), p.lim)?;
+                        record_sample(l, ev, tj, &buf, &d, &mut sink.rec)?;
+                    }
+                    j += 1;
                 }
-                j += 1;
+                if !last {
+                    let mut s_new = *it.y();
+                    ev.apply(l, it.ctx(), &mut s_new)?;
+                    it.restart(f, s_new).map_err(step_error)?;
+                    t_ev = ev.next_s();
+                }
             }
             if it.stats().accepted >= next_hook {
                 next_hook += sink.chunk as u64;
@@ -264,6 +323,22 @@ pub(crate) fn run_adaptive<const N: usize, L: ClosedLoop<N>>(
     chunk: usize,
     hook: Hook,
 ) -> AdaptiveRunResult {
+    run_adaptive_events(l, &mut NoEvents, refgen, scn, cfg, n_rec, atol_full, chunk, hook)
+}
+
+/// [`run_adaptive`] with the time events `ev` (`atol_full` in `l`'s own documented layout).
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn run_adaptive_events<const N: usize, L: ClosedLoop<N>, T: TimeEvents<N, L>>(
+    l: &L,
+    ev: &mut T,
+    refgen: &ReferenceGenerator,
+    scn: &Scenario,
+    cfg: &AdaptiveConfig,
+    n_rec: usize,
+    atol_full: &[f64],
+    chunk: usize,
+    hook: Hook,
+) -> AdaptiveRunResult {
     let mut sink = Sink {
         rec: Record::default(),
         stats: StepStats::default(),
@@ -279,10 +354,11 @@ pub(crate) fn run_adaptive<const N: usize, L: ClosedLoop<N>>(
             xref: refgen.eval_x(0.0, x0[2])?,
             env: l.environment().stage_at(0.0),
         };
-        let s0 = l.initial_state(&x0, &y0, &c0)?;
+        let mut s0 = l.initial_state(&x0, &y0, &c0)?;
+        ev.start(l, &c0, &mut s0)?;
         check_state(l, 0.0, &s0, &c0.xref, &scn.limits)?;
         let d = refgen.eval(0.0, x0[2])?;
-        record_sample(l, 0.0, &s0, &d, &mut sink.rec)?;
+        record_sample(l, &*ev, 0.0, &s0, &d, &mut sink.rec)?;
         if n_rec == 0 {
             return Ok(());
         }
@@ -314,6 +390,7 @@ pub(crate) fn run_adaptive<const N: usize, L: ClosedLoop<N>>(
             l,
             p: &plan,
             sink: &mut sink,
+            ev,
         })
     })();
     AdaptiveRunResult {

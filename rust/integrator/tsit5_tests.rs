@@ -400,3 +400,87 @@ fn blow_up_stops_with_step_too_small() {
         e => panic!("unexpected {e:?}"),
     }
 }
+
+// -------------------------------------------------------------------------------------------
+// Time events: steps cut to land on them, a jump of the state, the restart
+// -------------------------------------------------------------------------------------------
+
+/// y' = -y (context: the stage time).
+struct Decay;
+impl Rhs<1> for Decay {
+    type Ctx = f64;
+    type Error = ();
+    fn eval(&self, _: &f64, x: &Vector1<f64>, out: &mut Vector1<f64>) -> Result<(), ()> {
+        *out = -x;
+        Ok(())
+    }
+}
+impl StageRhs<1> for Decay {
+    fn context_at(&self, t_s: f64, _near: &f64) -> Result<f64, ()> {
+        Ok(t_s)
+    }
+}
+
+#[test]
+fn time_events_are_landed_on_and_jumps_restart_exactly() {
+    // A jump y += 1 at t_j = 0.25 j: the exact solution restarts from y(t_j-) + 1.
+    let (ts, t_end) = (0.25, 5.0);
+    for rtol in [1e-6, 1e-9] {
+        let tol = Tolerances {
+            rtol,
+            atol: Vector1::repeat(rtol),
+        };
+        let ctl = StepControl::default();
+        let mut it = Tsit5::new(&Decay, 0.0, Vector1::new(1.0), 0.0, tol, ctl, t_end).unwrap();
+        let (mut j, mut exact, mut worst) = (1u32, 1.0f64, 0.0f64);
+        let mut t_prev = 0.0;
+        while it.t() < t_end {
+            let t_ev = f64::from(j) * ts;
+            it.step(&Decay, t_ev.min(t_end)).unwrap();
+            let t = it.t();
+            let want = exact * (-(t - t_prev)).exp();
+            worst = worst.max((it.y()[0] - want).abs() / want);
+            if t == t_ev {
+                exact = want + 1.0;
+                t_prev = t;
+                it.restart(&Decay, it.y() + Vector1::new(1.0)).unwrap();
+                j += 1;
+                // the dense output of the step before the jump is gone: it gives the state
+                let mut buf = Vector1::zeros();
+                it.dense_into(t - 0.1, &mut buf);
+                assert_eq!(buf, *it.y());
+            }
+            assert!(t <= t_ev, "a step crossed the event at {t_ev}: {t}");
+        }
+        assert_eq!(j, 21, "every event landed on");
+        assert!(worst < 20.0 * rtol, "rtol {rtol}: relative error {worst:e}");
+        // Each restart costs one evaluation, and the step proposed before a cut is kept:
+        // no more than a few steps per period after the start.
+        let st = it.stats();
+        assert_eq!(st.rhs_evals, 2 + 6 * (st.accepted + st.rejected) + 20);
+        assert!(st.accepted <= 20 * (if rtol > 1e-8 { 3 } else { 8 }), "{st:?}");
+    }
+}
+
+#[test]
+fn a_restart_without_a_jump_continues_bit_for_bit() {
+    // FSAL re-evaluated at the same state is the same stage: a restart with the state
+    // unchanged (a time event without a jump) continues exactly as a step cut there does.
+    let f = Resonant;
+    let run = |restart: bool| {
+        let ctl = StepControl::default();
+        let y0 = Vector2::new(1.0, 0.0);
+        let mut it = Tsit5::new(&f, 0.0, y0, 0.0, tol2(1e-8), ctl, 3.0).unwrap();
+        while it.t() < 1.0 {
+            it.step(&f, 1.0).unwrap();
+        }
+        if restart {
+            it.restart(&f, *it.y()).unwrap();
+        }
+        while it.t() < 3.0 {
+            it.step(&f, 3.0).unwrap();
+        }
+        (*it.y(), it.stats().accepted)
+    };
+    assert_eq!(run(false), run(true));
+}

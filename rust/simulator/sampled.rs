@@ -36,7 +36,7 @@ use crate::environment::Environment;
 use crate::error::SimError;
 use crate::integrator::adaptive_config::AdaptiveConfig;
 use crate::integrator::rk4_run::Rk4Pos;
-use crate::integrator::tsit5::StepStats;
+use crate::integrator::tsit5_sampled::run_adaptive_sampled;
 use crate::kinematics::Kinematics;
 use crate::reference::ReferenceGenerator;
 use crate::scenario::{ControllerConfig, Limits, Scenario};
@@ -212,20 +212,16 @@ where
 
     fn run_adaptive(
         &self,
-        _: &ReferenceGenerator,
-        _: &Scenario,
-        _: &AdaptiveConfig,
-        _: usize,
-        _: &[f64],
-        _: usize,
-        _: Hook,
+        refgen: &ReferenceGenerator,
+        scn: &Scenario,
+        cfg: &AdaptiveConfig,
+        n_rec: usize,
+        atol_full: &[f64],
+        chunk: usize,
+        hook: Hook,
     ) -> AdaptiveRunResult {
-        AdaptiveRunResult {
-            record: Record::default(),
-            error: Some(rk4_only("the adaptive integrator")),
-            stats: StepStats::default(),
-            steps: Vec::new(),
-        }
+        // The sample instants as the adaptive run's time events.
+        run_adaptive_sampled(self, refgen, scn, cfg, n_rec, atol_full, chunk, hook)
     }
 
     fn rhs(&self, _: &ReferenceGenerator, _: f64, _: f64, _: &[f64]) -> Result<Vec<f64>, SimError> {
@@ -313,20 +309,7 @@ where
             l.controller.initial_state(&ctx, &mut self.xi);
         }
         let o = l.controller.outputs(&ctx, &self.xi);
-        let v = match (o.command, held.controller.output) {
-            (Command::Wrench(f), ExternalOutput::Tau) => f,
-            (Command::Actuator(u), ExternalOutput::U) => u,
-            (c, out) => {
-                return Err(SimError::config(
-                    "controller",
-                    format!("{c:?}"),
-                    format!(
-                        "a sampled controller's command must stay of one kind (held as {})",
-                        out.name()
-                    ),
-                ))
-            }
-        };
+        let v = held_command(o.command, held.controller.output)?;
         let pos = &mut self.st.pos;
         pos.s.as_mut_slice()[CONTROLLER..CONTROLLER + 6].copy_from_slice(v.as_slice());
         if pos.k == pos.k_start && self.st.pending {
@@ -373,6 +356,22 @@ where
     }
 }
 
+/// The held command's value of a sampled controller's command (of the kind it is held as).
+pub(crate) fn held_command(cmd: Command, out: ExternalOutput) -> Result<Vec6, SimError> {
+    match (cmd, out) {
+        (Command::Wrench(f), ExternalOutput::Tau) => Ok(f),
+        (Command::Actuator(u), ExternalOutput::U) => Ok(u),
+        (c, out) => Err(SimError::config(
+            "controller",
+            format!("{c:?}"),
+            format!(
+                "a sampled controller's command must stay of one kind (held as {})",
+                out.name()
+            ),
+        )),
+    }
+}
+
 /// The tracking context of the external loop's plant state and reference at `pos`.
 fn context<const M: usize, A: Actuation, E: Environment>(
     held: &Loop<M, External, A, E>,
@@ -383,7 +382,7 @@ fn context<const M: usize, A: Actuation, E: Environment>(
 
 /// `xi' = phi(ctx, xi)` over `m` RK4 substeps of `h` with the context held (the arithmetic of
 /// `crate::integrator::rk4`).
-fn integrate_controller<C: Controller>(
+pub(crate) fn integrate_controller<C: Controller>(
     c: &C,
     ctx: &TrackingContext,
     xi: &mut [f64],

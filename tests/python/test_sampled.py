@@ -62,11 +62,50 @@ def test_sample_period_must_be_a_whole_number_of_steps():
         assert e.value.param == "sample_period_s"
 
 
-def test_the_adaptive_integrator_refuses_sampled_control():
-    scn = sampled(st.paper_scenario("ii"), 0.1)
+def max_pos_m(a, b):
+    return float(np.max(np.linalg.norm(a.x[:, 3:6] - b.x[:, 3:6], axis=1)))
+
+
+@pytest.mark.parametrize("controller", ["ii", "pid"])
+def test_a_sampled_adaptive_run_converges_to_the_sampled_rk4_run(controller):
+    # The adaptive integrator lands on every sample instant (time events) and runs the same
+    # discrete controller (RK4 substeps of T_s / ceil(T_s / 1 ms) = 1 ms here): as rtol falls
+    # it tends to the sampled RK4 run at dt = 1 ms, down to RK4's own error there (its
+    # difference to dt = 0.5 ms with the same discrete controller is not defined: the
+    # substeps change with dt; RK4 dt = 1 ms vs 0.5 ms on the plant alone is ~1e-8 m).
+    scn = sampled(st.paper_scenario(controller), 0.01)
+    sim = st.Simulator(scn)
+    ref = sim.run(t_final_s=5.0, dt_s=1e-3, record_every=50)
+    errs = []
+    for rtol in (1e-4, 1e-6, 1e-8):
+        res = sim.run(t_final_s=5.0, integrator=st.Adaptive(rtol=rtol, record_dt_s=0.05))
+        assert res.t.shape == ref.t.shape and np.array_equal(res.t, ref.t)
+        errs.append(max_pos_m(res, ref))
+        # the command is held between the samples, as in the RK4 run
+        assert np.max(np.abs(res.tau - ref.tau)) <= 1e3 * rtol * max(1.0, np.max(np.abs(ref.tau)))
+    assert errs[0] > errs[1] > errs[2], errs
+    assert errs[1] < 1e-4 and errs[2] < 2e-6, errs
+    # every sample period is a step end: at least one step per period
+    res = sim.run(t_final_s=5.0, integrator=st.Adaptive(rtol=1e-6, record_dt_s=0.05))
+    assert res.step_stats["accepted"] >= 500
+
+
+def test_a_sampled_adaptive_run_with_actuators_and_wind_tracks_the_rk4_run():
+    scn = sampled(st.stratosphere_scenario("ii", seed=3), 0.1)
+    sim = st.Simulator(scn)
+    ref = sim.run(t_final_s=30.0, dt_s=1e-3, record_every=500)
+    res = sim.run(t_final_s=30.0, integrator=st.Adaptive(rtol=1e-7, record_dt_s=0.5))
+    assert np.array_equal(res.t, ref.t)
+    # the switches of the physical actuators are not located yet (issue 22): agreement to
+    # the RK4 run's own step dependence, not to rtol
+    assert max_pos_m(res, ref) < 0.05
+
+
+def test_the_adaptive_integrator_refuses_sensors():
+    scn = dataclasses.replace(sampled(st.paper_scenario("ii"), 0.1), sensors=st.Sensors())
     with pytest.raises(st.ConfigurationError) as e:
         st.Simulator(scn).run(t_final_s=1.0, integrator=st.Adaptive(rtol=1e-6))
-    assert e.value.param == "sample_period_s"
+    assert e.value.param == "sensors"
 
 
 @pytest.mark.parametrize("controller", ["ii", "pid", "ce"])
