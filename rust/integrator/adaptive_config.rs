@@ -31,6 +31,8 @@ pub struct AdaptiveConfig {
     pub h_max_s: f64,
     /// Keep the (t, h) of every accepted step in the result (for step-size plots).
     pub keep_steps: bool,
+    /// Keep every located state event in the result (counts per kind are always kept).
+    pub keep_events: bool,
     /// Most steps (accepted + rejected) before the run stops with a configuration error
     /// naming `h_min_s`; default [`MAX_STEPS`] (1e11, the RK4 limit). A run's limit, settable
     /// so that tests reach it without 1e11 steps.
@@ -52,6 +54,7 @@ impl AdaptiveConfig {
             h_min_s: StepControl::default().h_min_s,
             h_max_s: f64::INFINITY,
             keep_steps: false,
+            keep_events: false,
             max_steps: MAX_STEPS,
             max_kept_steps: MAX_KEPT_STEPS,
         }

@@ -25,6 +25,7 @@ pub mod rk4_driver;
 pub mod rk4_run;
 pub mod tsit5;
 pub mod tsit5_driver;
+pub mod tsit5_events;
 pub mod tsit5_sampled;
 
 use nalgebra::SVector;
@@ -76,5 +77,16 @@ pub trait StageRhs<const N: usize>: Rhs<N> {
         near: &Self::Ctx,
     ) -> Result<(Self::Ctx, Self::Ctx), Self::Error> {
         Ok((self.context_at(t_a_s, near)?, self.context_at(t_b_s, near)?))
+    }
+    /// The evaluation of a step's last (FSAL) stage, where a right-hand side with state
+    /// events also takes its event functions (`tsit5_events.rs`); by default [`Rhs::eval`].
+    #[inline(always)]
+    fn eval_fsal(
+        &self,
+        ctx: &Self::Ctx,
+        x: &SVector<f64, N>,
+        out: &mut SVector<f64, N>,
+    ) -> Result<(), Self::Error> {
+        self.eval(ctx, x, out)
     }
 }

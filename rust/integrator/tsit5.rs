@@ -301,7 +301,7 @@ impl<const N: usize, Ctx: Clone> Tsit5<N, Ctx> {
             ctl,
             stats: StepStats::default(),
         };
-        f.eval(&me.ctx, &me.y, &mut me.k[6])?;
+        f.eval_fsal(&me.ctx, &me.y, &mut me.k[6])?;
         me.stats.rhs_evals = 1;
         let span = t_end_s - t0_s;
         me.h = match ctl.h0_s {
@@ -443,11 +443,32 @@ impl<const N: usize, Ctx: Clone> Tsit5<N, Ctx> {
         f: &F,
         y: SVector<f64, N>,
     ) -> Result<(), StepError<F::Error>> {
-        f.eval(&self.ctx, &y, &mut self.k[6])?;
+        f.eval_fsal(&self.ctx, &y, &mut self.k[6])?;
         self.stats.rhs_evals += 1;
         self.y = y;
         self.h_old = 0.0;
         Ok(())
+    }
+
+    /// End the last accepted step early, at `t_s` in `[t_old, t]` (a located state event):
+    /// the state there from the dense output, its context; the dense output stays valid on
+    /// `[t_old, t_s]`. A [`Tsit5::restart`] follows (the FSAL stage is the old end's).
+    pub fn cut_to<F: StageRhs<N, Ctx = Ctx>>(
+        &mut self,
+        f: &F,
+        t_s: f64,
+    ) -> Result<(), StepError<F::Error>> {
+        let mut y = SVector::<f64, N>::zeros();
+        self.dense_into(t_s, &mut y);
+        self.ctx = f.context_at(t_s, &self.ctx)?;
+        self.y = y;
+        self.t = t_s;
+        Ok(())
+    }
+
+    /// Counted evaluations outside the steps (the location of state events).
+    pub fn count_evals(&mut self, n: u64) {
+        self.stats.rhs_evals += n;
     }
 
     /// Stages 2..7 of a trial step of size `h` (stage 1 is in `k[0]`): the candidate in
@@ -475,7 +496,7 @@ impl<const N: usize, Ctx: Clone> Tsit5<N, Ctx> {
         combine::<N, 5>(&mut self.stage, &self.y, h, &A[5], &self.k);
         f.eval(&c6, &self.stage, &mut self.k[5])?;
         combine::<N, 6>(&mut self.y_new, &self.y, h, &A[6], &self.k);
-        f.eval(&c6, &self.y_new, &mut self.k[6])?;
+        f.eval_fsal(&c6, &self.y_new, &mut self.k[6])?;
         self.stats.rhs_evals += 6;
         // The error estimate h sum_j btilde_j k_j (over all seven stages, from 0.0 in order).
         let st = self.stage.as_mut_slice();

@@ -18,9 +18,12 @@
 use nalgebra::SVector;
 
 use super::adaptive_config::AdaptiveConfig;
+use super::events::EventLog;
 use super::loop_rhs::{Ctx, LoopRhs};
 use super::tsit5::{StepControl, StepError, StepStats, Tolerances, Tsit5};
+use super::tsit5_events::{HeldStageLoop, StateEvents};
 use super::{Rhs, StageRhs};
+use crate::actuation::Actuation;
 use crate::environment::Environment;
 use crate::error::SimError;
 use crate::reference::{Desired, ReferenceGenerator};
@@ -36,9 +39,9 @@ pub use super::adaptive_config::MAX_KEPT_STEPS;
 /// A closed loop as a right-hand side whose contexts (time, reference, environment) can be
 /// built at any stage time, in build `I` (the environment's time part is evaluated exactly at
 /// each stage time: an adaptive step has no fixed half step to rotate phasors by).
-struct StageLoop<'a, L, I> {
-    f: LoopRhs<'a, L, I>,
-    refgen: &'a ReferenceGenerator,
+pub(crate) struct StageLoop<'a, L, I> {
+    pub f: LoopRhs<'a, L, I>,
+    pub refgen: &'a ReferenceGenerator,
 }
 
 impl<const N: usize, L: ClosedLoop<N>, I: Isa> Rhs<N> for StageLoop<'_, L, I> {
@@ -120,6 +123,8 @@ struct Sink<'h> {
     rec: Record,
     stats: StepStats,
     steps: Option<Vec<(f64, f64)>>,
+    /// The state events located (counts per kind, times with `keep_events`).
+    events: EventLog,
     chunk: usize,
     hook: Hook<'h>,
 }
@@ -196,20 +201,27 @@ impl<const N: usize, L: ClosedLoop<N>, T: TimeEvents<N, L>> Kernel
             f: LoopRhs::new(l, isa),
             refgen: p.refgen,
         };
-        adaptive_steps(l, &f, p, sink, ev)
+        if <L::Act as Actuation>::HAS_EVENTS {
+            // The actuation's mode held, its switches located (tsit5_events.rs).
+            adaptive_steps(l, &HeldStageLoop::new(f), p, sink, ev)
+        } else {
+            adaptive_steps(l, &f, p, sink, ev)
+        }
     }
 }
 
 #[inline(always)]
-fn adaptive_steps<const N: usize, L: ClosedLoop<N>, I: Isa, T: TimeEvents<N, L>>(
+fn adaptive_steps<const N: usize, L: ClosedLoop<N>, F: StateEvents<N, L>, T: TimeEvents<N, L>>(
     l: &L,
-    f: &StageLoop<'_, L, I>,
+    f: &F,
     p: &Plan<N, L>,
     sink: &mut Sink,
     ev: &mut T,
 ) -> Result<(), SimError> {
     let t_end = p.t_final_s;
+    f.start(&p.c0, &p.s0)?;
     let mut it = Tsit5::new(f, 0.0, p.s0, p.c0, p.tol, p.ctl, t_end).map_err(step_error)?;
+    f.restarted();
     let mut buf = SVector::<f64, N>::zeros();
     let (mut j, mut next_hook) = (1usize, sink.chunk as u64);
     let mut psi_prev = p.c0.xref.x_c[2];
@@ -225,6 +237,14 @@ fn adaptive_steps<const N: usize, L: ClosedLoop<N>, I: Isa, T: TimeEvents<N, L>>
                 }
                 e => step_error(e),
             })?;
+            // A state event inside the step ends it there.
+            let state_event = match f.locate(&it)? {
+                Some(t_star) => {
+                    it.cut_to(f, t_star).map_err(step_error)?;
+                    true
+                }
+                None => false,
+            };
             let (t, s, c) = (it.t(), it.y(), it.ctx());
             check_state(l, t, s, &c.xref, p.lim)?;
             check_heading(t, psi_prev, c.xref.x_c[2])?;
@@ -246,12 +266,18 @@ fn adaptive_steps<const N: usize, L: ClosedLoop<N>, I: Isa, T: TimeEvents<N, L>>
                         format!("the step history reached {} steps at t = {t} s; use keep_steps=False or a shorter run", p.max_kept_steps),
                     ));
                 }
-                v.push((t, it.last_step_s()));
+                // (a step cut at a state event: its length to the cut)
+                let h = if state_event {
+                    t - it.last_step_start_s()
+                } else {
+                    it.last_step_s()
+                };
+                v.push((t, h));
             }
             let psi = c.xref.x_c[2];
             // The samples inside the step; at a time event those before it, then its jump
             // and the restart, then the sample on it (with the state after the jump).
-            let at_event = t == t_ev;
+            let at_event = state_event || t == t_ev;
             for last in [false, true] {
                 if !last && !at_event {
                     continue;
@@ -278,10 +304,18 @@ fn adaptive_steps<const N: usize, L: ClosedLoop<N>, I: Isa, T: TimeEvents<N, L>>
                     j += 1;
                 }
                 if !last {
-                    let mut s_new = *it.y();
-                    ev.apply(l, it.ctx(), &mut s_new)?;
-                    it.restart(f, s_new).map_err(step_error)?;
-                    t_ev = ev.next_s();
+                    if t == t_ev {
+                        let mut s_new = *it.y();
+                        ev.apply(l, it.ctx(), &mut s_new)?;
+                        it.restart(f, s_new).map_err(step_error)?;
+                        t_ev = ev.next_s();
+                    }
+                    // The switches crossed (and those a jump caused), then the restart
+                    // with the new mode.
+                    if f.switch(it.ctx(), it.y(), &mut sink.events)? || state_event {
+                        it.restart(f, *it.y()).map_err(step_error)?;
+                    }
+                    f.restarted();
                 }
             }
             if it.stats().accepted >= next_hook {
@@ -291,6 +325,7 @@ fn adaptive_steps<const N: usize, L: ClosedLoop<N>, I: Isa, T: TimeEvents<N, L>>
         }
         Ok(())
     })();
+    it.count_evals(f.extra_evals());
     sink.stats = it.stats();
     res
 }
@@ -323,7 +358,17 @@ pub(crate) fn run_adaptive<const N: usize, L: ClosedLoop<N>>(
     chunk: usize,
     hook: Hook,
 ) -> AdaptiveRunResult {
-    run_adaptive_events(l, &mut NoEvents, refgen, scn, cfg, n_rec, atol_full, chunk, hook)
+    run_adaptive_events(
+        l,
+        &mut NoEvents,
+        refgen,
+        scn,
+        cfg,
+        n_rec,
+        atol_full,
+        chunk,
+        hook,
+    )
 }
 
 /// [`run_adaptive`] with the time events `ev` (`atol_full` in `l`'s own documented layout).
@@ -343,6 +388,7 @@ pub(crate) fn run_adaptive_events<const N: usize, L: ClosedLoop<N>, T: TimeEvent
         rec: Record::default(),
         stats: StepStats::default(),
         steps: cfg.keep_steps.then(Vec::new),
+        events: EventLog::new(cfg.keep_events),
         chunk: chunk.max(1),
         hook,
     };
@@ -398,5 +444,6 @@ pub(crate) fn run_adaptive_events<const N: usize, L: ClosedLoop<N>, T: TimeEvent
         error: res.err(),
         stats: sink.stats,
         steps: sink.steps.unwrap_or_default(),
+        events: sink.events,
     }
 }

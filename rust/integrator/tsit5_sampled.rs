@@ -41,7 +41,9 @@ pub const CONTROLLER_SUBSTEP_S: f64 = 1e-3;
 
 /// RK4 substeps of the controller's states over a period `ts` (s).
 pub fn controller_substeps(ts: f64) -> usize {
-    ((ts / CONTROLLER_SUBSTEP_S) * (1.0 - 1e-12)).ceil().max(1.0) as usize
+    ((ts / CONTROLLER_SUBSTEP_S) * (1.0 - 1e-12))
+        .ceil()
+        .max(1.0) as usize
 }
 
 /// The sample instants of a sampled controller as time events.
@@ -177,6 +179,7 @@ where
             )),
             stats: StepStats::default(),
             steps: Vec::new(),
+            events: Default::default(),
         };
     }
     // The external loop's own layout: plant, held command, actuation.

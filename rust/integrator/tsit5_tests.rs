@@ -458,7 +458,10 @@ fn time_events_are_landed_on_and_jumps_restart_exactly() {
         // no more than a few steps per period after the start.
         let st = it.stats();
         assert_eq!(st.rhs_evals, 2 + 6 * (st.accepted + st.rejected) + 20);
-        assert!(st.accepted <= 20 * (if rtol > 1e-8 { 5 } else { 12 }), "{st:?}");
+        assert!(
+            st.accepted <= 20 * (if rtol > 1e-8 { 5 } else { 12 }),
+            "{st:?}"
+        );
     }
 }
 

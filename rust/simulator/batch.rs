@@ -91,6 +91,7 @@ pub fn run_batch_adaptive(
                 error: Some(interrupted(0.0)),
                 stats: StepStats::default(),
                 steps: Vec::new(),
+                events: Default::default(),
             };
         }
         sim.run_adaptive_with(cfg, ADAPTIVE_CANCEL_CHECK_STEPS, &mut |k, _| {

@@ -143,6 +143,9 @@ pub struct AdaptiveRunResult {
     pub stats: StepStats,
     /// (end time, size) of every accepted step if [`AdaptiveConfig::keep_steps`].
     pub steps: Vec<(f64, f64)>,
+    /// The state events located (counts per kind; the events with
+    /// [`AdaptiveConfig::keep_events`]).
+    pub events: crate::integrator::events::EventLog,
 }
 
 /// Called every `chunk` steps with (steps done, total); returning an error stops the run
@@ -252,6 +255,7 @@ impl Simulator {
                     error: Some(e),
                     stats: StepStats::default(),
                     steps: Vec::new(),
+                    events: Default::default(),
                 }
             }
         };
