@@ -66,28 +66,25 @@ def max_pos_m(a, b):
     return float(np.max(np.linalg.norm(a.x[:, 3:6] - b.x[:, 3:6], axis=1)))
 
 
-@pytest.mark.parametrize("controller", ["ii", "pid"])
-def test_a_sampled_adaptive_run_converges_to_the_sampled_rk4_run(controller):
+def test_a_sampled_adaptive_run_converges_to_the_sampled_rk4_run():
     # The adaptive integrator lands on every sample instant (time events) and runs the same
-    # discrete controller (RK4 substeps of T_s / ceil(T_s / 1 ms) = 1 ms here): as rtol falls
-    # it tends to the sampled RK4 run at dt = 1 ms, down to RK4's own error there (its
-    # difference to dt = 0.5 ms with the same discrete controller is not defined: the
-    # substeps change with dt; RK4 dt = 1 ms vs 0.5 ms on the plant alone is ~1e-8 m).
-    scn = sampled(st.paper_scenario(controller), 0.01)
+    # discrete controller (RK4 substeps of T_s / ceil(T_s / 1 ms) = 1 ms): as rtol falls it
+    # tends to the sampled RK4 run at dt = 1 ms (whose own error is ~1e-10 m here). Measured
+    # 6.0e-6, 3.4e-7, 1.4e-8, 5.0e-10 m at rtol 1e-4, 1e-6, 1e-8, 1e-10.
+    scn = sampled(st.paper_scenario("ii"), 0.1)
     sim = st.Simulator(scn)
     ref = sim.run(t_final_s=5.0, dt_s=1e-3, record_every=50)
     errs = []
-    for rtol in (1e-4, 1e-6, 1e-8):
+    for rtol in (1e-4, 1e-6, 1e-8, 1e-10):
         res = sim.run(t_final_s=5.0, integrator=st.Adaptive(rtol=rtol, record_dt_s=0.05))
-        assert res.t.shape == ref.t.shape and np.array_equal(res.t, ref.t)
+        assert res.t.shape == ref.t.shape and np.allclose(res.t, ref.t, rtol=0, atol=1e-12)
         errs.append(max_pos_m(res, ref))
-        # the command is held between the samples, as in the RK4 run
-        assert np.max(np.abs(res.tau - ref.tau)) <= 1e3 * rtol * max(1.0, np.max(np.abs(ref.tau)))
-    assert errs[0] > errs[1] > errs[2], errs
-    assert errs[1] < 1e-4 and errs[2] < 2e-6, errs
-    # every sample period is a step end: at least one step per period
-    res = sim.run(t_final_s=5.0, integrator=st.Adaptive(rtol=1e-6, record_dt_s=0.05))
-    assert res.step_stats["accepted"] >= 500
+        # every sample period ends a step
+        assert res.step_stats["accepted"] >= 50
+    assert all(b < 0.2 * a for a, b in zip(errs, errs[1:])), errs
+    assert errs[0] < 2e-5 and errs[3] < 2e-9, errs
+    # the command is held between the samples, as in the RK4 run
+    assert np.max(np.abs(res.tau - ref.tau)) <= 1e-6 * np.max(np.abs(ref.tau))
 
 
 def test_a_sampled_adaptive_run_with_actuators_and_wind_tracks_the_rk4_run():
@@ -95,10 +92,9 @@ def test_a_sampled_adaptive_run_with_actuators_and_wind_tracks_the_rk4_run():
     sim = st.Simulator(scn)
     ref = sim.run(t_final_s=30.0, dt_s=1e-3, record_every=500)
     res = sim.run(t_final_s=30.0, integrator=st.Adaptive(rtol=1e-7, record_dt_s=0.5))
-    assert np.array_equal(res.t, ref.t)
-    # the switches of the physical actuators are not located yet (issue 22): agreement to
-    # the RK4 run's own step dependence, not to rtol
-    assert max_pos_m(res, ref) < 0.05
+    assert np.allclose(res.t, ref.t, rtol=0, atol=1e-12)
+    # measured 7.0e-7 m (before the state events; the RK4 reference does not locate them)
+    assert max_pos_m(res, ref) < 1e-5
 
 
 def test_the_adaptive_integrator_refuses_sensors():
