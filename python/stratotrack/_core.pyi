@@ -10,6 +10,7 @@ __all__ = [
     "Simulator",
     "Run",
     "MEASUREMENT_FIELDS",
+    "EVENT_KINDS",
     "run",
     "time_run",
     "default_atol",
@@ -39,6 +40,7 @@ __version__: str
 SIGNALS: Tuple[Tuple[str, int, str, str], ...]
 #: The measurement of a stepped run (name, width, unit), in order (rust/simulator/stepped.rs).
 MEASUREMENT_FIELDS: Tuple[Tuple[str, int, str], ...]
+EVENT_KINDS: Tuple[str, ...]
 
 _Arrays = Dict[str, npt.NDArray[np.float64]]
 #: What one run returns: the recorded arrays, the exception that stopped it early (or None)

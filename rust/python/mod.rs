@@ -59,6 +59,13 @@ mod _core {
             "MEASUREMENT_FIELDS",
             pyo3::types::PyTuple::new(m.py(), fields)?,
         )?;
+        // The kinds of located state events (docs/model.md section 19), in the order of a
+        // record's `event_counts`.
+        let kinds: Vec<_> = crate::actuation::EventKind::ALL
+            .iter()
+            .map(|k| k.name())
+            .collect();
+        m.add("EVENT_KINDS", pyo3::types::PyTuple::new(m.py(), kinds)?)?;
         super::cancel::install_sigint_handler();
         super::model::register(m)?;
         super::linearize::register(m)?;

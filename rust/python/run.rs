@@ -96,8 +96,11 @@ impl From<RunResult> for Outcome {
 
 impl From<AdaptiveRunResult> for Outcome {
     fn from(r: AdaptiveRunResult) -> Self {
+        // The adaptive run logs its events beside the record.
+        let mut record = r.record;
+        record.events = r.events;
         Outcome {
-            record: r.record,
+            record,
             error: r.error,
             stats: [r.stats.accepted, r.stats.rejected, r.stats.rhs_evals],
             steps: r.steps,

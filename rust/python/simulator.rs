@@ -31,8 +31,12 @@ fn array2<'py>(
 /// ([`crate::simulator::SIGNALS`], the same names; width 1 is one-dimensional).
 pub(super) fn record_dict<'py>(py: Python<'py>, r: Record) -> PyResult<Bound<'py, PyDict>> {
     let n = r.n;
-    let (steps, position_limited, rate_limited) =
-        (r.steps, r.position_limited_steps, r.rate_limited_steps);
+    let (steps, position_limited, rate_limited, event_counts) = (
+        r.steps,
+        r.position_limited_steps,
+        r.rate_limited_steps,
+        r.events.counts,
+    );
     let d = PyDict::new(py);
     for (s, v) in SIGNALS.iter().zip(r.into_signals()) {
         if s.width == 1 {
@@ -50,6 +54,7 @@ pub(super) fn record_dict<'py>(py: Python<'py>, r: Record) -> PyResult<Bound<'py
         "rate_limited_steps",
         PyArray1::from_slice(py, &rate_limited),
     )?;
+    d.set_item("event_counts", PyArray1::from_slice(py, &event_counts))?;
     Ok(d)
 }
 

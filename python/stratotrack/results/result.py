@@ -20,7 +20,9 @@ Arrays (n samples, t starting at 0 s):
   ``airspeed_m_s``, ``alpha_rad``, ``beta_rad``;
 * ``steps`` accepted steps, and per actuator channel ``position_limited_steps`` /
   ``rate_limited_steps`` (6,) the steps that started at a position / rate limit, as fractions
-  ``position_limited_fraction`` / ``rate_limited_fraction`` (docs/model.md section 10).
+  ``position_limited_fraction`` / ``rate_limited_fraction`` (docs/model.md section 10);
+* ``event_counts`` (len(EVENT_KINDS),) the actuator switches the integrator located, per kind
+  (docs/model.md section 19), also as the dict ``events``.
 """
 
 from __future__ import annotations
@@ -40,7 +42,7 @@ from ..config.scenario import THETA_LABELS, Scenario
 from ..plot.figures import plot_overview
 
 __all__ = ["SimulationResult", "STATE_LABELS", "RATE_LABELS", "U_LABELS", "ACTUATOR_LABELS", "SIGNALS",
-           "ARRAY_NAMES", "ARRAY_WIDTHS", "SIGNAL_UNITS", "SIGNAL_LABELS", "BYTES_PER_SAMPLE"]
+           "ARRAY_NAMES", "ARRAY_WIDTHS", "SIGNAL_UNITS", "SIGNAL_LABELS", "BYTES_PER_SAMPLE", "EVENT_KINDS"]
 
 STATE_LABELS: Tuple[str, ...] = ("phi", "theta", "psi", "x_n", "y_e", "z_d")
 RATE_LABELS: Tuple[str, ...] = ("p", "q", "r", "u", "v", "w")
@@ -66,6 +68,9 @@ WIND_LABELS: Tuple[str, ...] = ("n", "e", "d")
 #: Per-run counters (integers): accepted steps and, per actuator channel, the steps that
 #: started at a position / rate limit.
 COUNT_NAMES: Tuple[str, ...] = ("steps", "position_limited_steps", "rate_limited_steps")
+#: The kinds of located state events (docs/model.md section 19), in the order of
+#: :attr:`SimulationResult.event_counts`.
+EVENT_KINDS: Tuple[str, ...] = tuple(_core.EVENT_KINDS)
 #: Labels of the columns of each signal of width > 1 (:meth:`SimulationResult.columns`).
 COLUMN_LABELS: Dict[str, Tuple[str, ...]] = {
     "x": STATE_LABELS, "y": RATE_LABELS, "x_ref": STATE_LABELS, "y_ref": RATE_LABELS, "z1": STATE_LABELS,
@@ -128,6 +133,9 @@ class SimulationResult:
         self.steps = int(arrays.get("steps", 0))
         self.position_limited_steps = np.asarray(arrays.get("position_limited_steps", np.zeros(6)), dtype=np.int64)
         self.rate_limited_steps = np.asarray(arrays.get("rate_limited_steps", np.zeros(6)), dtype=np.int64)
+        #: The actuator switches located, per kind of :data:`EVENT_KINDS` (zero without physical
+        #: actuators, or for a file written before events were counted).
+        self.event_counts = np.asarray(arrays.get("event_counts", np.zeros(len(EVENT_KINDS))), dtype=np.int64)
         #: The scenario that was run; None for a result read from a file without one.
         self.scenario = scenario
         #: The requested horizon (s), if known; ``t[-1]`` is the last recorded sample.
@@ -192,6 +200,13 @@ class SimulationResult:
         return self.air[:, 2]
 
     @property
+    def events(self) -> Dict[str, int]:
+        """The actuator switches the integrator located (docs/model.md section 19), per kind:
+        ``position_entered``, ``position_left``, ``rate_entered``, ``rate_left``,
+        ``weight_saturated``, ``weight_linear``, ``branch_flip``, ``freeze_on``, ``freeze_off``."""
+        return {k: int(c) for k, c in zip(EVENT_KINDS, self.event_counts)}
+
+    @property
     def position_limited_fraction(self) -> np.ndarray:
         """Per actuator channel, the fraction of accepted steps that started with the command
         clipped by a position limit (6,); zero without physical actuators."""
@@ -237,7 +252,7 @@ class SimulationResult:
     # ------------------------------------------------------------------ export
     def to_dict(self) -> Dict[str, Any]:
         """The recorded arrays and the per-run counters."""
-        return {name: getattr(self, name) for name in ARRAY_NAMES + COUNT_NAMES}
+        return {name: getattr(self, name) for name in ARRAY_NAMES + COUNT_NAMES + ("event_counts",)}
 
     def columns(self) -> Dict[str, np.ndarray]:
         """Flat, labelled columns (``x.phi``, ``z1.x_n``, ``theta_est.I_x``, ...)."""
@@ -317,6 +332,11 @@ class SimulationResult:
                     if c.shape != (6,) or c.dtype.kind not in "iu" or (c < 0).any():
                         raise bad(f"array {cname!r} must hold 6 non-negative integers")
                     arrays[cname] = c
+                if "event_counts" in f.files:  # optional: files written before events were counted
+                    c = f["event_counts"]
+                    if c.shape != (len(EVENT_KINDS),) or c.dtype.kind not in "iu" or (c < 0).any():
+                        raise bad(f"array 'event_counts' must hold {len(EVENT_KINDS)} non-negative integers")
+                    arrays["event_counts"] = c
                 dt_s = float(_load_scalar(f, "dt_s", "f", bad))
                 record_every = int(_load_scalar(f, "record_every", "i", bad))
                 status = str(_load_scalar(f, "status", "U", bad))
@@ -358,7 +378,7 @@ class SimulationResult:
         if idx[-1] != self.n - 1:
             idx = np.append(idx, self.n - 1)
         arrays: Dict[str, Any] = {name: getattr(self, name)[idx] for name in ARRAY_NAMES}
-        arrays.update({name: getattr(self, name) for name in COUNT_NAMES})
+        arrays.update({name: getattr(self, name) for name in COUNT_NAMES + ("event_counts",)})
         return SimulationResult(arrays, self.scenario, self.dt_s, self.record_every * k, self.wall_time_s, self.status,
                                 t_final_s=self.t_final_s, name=self.name)
 
@@ -392,7 +412,7 @@ class SimulationResult:
     def __eq__(self, other) -> bool:
         if not isinstance(other, SimulationResult):
             return NotImplemented
-        return all(np.array_equal(getattr(self, n), getattr(other, n)) for n in ARRAY_NAMES + COUNT_NAMES) and \
+        return all(np.array_equal(getattr(self, n), getattr(other, n)) for n in ARRAY_NAMES + COUNT_NAMES + ("event_counts",)) and \
             self.dt_s == other.dt_s and self.record_every == other.record_every
 
     __hash__ = None  # type: ignore[assignment]
