@@ -112,7 +112,7 @@ def test_one_signal_table_on_both_sides(sim):
     assert declared == list(names)
     assert args.BYTES_PER_SAMPLE == result.BYTES_PER_SAMPLE == 8 * sum(w for _, w, _, _ in _core.SIGNALS) == 648
     arrays, _, _ = _core.run(sim._core, st.RK4(1e-3).to_config(1), 0.01)
-    assert set(arrays) == set(names) | {"steps", "position_limited_steps", "rate_limited_steps"}
+    assert set(arrays) == set(names) | {"steps", "position_limited_steps", "rate_limited_steps", "event_counts"}
     res = sim.run(t_final_s=0.01, record_every=1)
     for name, width, unit, label in _core.SIGNALS:
         a = getattr(res, name)
